@@ -53,9 +53,10 @@ add_library(wingman_rl_core
   src/rl/learner_config.cc
   src/rl/replay.cc
   src/rl/sum_tree.cc
+  src/rl/team_env.cc
 )
 add_library(wingman::rl_core ALIAS wingman_rl_core)
-target_link_libraries(wingman_rl_core PUBLIC wingman::sim)
+target_link_libraries(wingman_rl_core PUBLIC wingman::sim wingman::team)
 
 # --- wingman::team: role and target allocation (paper Table I). No LibTorch.
 add_library(wingman_team

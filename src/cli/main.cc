@@ -67,12 +67,14 @@ int main(int argc, char** argv) {
 
 #ifdef WINGMAN_WITH_TORCH
   wingman::cli::TrainOptions train_options;
-  CLI::App* train = app.add_subcommand("train", "Train the red learner: one stage (--stage) or the whole 1v1 schedule");
+  CLI::App* train = app.add_subcommand("train", "Train the red learner: one stage (--stage), the whole 1v1 schedule, or the multi-UAV turns (--stage multi)");
   train->add_option("--config", train_options.config, "TOML settings file, e.g. configs/paper.toml or configs/quick.toml");
   train->add_option("--set", train_options.overrides, "Override one setting: section.key=value (repeatable)");
-  train->add_option("--stage", train_options.stage, "One stage: pursuit-straight, pursuit-circle, pursuit-random, pursuit-mixed, pursuit-matrix, bait-... (default: all, in order)");
+  train->add_option("--stage", train_options.stage, "One stage: pursuit-straight, pursuit-circle, pursuit-random, pursuit-mixed, pursuit-matrix, bait-..., multi-pursuit, multi-bait; or multi (every multi-UAV turn); default: the whole 1v1 schedule");
   train->add_option("--out", train_options.out, "Output directory (one subdirectory per stage for the whole schedule)")->capture_default_str();
   train->add_option("--init", train_options.init, "Start from this model file instead of random weights");
+  train->add_option("--pursuit", train_options.pursuit, "Multi-UAV stages: the pursuit model to start from / fly frozen")->capture_default_str();
+  train->add_option("--bait", train_options.bait, "Multi-UAV stages: the bait model to start from / fly frozen")->capture_default_str();
   train->add_flag("--resume", train_options.resume, "Continue a killed run from its checkpoint (completed stages are skipped)");
 
   wingman::cli::CompareOptions compare_options;

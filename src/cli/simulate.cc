@@ -28,14 +28,20 @@ config::Settings ResolveSettings(const std::filesystem::path& config_file,
 
 namespace {
 
-/// Each red UAV's pursuit shaping against its nearest live blue: the
-/// "real-time reward" under the tracks (paper Fig. 10, 12). NaN once removed.
-std::vector<double> RedPursuitRewards(const sim::Engagement& e) {
+/// Each red UAV's pursuit shaping against the blue its policy assigned it (a
+/// team policy), else its nearest live blue: the "real-time reward" under the
+/// tracks (paper Fig. 10, 12). NaN once removed.
+std::vector<double> RedPursuitRewards(const sim::Engagement& e, const sim::Policy& red) {
   std::vector<double> values;
   for (int r : e.TeamIds(sim::Team::kRed)) {
     double best = std::numeric_limits<double>::quiet_NaN();
     double nearest = std::numeric_limits<double>::infinity();
-    if (e.uav(r).alive) {
+    const int assigned = red.AssignedTarget(r);
+    if (e.uav(r).alive && assigned >= 0 && assigned < e.uav_count() && e.uav(assigned).team == sim::Team::kBlue &&
+        e.uav(assigned).alive) {
+      best = sim::PursuitShaping(e.uav(r).state, e.uav(assigned).state, e.model().pursuit,
+                                 e.model().flight.speed_max_mps);
+    } else if (e.uav(r).alive) {
       for (int b : e.TeamIds(sim::Team::kBlue)) {
         if (!e.uav(b).alive) continue;
         const sim::Vec3 p = sim::LineOfSight(e.uav(r).state, e.uav(b).state);
@@ -62,10 +68,10 @@ sim::Outcome RecordEngagement(const config::Settings& settings, const sim::Scena
   sim::Engagement engagement(settings.model, scenario, time_limit_s, seed, &recording);
   for (int r : engagement.TeamIds(sim::Team::kRed))
     recording.series_names.push_back(engagement.UavName(r) + " pursuit reward");
-  recording.series_values.push_back(RedPursuitRewards(engagement));
+  recording.series_values.push_back(RedPursuitRewards(engagement, red));
   double next_progress_s = 60.0;
   sim::RunEngagement(engagement, red, blue, seed, [&](const sim::Engagement& e) {
-    recording.series_values.push_back(RedPursuitRewards(e));
+    recording.series_values.push_back(RedPursuitRewards(e, red));
     if (!verbose) return;
     for (const sim::Event& ev : e.LastStepEvents())
       spdlog::info("t={:6.1f} s  {} {}{}", ev.t_s, e.UavName(ev.target), sim::EventKindName(ev.kind),

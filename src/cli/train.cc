@@ -43,16 +43,33 @@ int Train(const TrainOptions& o) {
   std::vector<rl::StageSpec> stages;
   try {
     if (o.stage.empty()) stages = rl::OneVsOneSchedule(settings.schedule);
+    else if (o.stage == "multi") stages = rl::MultiSchedule(settings.schedule);
     else stages.push_back(rl::FindStage(o.stage, settings.schedule));
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--stage: ") + e.what());
   }
-  if (!o.init.empty() && !fs::exists(o.init))
-    throw UsageError("--init " + o.init.string() + ": model file not found (expected a .pt file written by wingman train)");
+  const bool multi = !stages.front().scenarios.empty();
+  auto require_model = [](const char* flag, const fs::path& p) {
+    if (!fs::exists(p))
+      throw UsageError(std::string(flag) + " " + p.string() + ": model file not found (expected a .pt file written by wingman train)");
+  };
+  if (multi && !o.init.empty())
+    throw UsageError("--init: multi-UAV stages start from --pursuit and --bait, not --init");
+  if (!o.init.empty()) require_model("--init", o.init);
+  if (multi) {
+    require_model("--pursuit", o.pursuit);
+    require_model("--bait", o.bait);
+  }
   io::EnsureDirectory(o.out);
   InstallInterruptHandlers();
 
-  fs::path previous[2];  // the last model of each role, to start the next stage from
+  // the last model of each role: the next stage of that role starts from it; in
+  // multi-UAV stages the other role's flies frozen
+  fs::path previous[2];
+  if (multi) {
+    previous[static_cast<int>(rl::Role::kPursuit)] = o.pursuit;
+    previous[static_cast<int>(rl::Role::kBait)] = o.bait;
+  }
   for (const rl::StageSpec& stage : stages) {
     const fs::path dir = stages.size() == 1 ? o.out : o.out / stage.name;
     const int role = static_cast<int>(stage.role);
@@ -65,15 +82,20 @@ int Train(const TrainOptions& o) {
     options.out = dir;
     options.resume = o.resume;
     options.init_model = previous[role].empty() ? o.init : previous[role];
+    if (multi) options.partner_model = previous[1 - role];
     options.interrupt = &TrainInterrupt();
-    spdlog::info("{}: {} env steps vs {} ({}), writing to {}", stage.name, stage.env_steps,
-                 rl::OpponentName(stage.opponent), settings.learner.algorithm, dir.string());
+    std::string against = rl::OpponentName(stage.opponent);
+    for (std::size_t k = 0; k < stage.scenarios.size(); ++k)
+      against += (k == 0 ? " in " : ",") + stage.scenarios[k].Name();
+    spdlog::info("{}: {} env steps vs {} ({}), writing to {}", stage.name, stage.env_steps, against,
+                 settings.learner.algorithm, dir.string());
     const rl::StageResult result = rl::TrainStage(settings, stage, options);
     if (!result.completed) return 130;
     previous[role] = result.model;
   }
   if (stages.size() > 1) {
-    spdlog::info("train: schedule complete; final models {} and {}", previous[0].string(), previous[1].string());
+    spdlog::info("train: schedule complete; final models {} (pursuit) and {} (bait)", previous[0].string(),
+                 previous[1].string());
   }
   return 0;
 }

@@ -1,4 +1,4 @@
-// `wingman train`: one stage of the 1v1 schedule, or the whole schedule.
+// `wingman train`: one stage, the whole 1v1 schedule, or the multi-UAV turns.
 #pragma once
 
 #include <atomic>
@@ -11,9 +11,12 @@ namespace wingman::cli {
 struct TrainOptions {
   std::filesystem::path config;
   std::vector<std::string> overrides;
-  std::string stage;  // empty: the whole 1v1 schedule
+  std::string stage;  // empty: the whole 1v1 schedule; "multi": every multi-UAV turn
   std::filesystem::path out = "runs/train";
   std::filesystem::path init;  // start the (first) stage from this model
+  // multi-UAV stages: the models each role starts from (trained) or flies (frozen)
+  std::filesystem::path pursuit = "models/pursuit.pt";
+  std::filesystem::path bait = "models/bait.pt";
   bool resume = false;
 };
 

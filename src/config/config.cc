@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "sim/scenario.h"
+
 namespace wingman::config {
 
 namespace {
@@ -139,6 +141,10 @@ std::vector<Field> BuildFields() {
   f.push_back(Integer("schedule.basic_random_steps", "basic training vs the random target, env steps", WINGMAN_INT(schedule.basic_random_steps), 1, 1e10));
   f.push_back(Integer("schedule.basic_mixed_steps", "basic training vs all three mixed, env steps", WINGMAN_INT(schedule.basic_mixed_steps), 1, 1e10));
   f.push_back(Integer("schedule.matrix_steps", "training vs the matrix-game blue, env steps", WINGMAN_INT(schedule.matrix_steps), 1, 1e10));
+  f.push_back(Number("schedule.matrix_scripted_share", "share of the matrix stage's episodes flown against a scripted target", WINGMAN_REF(schedule.matrix_scripted_share), 0.0, 1.0));
+  f.push_back(Integer("schedule.multi_steps", "multi-UAV training: env steps per turn", WINGMAN_INT(schedule.multi_steps), 1, 1e10));
+  f.push_back(Integer("schedule.multi_rounds", "multi-UAV training: rounds of a pursuit turn then a bait turn", WINGMAN_INT(schedule.multi_rounds), 1, 1000));
+  f.push_back(String("schedule.multi_scenarios", "multi-UAV training: comma-separated NvM scenarios drawn per episode", WINGMAN_STR(schedule.multi_scenarios)));
   f.push_back(Number("schedule.episode_time_limit_s", "training episodes end in a standoff after this, s", WINGMAN_REF(schedule.episode_time_limit_s), 1.0, 1e6));
   f.push_back(Integer("schedule.checkpoint_every_updates", "a checkpoint every this many updates", WINGMAN_INT(schedule.checkpoint_every_updates), 1, 1e9));
   f.push_back(Integer("schedule.log_every_steps", "a progress line every this many env steps", WINGMAN_INT(schedule.log_every_steps), 1, 1e10));
@@ -320,6 +326,11 @@ void Validate(const Settings& s, std::string_view origin) {
     rl::ParseHidden(s.learner.hidden);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string(origin) + ": key 'learner.hidden': " + e.what());
+  }
+  try {
+    sim::ParseScenarioList(s.schedule.multi_scenarios);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string(origin) + ": key 'schedule.multi_scenarios': " + e.what());
   }
   require(s.learner.single_env_epsilon_end <= s.learner.single_env_epsilon_start,
           "learner.single_env_epsilon_start, learner.single_env_epsilon_end", "the epsilon decay not to increase");

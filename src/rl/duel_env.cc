@@ -44,8 +44,15 @@ float StepReward(Role role, const sim::Engagement& e, int uav, int target) {
   return static_cast<float>(r);
 }
 
-DuelEnv::DuelEnv(const sim::Model& model, Role role, Opponent opponent, double time_limit_s, std::uint64_t seed)
-    : model_(&model), role_(role), opponent_(opponent), current_(opponent), time_limit_s_(time_limit_s), seed_(seed) {
+DuelEnv::DuelEnv(const sim::Model& model, Role role, Opponent opponent, double time_limit_s, std::uint64_t seed,
+                 double scripted_share)
+    : model_(&model),
+      role_(role),
+      opponent_(opponent),
+      current_(opponent),
+      time_limit_s_(time_limit_s),
+      seed_(seed),
+      scripted_share_(scripted_share) {
   blue_[0] = std::make_unique<sim::StraightPolicy>();
   blue_[1] = std::make_unique<sim::CirclePolicy>();
   blue_[2] = std::make_unique<sim::RandomPolicy>();
@@ -59,10 +66,10 @@ void DuelEnv::Reset() {
   ++episode_;
   episode_reward_ = 0.0;
   current_ = opponent_;
-  if (opponent_ == Opponent::kMixed) {
-    sim::Rng pick(sim::DeriveSeed(episode_seed, 7));
-    current_ = static_cast<Opponent>(pick.UniformInt(3));
-  }
+  sim::Rng pick(sim::DeriveSeed(episode_seed, 7));
+  const bool scripted = opponent_ == Opponent::kMixed ||
+                        (opponent_ == Opponent::kMatrix && scripted_share_ > 0.0 && pick.Uniform01() < scripted_share_);
+  if (scripted) current_ = static_cast<Opponent>(pick.UniformInt(3));
   blue_now_ = blue_[current_ == Opponent::kMatrix ? 3 : static_cast<int>(current_)].get();
   engagement_ = std::make_unique<sim::Engagement>(*model_, sim::Scenario{1, 1}, time_limit_s_, episode_seed);
   blue_now_->Reset(*engagement_, sim::Team::kBlue, sim::DeriveSeed(episode_seed, 2));
@@ -85,6 +92,21 @@ DuelEnv::StepResult DuelEnv::Act(int action, sim::Observation& next_observation)
   observation_ = next_observation;
   if (r.done) Reset();
   return r;
+}
+
+void DuelEnv::Observe(std::vector<float>& learners, std::vector<float>&) const {
+  learners.insert(learners.end(), observation_.begin(), observation_.end());
+}
+
+EpisodeStep DuelEnv::Step(std::span<const int> learner_actions, std::span<const int>,
+                          std::vector<Transition>& transitions) {
+  Transition& t = transitions.emplace_back();
+  t.obs = observation_;
+  t.action = learner_actions[0];
+  const StepResult r = Act(t.action, t.next_obs);
+  t.reward = r.reward;
+  t.terminal = r.terminal;
+  return {r.done, r.outcome, r.episode_reward};
 }
 
 }  // namespace wingman::rl

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "rl/training_env.h"
 #include "sim/engagement.h"
 #include "sim/observation.h"
 #include "sim/policy.h"
@@ -27,10 +28,12 @@ Opponent ParseOpponent(const std::string& name);  // throws std::invalid_argumen
 /// The learner's reward for one decision period.
 float StepReward(Role role, const sim::Engagement& engagement, int uav, int target);
 
-class DuelEnv {
+class DuelEnv final : public TrainingEnv {
  public:
-  /// Episode k is initialised from DeriveSeed(seed, k).
-  DuelEnv(const sim::Model& model, Role role, Opponent opponent, double time_limit_s, std::uint64_t seed);
+  /// Episode k is initialised from DeriveSeed(seed, k). Against the matrix game,
+  /// `scripted_share` of the episodes are flown against a scripted target instead.
+  DuelEnv(const sim::Model& model, Role role, Opponent opponent, double time_limit_s, std::uint64_t seed,
+          double scripted_share = 0.0);
 
   struct StepResult {
     float reward = 0.0f;
@@ -47,6 +50,11 @@ class DuelEnv {
   /// `next_observation` receives the observation after the step, before any reset.
   StepResult Act(int action, sim::Observation& next_observation);
 
+  /// TrainingEnv: the one learner, no partners.
+  void Observe(std::vector<float>& learners, std::vector<float>& partners) const override;
+  EpisodeStep Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
+                   std::vector<Transition>& transitions) override;
+
   const sim::Engagement& engagement() const { return *engagement_; }
   std::int64_t episodes_started() const { return episode_; }
   Opponent current_opponent() const { return current_; }
@@ -60,6 +68,7 @@ class DuelEnv {
   Opponent current_;
   double time_limit_s_;
   std::uint64_t seed_;
+  double scripted_share_;
   std::int64_t episode_ = 0;
   double episode_reward_ = 0.0;
   std::unique_ptr<sim::Engagement> engagement_;

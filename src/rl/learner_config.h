@@ -56,6 +56,14 @@ struct ScheduleConfig {
   std::int64_t basic_random_steps = 200000;
   std::int64_t basic_mixed_steps = 600000;
   std::int64_t matrix_steps = 400000;
+  // Share of the matrix stage's episodes flown against a scripted target (drawn
+  // like the mixed stage): against the matrix game alone the policy forgets how
+  // to catch them (docs/MODEL.md).
+  double matrix_scripted_share = 0.25;
+  // multi-UAV training (paper V-C): turns of one role learning while the other is frozen
+  std::int64_t multi_steps = 200000;            // env steps per turn
+  std::int64_t multi_rounds = 1;                // each round: a pursuit turn, then a bait turn
+  std::string multi_scenarios = "2v1,2v2,3v2";  // drawn per episode (bait turns skip those with no bait)
   double episode_time_limit_s = 300.0;
   std::int64_t checkpoint_every_updates = 2000;
   std::int64_t log_every_steps = 20000;

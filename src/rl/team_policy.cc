@@ -7,7 +7,7 @@ namespace wingman::rl {
 
 TeamPolicy::TeamPolicy(const std::filesystem::path& pursuit_model, const std::filesystem::path& bait_model, bool roles,
                        std::string spec)
-    : spec_(std::move(spec)), pursuit_(pursuit_model, "pursuit"), allocator_(10, roles) {
+    : spec_(std::move(spec)), pursuit_(pursuit_model, "pursuit"), allocator_(10, roles ? team::AllocationMode::kTableI : team::AllocationMode::kNearestPursuit) {
   if (pursuit_.info().role != "pursuit")
     throw ModelError(pursuit_model.string() + ": holds a " + pursuit_.info().role + " policy, expected a pursuit one");
   if (roles) {
@@ -17,7 +17,10 @@ TeamPolicy::TeamPolicy(const std::filesystem::path& pursuit_model, const std::fi
   }
 }
 
-void TeamPolicy::Reset(const sim::Engagement&, sim::Team, std::uint64_t) { allocator_.Reset(); }
+void TeamPolicy::Reset(const sim::Engagement&, sim::Team, std::uint64_t) {
+  allocator_.Reset();
+  assignment_ = {};
+}
 
 void TeamPolicy::Decide(const sim::Engagement& e, sim::Team team, std::span<sim::Controls> controls) {
   assignment_ = allocator_.Update(e, team);

@@ -21,6 +21,9 @@ class TeamPolicy final : public sim::Policy {
   std::string Name() const override { return spec_; }
   void Reset(const sim::Engagement& engagement, sim::Team team, std::uint64_t seed) override;
   void Decide(const sim::Engagement& engagement, sim::Team team, std::span<sim::Controls> controls) override;
+  int AssignedTarget(int id) const override {
+    return id >= 0 && id < static_cast<int>(assignment_.target.size()) ? assignment_.target[id] : -1;
+  }
   /// The allocation behind the last decision.
   const team::Assignment& assignment() const { return assignment_; }
 

@@ -12,6 +12,7 @@
 
 #include <ATen/Parallel.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <torch/torch.h>
@@ -20,6 +21,7 @@
 #include "io/plot.h"
 #include "rl/learner.h"
 #include "rl/replay.h"
+#include "rl/team_env.h"
 #include "sim/actions.h"
 
 namespace wingman::rl {
@@ -30,22 +32,47 @@ std::vector<StageSpec> OneVsOneSchedule(const ScheduleConfig& s) {
   std::vector<StageSpec> stages;
   for (Role role : {Role::kPursuit, Role::kBait}) {
     const std::string r = RoleName(role);
-    stages.push_back({r + "-straight", role, Opponent::kStraight, s.basic_straight_steps});
-    stages.push_back({r + "-circle", role, Opponent::kCircle, s.basic_circle_steps});
-    stages.push_back({r + "-random", role, Opponent::kRandom, s.basic_random_steps});
-    stages.push_back({r + "-mixed", role, Opponent::kMixed, s.basic_mixed_steps});
-    stages.push_back({r + "-matrix", role, Opponent::kMatrix, s.matrix_steps});
+    stages.push_back({r + "-straight", role, Opponent::kStraight, s.basic_straight_steps, {}});
+    stages.push_back({r + "-circle", role, Opponent::kCircle, s.basic_circle_steps, {}});
+    stages.push_back({r + "-random", role, Opponent::kRandom, s.basic_random_steps, {}});
+    stages.push_back({r + "-mixed", role, Opponent::kMixed, s.basic_mixed_steps, {}});
+    stages.push_back({r + "-matrix", role, Opponent::kMatrix, s.matrix_steps, {}});
   }
   return stages;
+}
+
+namespace {
+
+StageSpec MultiTurn(const ScheduleConfig& s, Role role, const std::string& name) {
+  StageSpec turn{name, role, Opponent::kMatrix, s.multi_steps, {}};
+  for (const sim::Scenario& c : sim::ParseScenarioList(s.multi_scenarios))
+    if (role == Role::kPursuit || std::min(c.red_count, c.blue_count) >= 2) turn.scenarios.push_back(c);
+  if (turn.scenarios.empty())
+    throw std::invalid_argument("schedule.multi_scenarios '" + s.multi_scenarios +
+                                "' has no scenario with a bait (expected one with 2 or more UAVs a side)");
+  return turn;
+}
+
+}  // namespace
+
+std::vector<StageSpec> MultiSchedule(const ScheduleConfig& s) {
+  std::vector<StageSpec> turns;
+  for (std::int64_t round = 1; round <= s.multi_rounds; ++round)
+    for (Role role : {Role::kPursuit, Role::kBait})
+      turns.push_back(MultiTurn(s, role, fmt::format("multi-{}-{}", RoleName(role), round)));
+  return turns;
 }
 
 StageSpec FindStage(const std::string& name, const ScheduleConfig& schedule) {
   std::string names;
   for (const StageSpec& s : OneVsOneSchedule(schedule)) {
     if (s.name == name) return s;
-    names += (names.empty() ? "" : ", ") + s.name;
+    names += s.name + ", ";
   }
-  throw std::invalid_argument("unknown stage '" + name + "': expected one of " + names);
+  for (Role role : {Role::kPursuit, Role::kBait})
+    if (name == std::string("multi-") + RoleName(role)) return MultiTurn(schedule, role, name);
+  throw std::invalid_argument("unknown stage '" + name + "': expected one of " + names +
+                              "multi-pursuit, multi-bait or multi (the whole multi-UAV schedule)");
 }
 
 double EnvironmentEpsilon(const LearnerConfig& c, int i, int n) {
@@ -193,24 +220,56 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   QNetwork published(sim::kObservationSize, ParseHidden(lc.hidden), sim::kActionCount);
   CopyParameters(learner.online(), published);
 
-  // ---- the actor: every environment, one batched forward pass per step ----
+  // the other role's frozen policy, for multi-UAV stages; only the actor uses it after this
+  const bool multi = !stage.scenarios.empty();
+  QNetwork partner{nullptr};
+  if (multi) {
+    if (options.partner_model.empty())
+      throw ModelError(fmt::format("{}: a multi-UAV stage needs the {} model the other role flies", stage.name,
+                                   stage.role == Role::kPursuit ? "bait" : "pursuit"));
+    ModelInfo info;
+    partner = LoadModel(options.partner_model, &info);
+    const std::string expected = stage.role == Role::kPursuit ? "bait" : "pursuit";
+    if (info.role != expected)
+      throw ModelError(fmt::format("{}: holds a {} policy, expected a {} one for {}", options.partner_model.string(),
+                                   info.role, expected, stage.name));
+  }
+
+  // ---- the actor: every environment, one batched forward pass per network per step ----
   auto actor = [&] {
     at::init_num_threads();
     torch::set_num_threads(1);
     torch::NoGradGuard no_grad;
     QNetwork net(sim::kObservationSize, ParseHidden(lc.hidden), sim::kActionCount);
     std::int64_t version = -1;
-    std::vector<DuelEnv> envs;
+    std::vector<std::unique_ptr<TrainingEnv>> envs;
     std::vector<double> eps(n_envs);
     for (int i = 0; i < n_envs; ++i) {
-      envs.emplace_back(settings.model, stage.role, stage.opponent, sc.episode_time_limit_s,
-                        sim::DeriveSeed(lc.seed + static_cast<std::uint64_t>(start_steps), 100 + i));
+      const std::uint64_t env_seed = sim::DeriveSeed(lc.seed + static_cast<std::uint64_t>(start_steps), 100 + i);
+      if (multi)
+        envs.push_back(std::make_unique<TeamEnv>(settings.model, stage.role, stage.scenarios, sc.episode_time_limit_s,
+                                                 env_seed));
+      else
+        envs.push_back(std::make_unique<DuelEnv>(settings.model, stage.role, stage.opponent, sc.episode_time_limit_s,
+                                                 env_seed, sc.matrix_scripted_share));
       eps[i] = EnvironmentEpsilon(lc, i, n_envs);
     }
     sim::Rng rng(sim::DeriveSeed(lc.seed + static_cast<std::uint64_t>(start_steps), 99));
-    std::vector<float> obs(static_cast<std::size_t>(n_envs) * sim::kObservationSize);
-    std::vector<Transition> transitions(n_envs);
+    std::vector<float> learner_obs, partner_obs;
+    std::vector<std::size_t> learner_end(n_envs), partner_end(n_envs);  // per env, in rows
+    std::vector<int> learner_actions, partner_actions;
+    std::vector<Transition> transitions;
     std::vector<EpisodeRecord> finished;
+    // greedy actions of `network` for the rows of `obs`
+    auto greedy = [](QNetwork& network, std::vector<float>& obs, std::vector<int>& actions) {
+      const std::int64_t rows = static_cast<std::int64_t>(obs.size()) / sim::kObservationSize;
+      actions.assign(rows, 0);
+      if (rows == 0) return;
+      const torch::Tensor best =
+          network->forward(torch::from_blob(obs.data(), {rows, sim::kObservationSize})).argmax(1).contiguous();
+      const std::int64_t* a = best.data_ptr<std::int64_t>();
+      for (std::int64_t k = 0; k < rows; ++k) actions[k] = static_cast<int>(a[k]);
+    };
     std::int64_t steps = start_steps;
     while (steps < stage.env_steps) {
       {
@@ -228,29 +287,33 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
           version = shared.weights_version;
         }
       }
+      learner_obs.clear();
+      partner_obs.clear();
       for (int i = 0; i < n_envs; ++i) {
-        const sim::Observation& o = envs[i].observation();
-        std::copy(o.begin(), o.end(), obs.begin() + static_cast<std::ptrdiff_t>(i) * sim::kObservationSize);
+        envs[i]->Observe(learner_obs, partner_obs);
+        learner_end[i] = learner_obs.size() / sim::kObservationSize;
+        partner_end[i] = partner_obs.size() / sim::kObservationSize;
       }
-      const torch::Tensor q = net->forward(torch::from_blob(obs.data(), {n_envs, sim::kObservationSize}));
-      const torch::Tensor greedy = q.argmax(1).contiguous();
-      const std::int64_t* best = greedy.data_ptr<std::int64_t>();
+      greedy(net, learner_obs, learner_actions);
+      if (multi) greedy(partner, partner_obs, partner_actions);
+      double e = 0.0;
+      if (n_envs == 1) {  // single-environment algorithms: linear decay
+        const double frac = std::min(1.0, static_cast<double>(steps) /
+                                              (lc.single_env_epsilon_decay_fraction * static_cast<double>(stage.env_steps)));
+        e = lc.single_env_epsilon_start + frac * (lc.single_env_epsilon_end - lc.single_env_epsilon_start);
+      }
       finished.clear();
+      transitions.clear();
+      std::size_t l0 = 0, p0 = 0;
       for (int i = 0; i < n_envs; ++i) {
-        double e = eps[i];
-        if (n_envs == 1) {  // single-environment algorithms: linear decay
-          const double frac = std::min(1.0, static_cast<double>(steps) /
-                                                (lc.single_env_epsilon_decay_fraction * static_cast<double>(stage.env_steps)));
-          e = lc.single_env_epsilon_start + frac * (lc.single_env_epsilon_end - lc.single_env_epsilon_start);
-        }
-        const int action = rng.Uniform01() < e ? static_cast<int>(rng.UniformInt(sim::kActionCount))
-                                               : static_cast<int>(best[i]);
-        Transition& t = transitions[i];
-        t.obs = envs[i].observation();
-        t.action = action;
-        const DuelEnv::StepResult r = envs[i].Act(action, t.next_obs);
-        t.reward = r.reward;
-        t.terminal = r.terminal;
+        if (n_envs > 1) e = eps[i];
+        for (std::size_t k = l0; k < learner_end[i]; ++k)
+          if (rng.Uniform01() < e) learner_actions[k] = static_cast<int>(rng.UniformInt(sim::kActionCount));
+        const EpisodeStep r = envs[i]->Step(std::span<const int>(learner_actions).subspan(l0, learner_end[i] - l0),
+                                            std::span<const int>(partner_actions).subspan(p0, partner_end[i] - p0),
+                                            transitions);
+        l0 = learner_end[i];
+        p0 = partner_end[i];
         if (r.done) finished.push_back({steps + i + 1, i, r.episode_reward, r.outcome, e});
       }
       replay.Add(transitions);
@@ -408,7 +471,12 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
       {"algorithm", lc.algorithm}, {"hidden", lc.hidden}, {"env_steps", result.env_steps},
       {"updates", result.updates}, {"episodes", result.episodes}, {"wall_s", result.wall_s},
       {"mean_reward_last100", result.mean_reward_last100}, {"win_rate_last100", result.win_rate_last100},
-      {"init_model", options.init_model.string()}};
+      {"init_model", options.init_model.string()}, {"partner_model", options.partner_model.string()}};
+  if (multi) {
+    std::vector<std::string> names;
+    for (const sim::Scenario& c : stage.scenarios) names.push_back(c.Name());
+    summary["scenarios"] = fmt::format("{}", fmt::join(names, ","));
+  }
   io::WriteFileAtomically(options.out / "summary.json", summary.dump(2) + "\n");
   spdlog::info("{}: done, {} env steps, {} updates, {} episodes in {:.0f} s; model {}", stage.name, result.env_steps,
                result.updates, result.episodes, result.wall_s, result.model.string());

@@ -12,26 +12,36 @@
 
 #include "config/config.h"
 #include "rl/duel_env.h"
+#include "sim/scenario.h"
 
 namespace wingman::rl {
 
-/// One stage of the paper's 1v1 schedule, e.g. "pursuit-circle".
+/// One stage of the schedule, e.g. "pursuit-circle" or "multi-bait-1".
 struct StageSpec {
   std::string name;
   Role role = Role::kPursuit;
   Opponent opponent = Opponent::kStraight;
   std::int64_t env_steps = 0;
+  /// Multi-UAV stages: the scenarios drawn per episode against the matrix game,
+  /// the other role flying the frozen partner model. Empty: the 1v1 duel.
+  std::vector<sim::Scenario> scenarios;
 };
 
 /// The whole 1v1 schedule in order: pursuit vs straight, circle, random, mixed,
 /// matrix; then bait the same way.
 std::vector<StageSpec> OneVsOneSchedule(const ScheduleConfig& schedule);
-/// The stage called `name`; throws std::invalid_argument listing the stages.
+/// The multi-UAV schedule (paper V-C): multi_rounds rounds of a pursuit turn then
+/// a bait turn, "multi-pursuit-1", "multi-bait-1", ...; bait turns leave out the
+/// scenarios where no UAV baits (1vM, Nv1).
+std::vector<StageSpec> MultiSchedule(const ScheduleConfig& schedule);
+/// The stage called `name` (a 1v1 stage, or one multi-UAV turn "multi-pursuit" /
+/// "multi-bait"); throws std::invalid_argument listing the stages.
 StageSpec FindStage(const std::string& name, const ScheduleConfig& schedule);
 
 struct StageOptions {
   std::filesystem::path out;          // the stage's directory
   std::filesystem::path init_model;   // start from these weights (empty: random)
+  std::filesystem::path partner_model;  // multi-UAV stages: the frozen policy of the other role
   bool resume = false;                // continue from out/checkpoint
   const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by Ctrl-C) to save and stop
 };

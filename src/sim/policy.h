@@ -25,6 +25,12 @@ class Policy {
   }
   /// Writes controls[id] for every live UAV `id` of `team`; leaves others alone.
   virtual void Decide(const Engagement& engagement, Team team, std::span<Controls> controls) = 0;
+  /// The opponent UAV `id` was assigned at the last decision, or -1 when the
+  /// policy has no assignments (plots then use the nearest opponent).
+  virtual int AssignedTarget(int id) const {
+    (void)id;
+    return -1;
+  }
 };
 
 /// Called after every decision period, e.g. to record reward series.

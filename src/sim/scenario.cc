@@ -1,5 +1,6 @@
 #include "sim/scenario.h"
 
+#include <algorithm>
 #include <charconv>
 #include <stdexcept>
 #include <string>
@@ -31,6 +32,17 @@ Scenario ParseScenario(std::string_view text) {
                                 std::to_string(kMaxTeamSize) + ", e.g. 2v1, 2v2, 3v2");
   }
   return s;
+}
+
+std::vector<Scenario> ParseScenarioList(std::string_view text) {
+  std::vector<Scenario> list;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    list.push_back(ParseScenario(text.substr(start, comma - start)));
+    start = comma + 1;
+  }
+  return list;
 }
 
 }  // namespace wingman::sim

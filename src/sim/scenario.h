@@ -3,6 +3,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace wingman::sim {
 
@@ -17,5 +18,8 @@ inline constexpr int kMaxTeamSize = 16;
 /// Parses "NvM" with 1 <= N, M <= kMaxTeamSize; throws std::invalid_argument
 /// naming the text and the expected form.
 Scenario ParseScenario(std::string_view text);
+/// Parses a comma-separated list "2v1,2v2"; throws std::invalid_argument on an
+/// empty list or a bad entry.
+std::vector<Scenario> ParseScenarioList(std::string_view text);
 
 }  // namespace wingman::sim

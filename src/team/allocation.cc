@@ -61,6 +61,33 @@ void AssignBaits(const sim::Engagement& e, const std::vector<int>& baits, const 
   }
 }
 
+struct Group {
+  std::vector<int> reds;
+  int target = -1;
+};
+
+// For each blue its top-p reds by pursuit score; the blue whose group scores
+// highest (the score is a sum over reds, so the best group for a blue is its top p).
+Group BestGroup(const sim::Engagement& e, const std::vector<int>& reds, int pursuers, const std::vector<int>& blues) {
+  Group best;
+  if (pursuers <= 0) return best;
+  double best_score = -std::numeric_limits<double>::infinity();
+  for (int blue : blues) {
+    std::vector<int> ranked = reds;
+    std::stable_sort(ranked.begin(), ranked.end(),
+                     [&](int x, int y) { return PursuitScore(e, x, blue) > PursuitScore(e, y, blue); });
+    ranked.resize(pursuers);
+    double score = 0.0;
+    for (int r : ranked) score += PursuitScore(e, r, blue);
+    if (score > best_score + 1e-12) {
+      best_score = score;
+      best.reds = ranked;
+      best.target = blue;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 Assignment Allocate(const sim::Engagement& e, sim::Team team) {
@@ -72,37 +99,46 @@ Assignment Allocate(const sim::Engagement& e, sim::Team team) {
   const int baits = std::min(m - 1, n - 1);
   const int pursuers = n - baits;
 
-  // the best pursuit group: for each blue its top-p reds; the blue whose group scores highest
-  double best_score = -std::numeric_limits<double>::infinity();
-  std::vector<int> group;
-  int group_target = -1;
-  for (int blue : blues) {
-    std::vector<int> ranked = reds;
-    std::stable_sort(ranked.begin(), ranked.end(),
-                     [&](int x, int y) { return PursuitScore(e, x, blue) > PursuitScore(e, y, blue); });
-    ranked.resize(pursuers);
-    double score = 0.0;
-    for (int r : ranked) score += PursuitScore(e, r, blue);
-    if (score > best_score + 1e-12) {
-      best_score = score;
-      group = ranked;
-      group_target = blue;
-    }
-  }
-  for (int r : group) {
+  const Group group = BestGroup(e, reds, pursuers, blues);
+  for (int r : group.reds) {
     a.role[r] = sim::Role::kPursuit;
-    a.target[r] = group_target;
+    a.target[r] = group.target;
   }
   std::vector<int> bait_reds, free_blues;
   for (int r : reds)
-    if (std::find(group.begin(), group.end(), r) == group.end()) bait_reds.push_back(r);
+    if (std::find(group.reds.begin(), group.reds.end(), r) == group.reds.end()) bait_reds.push_back(r);
   for (int b : blues)
-    if (b != group_target) free_blues.push_back(b);
+    if (b != group.target) free_blues.push_back(b);
   for (int r : bait_reds) a.role[r] = sim::Role::kBait;
   AssignBaits(e, bait_reds, free_blues, a);
-  a.pursuit_target = group_target;
+  a.pursuit_target = group.target;
   a.pursuers = pursuers;
   a.baits = baits;
+  return a;
+}
+
+Assignment AllocateTargets(const sim::Engagement& e, sim::Team team, const std::vector<sim::Role>& roles) {
+  Assignment a = Empty(e);
+  const std::vector<int> blues = LiveIds(e, sim::Opponent(team));
+  std::vector<int> pursuers, baits;
+  for (int r : LiveIds(e, team)) (roles.at(r) == sim::Role::kBait ? baits : pursuers).push_back(r);
+  if (blues.empty()) return a;
+  const Group group = BestGroup(e, pursuers, static_cast<int>(pursuers.size()), blues);
+  for (int r : group.reds) a.target[r] = group.target;
+  std::vector<int> free_blues;
+  for (int b : blues)
+    if (b != group.target) free_blues.push_back(b);
+  if (free_blues.size() >= baits.size()) {
+    AssignBaits(e, baits, free_blues, a);
+  } else {  // too few blues left for distinct ones: each bait the blue it baits best
+    for (int bait : baits)
+      for (int b : blues)
+        if (a.target[bait] < 0 || BaitScore(e, bait, b) > BaitScore(e, bait, a.target[bait])) a.target[bait] = b;
+  }
+  for (int r : baits) a.role[r] = sim::Role::kBait;
+  a.pursuit_target = group.target;
+  a.pursuers = static_cast<int>(pursuers.size());
+  a.baits = static_cast<int>(baits.size());
   return a;
 }
 
@@ -127,7 +163,14 @@ const Assignment& Allocator::Update(const sim::Engagement& e, sim::Team team) {
   const int alive = e.AliveCount(sim::Team::kRed) + e.AliveCount(sim::Team::kBlue);
   const bool due = last_decision_ < 0 || e.decisions() - last_decision_ >= period_ || alive != last_alive_;
   if (due) {
-    current_ = roles_ ? Allocate(e, team) : NearestPursuit(e, team);
+    switch (mode_) {
+      case AllocationMode::kTableI: current_ = Allocate(e, team); break;
+      case AllocationMode::kNearestPursuit: current_ = NearestPursuit(e, team); break;
+      case AllocationMode::kRolesFixedAtStart:
+        if (fixed_roles_.empty()) fixed_roles_ = Allocate(e, team).role;
+        current_ = AllocateTargets(e, team, fixed_roles_);
+        break;
+    }
     last_decision_ = e.decisions();
     last_alive_ = alive;
     ++allocations_;

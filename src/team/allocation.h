@@ -29,15 +29,32 @@ struct Assignment {
 /// Allocates roles and targets for `team`'s live UAVs from the engagement now.
 Assignment Allocate(const sim::Engagement& engagement, sim::Team team);
 
+/// Targets for roles that are already fixed (`roles` by UAV id), as in the
+/// paper's multi-UAV training: every live pursuer joins one group on the blue
+/// where their summed pursuit score is highest; the baits take distinct other
+/// blues by bait score, sharing the blues (the group's included) when too few
+/// are left.
+Assignment AllocateTargets(const sim::Engagement& engagement, sim::Team team, const std::vector<sim::Role>& roles);
+
 /// Every red UAV a pursuer of its nearest live opponent (the ablation without roles).
 Assignment NearestPursuit(const sim::Engagement& engagement, sim::Team team);
 
-/// Re-runs Allocate every `period` decisions and after every removal (paper V-C:
-/// every 10 decision steps or after a UAV is intercepted).
+enum class AllocationMode {
+  kTableI,             // roles and targets re-allocated (evaluation, paper Table I)
+  kNearestPursuit,     // no roles: the ablation
+  kRolesFixedAtStart,  // roles from the first allocation, then targets only (training)
+};
+
+/// Re-runs the allocation every `period` decisions and after every removal
+/// (paper V-C: every 10 decision steps or after a UAV is intercepted).
 class Allocator {
  public:
-  explicit Allocator(int period_decisions = 10, bool roles = true) : period_(period_decisions), roles_(roles) {}
-  void Reset() { last_decision_ = -1; }
+  explicit Allocator(int period_decisions = 10, AllocationMode mode = AllocationMode::kTableI)
+      : period_(period_decisions), mode_(mode) {}
+  void Reset() {
+    last_decision_ = -1;
+    fixed_roles_.clear();
+  }
   /// The assignment for the current decision, re-allocated when due.
   const Assignment& Update(const sim::Engagement& engagement, sim::Team team);
   /// How many allocations ran since Reset (for tests).
@@ -45,7 +62,8 @@ class Allocator {
 
  private:
   int period_;
-  bool roles_;
+  AllocationMode mode_;
+  std::vector<sim::Role> fixed_roles_;  // kRolesFixedAtStart: by UAV id, from the first allocation
   int last_decision_ = -1;
   int last_alive_ = -1;
   int allocations_ = 0;

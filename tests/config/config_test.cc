@@ -111,6 +111,13 @@ TEST(Config, RelationsAreValidated) {
   EXPECT_TRUE(Contains(e, "t.toml: keys airspace.altitude_min_m, airspace.altitude_max_m")) << e;
 }
 
+TEST(Config, MultiScenariosAreValidated) {
+  Settings s;
+  ApplyToml(s, "[schedule]\nmulti_scenarios = \"2v2,3x2\"\n", "t.toml");
+  const std::string e = ErrorOf([&] { Validate(s, "t.toml"); });
+  EXPECT_TRUE(Contains(e, "t.toml: key 'schedule.multi_scenarios': unknown scenario '3x2'")) << e;
+}
+
 TEST(Config, MissingFileIsClear) {
   const std::string e = ErrorOf([] { LoadSettings("/nonexistent/x.toml"); });
   EXPECT_TRUE(Contains(e, "/nonexistent/x.toml: cannot open")) << e;

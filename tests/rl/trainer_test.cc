@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rl/learner.h"
+#include "sim/actions.h"
 #include "rl/network_policy.h"
 #include "sim/engagement.h"
 #include "sim/scripted.h"
@@ -49,7 +51,7 @@ nlohmann::json ReadJson(const fs::path& p) {
 TEST(Trainer, TheUpdateRatioIsEnforced) {
   config::Settings s = Quick();
   s.learner.updates_per_env_step = 0.1;
-  const StageSpec stage{"pursuit-straight", Role::kPursuit, Opponent::kStraight, 6000};
+  const StageSpec stage{"pursuit-straight", Role::kPursuit, Opponent::kStraight, 6000, {}};
   StageOptions o;
   o.out = TempDir("ratio");
   const StageResult r = TrainStage(s, stage, o);
@@ -66,7 +68,7 @@ TEST(Trainer, ResumesAnInterruptedRun) {
   s.schedule.checkpoint_every_updates = 100;
   const fs::path out = TempDir("resume");
   std::atomic<bool> interrupt{false};
-  StageSpec stage{"pursuit-straight", Role::kPursuit, Opponent::kStraight, 10000000};
+  StageSpec stage{"pursuit-straight", Role::kPursuit, Opponent::kStraight, 10000000, {}};
   StageOptions o;
   o.out = out;
   o.interrupt = &interrupt;
@@ -109,7 +111,7 @@ TEST(Trainer, ResumesAnInterruptedRun) {
 
 TEST(Trainer, QuickTrainingBeatsARandomPolicyAgainstTheStraightTarget) {
   const config::Settings s = Quick();
-  const StageSpec stage{"pursuit-straight", Role::kPursuit, Opponent::kStraight, 60000};
+  const StageSpec stage{"pursuit-straight", Role::kPursuit, Opponent::kStraight, 60000, {}};
   StageOptions o;
   o.out = TempDir("improves");
   const StageResult r = TrainStage(s, stage, o);
@@ -132,6 +134,43 @@ TEST(Trainer, QuickTrainingBeatsARandomPolicyAgainstTheStraightTarget) {
   fs::remove_all(o.out);
 }
 
+TEST(Trainer, MultiUavTurnTrainsOneRoleBesideTheFrozenOther) {
+  const config::Settings s = Quick();
+  const fs::path dir = TempDir("multi");
+  fs::create_directories(dir);
+  SaveModel(QNetwork(sim::kObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount), "bait", dir / "bait.pt");
+  StageSpec stage = FindStage("multi-pursuit", s.schedule);
+  stage.env_steps = 3000;
+  StageOptions o;
+  o.out = dir / "turn";
+  o.partner_model = dir / "bait.pt";
+  const StageResult r = TrainStage(s, stage, o);
+  ASSERT_TRUE(r.completed);
+  EXPECT_EQ(r.env_steps, 3000);
+  EXPECT_EQ(r.updates, 500);  // (3000 - 1000) * 0.25
+  EXPECT_GT(r.episodes, 0);
+  const nlohmann::json summary = ReadJson(o.out / "summary.json");
+  EXPECT_EQ(summary["scenarios"], "2v1,2v2,3v2");
+  EXPECT_EQ(summary["partner_model"], (dir / "bait.pt").string());
+  ModelInfo info;
+  LoadModel(r.model, &info);
+  EXPECT_EQ(info.role, "pursuit");
+
+  // the partner must exist and be of the other role
+  StageOptions missing = o;
+  missing.partner_model.clear();
+  EXPECT_THROW(TrainStage(s, stage, missing), ModelError);
+  StageOptions wrong = o;
+  SaveModel(QNetwork(sim::kObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount), "pursuit", dir / "p.pt");
+  wrong.partner_model = dir / "p.pt";
+  try {
+    TrainStage(s, stage, wrong);
+    FAIL() << "a pursuit partner for a pursuit turn was accepted";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected a bait one"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Trainer, ScheduleAndStages) {
   const ScheduleConfig sc;
   const auto stages = OneVsOneSchedule(sc);
@@ -143,6 +182,18 @@ TEST(Trainer, ScheduleAndStages) {
   EXPECT_THROW(FindStage("pursuit-loop", sc), std::invalid_argument);
   LearnerConfig lc;
   EXPECT_DOUBLE_EQ(EnvironmentEpsilon(lc, 0, 8), 0.4);
+  ScheduleConfig two_rounds;
+  two_rounds.multi_rounds = 2;
+  const auto turns = MultiSchedule(two_rounds);
+  ASSERT_EQ(turns.size(), 4u);
+  EXPECT_EQ(turns[0].name, "multi-pursuit-1");
+  EXPECT_EQ(turns[0].scenarios.size(), 3u);
+  EXPECT_EQ(turns[1].name, "multi-bait-1");
+  EXPECT_EQ(turns[1].scenarios.size(), 2u);  // 2v1 has no bait
+  EXPECT_EQ(turns[3].name, "multi-bait-2");
+  EXPECT_EQ(FindStage("multi-bait", sc).role, Role::kBait);
+  two_rounds.multi_scenarios = "2v1,3v1";
+  EXPECT_THROW(MultiSchedule(two_rounds), std::invalid_argument);  // no bait anywhere
   EXPECT_NEAR(EnvironmentEpsilon(lc, 7, 8), std::pow(0.4, 8.0), 1e-12);
 }
 

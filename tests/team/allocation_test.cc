@@ -75,6 +75,46 @@ TEST(Allocation, SwitchesToAllPursuitOnceTheGroupHasFinished) {
   for (int r = 0; r < 3; ++r) EXPECT_EQ(a.target[r], 4);
 }
 
+TEST(Allocation, FixedRolesKeepTheBaitOnceTheGroupHasFinished) {
+  const sim::Model m;
+  // the 3v2 of the test above: red0 intercepts blue3 in the first substep
+  auto e = Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(20000, 0, 7000, kPi),
+                            Level(0, 600, 7000, 0), Level(20000, -8000, 7000, kPi)});
+  Allocator allocator(10, AllocationMode::kRolesFixedAtStart);
+  const Assignment first = allocator.Update(e, sim::Team::kRed);
+  EXPECT_EQ(first.baits, 1);
+  EXPECT_EQ(first.role[2], Role::kBait);  // red0 and red1 sit behind blue3: red2 baits
+  e.Step(std::vector<sim::Controls>(5));
+  ASSERT_FALSE(e.uav(3).alive);
+  const Assignment& a = allocator.Update(e, sim::Team::kRed);
+  EXPECT_EQ(allocator.allocations(), 2);
+  EXPECT_EQ(a.pursuers, 2);  // Table I would now make three pursuers; the roles stay
+  EXPECT_EQ(a.baits, 1);
+  EXPECT_EQ(a.role[2], Role::kBait);
+  for (int r = 0; r < 3; ++r) EXPECT_EQ(a.target[r], 4);  // one blue left: the bait shares it
+}
+
+TEST(Allocation, FixedRolesGroupThePursuersAndGiveBaitsOtherBlues) {
+  const sim::Model m;
+  // red0 and red1 sit behind blue3; red2 is the bait by decree
+  auto e = Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(0, 400, 7000, 0), Level(20000, 9000, 7000, kPi),
+                            Level(1500, 200, 7000, 0), Level(-20000, -9000, 7000, kPi)});
+  const std::vector<Role> roles{Role::kPursuit, Role::kPursuit, Role::kBait, Role::kPursuit, Role::kPursuit};
+  const Assignment a = AllocateTargets(e, sim::Team::kRed, roles);
+  EXPECT_EQ(a.target[0], 3);
+  EXPECT_EQ(a.target[1], 3);
+  EXPECT_EQ(a.target[2], 4);
+  EXPECT_EQ(a.pursuit_target, 3);
+  EXPECT_EQ(a.pursuers, 2);
+  EXPECT_EQ(a.baits, 1);
+  // with two baits and one other blue the baits cannot have distinct blues
+  const std::vector<Role> two_baits{Role::kPursuit, Role::kBait, Role::kBait, Role::kPursuit, Role::kPursuit};
+  const Assignment b = AllocateTargets(e, sim::Team::kRed, two_baits);
+  EXPECT_EQ(b.baits, 2);
+  EXPECT_GE(b.target[1], 3);
+  EXPECT_GE(b.target[2], 3);
+}
+
 TEST(Allocation, ReallocatesEveryTenDecisions) {
   const sim::Model m;
   auto e = Make(m, {2, 2}, {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),

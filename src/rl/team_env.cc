@@ -1,0 +1,99 @@
+#include "rl/team_env.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "sim/actions.h"
+#include "sim/matrix_game.h"
+#include "sim/observation.h"
+
+namespace wingman::rl {
+
+TeamEnv::TeamEnv(const sim::Model& model, Role trained, std::vector<sim::Scenario> scenarios, double time_limit_s,
+                 std::uint64_t seed)
+    : model_(&model),
+      trained_(trained),
+      scenarios_(std::move(scenarios)),
+      time_limit_s_(time_limit_s),
+      seed_(seed),
+      blue_(std::make_unique<sim::MatrixGamePolicy>()) {
+  if (scenarios_.empty()) throw std::invalid_argument("the multi-UAV environment needs at least one scenario");
+  Reset();
+}
+
+void TeamEnv::Reset() {
+  const std::uint64_t episode_seed = sim::DeriveSeed(seed_, static_cast<std::uint64_t>(episode_));
+  ++episode_;
+  episode_reward_ = 0.0;
+  sim::Rng pick(sim::DeriveSeed(episode_seed, 7));
+  const sim::Scenario scenario = scenarios_[pick.UniformInt(scenarios_.size())];
+  engagement_ = std::make_unique<sim::Engagement>(*model_, scenario, time_limit_s_, episode_seed);
+  blue_->Reset(*engagement_, sim::Team::kBlue, sim::DeriveSeed(episode_seed, 2));
+  allocator_.Reset();
+  controls_.assign(engagement_->uav_count(), sim::Controls{});
+  Allocate();
+  learners_at_start_ = static_cast<int>(learners_.size());
+}
+
+void TeamEnv::Allocate() {
+  const sim::Engagement& e = *engagement_;
+  assignment_ = allocator_.Update(e, sim::Team::kRed);
+  learners_.clear();
+  partners_.clear();
+  learner_obs_.clear();
+  partner_obs_.clear();
+  for (int id : e.TeamIds(sim::Team::kRed)) {
+    const int target = assignment_.target[id];
+    if (!e.uav(id).alive || target < 0) continue;
+    const sim::Observation o = sim::Observe(e.uav(id).state, e.uav(target).state, *model_);
+    if (assignment_.role[id] == trained_) {
+      learners_.push_back(id);
+      learner_obs_.push_back(o);
+    } else {
+      partners_.push_back(id);
+      partner_obs_.push_back(o);
+    }
+  }
+}
+
+void TeamEnv::Observe(std::vector<float>& learners, std::vector<float>& partners) const {
+  for (const sim::Observation& o : learner_obs_) learners.insert(learners.end(), o.begin(), o.end());
+  for (const sim::Observation& o : partner_obs_) partners.insert(partners.end(), o.begin(), o.end());
+}
+
+EpisodeStep TeamEnv::Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
+                          std::vector<Transition>& transitions) {
+  sim::Engagement& e = *engagement_;
+  if (learner_actions.size() != learners_.size() || partner_actions.size() != partners_.size())
+    throw std::invalid_argument("TeamEnv::Step: one action per learner and per partner expected");
+  std::fill(controls_.begin(), controls_.end(), sim::Controls{});
+  for (std::size_t k = 0; k < learners_.size(); ++k) controls_[learners_[k]] = sim::ActionControls(learner_actions[k]);
+  for (std::size_t k = 0; k < partners_.size(); ++k) controls_[partners_[k]] = sim::ActionControls(partner_actions[k]);
+  blue_->Decide(e, sim::Team::kBlue, controls_);
+  e.Step(controls_);
+
+  const bool eliminated = e.done() && (e.AliveCount(sim::Team::kRed) == 0 || e.AliveCount(sim::Team::kBlue) == 0);
+  double step_reward = 0.0;
+  for (std::size_t k = 0; k < learners_.size(); ++k) {
+    const int id = learners_[k];
+    const int target = assignment_.target[id];
+    Transition& t = transitions.emplace_back();
+    t.obs = learner_obs_[k];
+    t.action = learner_actions[k];
+    t.reward = StepReward(trained_, e, id, target);
+    t.next_obs = sim::Observe(e.uav(id).state, e.uav(target).state, *model_);
+    t.terminal = eliminated || !e.uav(id).alive || !e.uav(target).alive;
+    step_reward += t.reward;
+  }
+  episode_reward_ += step_reward / std::max(1, learners_at_start_);
+
+  EpisodeStep r;
+  r.episode_reward = episode_reward_;
+  r.outcome = e.outcome();
+  if (!e.done()) Allocate();
+  r.done = e.done() || learners_.empty();
+  if (r.done) Reset();
+  return r;
+}
+
+}  // namespace wingman::rl

@@ -1,0 +1,62 @@
+// The multi-UAV training environment (paper V-C): an N v M engagement against
+// the matrix-game blue team. Red roles are fixed at initialisation by the
+// allocator and targets re-allocated as in evaluation; the red UAVs of the
+// trained role are the learners, the others fly the frozen partner policy.
+// No LibTorch here.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "rl/duel_env.h"
+#include "rl/training_env.h"
+#include "sim/engagement.h"
+#include "sim/policy.h"
+#include "sim/scenario.h"
+#include "team/allocation.h"
+
+namespace wingman::rl {
+
+class TeamEnv final : public TrainingEnv {
+ public:
+  /// Episode k draws its scenario from `scenarios` and is initialised from
+  /// DeriveSeed(seed, k). Throws std::invalid_argument if `scenarios` is empty.
+  TeamEnv(const sim::Model& model, Role trained, std::vector<sim::Scenario> scenarios, double time_limit_s,
+          std::uint64_t seed);
+
+  void Observe(std::vector<float>& learners, std::vector<float>& partners) const override;
+  /// A learner's transition is terminal when it or the target it observed is
+  /// removed (its 1v1 game against that target is over, as in the duel). The
+  /// episode ends with the engagement, or early once no learner is left.
+  EpisodeStep Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
+                   std::vector<Transition>& transitions) override;
+
+  const sim::Engagement& engagement() const { return *engagement_; }
+  /// UAV ids of the learners and partners, in Observe's order, with their targets.
+  const std::vector<int>& learners() const { return learners_; }
+  const std::vector<int>& partners() const { return partners_; }
+  const team::Assignment& assignment() const { return assignment_; }
+
+ private:
+  void Reset();
+  void Allocate();  // assignment, learners, partners and their observations for this decision
+
+  const sim::Model* model_;
+  Role trained_;
+  std::vector<sim::Scenario> scenarios_;
+  double time_limit_s_;
+  std::uint64_t seed_;
+  std::int64_t episode_ = 0;
+  double episode_reward_ = 0.0;
+  int learners_at_start_ = 0;
+  std::unique_ptr<sim::Engagement> engagement_;
+  std::unique_ptr<sim::Policy> blue_;
+  team::Allocator allocator_{10, team::AllocationMode::kRolesFixedAtStart};
+  team::Assignment assignment_;
+  std::vector<int> learners_, partners_;
+  std::vector<sim::Observation> learner_obs_, partner_obs_;
+  std::vector<sim::Controls> controls_;
+};
+
+}  // namespace wingman::rl

@@ -1,0 +1,136 @@
+#include "rl/team_env.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "sim/actions.h"
+#include "sim/observation.h"
+#include "sim/reward.h"
+
+namespace wingman::rl {
+namespace {
+
+std::vector<sim::Observation> Rows(const std::vector<float>& flat) {
+  std::vector<sim::Observation> rows(flat.size() / sim::kObservationSize);
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    std::copy_n(flat.begin() + static_cast<std::ptrdiff_t>(k * sim::kObservationSize), sim::kObservationSize,
+                rows[k].begin());
+  return rows;
+}
+
+TEST(TeamEnv, LearnersAreTheTrainedRoleObservingTheirTargets) {
+  const sim::Model m;
+  struct Case {
+    Role role;
+    sim::Scenario scenario;
+    std::size_t learners, partners;
+  };
+  for (const Case& c : {Case{Role::kPursuit, {2, 1}, 2, 0}, Case{Role::kPursuit, {2, 2}, 1, 1},
+                        Case{Role::kPursuit, {3, 2}, 2, 1}, Case{Role::kBait, {3, 2}, 1, 2},
+                        Case{Role::kBait, {2, 2}, 1, 1}}) {
+    const TeamEnv env(m, c.role, {c.scenario}, 300.0, 5);
+    SCOPED_TRACE(c.scenario.Name());
+    ASSERT_EQ(env.learners().size(), c.learners);
+    ASSERT_EQ(env.partners().size(), c.partners);
+    std::vector<float> lo, po;
+    env.Observe(lo, po);
+    const std::vector<sim::Observation> rows = Rows(lo);
+    ASSERT_EQ(rows.size(), c.learners);
+    ASSERT_EQ(po.size(), c.partners * sim::kObservationSize);
+    const sim::Engagement& e = env.engagement();
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const int id = env.learners()[k];
+      EXPECT_EQ(env.assignment().role[id], c.role);
+      EXPECT_EQ(rows[k], sim::Observe(e.uav(id).state, e.uav(env.assignment().target[id]).state, m));
+    }
+  }
+}
+
+TEST(TeamEnv, OneTransitionPerLearnerWithItsRoleReward) {
+  const sim::Model m;
+  TeamEnv env(m, Role::kPursuit, {{3, 2}}, 300.0, 8);
+  std::vector<float> lo, po;
+  env.Observe(lo, po);
+  const std::vector<sim::Observation> before = Rows(lo);
+  const std::vector<int> learners = env.learners();
+  const team::Assignment assignment = env.assignment();
+  const std::vector<int> la(learners.size(), sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold));
+  const std::vector<int> pa(env.partners().size(), 0);
+  std::vector<Transition> t;
+  const EpisodeStep r = env.Step(la, pa, t);
+  ASSERT_FALSE(r.done);
+  ASSERT_EQ(t.size(), learners.size());
+  const sim::Engagement& e = env.engagement();
+  double sum = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const int id = learners[k], target = assignment.target[id];
+    EXPECT_EQ(t[k].obs, before[k]);
+    EXPECT_EQ(t[k].action, la[k]);
+    EXPECT_FALSE(t[k].terminal);
+    EXPECT_NEAR(t[k].reward, StepReward(Role::kPursuit, e, id, target), 1e-6);
+    EXPECT_EQ(t[k].next_obs, sim::Observe(e.uav(id).state, e.uav(target).state, m));
+    sum += t[k].reward;
+  }
+  EXPECT_NEAR(r.episode_reward, sum / static_cast<double>(t.size()), 1e-6);  // per learner UAV
+}
+
+TEST(TeamEnv, EpisodesEndAndRestartWithTerminalsOnlyAtRemovals) {
+  const sim::Model m;
+  TeamEnv env(m, Role::kPursuit, {{2, 1}, {2, 2}, {3, 2}}, 120.0, 11);
+  sim::Rng rng(3);
+  int episodes = 0, terminals = 0;
+  std::set<int> sizes;
+  for (int step = 0; step < 6000 && episodes < 12; ++step) {
+    sizes.insert(env.engagement().uav_count());
+    const std::size_t learners = env.learners().size();
+    const int removed_before = env.engagement().uav_count() - env.engagement().AliveCount(sim::Team::kRed) -
+                               env.engagement().AliveCount(sim::Team::kBlue);
+    std::vector<int> la(learners), pa(env.partners().size(), 0);
+    for (int& a : la) a = static_cast<int>(rng.UniformInt(sim::kActionCount));
+    std::vector<Transition> t;
+    const int decisions = env.engagement().decisions();
+    const EpisodeStep r = env.Step(la, pa, t);
+    ASSERT_EQ(t.size(), learners);
+    for (const Transition& x : t) terminals += x.terminal ? 1 : 0;
+    if (r.done) {
+      ++episodes;
+      EXPECT_EQ(env.engagement().decisions(), 0);  // a fresh episode
+    } else {
+      EXPECT_EQ(env.engagement().decisions(), decisions + 1);
+      const int removed_after = env.engagement().uav_count() - env.engagement().AliveCount(sim::Team::kRed) -
+                                env.engagement().AliveCount(sim::Team::kBlue);
+      if (removed_after == removed_before) {
+        for (const Transition& x : t) EXPECT_FALSE(x.terminal);
+      }
+    }
+  }
+  EXPECT_GE(episodes, 12);
+  EXPECT_GT(terminals, 0);
+  EXPECT_EQ(sizes.size(), 3u);  // all three scenarios were drawn
+}
+
+TEST(TeamEnv, SameSeedSameEpisodes) {
+  const sim::Model m;
+  TeamEnv a(m, Role::kBait, {{2, 2}, {3, 2}}, 300.0, 21), b(m, Role::kBait, {{2, 2}, {3, 2}}, 300.0, 21);
+  for (int step = 0; step < 200; ++step) {
+    std::vector<int> la(a.learners().size(), step % sim::kActionCount), pa(a.partners().size(), 3);
+    std::vector<Transition> ta, tb;
+    const EpisodeStep ra = a.Step(la, pa, ta), rb = b.Step(la, pa, tb);
+    ASSERT_EQ(ta.size(), tb.size());
+    for (std::size_t k = 0; k < ta.size(); ++k) ASSERT_EQ(ta[k].next_obs, tb[k].next_obs);
+    ASSERT_EQ(ra.episode_reward, rb.episode_reward);
+  }
+}
+
+TEST(TeamEnv, RejectsNoScenarioAndWrongActionCounts) {
+  const sim::Model m;
+  EXPECT_THROW(TeamEnv(m, Role::kPursuit, {}, 300.0, 1), std::invalid_argument);
+  TeamEnv env(m, Role::kPursuit, {{2, 2}}, 300.0, 1);
+  std::vector<Transition> t;
+  EXPECT_THROW(env.Step(std::vector<int>{}, std::vector<int>{0}, t), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace wingman::rl
