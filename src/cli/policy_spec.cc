@@ -15,7 +15,8 @@ namespace wingman::cli {
 const char* PolicySpecHelp() {
 #ifdef WINGMAN_WITH_TORCH
   return "matrix, straight, circle, random, pursuit:PATH, bait:PATH (a trained model file), "
-         "team[:PURSUIT,BAIT] (allocator + models, default models/pursuit.pt,models/bait.pt) or team-no-roles[:PURSUIT]";
+         "team[:PURSUIT,BAIT] (allocator + models, default models/team-pursuit.pt,models/team-bait.pt) or "
+         "team-no-roles[:PURSUIT] (default models/team-pursuit.pt)";
 #else
   return "matrix, straight, circle or random";
 #endif
@@ -29,7 +30,7 @@ std::unique_ptr<sim::Policy> MakePolicy(std::string_view spec, std::string_view 
 #ifdef WINGMAN_WITH_TORCH
   const std::string text(spec);
   if (text == "team" || text.rfind("team:", 0) == 0) {
-    std::string pursuit = "models/pursuit.pt", bait = "models/bait.pt";
+    std::string pursuit = "models/team-pursuit.pt", bait = "models/team-bait.pt";
     if (text != "team") {
       const std::string paths = text.substr(5);
       const auto comma = paths.find(',');
@@ -41,7 +42,7 @@ std::unique_ptr<sim::Policy> MakePolicy(std::string_view spec, std::string_view 
     return std::make_unique<rl::TeamPolicy>(pursuit, bait, true, text);
   }
   if (text == "team-no-roles" || text.rfind("team-no-roles:", 0) == 0) {
-    const std::string pursuit = text == "team-no-roles" ? "models/pursuit.pt" : text.substr(14);
+    const std::string pursuit = text == "team-no-roles" ? "models/team-pursuit.pt" : text.substr(14);
     return std::make_unique<rl::TeamPolicy>(pursuit, "", false, text);
   }
   for (std::string_view role : {"pursuit", "bait"}) {

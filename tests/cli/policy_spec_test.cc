@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "cli/errors.h"
 
 namespace wingman::cli {
@@ -19,6 +21,29 @@ TEST(PolicySpec, UnknownSpecNamesTheOptionAndTheChoices) {
     EXPECT_EQ(std::string(e.what()), std::string("unknown policy 'sprial' for --blue: expected ") + PolicySpecHelp());
   }
 }
+
+#ifdef WINGMAN_WITH_TORCH
+TEST(PolicySpec, TeamSpecsLoadTheShippedModelsByDefault) {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(WINGMAN_SOURCE_DIR);  // the defaults are relative to the repository root
+  EXPECT_EQ(MakePolicy("team", "--red")->Name(), "team");
+  EXPECT_EQ(MakePolicy("team-no-roles", "--red")->Name(), "team-no-roles");
+  EXPECT_EQ(MakePolicy("team:models/pursuit.pt,models/bait.pt", "--red")->Name(), "team:models/pursuit.pt,models/bait.pt");
+  EXPECT_EQ(MakePolicy("pursuit:models/pursuit.pt", "--red")->Name(), "pursuit:models/pursuit.pt");
+  std::filesystem::current_path(cwd);
+}
+
+TEST(PolicySpec, BadTeamSpecsAreClearErrors) {
+  EXPECT_THROW(MakePolicy("team:only-one.pt", "--red"), UsageError);
+  try {
+    MakePolicy("team:/nonexistent/p.pt,/nonexistent/b.pt", "--red");
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/p.pt"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(MakePolicy("team-no-roles:/nonexistent/p.pt", "--red"), std::exception);
+}
+#endif
 
 }  // namespace
 }  // namespace wingman::cli

@@ -58,6 +58,9 @@ TEST(TeamPolicy, EachUavFliesItsRolesNetworkAgainstItsAssignedTarget) {
     const sim::Observation o = sim::Observe(e.uav(id).state, e.uav(a.target[id]).state, m);
     return sim::ActionControls(net.Act(std::vector<float>(o.begin(), o.end()))[0]);
   };
+  EXPECT_EQ(team.AssignedTarget(0), a.target[0]);  // what the tracks plot reads
+  EXPECT_EQ(team.AssignedTarget(1), a.target[1]);
+  EXPECT_EQ(team.AssignedTarget(7), -1);
   const sim::Controls c0 = expected(bait, 0), c1 = expected(pursuit, 1);
   EXPECT_EQ(controls[0].nz, c0.nz);
   EXPECT_EQ(controls[0].phi_rad, c0.phi_rad);
