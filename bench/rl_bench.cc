@@ -1,13 +1,17 @@
 // Learner and actor speed: the paper network's update beside the machine's
-// sgemm throughput measured in the same run, batched actor decisions, replay.
+// sgemm throughput measured in the same run, batched actor decisions, replay,
+// the multi-UAV training environment's step.
 // Run: build/bench/wingman_rl_bench (set OMP_WAIT_POLICY=PASSIVE as train does).
 #include <benchmark/benchmark.h>
+
+#include <array>
 
 #include <ATen/Parallel.h>
 #include <torch/torch.h>
 
 #include "rl/learner.h"
 #include "rl/replay.h"
+#include "rl/team_env.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
 
@@ -94,6 +98,26 @@ void BM_ReplayInsert(benchmark::State& state) {
   state.SetItemsProcessed(8 * state.iterations());
 }
 BENCHMARK(BM_ReplayInsert);
+
+// One decision period of the multi-UAV training environment (pursuit learners,
+// the matrix-game blue team deciding, allocation, observations), straight-ahead
+// red actions; arg: 0 = 2v1, 1 = 2v2, 2 = 3v2.
+void BM_TeamEnvStep(benchmark::State& state) {
+  const sim::Scenario scenario = std::array{sim::Scenario{2, 1}, sim::Scenario{2, 2}, sim::Scenario{3, 2}}[state.range(0)];
+  const sim::Model model;
+  TeamEnv env(model, Role::kPursuit, {scenario}, 300.0, 1);
+  const int straight = sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold);
+  std::vector<Transition> transitions;
+  std::vector<int> learner_actions, partner_actions;
+  for (auto _ : state) {
+    learner_actions.assign(env.learners().size(), straight);
+    partner_actions.assign(env.partners().size(), straight);
+    transitions.clear();
+    benchmark::DoNotOptimize(env.Step(learner_actions, partner_actions, transitions));
+  }
+  state.SetLabel(scenario.Name());
+}
+BENCHMARK(BM_TeamEnvStep)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_ReplaySample(benchmark::State& state) {
   ReplayConfig c;
