@@ -32,53 +32,42 @@ void TeamEnv::Reset() {
   allocator_.Reset();
   controls_.assign(engagement_->uav_count(), sim::Controls{});
   Allocate();
-  learners_at_start_ = static_cast<int>(learners_.size());
+  learners_at_start_ = static_cast<int>(learners().size());
 }
 
 void TeamEnv::Allocate() {
-  const sim::Engagement& e = *engagement_;
-  assignment_ = allocator_.Update(e, sim::Team::kRed);
-  learners_.clear();
-  partners_.clear();
-  learner_obs_.clear();
-  partner_obs_.clear();
-  for (int id : e.TeamIds(sim::Team::kRed)) {
-    const int target = assignment_.target[id];
-    if (!e.uav(id).alive || target < 0) continue;
-    const sim::Observation o = sim::Observe(e.uav(id).state, e.uav(target).state, *model_);
-    if (assignment_.role[id] == trained_) {
-      learners_.push_back(id);
-      learner_obs_.push_back(o);
-    } else {
-      partners_.push_back(id);
-      partner_obs_.push_back(o);
-    }
-  }
+  assignment_ = allocator_.Update(*engagement_, sim::Team::kRed);
+  team::ObserveAssignedTargets(*engagement_, sim::Team::kRed, assignment_, observed_);
 }
 
 void TeamEnv::Observe(std::vector<float>& learners, std::vector<float>& partners) const {
-  for (const sim::Observation& o : learner_obs_) learners.insert(learners.end(), o.begin(), o.end());
-  for (const sim::Observation& o : partner_obs_) partners.insert(partners.end(), o.begin(), o.end());
+  const int l = static_cast<int>(trained_);
+  learners.insert(learners.end(), observed_.obs[l].begin(), observed_.obs[l].end());
+  partners.insert(partners.end(), observed_.obs[1 - l].begin(), observed_.obs[1 - l].end());
 }
 
 EpisodeStep TeamEnv::Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
                           std::vector<Transition>& transitions) {
   sim::Engagement& e = *engagement_;
-  if (learner_actions.size() != learners_.size() || partner_actions.size() != partners_.size())
+  const std::vector<int>& learner_ids = learners();
+  const std::vector<int>& partner_ids = partners();
+  if (learner_actions.size() != learner_ids.size() || partner_actions.size() != partner_ids.size())
     throw std::invalid_argument("TeamEnv::Step: one action per learner and per partner expected");
   std::fill(controls_.begin(), controls_.end(), sim::Controls{});
-  for (std::size_t k = 0; k < learners_.size(); ++k) controls_[learners_[k]] = sim::ActionControls(learner_actions[k]);
-  for (std::size_t k = 0; k < partners_.size(); ++k) controls_[partners_[k]] = sim::ActionControls(partner_actions[k]);
+  for (std::size_t k = 0; k < learner_ids.size(); ++k) controls_[learner_ids[k]] = sim::ActionControls(learner_actions[k]);
+  for (std::size_t k = 0; k < partner_ids.size(); ++k) controls_[partner_ids[k]] = sim::ActionControls(partner_actions[k]);
   blue_->Decide(e, sim::Team::kBlue, controls_);
   e.Step(controls_);
 
   const bool eliminated = e.done() && (e.AliveCount(sim::Team::kRed) == 0 || e.AliveCount(sim::Team::kBlue) == 0);
   double step_reward = 0.0;
-  for (std::size_t k = 0; k < learners_.size(); ++k) {
-    const int id = learners_[k];
+  const std::vector<float>& learner_obs = observed_.obs[static_cast<int>(trained_)];
+  for (std::size_t k = 0; k < learner_ids.size(); ++k) {
+    const int id = learner_ids[k];
     const int target = assignment_.target[id];
     Transition& t = transitions.emplace_back();
-    t.obs = learner_obs_[k];
+    std::copy_n(learner_obs.begin() + static_cast<std::ptrdiff_t>(k * sim::kObservationSize), sim::kObservationSize,
+                t.obs.begin());
     t.action = learner_actions[k];
     t.reward = StepReward(trained_, e, id, target);
     t.next_obs = sim::Observe(e.uav(id).state, e.uav(target).state, *model_);
@@ -91,7 +80,7 @@ EpisodeStep TeamEnv::Step(std::span<const int> learner_actions, std::span<const 
   r.episode_reward = episode_reward_;
   r.outcome = e.outcome();
   if (!e.done()) Allocate();
-  r.done = e.done() || learners_.empty();
+  r.done = e.done() || learners().empty();
   if (r.done) Reset();
   return r;
 }

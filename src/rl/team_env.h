@@ -34,13 +34,13 @@ class TeamEnv final : public TrainingEnv {
 
   const sim::Engagement& engagement() const { return *engagement_; }
   /// UAV ids of the learners and partners, in Observe's order, with their targets.
-  const std::vector<int>& learners() const { return learners_; }
-  const std::vector<int>& partners() const { return partners_; }
+  const std::vector<int>& learners() const { return observed_.ids[static_cast<int>(trained_)]; }
+  const std::vector<int>& partners() const { return observed_.ids[1 - static_cast<int>(trained_)]; }
   const team::Assignment& assignment() const { return assignment_; }
 
  private:
   void Reset();
-  void Allocate();  // assignment, learners, partners and their observations for this decision
+  void Allocate();  // the assignment, and who observes what, for this decision
 
   const sim::Model* model_;
   Role trained_;
@@ -54,8 +54,7 @@ class TeamEnv final : public TrainingEnv {
   std::unique_ptr<sim::Policy> blue_;
   team::Allocator allocator_{10, team::AllocationMode::kRolesFixedAtStart};
   team::Assignment assignment_;
-  std::vector<int> learners_, partners_;
-  std::vector<sim::Observation> learner_obs_, partner_obs_;
+  team::ObservationsByRole observed_;
   std::vector<sim::Controls> controls_;
 };
 

@@ -1,7 +1,6 @@
 #include "rl/team_policy.h"
 
 #include "sim/actions.h"
-#include "sim/observation.h"
 
 namespace wingman::rl {
 
@@ -24,24 +23,12 @@ void TeamPolicy::Reset(const sim::Engagement&, sim::Team, std::uint64_t) {
 
 void TeamPolicy::Decide(const sim::Engagement& e, sim::Team team, std::span<sim::Controls> controls) {
   assignment_ = allocator_.Update(e, team);
+  team::ObserveAssignedTargets(e, team, assignment_, observed_);  // without roles every UAV is a pursuer
   for (int r = 0; r < 2; ++r) {
-    obs_[r].clear();
-    ids_[r].clear();
-  }
-  for (int id = 0; id < e.uav_count(); ++id) {
-    const sim::Uav& u = e.uav(id);
-    if (u.team != team || !u.alive) continue;
-    const int target = assignment_.target[id];
-    if (target < 0 || !e.uav(target).alive) continue;
-    const int r = assignment_.role[id] == sim::Role::kBait && bait_ ? 1 : 0;
-    const sim::Observation o = sim::Observe(u.state, e.uav(target).state, e.model());
-    obs_[r].insert(obs_[r].end(), o.begin(), o.end());
-    ids_[r].push_back(id);
-  }
-  for (int r = 0; r < 2; ++r) {
-    if (ids_[r].empty()) continue;
-    const std::vector<int> actions = (r == 0 ? pursuit_ : *bait_).Act(obs_[r]);
-    for (std::size_t k = 0; k < ids_[r].size(); ++k) controls[ids_[r][k]] = sim::ActionControls(actions[k]);
+    if (observed_.ids[r].empty()) continue;
+    const std::vector<int> actions = (r == 0 ? pursuit_ : *bait_).Act(observed_.obs[r]);
+    for (std::size_t k = 0; k < observed_.ids[r].size(); ++k)
+      controls[observed_.ids[r][k]] = sim::ActionControls(actions[k]);
   }
 }
 

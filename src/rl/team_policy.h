@@ -33,8 +33,7 @@ class TeamPolicy final : public sim::Policy {
   std::unique_ptr<NetworkPolicy> bait_;  // absent without roles
   team::Allocator allocator_;
   team::Assignment assignment_;
-  std::vector<float> obs_[2];
-  std::vector<int> ids_[2];
+  team::ObservationsByRole observed_;
 };
 
 }  // namespace wingman::rl

@@ -23,6 +23,7 @@
 #include "rl/replay.h"
 #include "rl/team_env.h"
 #include "sim/actions.h"
+#include "team/allocation.h"
 
 namespace wingman::rl {
 
@@ -46,7 +47,7 @@ namespace {
 StageSpec MultiTurn(const ScheduleConfig& s, Role role, const std::string& name) {
   StageSpec turn{name, role, Opponent::kMatrix, s.multi_steps, {}};
   for (const sim::Scenario& c : sim::ParseScenarioList(s.multi_scenarios))
-    if (role == Role::kPursuit || std::min(c.red_count, c.blue_count) >= 2) turn.scenarios.push_back(c);
+    if (role == Role::kPursuit || team::BaitCount(c.red_count, c.blue_count) > 0) turn.scenarios.push_back(c);
   if (turn.scenarios.empty())
     throw std::invalid_argument("schedule.multi_scenarios '" + s.multi_scenarios +
                                 "' has no scenario with a bait (expected one with 2 or more UAVs a side)");

@@ -96,7 +96,7 @@ Assignment Allocate(const sim::Engagement& e, sim::Team team) {
   const std::vector<int> blues = LiveIds(e, sim::Opponent(team));
   if (reds.empty() || blues.empty()) return a;
   const int n = static_cast<int>(reds.size()), m = static_cast<int>(blues.size());
-  const int baits = std::min(m - 1, n - 1);
+  const int baits = BaitCount(n, m);
   const int pursuers = n - baits;
 
   const Group group = BestGroup(e, reds, pursuers, blues);
@@ -140,6 +140,21 @@ Assignment AllocateTargets(const sim::Engagement& e, sim::Team team, const std::
   a.pursuers = static_cast<int>(pursuers.size());
   a.baits = static_cast<int>(baits.size());
   return a;
+}
+
+void ObserveAssignedTargets(const sim::Engagement& e, sim::Team team, const Assignment& a, ObservationsByRole& out) {
+  for (int r = 0; r < 2; ++r) {
+    out.ids[r].clear();
+    out.obs[r].clear();
+  }
+  for (int id : e.TeamIds(team)) {
+    const int target = a.target[id];
+    if (!e.uav(id).alive || target < 0 || !e.uav(target).alive) continue;
+    const int r = static_cast<int>(a.role[id]);
+    const sim::Observation o = sim::Observe(e.uav(id).state, e.uav(target).state, e.model());
+    out.ids[r].push_back(id);
+    out.obs[r].insert(out.obs[r].end(), o.begin(), o.end());
+  }
 }
 
 Assignment NearestPursuit(const sim::Engagement& e, sim::Team team) {

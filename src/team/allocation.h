@@ -12,9 +12,11 @@
 // falls, the next allocation sees one blue fewer and switches mode by itself.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "sim/engagement.h"
+#include "sim/observation.h"
 #include "sim/reward.h"
 
 namespace wingman::team {
@@ -25,6 +27,9 @@ struct Assignment {
   int pursuit_target = -1;          // the pursuit group's blue
   int pursuers = 0, baits = 0;
 };
+
+/// How many of n live reds bait against m live blues: min(m - 1, n - 1).
+inline int BaitCount(int reds, int blues) { return std::min(blues - 1, reds - 1); }
 
 /// Allocates roles and targets for `team`'s live UAVs from the engagement now.
 Assignment Allocate(const sim::Engagement& engagement, sim::Team team);
@@ -38,6 +43,17 @@ Assignment AllocateTargets(const sim::Engagement& engagement, sim::Team team, co
 
 /// Every red UAV a pursuer of its nearest live opponent (the ablation without roles).
 Assignment NearestPursuit(const sim::Engagement& engagement, sim::Team team);
+
+/// The live UAVs of a team that have a live assigned target, split by role
+/// (index static_cast<int>(Role)), with each one's observation of that target.
+struct ObservationsByRole {
+  std::vector<int> ids[2];
+  std::vector<float> obs[2];  // sim::kObservationSize floats per id, in ids' order
+};
+/// Fills `out` from `assignment` (what a team policy and the multi-UAV training
+/// environment both feed their networks).
+void ObserveAssignedTargets(const sim::Engagement& engagement, sim::Team team, const Assignment& assignment,
+                            ObservationsByRole& out);
 
 enum class AllocationMode {
   kTableI,             // roles and targets re-allocated (evaluation, paper Table I)

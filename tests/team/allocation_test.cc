@@ -115,6 +115,25 @@ TEST(Allocation, FixedRolesGroupThePursuersAndGiveBaitsOtherBlues) {
   EXPECT_GE(b.target[2], 3);
 }
 
+TEST(Allocation, ObservationsSplitByRoleAgainstTheAssignedTarget) {
+  const sim::Model m;
+  auto e = Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(0, 400, 7000, 0), Level(20000, 9000, 7000, kPi),
+                            Level(1500, 200, 7000, 0), Level(-20000, -9000, 7000, kPi)});
+  const Assignment a = AllocateTargets(e, sim::Team::kRed,
+                                       {Role::kPursuit, Role::kPursuit, Role::kBait, Role::kPursuit, Role::kPursuit});
+  ObservationsByRole o;
+  ObserveAssignedTargets(e, sim::Team::kRed, a, o);
+  ASSERT_EQ(o.ids[0], (std::vector<int>{0, 1}));
+  ASSERT_EQ(o.ids[1], (std::vector<int>{2}));
+  ASSERT_EQ(o.obs[0].size(), 2u * sim::kObservationSize);
+  const sim::Observation bait = sim::Observe(e.uav(2).state, e.uav(4).state, m);
+  EXPECT_TRUE(std::equal(bait.begin(), bait.end(), o.obs[1].begin()));
+  EXPECT_EQ(BaitCount(2, 1), 0);
+  EXPECT_EQ(BaitCount(2, 2), 1);
+  EXPECT_EQ(BaitCount(3, 2), 1);
+  EXPECT_EQ(BaitCount(4, 3), 2);
+}
+
 TEST(Allocation, ReallocatesEveryTenDecisions) {
   const sim::Model m;
   auto e = Make(m, {2, 2}, {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
