@@ -28,32 +28,28 @@ config::Settings ResolveSettings(const std::filesystem::path& config_file,
 
 namespace {
 
-/// Each red UAV's pursuit shaping against the blue its policy assigned it (a
-/// team policy), else its nearest live blue: the "real-time reward" under the
-/// tracks (paper Fig. 10, 12). NaN once removed.
-std::vector<double> RedPursuitRewards(const sim::Engagement& e, const sim::Policy& red) {
+/// Each red UAV's pursuit shaping against the blue its policy assigned it at the
+/// last decision (a team policy), else its nearest live blue: the "real-time
+/// reward" under the tracks (paper Fig. 10, 12). NaN once removed. `red` is null
+/// before the first decision, when no policy has assigned anything yet.
+std::vector<double> RedPursuitRewards(const sim::Engagement& e, const sim::Policy* red) {
   std::vector<double> values;
   for (int r : e.TeamIds(sim::Team::kRed)) {
-    double best = std::numeric_limits<double>::quiet_NaN();
+    int target = red ? red->AssignedTarget(r) : -1;
+    if (target >= 0 && !e.uav(target).alive) target = -1;
     double nearest = std::numeric_limits<double>::infinity();
-    const int assigned = red.AssignedTarget(r);
-    if (e.uav(r).alive && assigned >= 0 && assigned < e.uav_count() && e.uav(assigned).team == sim::Team::kBlue &&
-        e.uav(assigned).alive) {
-      best = sim::PursuitShaping(e.uav(r).state, e.uav(assigned).state, e.model().pursuit,
-                                 e.model().flight.speed_max_mps);
-    } else if (e.uav(r).alive) {
-      for (int b : e.TeamIds(sim::Team::kBlue)) {
-        if (!e.uav(b).alive) continue;
-        const sim::Vec3 p = sim::LineOfSight(e.uav(r).state, e.uav(b).state);
-        const double d = sim::Dot(p, p);
-        if (d < nearest) {
-          nearest = d;
-          best = sim::PursuitShaping(e.uav(r).state, e.uav(b).state, e.model().pursuit,
-                                     e.model().flight.speed_max_mps);
-        }
+    for (int b : target >= 0 ? std::vector<int>{} : e.TeamIds(sim::Team::kBlue)) {
+      if (!e.uav(b).alive) continue;
+      const sim::Vec3 p = sim::LineOfSight(e.uav(r).state, e.uav(b).state);
+      if (sim::Dot(p, p) < nearest) {
+        nearest = sim::Dot(p, p);
+        target = b;
       }
     }
-    values.push_back(best);
+    values.push_back(e.uav(r).alive && target >= 0
+                         ? sim::PursuitShaping(e.uav(r).state, e.uav(target).state, e.model().pursuit,
+                                               e.model().flight.speed_max_mps)
+                         : std::numeric_limits<double>::quiet_NaN());
   }
   return values;
 }
@@ -68,10 +64,10 @@ sim::Outcome RecordEngagement(const config::Settings& settings, const sim::Scena
   sim::Engagement engagement(settings.model, scenario, time_limit_s, seed, &recording);
   for (int r : engagement.TeamIds(sim::Team::kRed))
     recording.series_names.push_back(engagement.UavName(r) + " pursuit reward");
-  recording.series_values.push_back(RedPursuitRewards(engagement, red));
+  recording.series_values.push_back(RedPursuitRewards(engagement, nullptr));
   double next_progress_s = 60.0;
   sim::RunEngagement(engagement, red, blue, seed, [&](const sim::Engagement& e) {
-    recording.series_values.push_back(RedPursuitRewards(e, red));
+    recording.series_values.push_back(RedPursuitRewards(e, &red));
     if (!verbose) return;
     for (const sim::Event& ev : e.LastStepEvents())
       spdlog::info("t={:6.1f} s  {} {}{}", ev.t_s, e.UavName(ev.target), sim::EventKindName(ev.kind),
