@@ -42,6 +42,7 @@ add_library(wingman_sim
   src/sim/rng.cc
   src/sim/scenario.cc
   src/sim/scripted.cc
+  src/sim/shield.cc
 )
 add_library(wingman::sim ALIAS wingman_sim)
 target_include_directories(wingman_sim PUBLIC src)
@@ -104,6 +105,7 @@ endif()
 add_library(wingman_cli
   src/cli/errors.cc
   src/cli/eval.cc
+  src/cli/eval_report.cc
   src/cli/simulate.cc
   src/cli/policy_spec.cc
 )

@@ -14,6 +14,7 @@ add_executable(wingman_sim_tests
   sim/reward_test.cc
   sim/scenario_test.cc
   sim/scripted_test.cc
+  sim/shield_test.cc
 )
 target_link_libraries(wingman_sim_tests PRIVATE wingman::sim GTest::gtest_main)
 target_include_directories(wingman_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

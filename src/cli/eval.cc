@@ -25,11 +25,38 @@ namespace wingman::cli {
 namespace {
 
 struct EpisodeResult {
-  sim::Outcome outcome = sim::Outcome::kOngoing;
-  double duration_s = 0.0;
+  EpisodeRecord record;
   bool reds_all_alive = false;
   double distance_sum_m = 0.0;  // over decisions and live reds
   std::int64_t distance_samples = 0;
+};
+
+// Follows an episode: after each Step, records its removals with their causes,
+// judged against what each victim was flying at when the period began (its
+// policy's assigned target, else its nearest live opponent).
+class RemovalLog {
+ public:
+  RemovalLog(const sim::Engagement& e, const sim::Policy& red, const sim::Policy& blue) : red_(&red), blue_(&blue) {
+    nearest_.resize(e.uav_count());
+    Aim(e);
+  }
+  void AfterStep(const sim::Engagement& e, std::vector<Removal>& out) {
+    for (const sim::Event& event : e.LastStepEvents()) {
+      const sim::Uav& victim = e.uav(event.target);
+      const int assigned = (victim.team == sim::Team::kRed ? red_ : blue_)->AssignedTarget(event.target);
+      const int aim = assigned >= 0 ? assigned : nearest_[event.target];
+      out.push_back({event.t_s, event.target, victim.team, event.by, sim::CauseOf(e, event, aim)});
+    }
+    Aim(e);
+  }
+
+ private:
+  void Aim(const sim::Engagement& e) {
+    for (int id = 0; id < e.uav_count(); ++id) nearest_[id] = e.uav(id).alive ? sim::NearestOpponent(e, id) : -1;
+  }
+  const sim::Policy* red_;
+  const sim::Policy* blue_;
+  std::vector<int> nearest_;  // by UAV id, at the start of the coming period
 };
 
 // Adds each live red's distance to its nearest live blue.
@@ -71,7 +98,8 @@ void CheckOptions(const EvalOptions& o) {
 
 }  // namespace
 
-std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& settings) {
+std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& settings,
+                              std::vector<EpisodeRecord>* episodes) {
   CheckOptions(o);
   struct Cell {
     sim::Scenario scenario;
@@ -97,10 +125,18 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
         sim::Engagement e(settings.model, cell.scenario, cell.time_limit_s, seed);
         EpisodeResult r;
         SampleDistances(e, r);
-        sim::RunEngagement(e, *red, *blue, seed, [&](const sim::Engagement& now) { SampleDistances(now, r); });
+        RemovalLog removals(e, *red, *blue);
+        sim::RunEngagement(e, *red, *blue, seed, [&](const sim::Engagement& now) {
+          SampleDistances(now, r);
+          removals.AfterStep(now, r.record.removals);
+        });
         if (e.numerical_fault()) throw std::runtime_error(e.fault_message());
-        r.outcome = e.outcome();
-        r.duration_s = e.time_s();
+        r.record.scenario = cell.scenario.Name();
+        r.record.time_limit_s = cell.time_limit_s;
+        r.record.seed = seed;
+        r.record.outcome = e.outcome();
+        r.record.duration_s = e.time_s();
+        for (int id = 0; id < e.uav_count(); ++id) r.record.uav_names.push_back(e.UavName(id));
         r.reds_all_alive = e.AliveCount(sim::Team::kRed) == cell.scenario.red_count;
         results[job] = r;
       } catch (const std::exception& ex) {
@@ -130,16 +166,22 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
     int survived = 0;
     for (int k = 0; k < o.episodes; ++k) {
       const EpisodeResult& r = results[c * o.episodes + k];
-      duration += r.duration_s;
+      const EpisodeRecord& rec = r.record;
+      duration += rec.duration_s;
       distance += r.distance_sum_m;
       samples += r.distance_samples;
       survived += r.reds_all_alive ? 1 : 0;
-      if (r.outcome == sim::Outcome::kWin) {
+      for (const Removal& removal : rec.removals) {
+        if (removal.team != sim::Team::kRed) continue;
+        ++row.red_removals[static_cast<int>(removal.cause)];
+        if (rec.outcome == sim::Outcome::kLose) ++row.red_removals_in_losses[static_cast<int>(removal.cause)];
+      }
+      if (rec.outcome == sim::Outcome::kWin) {
         ++row.win;
-        win_time += r.duration_s;
-      } else if (r.outcome == sim::Outcome::kLose) {
+        win_time += rec.duration_s;
+      } else if (rec.outcome == sim::Outcome::kLose) {
         ++row.lose;
-        lose_time += r.duration_s;
+        lose_time += rec.duration_s;
       } else {
         ++row.standoff;
       }
@@ -151,65 +193,11 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
     row.mean_distance_m = samples > 0 ? distance / static_cast<double>(samples) : 0.0;
     rows.push_back(row);
   }
+  if (episodes != nullptr) {
+    episodes->clear();
+    for (EpisodeResult& r : results) episodes->push_back(std::move(r.record));
+  }
   return rows;
-}
-
-std::string WinratesJson(const EvalOptions& o, const std::vector<EvalRow>& rows) {
-  nlohmann::ordered_json doc;
-  doc["red"] = o.red;
-  doc["blue"] = o.blue;
-  doc["seed"] = o.seed;
-  doc["rows"] = nlohmann::ordered_json::array();
-  for (const EvalRow& r : rows) {
-    nlohmann::ordered_json row;
-    row["scenario"] = r.scenario;
-    row["time_limit_s"] = r.time_limit_s;
-    row["episodes"] = r.episodes;
-    row["win"] = r.win;
-    row["standoff"] = r.standoff;
-    row["lose"] = r.lose;
-    row["mean_duration_s"] = std::round(r.mean_duration_s * 10.0) / 10.0;
-    row["mean_win_time_s"] = std::round(r.mean_win_time_s * 10.0) / 10.0;
-    row["mean_lose_time_s"] = std::round(r.mean_lose_time_s * 10.0) / 10.0;
-    row["red_survival"] = r.red_survival;
-    row["mean_distance_m"] = std::round(r.mean_distance_m);
-    doc["rows"].push_back(row);
-  }
-  return doc.dump(2) + "\n";
-}
-
-namespace {
-
-// The paper's Tables II-IV (win/standoff/lose %, 100 episodes, red team vs the matrix game).
-const char* PaperCell(const std::string& scenario, double time_limit_s) {
-  struct Cell {
-    const char* scenario;
-    double t;
-    const char* wsl;
-  };
-  static const Cell kCells[] = {{"2v1", 60, "26/74/0"},  {"2v1", 180, "54/46/0"}, {"2v1", 300, "89/11/0"},
-                                {"2v2", 60, "11/89/0"},  {"2v2", 180, "27/73/0"}, {"2v2", 300, "65/35/0"},
-                                {"3v2", 60, "18/82/0"},  {"3v2", 180, "35/65/0"}, {"3v2", 300, "76/24/0"}};
-  for (const Cell& c : kCells)
-    if (scenario == c.scenario && std::abs(time_limit_s - c.t) < 1e-9) return c.wsl;
-  return nullptr;
-}
-
-}  // namespace
-
-std::string WinratesMarkdown(const EvalOptions& o, const std::vector<EvalRow>& rows) {
-  std::string md = fmt::format("Red `{}` vs blue `{}`, episodes seeded {}..{} (win/standoff/lose from red's side)\n\n",
-                               o.red, o.blue, o.seed, o.seed + o.episodes - 1);
-  md += "| scenario | time limit | episodes | win | standoff | lose | paper (w/s/l %) | mean win time | mean lose time | red survival | mean red-blue distance |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const EvalRow& r : rows) {
-    auto mean = [](int n, double t) { return n > 0 ? fmt::format("{:.1f} s", t) : std::string("–"); };
-    const char* paper = o.blue == "matrix" ? PaperCell(r.scenario, r.time_limit_s) : nullptr;
-    md += fmt::format("| {} | {:g} s | {} | {} | {} | {} | {} | {} | {} | {:.0f}% | {:.0f} m |\n", r.scenario, r.time_limit_s,
-                      r.episodes, r.win, r.standoff, r.lose, paper ? paper : "–", mean(r.win, r.mean_win_time_s),
-                      mean(r.lose, r.mean_lose_time_s), 100.0 * r.red_survival, r.mean_distance_m);
-  }
-  return md;
 }
 
 int Eval(const EvalOptions& o) {
@@ -218,8 +206,10 @@ int Eval(const EvalOptions& o) {
   io::EnsureDirectory(o.out);
   spdlog::info("eval: red {} vs blue {}, {} episode(s) per cell from seed {}", o.red, o.blue, o.episodes, o.seed);
   const auto started = std::chrono::steady_clock::now();
-  const std::vector<EvalRow> rows = Evaluate(o, settings);
+  std::vector<EpisodeRecord> episodes;
+  const std::vector<EvalRow> rows = Evaluate(o, settings, &episodes);
   io::WriteFileAtomically(o.out / "winrates.json", WinratesJson(o, rows));
+  io::WriteFileAtomically(o.out / "episodes.csv", EpisodesCsv(episodes));
   const std::string md = WinratesMarkdown(o, rows);
   io::WriteFileAtomically(o.out / "winrates.md", md);
   io::WriteFileAtomically(o.out / "config.toml", config::ToToml(settings));
@@ -232,7 +222,7 @@ int Eval(const EvalOptions& o) {
     RecordEngagement(settings, scenario, *red, *blue, o.seed, longest, o.out / scenario.Name(), false);
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::string report = "# Wingman evaluation\n\n" + md;
+  std::string report = "# Wingman evaluation\n\n" + md + "\n" + LossCausesMarkdown(rows);
   report += fmt::format("\n{} episodes in {:.0f} s of wall time. Every episode replays with "
                         "`wingman simulate --scenario S --red {} --blue {} --seed K --time-limit T`.\n",
                         rows.size() * static_cast<std::size_t>(o.episodes), wall_s, o.red, o.blue);
@@ -244,7 +234,7 @@ int Eval(const EvalOptions& o) {
   }
   io::WriteFileAtomically(o.out / "report.md", report);
   std::fputs(md.c_str(), stdout);
-  spdlog::info("eval: wrote report.md, winrates.json, winrates.md, config.toml and, per scenario, replay.acmi and tracks.png "
+  spdlog::info("eval: wrote report.md, winrates.json, winrates.md, episodes.csv, config.toml and, per scenario, replay.acmi and tracks.png "
                "of its first episode (seed {}, {:g} s) to {}", o.seed, longest, o.out.string());
   return 0;
 }

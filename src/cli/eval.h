@@ -2,6 +2,7 @@
 // into win/standoff/lose tables (from red's side).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "config/config.h"
 #include "sim/events.h"
+#include "sim/types.h"
 
 namespace wingman::cli {
 
@@ -25,6 +27,28 @@ struct EvalOptions {
   std::vector<std::string> overrides;
 };
 
+/// One UAV removed during an episode.
+struct Removal {
+  double t_s = 0.0;
+  int victim = -1;  // UAV id
+  sim::Team team = sim::Team::kRed;
+  int by = -1;      // interceptor or other UAV of a collision; -1 for an airspace exit
+  sim::RemovalCause cause = sim::RemovalCause::kAirspaceExit;
+};
+
+/// One episode as episodes.csv records it.
+struct EpisodeRecord {
+  std::string scenario;
+  double time_limit_s = 0.0;
+  std::uint64_t seed = 0;
+  sim::Outcome outcome = sim::Outcome::kOngoing;
+  double duration_s = 0.0;
+  std::vector<std::string> uav_names;  // by UAV id
+  std::vector<Removal> removals;       // in time order
+};
+
+using CauseCounts = std::array<int, sim::kRemovalCauseCount>;
+
 /// One cell of the table.
 struct EvalRow {
   std::string scenario;
@@ -36,14 +60,23 @@ struct EvalRow {
   double mean_lose_time_s = 0.0;  // over the lost episodes (0 if none)
   double red_survival = 0.0;      // fraction of episodes ending with every red UAV alive
   double mean_distance_m = 0.0;   // live red UAVs to their nearest live blue, over all decisions
+  CauseCounts red_removals{};          // red UAVs removed, by cause, over every episode
+  CauseCounts red_removals_in_losses{};  // the same over the lost episodes
 };
 
-/// Plays every (scenario, time limit) cell; pure computation, no files.
-std::vector<EvalRow> Evaluate(const EvalOptions& options, const config::Settings& settings);
+/// Plays every (scenario, time limit) cell; pure computation, no files. With
+/// `episodes`, also returns every episode's record (cell by cell, seeds in order).
+std::vector<EvalRow> Evaluate(const EvalOptions& options, const config::Settings& settings,
+                              std::vector<EpisodeRecord>* episodes = nullptr);
 
 /// The rows as the winrates.json document and as a Markdown table.
 std::string WinratesJson(const EvalOptions& options, const std::vector<EvalRow>& rows);
 std::string WinratesMarkdown(const EvalOptions& options, const std::vector<EvalRow>& rows);
+/// Every removal of every episode, one row each (an episode without removals: one
+/// row with the removal columns empty): episodes.csv.
+std::string EpisodesCsv(const std::vector<EpisodeRecord>& episodes);
+/// Per cell: the red UAVs removed, by cause, in the lost episodes and in all of them.
+std::string LossCausesMarkdown(const std::vector<EvalRow>& rows);
 
 /// Runs Evaluate and writes winrates.json, winrates.md and config.toml to options.out.
 int Eval(const EvalOptions& options);

@@ -37,15 +37,7 @@ std::vector<double> RedPursuitRewards(const sim::Engagement& e, const sim::Polic
   for (int r : e.TeamIds(sim::Team::kRed)) {
     int target = red ? red->AssignedTarget(r) : -1;
     if (target >= 0 && !e.uav(target).alive) target = -1;
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int b : target >= 0 ? std::vector<int>{} : e.TeamIds(sim::Team::kBlue)) {
-      if (!e.uav(b).alive) continue;
-      const sim::Vec3 p = sim::LineOfSight(e.uav(r).state, e.uav(b).state);
-      if (sim::Dot(p, p) < nearest) {
-        nearest = sim::Dot(p, p);
-        target = b;
-      }
-    }
+    if (target < 0 && e.uav(r).alive) target = sim::NearestOpponent(e, r);
     values.push_back(e.uav(r).alive && target >= 0
                          ? sim::PursuitShaping(e.uav(r).state, e.uav(target).state, e.model().pursuit,
                                                e.model().flight.speed_max_mps)

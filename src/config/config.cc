@@ -44,6 +44,11 @@ Field String(std::string key, std::string doc, std::function<std::string&(Settin
   return MakeField(std::move(key), std::move(doc), std::move(ref), 0.0, 0.0, 1.0, std::move(choices));
 }
 
+Field Boolean(std::string key, std::string doc, std::function<bool&(Settings&)> ref) {
+  return MakeField(std::move(key), std::move(doc), std::move(ref), 0.0, 0.0, 1.0, {});
+}
+
+#define WINGMAN_BOOL(expr) [](Settings& s) -> bool& { return s.expr; }
 #define WINGMAN_INT(expr) [](Settings& s) -> std::int64_t& { return s.expr; }
 #define WINGMAN_STR(expr) [](Settings& s) -> std::string& { return s.expr; }
 #define WINGMAN_REF(expr) [](Settings& s) -> double& { return s.expr; }
@@ -66,6 +71,9 @@ std::vector<Field> BuildFields() {
   f.push_back(Number("interception.antenna_train_max_deg", "alpha_U must be below this, degrees", WINGMAN_REF(model.interception.antenna_train_max_rad), 0.0, 180.0, kDegToRad));
   f.push_back(Number("interception.aspect_max_deg", "alpha_T must be below this, degrees", WINGMAN_REF(model.interception.aspect_max_rad), 0.0, 180.0, kDegToRad));
   f.push_back(Number("interception.range_m", "d must be below this, m", WINGMAN_REF(model.interception.range_m), 0.0, 100000.0));
+  f.push_back(Boolean("interception.at_decisions_only", "true: interceptions are judged only at decision instants (the literal paper), not after every substep", WINGMAN_BOOL(model.interception.at_decisions_only)));
+  // [outcome]
+  f.push_back(Boolean("outcome.interceptions_only", "true: a side wins only by intercepting every opponent; collisions and airspace exits win and lose nothing", WINGMAN_BOOL(model.outcome.interceptions_only)));
   // [init]
   f.push_back(Number("init.red_altitude_m", "altitude of red UAV 0 (and the box centre), m", WINGMAN_REF(model.init.red_altitude_m), -kBig, kBig));
   f.push_back(Number("init.red_spacing_m", "abreast spacing of the red UAVs, m", WINGMAN_REF(model.init.red_spacing_m), 0.0, 100000.0));
@@ -106,6 +114,12 @@ std::vector<Field> BuildFields() {
   f.push_back(Number("matrix_game.collision_payoff", "payoff of a predicted collision with the opponent", WINGMAN_REF(model.matrix_game.collision_payoff), -1000, 1000));
   f.push_back(Number("matrix_game.collision_horizon_s", "collisions are predicted this long past the period, flying straight, s", WINGMAN_REF(model.matrix_game.collision_horizon_s), 0.0, 60.0));
   f.push_back(Number("matrix_game.recovery_load", "pull-out load (g) of the airspace look-ahead; 0 disables it", WINGMAN_REF(model.matrix_game.recovery_load), 0.0, 20.0));
+  f.push_back(Boolean("matrix_game.plain", "true: the paper's plain one-step game, without collision prediction or recovery margin", WINGMAN_BOOL(model.matrix_game.plain)));
+  // [shield]
+  f.push_back(Integer("shield.depth", "safety shield (+shield specs): 1 or 2 decision periods of worst-case look-ahead", WINGMAN_INT(model.shield.depth), 1, 2));
+  f.push_back(Boolean("shield.teammates", "safety shield: also avoid collisions with teammates that decided earlier", WINGMAN_BOOL(model.shield.teammates)));
+  f.push_back(Number("shield.margin_range_m", "safety shield: ending the look-ahead within this range of an opponent that points at it (margin_antenna_train_deg) is a threat; 0 disables, m", WINGMAN_REF(model.shield.margin_range_m), 0.0, 100000.0));
+  f.push_back(Number("shield.margin_antenna_train_deg", "safety shield: the margin zone's antenna train angle, degrees", WINGMAN_REF(model.shield.margin_antenna_train_rad), 0.0, 180.0, kDegToRad));
   // [scripted]
   f.push_back(Number("scripted.circle_radius_min_m", "circling target: smallest radius, m", WINGMAN_REF(model.scripted.circle_radius_min_m), 100.0, 1e6));
   f.push_back(Number("scripted.circle_radius_max_m", "circling target: largest radius, m", WINGMAN_REF(model.scripted.circle_radius_max_m), 100.0, 1e6));
@@ -151,6 +165,7 @@ std::vector<Field> BuildFields() {
   return f;
 }
 
+#undef WINGMAN_BOOL
 #undef WINGMAN_INT
 #undef WINGMAN_STR
 #undef WINGMAN_REF

@@ -10,18 +10,28 @@
 
 #include "rl/model_file.h"
 #include "sim/policy.h"
+#include "sim/shield.h"
 
 namespace wingman::rl {
 
 class NetworkPolicy final : public sim::Policy {
  public:
   /// Loads `model_file`; throws ModelError (missing, not a model, wrong sizes).
-  NetworkPolicy(const std::filesystem::path& model_file, std::string spec);
+  /// With `shield`, Decide flies the best action the safety shield allows.
+  NetworkPolicy(const std::filesystem::path& model_file, std::string spec, bool shield = false);
   ~NetworkPolicy() override;
   std::string Name() const override { return spec_; }
   void Decide(const sim::Engagement& engagement, sim::Team team, std::span<sim::Controls> controls) override;
   /// Greedy actions for a batch of observations (row-major, n x 13).
   std::vector<int> Act(const std::vector<float>& observations);
+  /// Q-values for a batch of observations (row-major, n x 15).
+  std::vector<float> QValues(const std::vector<float>& observations);
+  /// The actions of UAVs `ids` (observations in the same order): greedy, or with
+  /// `shield` (prepared on `engagement`) the best action it allows, deciding in
+  /// order and writing each choice into `chosen` (by UAV id) for the teammates after it.
+  std::vector<int> ActFor(const sim::Engagement& engagement, std::span<const int> ids,
+                          const std::vector<float>& observations, sim::SafetyShield* shield,
+                          std::span<int> chosen);
   const ModelInfo& info() const { return info_; }
 
  private:
@@ -29,10 +39,9 @@ class NetworkPolicy final : public sim::Policy {
   std::string spec_;
   ModelInfo info_;
   std::unique_ptr<Network> net_;
+  std::unique_ptr<sim::SafetyShield> shield_;  // null: pure policy
   std::vector<float> obs_;
+  std::vector<int> chosen_;
 };
-
-/// The nearest live opponent of UAV `id`, or -1 when none is left.
-int NearestOpponent(const sim::Engagement& engagement, int id);
 
 }  // namespace wingman::rl

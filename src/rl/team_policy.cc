@@ -5,8 +5,11 @@
 namespace wingman::rl {
 
 TeamPolicy::TeamPolicy(const std::filesystem::path& pursuit_model, const std::filesystem::path& bait_model, bool roles,
-                       std::string spec)
-    : spec_(std::move(spec)), pursuit_(pursuit_model, "pursuit"), allocator_(10, roles ? team::AllocationMode::kTableI : team::AllocationMode::kNearestPursuit) {
+                       std::string spec, bool shield)
+    : spec_(std::move(spec)),
+      pursuit_(pursuit_model, "pursuit"),
+      allocator_(10, roles ? team::AllocationMode::kTableI : team::AllocationMode::kNearestPursuit),
+      shield_(shield ? std::make_unique<sim::SafetyShield>() : nullptr) {
   if (pursuit_.info().role != "pursuit")
     throw ModelError(pursuit_model.string() + ": holds a " + pursuit_.info().role + " policy, expected a pursuit one");
   if (roles) {
@@ -24,9 +27,12 @@ void TeamPolicy::Reset(const sim::Engagement&, sim::Team, std::uint64_t) {
 void TeamPolicy::Decide(const sim::Engagement& e, sim::Team team, std::span<sim::Controls> controls) {
   assignment_ = allocator_.Update(e, team);
   team::ObserveAssignedTargets(e, team, assignment_, observed_);  // without roles every UAV is a pursuer
-  for (int r = 0; r < 2; ++r) {
+  if (shield_) shield_->Prepare(e);
+  chosen_.assign(e.uav_count(), -1);
+  for (int r = 0; r < 2; ++r) {  // pursuers decide first, so the shield's baits give way to them
     if (observed_.ids[r].empty()) continue;
-    const std::vector<int> actions = (r == 0 ? pursuit_ : *bait_).Act(observed_.obs[r]);
+    const std::vector<int> actions =
+        (r == 0 ? pursuit_ : *bait_).ActFor(e, observed_.ids[r], observed_.obs[r], shield_.get(), chosen_);
     for (std::size_t k = 0; k < observed_.ids[r].size(); ++k)
       controls[observed_.ids[r][k]] = sim::ActionControls(actions[k]);
   }

@@ -16,8 +16,9 @@ namespace wingman::rl {
 class TeamPolicy final : public sim::Policy {
  public:
   /// `roles` false: every UAV pursues its nearest opponent (the ablation).
+  /// `shield`: every UAV flies the best action the safety shield allows.
   TeamPolicy(const std::filesystem::path& pursuit_model, const std::filesystem::path& bait_model, bool roles,
-             std::string spec);
+             std::string spec, bool shield = false);
   std::string Name() const override { return spec_; }
   void Reset(const sim::Engagement& engagement, sim::Team team, std::uint64_t seed) override;
   void Decide(const sim::Engagement& engagement, sim::Team team, std::span<sim::Controls> controls) override;
@@ -34,6 +35,8 @@ class TeamPolicy final : public sim::Policy {
   team::Allocator allocator_;
   team::Assignment assignment_;
   team::ObservationsByRole observed_;
+  std::unique_ptr<sim::SafetyShield> shield_;  // null: pure policy
+  std::vector<int> chosen_;                    // by UAV id, this decision (the shield's teammates)
 };
 
 }  // namespace wingman::rl

@@ -130,7 +130,7 @@ void Engagement::Step(std::span<const Controls> controls) {
     // the time is computed, not accumulated, so it stays exact at decisions
     time_s_ = start_s + k * dt_s_;
     if (numerical_fault()) break;
-    Judge();
+    Judge(k == substeps_);
     Settle();
     if (done()) break;
     if (k < substeps_) RecordFrame(false);  // the last substep is the next decision's frame
@@ -139,10 +139,11 @@ void Engagement::Step(std::span<const Controls> controls) {
   if (done()) RecordFrame(true);
 }
 
-void Engagement::Judge() {
+void Engagement::Judge(bool decision_instant) {
   const int n = uav_count();
   const std::size_t first_new = events_.size();
-  for (int a = 0; a < n; ++a) {
+  const bool judge_interceptions = decision_instant || !model_->interception.at_decisions_only;
+  for (int a = 0; a < n && judge_interceptions; ++a) {
     if (!uavs_[a].alive) continue;
     for (int b = 0; b < n; ++b) {
       if (b == a || !uavs_[b].alive || uavs_[b].team == uavs_[a].team) continue;
@@ -169,7 +170,11 @@ void Engagement::Judge() {
       events_.push_back({time_s_, EventKind::kOutOfBounds, -1, a});
   }
   // removals are applied together, after every judgement saw the same state
-  for (std::size_t e = first_new; e < events_.size(); ++e) uavs_[events_[e].target].alive = false;
+  for (std::size_t e = first_new; e < events_.size(); ++e) {
+    Uav& victim = uavs_[events_[e].target];
+    if (victim.alive && events_[e].kind == EventKind::kInterception) ++intercepted_[static_cast<int>(victim.team)];
+    victim.alive = false;
+  }
   if (recording_ != nullptr)
     recording_->events.insert(recording_->events.end(), events_.begin() + first_new, events_.end());
 }
@@ -177,9 +182,46 @@ void Engagement::Judge() {
 void Engagement::Settle() {
   const int red = AliveCount(Team::kRed);
   const int blue = AliveCount(Team::kBlue);
-  if (red == 0 && blue == 0) outcome_ = Outcome::kStandoff;  // simultaneous wipe-out
-  else if (blue == 0) outcome_ = Outcome::kWin;
-  else if (red == 0) outcome_ = Outcome::kLose;
+  if (red == 0 && blue == 0) {
+    outcome_ = Outcome::kStandoff;  // simultaneous wipe-out
+    return;
+  }
+  if (blue > 0 && red > 0) return;
+  // one side is gone: with interceptions_only it counts only when every one of it was intercepted
+  const Team gone = blue == 0 ? Team::kBlue : Team::kRed;
+  const int size = gone == Team::kBlue ? scenario_.blue_count : scenario_.red_count;
+  if (model_->outcome.interceptions_only && intercepted_[static_cast<int>(gone)] < size) {
+    outcome_ = Outcome::kStandoff;
+    return;
+  }
+  outcome_ = gone == Team::kBlue ? Outcome::kWin : Outcome::kLose;
+}
+
+int NearestOpponent(const Engagement& e, int id) {
+  int best = -1;
+  double best_sq = 0.0;
+  for (int k = 0; k < e.uav_count(); ++k) {
+    if (!e.uav(k).alive || e.uav(k).team == e.uav(id).team) continue;
+    const Vec3 p = LineOfSight(e.uav(id).state, e.uav(k).state);
+    const double d_sq = Dot(p, p);
+    if (best < 0 || d_sq < best_sq) {
+      best_sq = d_sq;
+      best = k;
+    }
+  }
+  return best;
+}
+
+RemovalCause CauseOf(const Engagement& e, const Event& event, int victim_target) {
+  switch (event.kind) {
+    case EventKind::kInterception:
+      return event.by == victim_target ? RemovalCause::kInterceptedByTarget : RemovalCause::kInterceptedByOther;
+    case EventKind::kCollision:
+      return e.uav(event.by).team == e.uav(event.target).team ? RemovalCause::kCollisionTeammate
+                                                               : RemovalCause::kCollisionOpponent;
+    case EventKind::kOutOfBounds: return RemovalCause::kAirspaceExit;
+  }
+  return RemovalCause::kAirspaceExit;
 }
 
 void Engagement::RecordFrame(bool decision) {

@@ -68,7 +68,7 @@ class Engagement {
   int decisions() const { return decisions_; }
 
  private:
-  void Judge();
+  void Judge(bool decision_instant);
   void Settle();
   void Fault(std::string message);
   void RecordFrame(bool decision);
@@ -85,9 +85,17 @@ class Engagement {
   int decisions_ = 0;
   Outcome outcome_ = Outcome::kOngoing;
   std::vector<Event> events_;
+  int intercepted_[2] = {0, 0};  // by team: UAVs removed by an interception
   std::size_t step_first_event_ = 0;
   std::string fault_;
   Recording* recording_;
 };
+
+/// The nearest live opponent of UAV `id`, or -1 when none is left (lowest id on ties).
+int NearestOpponent(const Engagement& engagement, int id);
+
+/// Why `event` removed its target, given the opponent the victim was aiming at
+/// (its assigned or nearest target at the last decision, -1 if none).
+RemovalCause CauseOf(const Engagement& engagement, const Event& event, int victim_target);
 
 }  // namespace wingman::sim

@@ -21,6 +21,17 @@ std::string_view OutcomeName(Outcome outcome) {
   return "unknown";
 }
 
+std::string_view RemovalCauseName(RemovalCause cause) {
+  switch (cause) {
+    case RemovalCause::kInterceptedByTarget: return "intercepted_by_target";
+    case RemovalCause::kInterceptedByOther: return "intercepted_by_other";
+    case RemovalCause::kCollisionTeammate: return "collision_teammate";
+    case RemovalCause::kCollisionOpponent: return "collision_opponent";
+    case RemovalCause::kAirspaceExit: return "airspace_exit";
+  }
+  return "unknown";
+}
+
 Fate FateOf(int uav, std::span<const Event> events) {
   bool scored = false;
   for (const Event& e : events) {

@@ -16,6 +16,16 @@ struct Event {
   int target = -1;  // the UAV removed
 };
 
+/// Why a UAV was removed, as the evaluation's records classify it.
+enum class RemovalCause {
+  kInterceptedByTarget,  // by the opponent it was assigned to (or flying against)
+  kInterceptedByOther,   // by another opponent
+  kCollisionTeammate,
+  kCollisionOpponent,
+  kAirspaceExit,
+};
+inline constexpr int kRemovalCauseCount = 5;
+
 /// Outcome from red's side.
 enum class Outcome { kOngoing, kWin, kStandoff, kLose };
 
@@ -32,5 +42,7 @@ Fate FateOf(int uav, std::span<const Event> events);
 
 std::string_view EventKindName(EventKind kind);
 std::string_view OutcomeName(Outcome outcome);
+/// intercepted_by_target, intercepted_by_other, collision_teammate, collision_opponent, airspace_exit.
+std::string_view RemovalCauseName(RemovalCause cause);
 
 }  // namespace wingman::sim

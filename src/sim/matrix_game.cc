@@ -18,7 +18,7 @@ namespace {
 // radius v^2 / (g (n - 1)) takes R (1 - cos gamma) of height to level off.
 bool Recoverable(const UavState& s, const Model& model) {
   const double n = model.matrix_game.recovery_load;
-  if (n <= 1.0) return true;
+  if (n <= 1.0 || model.matrix_game.plain) return true;
   const double radius = s.v_mps * s.v_mps / (model.flight.gravity_mps2 * (n - 1.0));
   const double height_to_level = radius * (1.0 - std::cos(s.gamma_rad));
   if (s.gamma_rad < 0.0) return s.z_m - height_to_level > model.airspace.altitude_min_m;
@@ -80,28 +80,45 @@ double Angle(double cosine) { return std::acos(std::clamp(cosine, -1.0, 1.0)); }
 
 }  // namespace
 
+PeriodEvent MatrixGame::FirstEvent(const ActionRollouts& own, int i, const ActionRollouts& opp, int j,
+                                   bool interceptions) const {
+  const MatrixGameParams& p = model_->matrix_game;
+  if (own.LeavesAirspace(i)) return PeriodEvent::kOwnExit;
+  if (!MayMeet(own, opp)) return PeriodEvent::kNone;
+  const bool collisions = !p.plain;
+  const double collision_sq = model_->airspace.collision_distance_m * model_->airspace.collision_distance_m;
+  Vec3 own_before = Position(own.start()), opp_before = Position(opp.start());
+  for (int k = 0; k < own.substeps(); ++k) {
+    const Vec3 own_now = Position(own.At(i, k)), opp_now = Position(opp.At(j, k));
+    if (collisions && ClosestApproachSq(own_before, own_now, opp_before, opp_now) < collision_sq)
+      return PeriodEvent::kCollision;
+    const bool decision_instant = k + 1 == own.substeps();
+    if (interceptions && (decision_instant || !model_->interception.at_decisions_only)) {
+      if (intercepts_(own.At(i, k), opp.At(j, k))) return PeriodEvent::kIntercepts;
+      if (intercepts_(opp.At(j, k), own.At(i, k))) return PeriodEvent::kIntercepted;
+    }
+    own_before = own_now;
+    opp_before = opp_now;
+  }
+  const double h = p.collision_horizon_s;
+  if (collisions && h > 0.0) {
+    const Vec3& ov = own.end_velocity_mps[i];
+    const Vec3& pv = opp.end_velocity_mps[j];
+    const Vec3 own_later = {own_before.x + h * ov.x, own_before.y + h * ov.y, own_before.z + h * ov.z};
+    const Vec3 opp_later = {opp_before.x + h * pv.x, opp_before.y + h * pv.y, opp_before.z + h * pv.z};
+    if (ClosestApproachSq(own_before, own_later, opp_before, opp_later) < collision_sq) return PeriodEvent::kCollision;
+  }
+  return PeriodEvent::kNone;
+}
+
 double MatrixGame::Payoff(const ActionRollouts& own, int i, const ActionRollouts& opp, int j) const {
   const MatrixGameParams& p = model_->matrix_game;
-  if (own.LeavesAirspace(i)) return p.out_of_bounds_payoff;
-  if (MayMeet(own, opp)) {
-    const double collision_sq = model_->airspace.collision_distance_m * model_->airspace.collision_distance_m;
-    Vec3 own_before = Position(own.start()), opp_before = Position(opp.start());
-    for (int k = 0; k < own.substeps(); ++k) {
-      const Vec3 own_now = Position(own.At(i, k)), opp_now = Position(opp.At(j, k));
-      if (ClosestApproachSq(own_before, own_now, opp_before, opp_now) < collision_sq) return p.collision_payoff;
-      if (intercepts_(own.At(i, k), opp.At(j, k))) return p.interception_payoff;
-      if (intercepts_(opp.At(j, k), own.At(i, k))) return -p.interception_payoff;
-      own_before = own_now;
-      opp_before = opp_now;
-    }
-    const double h = p.collision_horizon_s;
-    if (h > 0.0) {
-      const Vec3& ov = own.end_velocity_mps[i];
-      const Vec3& pv = opp.end_velocity_mps[j];
-      const Vec3 own_later = {own_before.x + h * ov.x, own_before.y + h * ov.y, own_before.z + h * ov.z};
-      const Vec3 opp_later = {opp_before.x + h * pv.x, opp_before.y + h * pv.y, opp_before.z + h * pv.z};
-      if (ClosestApproachSq(own_before, own_later, opp_before, opp_later) < collision_sq) return p.collision_payoff;
-    }
+  switch (FirstEvent(own, i, opp, j)) {
+    case PeriodEvent::kOwnExit: return p.out_of_bounds_payoff;
+    case PeriodEvent::kCollision: return p.collision_payoff;
+    case PeriodEvent::kIntercepts: return p.interception_payoff;
+    case PeriodEvent::kIntercepted: return -p.interception_payoff;
+    case PeriodEvent::kNone: break;
   }
   // the pursuit shaping from the pre-computed end kinematics (same terms as
   // PursuitShapingTerms, without re-deriving velocities 225 times)

@@ -48,6 +48,15 @@ class ActionRollouts {
 };
 
 using Scores = std::array<double, kActionCount>;
+
+/// What a one-step rollout pair shows first, in the payoff's order of precedence.
+enum class PeriodEvent {
+  kNone,         // nothing: the shaping decides
+  kOwnExit,      // the deciding UAV leaves the airspace (or can no longer pull out)
+  kCollision,    // with the opponent, within the period or on the straight-line horizon
+  kIntercepts,   // the deciding UAV intercepts the opponent
+  kIntercepted,  // the opponent intercepts the deciding UAV
+};
 using PayoffMatrix = std::array<std::array<double, kActionCount>, kActionCount>;
 
 /// The matrix-game payoff machinery for one model.
@@ -61,6 +70,10 @@ class MatrixGame {
   /// +interception_payoff if own intercepts, -it if intercepted; else the
   /// pursuit shaping w1 r_p + w2 r_d + w3 r_v at the end of the period.
   double Payoff(const ActionRollouts& own, int i, const ActionRollouts& opp, int j) const;
+  /// The first thing that happens when own flies i and opp flies j (the payoff's
+  /// precedence). With `interceptions` false (a teammate), only exits and collisions.
+  PeriodEvent FirstEvent(const ActionRollouts& own, int i, const ActionRollouts& opp, int j,
+                         bool interceptions = true) const;
   PayoffMatrix Matrix(const ActionRollouts& own, const ActionRollouts& opp) const;
   /// Score_i = sum over opponents of min_j G_ij.
   Scores Score(const ActionRollouts& own, std::span<const ActionRollouts* const> opponents) const;

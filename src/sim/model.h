@@ -5,6 +5,7 @@
 // docs/MODEL.md lists each with its reason.
 #pragma once
 
+#include <cstdint>
 #include <numbers>
 
 namespace wingman::sim {
@@ -30,6 +31,15 @@ struct InterceptionParams {
   double antenna_train_max_rad = 5.0 * kDegToRad;  // alpha_U < this
   double aspect_max_rad = 90.0 * kDegToRad;        // alpha_T < this
   double range_m = 800.0;                          // d < this
+  // true: judged only at decision instants (the literal paper), not after every substep
+  bool at_decisions_only = false;
+};
+
+/// How an engagement's end is scored.
+struct OutcomeParams {
+  // true: a side wins only when every opponent was intercepted; an opponent lost to a
+  // collision or an airspace exit counts for neither side (the literal paper)
+  bool interceptions_only = false;
 };
 
 struct InitParams {
@@ -90,6 +100,24 @@ struct MatrixGameParams {
   // pulling out at this load (g) could no longer keep the UAV inside: the
   // one-step look-ahead alone dives into the floor. 0 disables the margin.
   double recovery_load = 5.0;
+  // true: the plain one-step game of the paper: no collision prediction (within the
+  // period or past it) and no recovery margin; only the period's own airspace exit stays
+  bool plain = false;
+};
+
+/// The safety shield of model-flown policies (`+shield` specs; beyond the paper).
+struct ShieldParams {
+  // 1: an action is unsafe when some opponent action ends the period with this UAV
+  // intercepted or collided; 2: also when, after some opponent action, every own
+  // action of the next period can end so
+  std::int64_t depth = 2;
+  // also avoid colliding with teammates that decided earlier (lower ids first)
+  bool teammates = true;
+  // a margin past the look-ahead: ending its last period inside an opponent's widened
+  // interception zone (this range, this antenna train angle, the same aspect) is a
+  // threat too; 0 disables it
+  double margin_range_m = 1500.0;                  // chosen on validation seeds (docs/MODEL.md §18)
+  double margin_antenna_train_rad = 30.0 * kDegToRad;
 };
 
 struct ScriptedParams {
@@ -103,10 +131,12 @@ struct Model {
   FlightParams flight;
   AirspaceParams airspace;
   InterceptionParams interception;
+  OutcomeParams outcome;
   InitParams init;
   PursuitRewardParams pursuit;
   BaitRewardParams bait;
   MatrixGameParams matrix_game;
+  ShieldParams shield;
   ScriptedParams scripted;
 };
 

@@ -159,16 +159,8 @@ void ObserveAssignedTargets(const sim::Engagement& e, sim::Team team, const Assi
 
 Assignment NearestPursuit(const sim::Engagement& e, sim::Team team) {
   Assignment a = Empty(e);
-  const std::vector<int> blues = LiveIds(e, sim::Opponent(team));
   for (int r : LiveIds(e, team)) {
-    double best = std::numeric_limits<double>::infinity();
-    for (int b : blues) {
-      const sim::Vec3 p = sim::LineOfSight(e.uav(r).state, e.uav(b).state);
-      if (sim::Dot(p, p) < best) {
-        best = sim::Dot(p, p);
-        a.target[r] = b;
-      }
-    }
+    a.target[r] = sim::NearestOpponent(e, r);
     ++a.pursuers;
   }
   return a;

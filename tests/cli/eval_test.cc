@@ -88,6 +88,59 @@ TEST(Eval, MarkdownPutsThePaperTablesBesideOurs) {
   EXPECT_EQ(WinratesMarkdown(o, {a}).find("26/74/0"), std::string::npos);
 }
 
+TEST(Eval, EpisodeRecordsAgreeWithTheTable) {
+  const EvalOptions o = Small();
+  std::vector<EpisodeRecord> episodes;
+  const auto rows = Evaluate(o, config::Settings{}, &episodes);
+  ASSERT_EQ(episodes.size(), 4u * 6u);
+  for (std::size_t c = 0; c < rows.size(); ++c) {
+    int lose = 0, red_removed = 0, red_removed_in_losses = 0;
+    for (int k = 0; k < 6; ++k) {
+      const EpisodeRecord& e = episodes[c * 6 + k];
+      EXPECT_EQ(e.scenario, rows[c].scenario);
+      EXPECT_EQ(e.seed, o.seed + k);
+      lose += e.outcome == sim::Outcome::kLose ? 1 : 0;
+      int reds_lost = 0;
+      for (const Removal& r : e.removals) {
+        EXPECT_LE(r.t_s, e.duration_s + 1e-9);
+        if (r.team != sim::Team::kRed) continue;
+        ++reds_lost;
+        // a straight-flying red against the matrix game is removed by the blue it flies against
+        // (1v1) or by a blue: never by leaving the airspace
+        EXPECT_NE(r.cause, sim::RemovalCause::kAirspaceExit);
+      }
+      red_removed += reds_lost;
+      if (e.outcome == sim::Outcome::kLose) {
+        red_removed_in_losses += reds_lost;
+        EXPECT_EQ(reds_lost, rows[c].scenario == "1v1" ? 1 : 2);  // every red is gone
+      }
+    }
+    EXPECT_EQ(lose, rows[c].lose);
+    int table = 0, table_in_losses = 0;
+    for (int n : rows[c].red_removals) table += n;
+    for (int n : rows[c].red_removals_in_losses) table_in_losses += n;
+    EXPECT_EQ(table, red_removed);
+    EXPECT_EQ(table_in_losses, red_removed_in_losses);
+  }
+  const std::string csv = EpisodesCsv(episodes);
+  EXPECT_EQ(csv.rfind("scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause\n", 0), 0u);
+  EXPECT_NE(csv.find(",red0,blue0,intercepted_by_target\n"), std::string::npos) << csv;
+  const std::string md = LossCausesMarkdown(rows);
+  EXPECT_NE(md.find("| 1v1 | 120 s | " + std::to_string(rows[1].lose) + " | " +
+                    std::to_string(rows[1].red_removals_in_losses[0]) + " ("),
+            std::string::npos)
+      << md;
+}
+
+TEST(Eval, AnEpisodeWithoutRemovalsIsOneRow) {
+  EpisodeRecord e{"1v1", 60.0, 3, sim::Outcome::kStandoff, 60.0, {"red0", "blue0"}, {}};
+  EXPECT_EQ(EpisodesCsv({e}), "scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause\n"
+                              "1v1,60,3,standoff,60.0,,,,\n");
+  e.outcome = sim::Outcome::kLose;
+  e.removals = {{12.34, 0, sim::Team::kRed, -1, sim::RemovalCause::kAirspaceExit}};
+  EXPECT_NE(EpisodesCsv({e}).find("1v1,60,3,lose,60.0,12.3,red0,,airspace_exit\n"), std::string::npos);
+}
+
 TEST(Eval, BadOptionsAreUsageErrors) {
   EvalOptions o = Small();
   o.scenarios = {"2v2", "4x4"};

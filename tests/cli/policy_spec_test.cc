@@ -33,6 +33,21 @@ TEST(PolicySpec, TeamSpecsLoadTheShippedModelsByDefault) {
   std::filesystem::current_path(cwd);
 }
 
+TEST(PolicySpec, ModelFlownSpecsTakeTheShield) {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(WINGMAN_SOURCE_DIR);
+  EXPECT_EQ(MakePolicy("team+shield", "--red")->Name(), "team+shield");
+  EXPECT_EQ(MakePolicy("team-no-roles+shield", "--red")->Name(), "team-no-roles+shield");
+  EXPECT_EQ(MakePolicy("pursuit:models/pursuit.pt+shield", "--red")->Name(), "pursuit:models/pursuit.pt+shield");
+  std::filesystem::current_path(cwd);
+  try {
+    MakePolicy("matrix+shield", "--red");
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("+shield needs a model-flown spec"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PolicySpec, BadTeamSpecsAreClearErrors) {
   EXPECT_THROW(MakePolicy("team:only-one.pt", "--red"), UsageError);
   try {

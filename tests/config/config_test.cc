@@ -123,6 +123,20 @@ TEST(Config, MissingFileIsClear) {
   EXPECT_TRUE(Contains(e, "/nonexistent/x.toml: cannot open")) << e;
 }
 
+TEST(Config, SwitchesAreBooleans) {
+  Settings s;
+  ApplyOverride(s, "outcome.interceptions_only=true");
+  ApplyOverride(s, "matrix_game.plain=true");
+  ApplyToml(s, "[interception]\nat_decisions_only = true\n[shield]\nteammates = false\n", "inline");
+  EXPECT_TRUE(s.model.outcome.interceptions_only);
+  EXPECT_TRUE(s.model.matrix_game.plain);
+  EXPECT_TRUE(s.model.interception.at_decisions_only);
+  EXPECT_FALSE(s.model.shield.teammates);
+  EXPECT_THROW(ApplyOverride(s, "matrix_game.plain=1"), ConfigError);
+  EXPECT_THROW(ApplyToml(s, "[outcome]\ninterceptions_only = \"yes\"\n", "inline"), ConfigError);
+  EXPECT_THROW(ApplyOverride(s, "shield.depth=3"), ConfigError);
+}
+
 TEST(Config, EffectiveTomlRoundTrips) {
   Settings s;
   ApplyOverride(s, "flight.pitch_limit_deg=70");

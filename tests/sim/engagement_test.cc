@@ -185,3 +185,84 @@ TEST(Engagement, AnyTeamSizes) {
 
 }  // namespace
 }  // namespace wingman::sim
+
+namespace wingman::sim {
+namespace {
+
+using testing::kPi;
+using testing::Level;
+
+TEST(EngagementSwitches, InterceptionsAtDecisionsOnlyWaitForTheDecisionInstant) {
+  Model m;
+  m.interception.at_decisions_only = true;
+  // as InterceptionIsJudgedAtTheFirstSubstepInRange: in range from 2.1 s, judged at 3.0 s
+  Engagement e(m, {1, 1}, 60.0, {Level(0, 0, 7000, 0.0, 300.0), Level(0, 1000, 7000, 0.0, 200.0)});
+  const std::vector<Controls> c{{0.0, 1.0, 0.0}, {0.0, 1.0, 0.0}};
+  while (!e.done()) e.Step(c);
+  ASSERT_EQ(e.events().size(), 1u);
+  EXPECT_NEAR(e.events()[0].t_s, 3.0, 1e-9);
+  EXPECT_EQ(e.outcome(), Outcome::kWin);
+}
+
+// red0 and the blue collide head-on while red1 flies on far away
+std::vector<UavState> CollisionIn2v1() {
+  return {Level(0, 0, 7000, 0.0), Level(5000, 0, 7000, 0.0), Level(0, 300, 7000, kPi)};
+}
+
+TEST(EngagementSwitches, ACollisionWinsOnlyWhenEveryRemovalCounts) {
+  Model m;
+  Engagement counted(m, {2, 1}, 60.0, CollisionIn2v1());
+  const std::vector<Controls> c(3, Controls{0.0, 1.0, 0.0});
+  counted.Step(c);
+  EXPECT_EQ(counted.outcome(), Outcome::kWin);  // the blue is gone, a red lives
+
+  m.outcome.interceptions_only = true;
+  Engagement literal(m, {2, 1}, 60.0, CollisionIn2v1());
+  literal.Step(c);
+  EXPECT_EQ(literal.outcome(), Outcome::kStandoff);  // the blue was not intercepted
+  EXPECT_TRUE(literal.done());
+}
+
+TEST(EngagementSwitches, AnInterceptionStillWinsWithInterceptionsOnly) {
+  Model m;
+  m.outcome.interceptions_only = true;
+  Engagement e(m, {1, 1}, 60.0, {Level(0, 0, 7000, 0.0, 300.0), Level(0, 1000, 7000, 0.0, 200.0)});
+  const std::vector<Controls> c{{0.0, 1.0, 0.0}, {0.0, 1.0, 0.0}};
+  while (!e.done()) e.Step(c);
+  EXPECT_EQ(e.outcome(), Outcome::kWin);
+}
+
+TEST(RemovalCauses, EachKindOfRemovalIsNamed) {
+  const Model m;
+  Engagement e(m, {2, 1}, 60.0, CollisionIn2v1());
+  e.Step(std::vector<Controls>(3, Controls{0.0, 1.0, 0.0}));
+  ASSERT_EQ(e.events().size(), 2u);
+  for (const Event& ev : e.events()) EXPECT_EQ(CauseOf(e, ev, -1), RemovalCause::kCollisionOpponent);
+
+  Engagement mates(m, {2, 1}, 60.0, {Level(0, 0, 7000, 0.0), Level(0, 300, 7000, kPi), Level(9000, 0, 7000, 0.0)});
+  mates.Step(std::vector<Controls>(3, Controls{0.0, 1.0, 0.0}));
+  ASSERT_EQ(mates.events().size(), 2u);
+  EXPECT_EQ(CauseOf(mates, mates.events()[0], 2), RemovalCause::kCollisionTeammate);
+
+  const Event by_target{1.0, EventKind::kInterception, 2, 0};
+  EXPECT_EQ(CauseOf(e, by_target, 2), RemovalCause::kInterceptedByTarget);
+  EXPECT_EQ(CauseOf(e, by_target, 1), RemovalCause::kInterceptedByOther);
+  EXPECT_EQ(CauseOf(e, by_target, -1), RemovalCause::kInterceptedByOther);
+  const Event exit{1.0, EventKind::kOutOfBounds, -1, 0};
+  EXPECT_EQ(CauseOf(e, exit, 2), RemovalCause::kAirspaceExit);
+  EXPECT_EQ(RemovalCauseName(RemovalCause::kCollisionTeammate), "collision_teammate");
+}
+
+TEST(NearestOpponent, TheClosestLiveOpponentOrNone) {
+  const Model m;
+  Engagement e(m, {1, 2}, 60.0,
+               {Level(0, 0, 7000, 0.0), Level(0, 9000, 7000, kPi), Level(0, 4000, 7000, kPi)});
+  EXPECT_EQ(NearestOpponent(e, 0), 2);
+  EXPECT_EQ(NearestOpponent(e, 1), 0);
+  Engagement alone(m, {1, 1}, 60.0, {Level(0, 0, 7000, 0.0), Level(0, 300, 7000, kPi)});
+  alone.Step(std::vector<Controls>(2, Controls{0.0, 1.0, 0.0}));  // both collide
+  EXPECT_EQ(NearestOpponent(alone, 0), -1);
+}
+
+}  // namespace
+}  // namespace wingman::sim

@@ -38,13 +38,15 @@ PayoffMatrix BruteForceMatrix(const UavState& own0, const UavState& opp0, const 
         Rk4Step(own, hi, dt, m.flight);
         Rk4Step(opp, hj, dt, m.flight);
         leaves = leaves || own.z_m <= m.airspace.altitude_min_m || own.z_m >= m.airspace.altitude_max_m;
-        if (std::isnan(value) && ClosestApproachSq(own_before, Position(own), opp_before, Position(opp)) < collision_sq)
+        if (std::isnan(value) && !p.plain &&
+            ClosestApproachSq(own_before, Position(own), opp_before, Position(opp)) < collision_sq)
           value = p.collision_payoff;
-        if (std::isnan(value) && intercepts(own, opp)) value = p.interception_payoff;
-        if (std::isnan(value) && intercepts(opp, own)) value = -p.interception_payoff;
+        const bool judged = k + 1 == n || !m.interception.at_decisions_only;
+        if (std::isnan(value) && judged && intercepts(own, opp)) value = p.interception_payoff;
+        if (std::isnan(value) && judged && intercepts(opp, own)) value = -p.interception_payoff;
       }
       // straight-line collision look-ahead past the period, sampled finely
-      for (int k = 1; std::isnan(value) && k <= 3000; ++k) {
+      for (int k = 1; std::isnan(value) && !p.plain && k <= 3000; ++k) {
         const double t = p.collision_horizon_s * k / 3000.0;
         const Vec3 a = Position(own), b = Position(opp), va = Velocity(own), vb = Velocity(opp);
         const double dx = b.x + t * vb.x - a.x - t * va.x, dy = b.y + t * vb.y - a.y - t * va.y,
@@ -55,8 +57,8 @@ PayoffMatrix BruteForceMatrix(const UavState& own0, const UavState& opp0, const 
       const double radius = own.v_mps * own.v_mps / (m.flight.gravity_mps2 * (p.recovery_load - 1.0));
       const double lowest = own.z_m - radius * (1.0 - std::cos(own.gamma_rad));
       const double highest = own.z_m + radius * (1.0 - std::cos(own.gamma_rad));
-      if ((own.gamma_rad < 0 && lowest <= m.airspace.altitude_min_m) ||
-          (own.gamma_rad >= 0 && highest >= m.airspace.altitude_max_m))
+      if (!p.plain && ((own.gamma_rad < 0 && lowest <= m.airspace.altitude_min_m) ||
+                       (own.gamma_rad >= 0 && highest >= m.airspace.altitude_max_m)))
         leaves = true;
       if (leaves) value = p.out_of_bounds_payoff;
       if (std::isnan(value)) {
@@ -80,8 +82,13 @@ UavState RandomState(Rng& rng, double spread_m) {
   return s;
 }
 
-TEST(MatrixGame, PayoffsMatchTheBruteForceReferenceOnRandomStates) {
+// Our game, the plain one-step game and interceptions judged at decisions only.
+class MatrixGameVariants : public ::testing::TestWithParam<int> {};
+
+TEST_P(MatrixGameVariants, PayoffsMatchTheBruteForceReferenceOnRandomStates) {
   Model model;
+  model.matrix_game.plain = GetParam() == 1;
+  model.interception.at_decisions_only = GetParam() == 2;
   model.matrix_game.collision_payoff = -3.0;  // tell the terminal values apart
   model.matrix_game.out_of_bounds_payoff = -2.5;
   const MatrixGame game(model);
@@ -120,8 +127,11 @@ TEST(MatrixGame, PayoffsMatchTheBruteForceReferenceOnRandomStates) {
     }
   }
   EXPECT_GT(terminal_entries, 100);  // the interception branches were exercised
-  EXPECT_GT(collisions, 20);         // and the collision ones
+  if (model.matrix_game.plain) EXPECT_EQ(collisions, 0);  // the plain game predicts none
+  else EXPECT_GT(collisions, 20);                          // and the collision ones
 }
+
+INSTANTIATE_TEST_SUITE_P(Switches, MatrixGameVariants, ::testing::Values(0, 1, 2));
 
 TEST(MatrixGame, ScoresAreSummedRowMinimaAgainstTheReference) {
   const Model model;

@@ -1,0 +1,112 @@
+// The evaluation's documents: winrates.json and .md, episodes.csv, the loss causes.
+#include <cmath>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/eval.h"
+
+namespace wingman::cli {
+
+namespace {
+
+nlohmann::ordered_json CausesJson(const CauseCounts& counts) {
+  nlohmann::ordered_json out;
+  for (int c = 0; c < sim::kRemovalCauseCount; ++c)
+    out[std::string(sim::RemovalCauseName(static_cast<sim::RemovalCause>(c)))] = counts[c];
+  return out;
+}
+
+}  // namespace
+
+std::string WinratesJson(const EvalOptions& o, const std::vector<EvalRow>& rows) {
+  nlohmann::ordered_json doc;
+  doc["red"] = o.red;
+  doc["blue"] = o.blue;
+  doc["seed"] = o.seed;
+  doc["rows"] = nlohmann::ordered_json::array();
+  for (const EvalRow& r : rows) {
+    nlohmann::ordered_json row;
+    row["scenario"] = r.scenario;
+    row["time_limit_s"] = r.time_limit_s;
+    row["episodes"] = r.episodes;
+    row["win"] = r.win;
+    row["standoff"] = r.standoff;
+    row["lose"] = r.lose;
+    row["mean_duration_s"] = std::round(r.mean_duration_s * 10.0) / 10.0;
+    row["mean_win_time_s"] = std::round(r.mean_win_time_s * 10.0) / 10.0;
+    row["mean_lose_time_s"] = std::round(r.mean_lose_time_s * 10.0) / 10.0;
+    row["red_survival"] = r.red_survival;
+    row["mean_distance_m"] = std::round(r.mean_distance_m);
+    row["red_removals"] = CausesJson(r.red_removals);
+    row["red_removals_in_losses"] = CausesJson(r.red_removals_in_losses);
+    doc["rows"].push_back(row);
+  }
+  return doc.dump(2) + "\n";
+}
+
+namespace {
+
+// The paper's Tables II-IV (win/standoff/lose %, 100 episodes, red team vs the matrix game).
+const char* PaperCell(const std::string& scenario, double time_limit_s) {
+  struct Cell {
+    const char* scenario;
+    double t;
+    const char* wsl;
+  };
+  static const Cell kCells[] = {{"2v1", 60, "26/74/0"},  {"2v1", 180, "54/46/0"}, {"2v1", 300, "89/11/0"},
+                                {"2v2", 60, "11/89/0"},  {"2v2", 180, "27/73/0"}, {"2v2", 300, "65/35/0"},
+                                {"3v2", 60, "18/82/0"},  {"3v2", 180, "35/65/0"}, {"3v2", 300, "76/24/0"}};
+  for (const Cell& c : kCells)
+    if (scenario == c.scenario && std::abs(time_limit_s - c.t) < 1e-9) return c.wsl;
+  return nullptr;
+}
+
+}  // namespace
+
+std::string WinratesMarkdown(const EvalOptions& o, const std::vector<EvalRow>& rows) {
+  std::string md = fmt::format("Red `{}` vs blue `{}`, episodes seeded {}..{} (win/standoff/lose from red's side)\n\n",
+                               o.red, o.blue, o.seed, o.seed + o.episodes - 1);
+  md += "| scenario | time limit | episodes | win | standoff | lose | paper (w/s/l %) | mean win time | mean lose time | red survival | mean red-blue distance |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const EvalRow& r : rows) {
+    auto mean = [](int n, double t) { return n > 0 ? fmt::format("{:.1f} s", t) : std::string("–"); };
+    const char* paper = o.blue == "matrix" ? PaperCell(r.scenario, r.time_limit_s) : nullptr;
+    md += fmt::format("| {} | {:g} s | {} | {} | {} | {} | {} | {} | {} | {:.0f}% | {:.0f} m |\n", r.scenario, r.time_limit_s,
+                      r.episodes, r.win, r.standoff, r.lose, paper ? paper : "–", mean(r.win, r.mean_win_time_s),
+                      mean(r.lose, r.mean_lose_time_s), 100.0 * r.red_survival, r.mean_distance_m);
+  }
+  return md;
+}
+
+std::string EpisodesCsv(const std::vector<EpisodeRecord>& episodes) {
+  std::string csv = "scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause\n";
+  for (const EpisodeRecord& e : episodes) {
+    const std::string head = fmt::format("{},{:g},{},{},{:.1f}", e.scenario, e.time_limit_s, e.seed,
+                                         sim::OutcomeName(e.outcome), e.duration_s);
+    if (e.removals.empty()) csv += head + ",,,,\n";
+    for (const Removal& r : e.removals) {
+      csv += fmt::format("{},{:.1f},{},{},{}\n", head, r.t_s, e.uav_names[r.victim],
+                         r.by >= 0 ? e.uav_names[r.by] : std::string(), sim::RemovalCauseName(r.cause));
+    }
+  }
+  return csv;
+}
+
+std::string LossCausesMarkdown(const std::vector<EvalRow>& rows) {
+  std::string md =
+      "Red UAVs removed, by cause: in the lost episodes, and (in brackets) in every episode of the cell "
+      "(`episodes.csv` has each removal)\n\n"
+      "| scenario | time limit | lost | intercepted by its target | intercepted by another blue | "
+      "collided with a teammate | collided with a blue | left the airspace |\n"
+      "|---|---|---|---|---|---|---|---|\n";
+  for (const EvalRow& r : rows) {
+    md += fmt::format("| {} | {:g} s | {} |", r.scenario, r.time_limit_s, r.lose);
+    for (int c = 0; c < sim::kRemovalCauseCount; ++c)
+      md += fmt::format(" {} ({}) |", r.red_removals_in_losses[c], r.red_removals[c]);
+    md += "\n";
+  }
+  return md;
+}
+
+}  // namespace wingman::cli

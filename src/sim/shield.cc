@@ -1,0 +1,106 @@
+#include "sim/shield.h"
+
+#include <cassert>
+
+namespace wingman::sim {
+
+namespace {
+
+bool Removes(PeriodEvent event) { return event == PeriodEvent::kIntercepted || event == PeriodEvent::kCollision; }
+
+}  // namespace
+
+void SafetyShield::Prepare(const Engagement& e) {
+  if (source_model_ != &e.model()) {
+    model_ = e.model();
+    model_.matrix_game.plain = false;
+    game_ = std::make_unique<MatrixGame>(model_);
+    margin_.reset();
+    if (model_.shield.margin_range_m > 0.0) {
+      InterceptionParams zone = model_.interception;
+      zone.range_m = model_.shield.margin_range_m;
+      zone.antenna_train_max_rad = model_.shield.margin_antenna_train_rad;
+      margin_ = std::make_unique<InterceptionTest>(zone);
+    }
+    source_model_ = &e.model();
+  }
+  rollouts_.resize(e.uav_count());
+  for (int id = 0; id < e.uav_count(); ++id)
+    if (e.uav(id).alive) rollouts_[id].Compute(e.uav(id).state, model_);
+  opp_next_.resize(static_cast<std::size_t>(e.uav_count()) * kActionCount);
+  opp_ready_.assign(opp_next_.size(), 0);
+  own_next_.resize(kActionCount);
+}
+
+const ActionRollouts& SafetyShield::Next(std::vector<ActionRollouts>& cache, std::vector<std::uint8_t>& ready,
+                                         int slot, const UavState& from) {
+  if (ready[slot] == 0) {
+    cache[slot].Compute(from, model_);
+    ready[slot] = 1;
+  }
+  return cache[slot];
+}
+
+bool SafetyShield::LastPeriodThreat(const ActionRollouts& own, int i, const ActionRollouts& opp, int j) const {
+  const PeriodEvent event = game_->FirstEvent(own, i, opp, j);
+  if (Removes(event)) return true;
+  return event == PeriodEvent::kNone && margin_ != nullptr && (*margin_)(opp.End(j), own.End(i));
+}
+
+bool SafetyShield::Doomed(int id, int i, int k, int j) {
+  const ActionRollouts& own = Next(own_next_, own_ready_, i, rollouts_[id].End(i));
+  const ActionRollouts& opp = Next(opp_next_, opp_ready_, k * kActionCount + j, rollouts_[k].End(j));
+  for (int i2 = 0; i2 < kActionCount; ++i2) {
+    if (own.LeavesAirspace(i2)) continue;
+    bool threatened = false;
+    for (int j2 = 0; j2 < kActionCount && !threatened; ++j2) threatened = LastPeriodThreat(own, i2, opp, j2);
+    if (!threatened) return false;  // i2 escapes whatever opp does
+  }
+  return true;
+}
+
+ThreatCounts SafetyShield::Threats(const Engagement& e, int id, std::span<const int> chosen) {
+  assert(game_ != nullptr && id < static_cast<int>(rollouts_.size()));
+  own_ready_.assign(kActionCount, 0);
+  const ActionRollouts& own = rollouts_[id];
+  ThreatCounts threats{};
+  int pairs = 0;
+  for (int k = 0; k < e.uav_count(); ++k) {
+    if (!e.uav(k).alive || e.uav(k).team == e.uav(id).team) continue;
+    pairs += kActionCount;
+    for (int i = 0; i < kActionCount; ++i) {
+      if (own.LeavesAirspace(i)) continue;
+      for (int j = 0; j < kActionCount; ++j) {
+        bool threat = false;
+        if (model_.shield.depth < 2) {
+          threat = LastPeriodThreat(own, i, rollouts_[k], j);
+        } else {
+          const PeriodEvent event = game_->FirstEvent(own, i, rollouts_[k], j);
+          threat = Removes(event) || (event == PeriodEvent::kNone && Doomed(id, i, k, j));
+        }
+        threats[i] += threat ? 1 : 0;
+      }
+    }
+  }
+  for (int i = 0; i < kActionCount; ++i) {
+    bool bad = own.LeavesAirspace(i);
+    for (std::size_t mate = 0; mate < chosen.size() && !bad && model_.shield.teammates; ++mate) {
+      const int m = static_cast<int>(mate);
+      if (m == id || chosen[mate] < 0 || !e.uav(m).alive || e.uav(m).team != e.uav(id).team) continue;
+      bad = game_->FirstEvent(own, i, rollouts_[m], chosen[mate], false) == PeriodEvent::kCollision;
+    }
+    if (bad) threats[i] = pairs + 1;
+  }
+  return threats;
+}
+
+int SafetyShield::Choose(std::span<const float> preference, const ThreatCounts& threats) {
+  assert(preference.size() == static_cast<std::size_t>(kActionCount));
+  int best = 0;
+  for (int i = 1; i < kActionCount; ++i) {
+    if (threats[i] < threats[best] || (threats[i] == threats[best] && preference[i] > preference[best])) best = i;
+  }
+  return best;
+}
+
+}  // namespace wingman::sim

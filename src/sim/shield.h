@@ -1,0 +1,58 @@
+// A safety shield for any policy that ranks the 15 actions (e.g. a Q-network):
+// before the policy's choice is flown, the matrix game's rollouts show which
+// actions can end with the UAV removed whatever it does next, and the best
+// remaining action is flown instead (beyond the paper; docs/MODEL.md §18).
+//
+// Worst case over the opponents' actions: an own action i is threatened by an
+// opponent action j when (i, j) ends the decision period with this UAV intercepted
+// or collided, or (depth 2) when from the states (i, j) lead to, every own action
+// of the next period is threatened by some opponent action of that period.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "sim/engagement.h"
+#include "sim/matrix_game.h"
+
+namespace wingman::sim {
+
+/// For each own action: how many (live opponent, opponent action) pairs threaten
+/// it; leaving the airspace (or no longer being able to pull out) or colliding
+/// with a teammate's chosen action counts as every pair, plus one.
+using ThreatCounts = std::array<int, kActionCount>;
+
+class SafetyShield {
+ public:
+  /// Computes the rollouts of every live UAV for the decision at hand (once per team decision).
+  void Prepare(const Engagement& engagement);
+  /// The threat counts of UAV `id`'s actions; Prepare must have seen this state.
+  /// `chosen` holds, by UAV id, the actions teammates already chose (-1: none yet).
+  ThreatCounts Threats(const Engagement& engagement, int id, std::span<const int> chosen = {});
+  /// The action to fly: among the actions with the fewest threats (none, when any
+  /// is safe), the one `preference` ranks highest (the lowest index on ties).
+  static int Choose(std::span<const float> preference, const ThreatCounts& threats);
+
+ private:
+  // whether own action i against opponent k's action j leads to a state from
+  // which every own action of the next period is threatened
+  bool Doomed(int id, int i, int k, int j);
+  // whether the look-ahead's last period, own action i against opp action j, threatens
+  bool LastPeriodThreat(const ActionRollouts& own, int i, const ActionRollouts& opp, int j) const;
+  const ActionRollouts& Next(std::vector<ActionRollouts>& cache, std::vector<std::uint8_t>& ready, int slot,
+                             const UavState& from);
+
+  Model model_;  // the engagement's, with matrix_game.plain off: the shield always predicts collisions
+  std::unique_ptr<MatrixGame> game_;
+  std::unique_ptr<InterceptionTest> margin_;  // null: no margin
+  const Model* source_model_ = nullptr;
+  std::vector<ActionRollouts> rollouts_;  // by UAV id
+  // depth 2: the next period's rollouts from each own action's end (by action) and
+  // each opponent's (by id * 15 + action), computed when first needed
+  std::vector<ActionRollouts> own_next_, opp_next_;
+  std::vector<std::uint8_t> own_ready_, opp_ready_;
+};
+
+}  // namespace wingman::sim

@@ -1,0 +1,138 @@
+#include "sim/shield.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "sim/rng.h"
+#include "test_support.h"
+
+namespace wingman::sim {
+namespace {
+
+using testing::Deg;
+using testing::kPi;
+using testing::Level;
+
+Engagement Make(const Model& m, Scenario s, std::vector<UavState> starts) {
+  return Engagement(m, s, 300.0, std::move(starts));
+}
+
+const int kStraightHold = ActionIndex(Direction::kStraight, Throttle::kHold);
+
+TEST(SafetyShield, FarFromEveryOpponentNothingIsThreatened) {
+  const Model m;
+  const Engagement e = Make(m, {1, 1}, {Level(0, 0, 7000, 0.0), Level(0, 20000, 7000, kPi)});
+  SafetyShield shield;
+  shield.Prepare(e);
+  const ThreatCounts t = shield.Threats(e, 0);
+  for (int i = 0; i < kActionCount; ++i) EXPECT_EQ(t[i], 0) << ActionName(i);
+  // so the preference alone decides
+  std::vector<float> preference(kActionCount, 0.0f);
+  preference[11] = 1.0f;
+  EXPECT_EQ(SafetyShield::Choose(preference, t), 11);
+}
+
+TEST(SafetyShield, ABlueOnTheTailThreatensFlyingStraightOn) {
+  Model m;
+  m.shield.depth = 1;
+  m.shield.margin_range_m = 0.0;
+  // blue 600 m behind red, same heading: red is inside the blue's interception zone now
+  const Engagement e = Make(m, {1, 1}, {Level(0, 600, 7000, 0.0, 200.0), Level(0, 0, 7000, 0.0, 250.0)});
+  SafetyShield shield;
+  shield.Prepare(e);
+  const ThreatCounts t = shield.Threats(e, 0);
+  EXPECT_GT(t[kStraightHold], 0);
+  // whatever it flies, the shield picks one of the least threatened actions
+  std::vector<float> preference(kActionCount, 0.0f);
+  preference[kStraightHold] = 5.0f;
+  const int chosen = SafetyShield::Choose(preference, t);
+  EXPECT_EQ(t[chosen], *std::min_element(t.begin(), t.end()));
+}
+
+TEST(SafetyShield, LeavingTheAirspaceIsWorseThanAnyOpponentThreat) {
+  Model m;
+  UavState red = Level(0, 0, 1800, 0.0, 250.0);
+  red.gamma_rad = -Deg(45);  // diving at the floor: a climb still pulls out, a dive no longer
+  const Engagement e = Make(m, {1, 1}, {red, Level(0, 30000, 7000, kPi)});
+  SafetyShield shield;
+  shield.Prepare(e);
+  const ThreatCounts t = shield.Threats(e, 0);
+  const int dive = ActionIndex(Direction::kDive, Throttle::kAccelerate);
+  const int climb = ActionIndex(Direction::kClimb, Throttle::kHold);
+  EXPECT_EQ(t[dive], kActionCount + 1);  // one opponent: 15 pairs, plus one
+  std::vector<float> preference(kActionCount, 0.0f);
+  preference[dive] = 10.0f;
+  EXPECT_NE(SafetyShield::Choose(preference, t), dive);
+  EXPECT_LT(t[climb], t[dive]);
+}
+
+TEST(SafetyShield, GivesWayToATeammateThatAlreadyChose) {
+  Model m;
+  // two reds head-on 300 m apart, the blue far away
+  const Engagement e =
+      Make(m, {2, 1}, {Level(0, 0, 7000, 0.0), Level(0, 300, 7000, kPi), Level(0, 30000, 7000, kPi)});
+  std::vector<int> chosen = {-1, kStraightHold, -1};
+  SafetyShield shield;
+  shield.Prepare(e);
+  EXPECT_EQ(shield.Threats(e, 0, chosen)[kStraightHold], kActionCount + 1);
+  EXPECT_EQ(shield.Threats(e, 0)[kStraightHold], 0);  // no teammate decided yet
+
+  m.shield.teammates = false;
+  const Engagement off =
+      Make(m, {2, 1}, {Level(0, 0, 7000, 0.0), Level(0, 300, 7000, kPi), Level(0, 30000, 7000, kPi)});
+  SafetyShield blind;
+  blind.Prepare(off);
+  EXPECT_EQ(blind.Threats(off, 0, chosen)[kStraightHold], 0);
+}
+
+TEST(SafetyShield, TiesGoToThePreferenceThenTheLowestIndex) {
+  ThreatCounts t{};
+  t.fill(3);
+  t[4] = 1;
+  t[9] = 1;
+  std::vector<float> preference(kActionCount, 0.0f);
+  preference[2] = 9.0f;  // most preferred, but more threatened
+  preference[9] = 1.0f;
+  EXPECT_EQ(SafetyShield::Choose(preference, t), 9);
+  preference[9] = 0.0f;
+  EXPECT_EQ(SafetyShield::Choose(preference, t), 4);
+}
+
+// Each step of look-ahead (and the margin) only adds threats: on random close
+// encounters, depth 2 flags every pair depth 1 flags, and the margin more still.
+TEST(SafetyShield, DeeperLookAheadOnlyAddsThreats) {
+  Rng rng(77);
+  Model one, two, margin;
+  one.shield.depth = 1;
+  one.shield.margin_range_m = 0.0;
+  two.shield.depth = 2;
+  two.shield.margin_range_m = 0.0;
+  margin.shield.margin_range_m = 1500.0;
+  margin.shield.margin_antenna_train_rad = Deg(30);
+  int more_deep = 0, more_margin = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    UavState red = Level(0, 0, rng.Uniform(3000, 11000), rng.Uniform(-kPi, kPi), rng.Uniform(120, 300));
+    UavState blue = Level(rng.Uniform(-1500, 1500), rng.Uniform(-1500, 1500), red.z_m + rng.Uniform(-300, 300),
+                          rng.Uniform(-kPi, kPi), rng.Uniform(120, 300));
+    std::vector<ThreatCounts> t;
+    for (const Model* m : {&one, &two, &margin}) {
+      const Engagement e = Make(*m, {1, 1}, {red, blue});
+      SafetyShield shield;
+      shield.Prepare(e);
+      t.push_back(shield.Threats(e, 0));
+    }
+    for (int i = 0; i < kActionCount; ++i) {
+      ASSERT_GE(t[1][i], t[0][i]) << "trial " << trial << " action " << i;
+      ASSERT_GE(t[2][i], t[1][i]) << "trial " << trial << " action " << i;
+      more_deep += t[1][i] > t[0][i] ? 1 : 0;
+      more_margin += t[2][i] > t[1][i] ? 1 : 0;
+    }
+  }
+  EXPECT_GT(more_deep, 0);
+  EXPECT_GT(more_margin, 0);
+}
+
+}  // namespace
+}  // namespace wingman::sim
