@@ -103,6 +103,7 @@ std::vector<Field> BuildFields() {
   f.push_back(Number("reward.bait.d0_m", "distance constant of r_d, m", WINGMAN_REF(model.bait.d0_m), 1.0, 1e6));
   f.push_back(Number("reward.bait.r_intercepted", "r_final for being intercepted", WINGMAN_REF(model.bait.r_intercepted), -1000, 1000));
   f.push_back(Number("reward.bait.r_punish", "r_punish for collision or leaving the airspace", WINGMAN_REF(model.bait.r_punish), -1000, 1000));
+  f.push_back(Number("reward.bait.cone_penalty", "subtracted while the bait is inside its target's interception zone (d < interception range, tail towards it); 0: the paper", WINGMAN_REF(model.bait.cone_penalty), 0.0, 1000));
   // [matrix_game]
   f.push_back(Number("matrix_game.w_angle", "payoff weight of r_p", WINGMAN_REF(model.matrix_game.w_angle), -100, 100));
   f.push_back(Number("matrix_game.w_distance", "payoff weight of r_d", WINGMAN_REF(model.matrix_game.w_distance), -100, 100));
@@ -159,6 +160,7 @@ std::vector<Field> BuildFields() {
   f.push_back(Integer("schedule.multi_steps", "multi-UAV training: env steps per turn", WINGMAN_INT(schedule.multi_steps), 1, 1e10));
   f.push_back(Integer("schedule.multi_rounds", "multi-UAV training: rounds of a pursuit turn then a bait turn", WINGMAN_INT(schedule.multi_rounds), 1, 1000));
   f.push_back(String("schedule.multi_scenarios", "multi-UAV training: comma-separated NvM scenarios drawn per episode", WINGMAN_STR(schedule.multi_scenarios)));
+  f.push_back(Boolean("schedule.multi_reallocate_roles", "multi-UAV training: true re-allocates roles by Table I as evaluation does; false fixes them at the start (the paper)", WINGMAN_BOOL(schedule.multi_reallocate_roles)));
   f.push_back(Number("schedule.episode_time_limit_s", "training episodes end in a standoff after this, s", WINGMAN_REF(schedule.episode_time_limit_s), 1.0, 1e6));
   f.push_back(Integer("schedule.checkpoint_every_updates", "a checkpoint every this many updates", WINGMAN_INT(schedule.checkpoint_every_updates), 1, 1e9));
   f.push_back(Integer("schedule.log_every_steps", "a progress line every this many env steps", WINGMAN_INT(schedule.log_every_steps), 1, 1e10));

@@ -40,7 +40,7 @@ float StepReward(Role role, const sim::Engagement& e, int uav, int target) {
   const sim::UavState& t = e.uav(target).state;
   const sim::Model& m = e.model();
   const double r = role == Role::kPursuit ? sim::PursuitReward(u, t, fate, m.pursuit, m.flight.speed_max_mps)
-                                          : sim::BaitReward(u, t, fate, m.bait);
+                                          : sim::BaitReward(u, t, fate, m.bait, m.interception.range_m);
   return static_cast<float>(r);
 }
 

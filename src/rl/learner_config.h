@@ -64,6 +64,9 @@ struct ScheduleConfig {
   std::int64_t multi_steps = 200000;            // env steps per turn
   std::int64_t multi_rounds = 1;                // each round: a pursuit turn, then a bait turn
   std::string multi_scenarios = "2v1,2v2,3v2";  // drawn per episode (bait turns skip those with no bait)
+  // false: roles fixed at the first allocation, targets re-allocated (the paper's
+  // training); true: roles re-allocated by Table I as in evaluation
+  bool multi_reallocate_roles = false;
   double episode_time_limit_s = 300.0;
   std::int64_t checkpoint_every_updates = 2000;
   std::int64_t log_every_steps = 20000;

@@ -10,13 +10,14 @@
 namespace wingman::rl {
 
 TeamEnv::TeamEnv(const sim::Model& model, Role trained, std::vector<sim::Scenario> scenarios, double time_limit_s,
-                 std::uint64_t seed)
+                 std::uint64_t seed, bool reallocate_roles)
     : model_(&model),
       trained_(trained),
       scenarios_(std::move(scenarios)),
       time_limit_s_(time_limit_s),
       seed_(seed),
-      blue_(std::make_unique<sim::MatrixGamePolicy>()) {
+      blue_(std::make_unique<sim::MatrixGamePolicy>()),
+      allocator_(10, reallocate_roles ? team::AllocationMode::kTableI : team::AllocationMode::kRolesFixedAtStart) {
   if (scenarios_.empty()) throw std::invalid_argument("the multi-UAV environment needs at least one scenario");
   Reset();
 }

@@ -22,8 +22,10 @@ class TeamEnv final : public TrainingEnv {
  public:
   /// Episode k draws its scenario from `scenarios` and is initialised from
   /// DeriveSeed(seed, k). Throws std::invalid_argument if `scenarios` is empty.
+  /// `reallocate_roles`: Table I's roles every 10 decisions and after each removal,
+  /// as evaluation does, instead of roles fixed at the first allocation.
   TeamEnv(const sim::Model& model, Role trained, std::vector<sim::Scenario> scenarios, double time_limit_s,
-          std::uint64_t seed);
+          std::uint64_t seed, bool reallocate_roles = false);
 
   void Observe(std::vector<float>& learners, std::vector<float>& partners) const override;
   /// A learner's transition is terminal when it or the target it observed is
@@ -52,7 +54,7 @@ class TeamEnv final : public TrainingEnv {
   int learners_at_start_ = 0;
   std::unique_ptr<sim::Engagement> engagement_;
   std::unique_ptr<sim::Policy> blue_;
-  team::Allocator allocator_{10, team::AllocationMode::kRolesFixedAtStart};
+  team::Allocator allocator_;
   team::Assignment assignment_;
   team::ObservationsByRole observed_;
   std::vector<sim::Controls> controls_;

@@ -249,7 +249,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
       const std::uint64_t env_seed = sim::DeriveSeed(lc.seed + static_cast<std::uint64_t>(start_steps), 100 + i);
       if (multi)
         envs.push_back(std::make_unique<TeamEnv>(settings.model, stage.role, stage.scenarios, sc.episode_time_limit_s,
-                                                 env_seed));
+                                                 env_seed, sc.multi_reallocate_roles));
       else
         envs.push_back(std::make_unique<DuelEnv>(settings.model, stage.role, stage.opponent, sc.episode_time_limit_s,
                                                  env_seed, sc.matrix_scripted_share));

@@ -80,6 +80,10 @@ struct BaitRewardParams {
   double d0_m = 2000.0;
   double r_intercepted = -30.0;
   double r_punish = -30.0;
+  // beyond the paper: subtracted from the dense reward while the bait is inside its
+  // target's interception zone (closer than interception.range_m with its tail
+  // towards the target, alpha_U > 90 deg), so that it lures from outside it
+  double cone_penalty = 0.0;
 };
 
 /// Payoff of the blue team's matrix game (paper III-B): the pursuit shaping seen

@@ -34,23 +34,26 @@ double PursuitReward(const UavState& u, const UavState& t, Fate fate,
   return PursuitShaping(u, t, p, v_max_mps);
 }
 
-BaitTerms BaitShapingTerms(const UavState& u, const UavState& t, const BaitRewardParams& p) {
+BaitTerms BaitShapingTerms(const UavState& u, const UavState& t, const BaitRewardParams& p,
+                           double interception_range_m) {
   const RelativeGeometry g = Relate(u, t);
   BaitTerms terms;
   terms.angle = 2.0 * std::exp(-std::abs(g.aspect_rad - p.alpha_opt_rad) / p.alpha0_rad) - 1.0;
   terms.distance = std::exp(-std::abs(g.distance_m - p.d_opt_m) / p.d0_m);
+  terms.in_cone = g.distance_m < interception_range_m && g.antenna_train_rad > std::numbers::pi / 2.0;
   return terms;
 }
 
-double BaitReward(const UavState& u, const UavState& t, Fate fate, const BaitRewardParams& p) {
+double BaitReward(const UavState& u, const UavState& t, Fate fate, const BaitRewardParams& p,
+                  double interception_range_m) {
   switch (fate) {
     case Fate::kIntercepted: return p.r_intercepted;
     case Fate::kCrashed: return p.r_punish;
     case Fate::kScored:
     case Fate::kFlying: break;
   }
-  const BaitTerms terms = BaitShapingTerms(u, t, p);
-  return p.w_angle * terms.angle + p.w_distance * terms.distance;
+  const BaitTerms terms = BaitShapingTerms(u, t, p, interception_range_m);
+  return p.w_angle * terms.angle + p.w_distance * terms.distance - (terms.in_cone ? p.cone_penalty : 0.0);
 }
 
 }  // namespace wingman::sim

@@ -34,12 +34,16 @@ double PursuitReward(const UavState& uav, const UavState& target, Fate fate,
 struct BaitTerms {
   double angle = 0.0;
   double distance = 0.0;
+  bool in_cone = false;  // closer than the interception range, tail towards the target
 };
 
-BaitTerms BaitShapingTerms(const UavState& uav, const UavState& target, const BaitRewardParams& params);
+BaitTerms BaitShapingTerms(const UavState& uav, const UavState& target, const BaitRewardParams& params,
+                           double interception_range_m);
 
 /// Bait reward for one decision (paper eq. 16). A bait that intercepts gets the
-/// dense shaping: the paper gives it no r_final for scoring.
-double BaitReward(const UavState& uav, const UavState& target, Fate fate, const BaitRewardParams& params);
+/// dense shaping: the paper gives it no r_final for scoring. The dense part
+/// loses params.cone_penalty inside the target's interception zone.
+double BaitReward(const UavState& uav, const UavState& target, Fate fate, const BaitRewardParams& params,
+                  double interception_range_m);
 
 }  // namespace wingman::sim

@@ -14,7 +14,8 @@ double PursuitScore(const sim::Engagement& e, int red, int blue) {
 }
 
 double BaitScore(const sim::Engagement& e, int red, int blue) {
-  return sim::BaitReward(e.uav(red).state, e.uav(blue).state, sim::Fate::kFlying, e.model().bait);
+  return sim::BaitReward(e.uav(red).state, e.uav(blue).state, sim::Fate::kFlying, e.model().bait,
+                         e.model().interception.range_m);
 }
 
 std::vector<int> LiveIds(const sim::Engagement& e, sim::Team team) {

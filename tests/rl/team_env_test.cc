@@ -111,6 +111,43 @@ TEST(TeamEnv, EpisodesEndAndRestartWithTerminalsOnlyAtRemovals) {
   EXPECT_EQ(sizes.size(), 3u);  // all three scenarios were drawn
 }
 
+// With roles fixed (the paper's training) a removal never changes a role; with
+// reallocate_roles it is Table I's allocation of the engagement as it now stands.
+TEST(TeamEnv, RolesAreFixedOrReallocatedAsEvaluationDoes) {
+  const sim::Model m;
+  for (const bool reallocate : {false, true}) {
+    SCOPED_TRACE(reallocate);
+    TeamEnv env(m, Role::kPursuit, {{2, 2}, {3, 2}}, 300.0, 17, reallocate);
+    sim::Rng rng(5);
+    int checked = 0, switched = 0;
+    std::vector<sim::Role> start = env.assignment().role;
+    for (int step = 0; step < 20000 && checked < 10; ++step) {
+      const int alive = env.engagement().AliveCount(sim::Team::kRed) + env.engagement().AliveCount(sim::Team::kBlue);
+      std::vector<int> la(env.learners().size()), pa(env.partners().size());
+      for (int& a : la) a = static_cast<int>(rng.UniformInt(sim::kActionCount));
+      for (int& a : pa) a = static_cast<int>(rng.UniformInt(sim::kActionCount));
+      std::vector<Transition> t;
+      const EpisodeStep r = env.Step(la, pa, t);
+      if (r.done) {
+        start = env.assignment().role;
+        continue;
+      }
+      const sim::Engagement& e = env.engagement();
+      if (e.AliveCount(sim::Team::kRed) + e.AliveCount(sim::Team::kBlue) == alive) continue;
+      ++checked;  // a removal: the allocation just re-ran
+      const team::Assignment table_i = team::Allocate(e, sim::Team::kRed);
+      for (int id : e.TeamIds(sim::Team::kRed)) {
+        if (!e.uav(id).alive) continue;
+        if (reallocate) EXPECT_EQ(env.assignment().role[id], table_i.role[id]);
+        else EXPECT_EQ(env.assignment().role[id], start[id]);
+        switched += env.assignment().role[id] != start[id] ? 1 : 0;
+      }
+    }
+    EXPECT_EQ(checked, 10);
+    if (!reallocate) EXPECT_EQ(switched, 0);
+  }
+}
+
 TEST(TeamEnv, SameSeedSameEpisodes) {
   const sim::Model m;
   TeamEnv a(m, Role::kBait, {{2, 2}, {3, 2}}, 300.0, 21), b(m, Role::kBait, {{2, 2}, {3, 2}}, 300.0, 21);

@@ -63,29 +63,46 @@ TEST(BaitReward, AheadOfAChasingTargetAtTheOptimalDistance) {
   // the target 1500 m behind, flying at the bait: alpha_T = pi = alpha_opt, d = d_opt
   const UavState u = Level(0, 0, 7000, 0.0);
   const UavState t = Level(0, -1500, 7000, 0.0);
-  const BaitTerms terms = BaitShapingTerms(u, t, kBait);
+  const BaitTerms terms = BaitShapingTerms(u, t, kBait, 800.0);
   EXPECT_NEAR(terms.angle, 1.0, 1e-12);
   EXPECT_NEAR(terms.distance, 1.0, 1e-12);
-  EXPECT_NEAR(BaitReward(u, t, Fate::kFlying, kBait), 1.0, 1e-12);
+  EXPECT_NEAR(BaitReward(u, t, Fate::kFlying, kBait, 800.0), 1.0, 1e-12);
 }
 
 TEST(BaitReward, TargetTurnedAwayScoresLow) {
   // the target flies away from the bait: alpha_T = 0, |0 - pi| / (pi/6) = 6
   const UavState u = Level(0, 0, 7000, 0.0);
   const UavState t = Level(0, -3500, 7000, kPi);
-  const BaitTerms terms = BaitShapingTerms(u, t, kBait);
+  const BaitTerms terms = BaitShapingTerms(u, t, kBait, 800.0);
   EXPECT_NEAR(terms.angle, 2.0 * std::exp(-6.0) - 1.0, 1e-12);
   EXPECT_NEAR(terms.distance, std::exp(-1.0), 1e-12);
-  EXPECT_NEAR(BaitReward(u, t, Fate::kFlying, kBait), 0.5 * terms.angle + 0.5 * terms.distance, 1e-12);
+  EXPECT_NEAR(BaitReward(u, t, Fate::kFlying, kBait, 800.0), 0.5 * terms.angle + 0.5 * terms.distance, 1e-12);
+}
+
+TEST(BaitReward, TheConePenaltyAppliesOnlyInsideTheTargetsZone) {
+  BaitRewardParams p = kBait;
+  p.cone_penalty = 0.7;
+  const UavState u = Level(0, 0, 7000, 0.0);
+  // 600 m ahead of a chasing target: inside its 800 m zone, tail towards it
+  const UavState close = Level(0, -600, 7000, 0.0);
+  EXPECT_TRUE(BaitShapingTerms(u, close, p, 800.0).in_cone);
+  EXPECT_NEAR(BaitReward(u, close, Fate::kFlying, p, 800.0), BaitReward(u, close, Fate::kFlying, kBait, 800.0) - 0.7,
+              1e-12);
+  // at d_opt, or nose on to the target at 600 m: outside the zone, no penalty
+  const UavState far = Level(0, -1500, 7000, 0.0);
+  const UavState ahead = Level(0, 600, 7000, kPi);
+  EXPECT_FALSE(BaitShapingTerms(u, far, p, 800.0).in_cone);
+  EXPECT_FALSE(BaitShapingTerms(u, ahead, p, 800.0).in_cone);
+  EXPECT_EQ(BaitReward(u, ahead, Fate::kFlying, p, 800.0), BaitReward(u, ahead, Fate::kFlying, kBait, 800.0));
 }
 
 TEST(BaitReward, TerminalValues) {
   const UavState u = Level(0, 0, 7000, 0.0);
   const UavState t = Level(0, -1500, 7000, 0.0);
-  EXPECT_EQ(BaitReward(u, t, Fate::kIntercepted, kBait), kBait.r_intercepted);
-  EXPECT_EQ(BaitReward(u, t, Fate::kCrashed, kBait), kBait.r_punish);
+  EXPECT_EQ(BaitReward(u, t, Fate::kIntercepted, kBait, 800.0), kBait.r_intercepted);
+  EXPECT_EQ(BaitReward(u, t, Fate::kCrashed, kBait, 800.0), kBait.r_punish);
   // the paper's bait has no r_final for scoring: it keeps its shaping
-  EXPECT_EQ(BaitReward(u, t, Fate::kScored, kBait), BaitReward(u, t, Fate::kFlying, kBait));
+  EXPECT_EQ(BaitReward(u, t, Fate::kScored, kBait, 800.0), BaitReward(u, t, Fate::kFlying, kBait, 800.0));
 }
 
 }  // namespace
