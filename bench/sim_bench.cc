@@ -9,6 +9,7 @@
 #include "sim/matrix_game.h"
 #include "sim/policy.h"
 #include "sim/scripted.h"
+#include "sim/shield.h"
 
 namespace wingman::sim {
 namespace {
@@ -76,6 +77,28 @@ void BM_MatrixGameDecision(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_MatrixGameDecision)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+
+// One safety-shield decision of red0 in a close 1v1 (the blue 1 km off its wing,
+// inside the 3.2 km pruning distance, so the depth-2 look-ahead runs), at depth
+// 1 or 2: Prepare plus the threat counts.
+void BM_ShieldDecision(benchmark::State& state) {
+  Model model;
+  model.shield.depth = state.range(0);
+  UavState red, blue;
+  red.z_m = blue.z_m = 7000.0;
+  red.v_mps = blue.v_mps = 200.0;
+  blue.x_m = 1000.0;
+  blue.y_m = -300.0;
+  blue.psi_rad = -1.2;
+  const Engagement engagement(model, Scenario{1, 1}, 300.0, std::vector<UavState>{red, blue});
+  SafetyShield shield;
+  for (auto _ : state) {
+    shield.Prepare(engagement);
+    benchmark::DoNotOptimize(shield.Threats(engagement, 0));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ShieldDecision)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace wingman::sim

@@ -1,10 +1,10 @@
 // The evaluation's documents: winrates.json and .md, episodes.csv, the loss causes.
+#include "cli/eval.h"
+
 #include <cmath>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
-
-#include "cli/eval.h"
 
 namespace wingman::cli {
 
