@@ -138,13 +138,15 @@ TEST(TeamEnv, RolesAreFixedOrReallocatedAsEvaluationDoes) {
       const team::Assignment table_i = team::Allocate(e, sim::Team::kRed);
       for (int id : e.TeamIds(sim::Team::kRed)) {
         if (!e.uav(id).alive) continue;
-        if (reallocate) EXPECT_EQ(env.assignment().role[id], table_i.role[id]);
-        else EXPECT_EQ(env.assignment().role[id], start[id]);
+        const sim::Role expected = reallocate ? table_i.role[id] : start[id];
+        EXPECT_EQ(env.assignment().role[id], expected);
         switched += env.assignment().role[id] != start[id] ? 1 : 0;
       }
     }
     EXPECT_EQ(checked, 10);
-    if (!reallocate) EXPECT_EQ(switched, 0);
+    if (!reallocate) {
+      EXPECT_EQ(switched, 0);
+    }
   }
 }
 

@@ -127,8 +127,11 @@ TEST_P(MatrixGameVariants, PayoffsMatchTheBruteForceReferenceOnRandomStates) {
     }
   }
   EXPECT_GT(terminal_entries, 100);  // the interception branches were exercised
-  if (model.matrix_game.plain) EXPECT_EQ(collisions, 0);  // the plain game predicts none
-  else EXPECT_GT(collisions, 20);                          // and the collision ones
+  if (model.matrix_game.plain) {
+    EXPECT_EQ(collisions, 0);  // the plain game predicts none
+  } else {
+    EXPECT_GT(collisions, 20);  // and the collision ones
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Switches, MatrixGameVariants, ::testing::Values(0, 1, 2));
