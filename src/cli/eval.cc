@@ -24,7 +24,6 @@ namespace {
 
 struct EpisodeResult {
   EpisodeRecord record;
-  bool reds_all_alive = false;
   double distance_sum_m = 0.0;  // over decisions and live reds
   std::int64_t distance_samples = 0;
 };
@@ -135,7 +134,6 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
         r.record.outcome = e.outcome();
         r.record.duration_s = e.time_s();
         for (int id = 0; id < e.uav_count(); ++id) r.record.uav_names.push_back(e.UavName(id));
-        r.reds_all_alive = e.AliveCount(sim::Team::kRed) == cell.scenario.red_count;
         results[job] = r;
       } catch (const std::exception& ex) {
         const std::lock_guard lock(error_mutex);
@@ -168,12 +166,14 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
       duration += rec.duration_s;
       distance += r.distance_sum_m;
       samples += r.distance_samples;
-      survived += r.reds_all_alive ? 1 : 0;
+      bool reds_all_alive = true;
       for (const Removal& removal : rec.removals) {
         if (removal.team != sim::Team::kRed) continue;
+        reds_all_alive = false;
         ++row.red_removals[static_cast<int>(removal.cause)];
         if (rec.outcome == sim::Outcome::kLose) ++row.red_removals_in_losses[static_cast<int>(removal.cause)];
       }
+      survived += reds_all_alive ? 1 : 0;
       if (rec.outcome == sim::Outcome::kWin) {
         ++row.win;
         win_time += rec.duration_s;
