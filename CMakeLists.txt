@@ -52,16 +52,19 @@ target_link_libraries(wingman_sim PRIVATE fmt::fmt)
 add_library(wingman_rl_core
   src/rl/duel_env.cc
   src/rl/learner_config.cc
+  src/rl/model_file.cc
   src/rl/replay.cc
+  src/rl/stage_files.cc
   src/rl/sum_tree.cc
   src/rl/team_env.cc
 )
 add_library(wingman::rl_core ALIAS wingman_rl_core)
-target_link_libraries(wingman_rl_core PUBLIC wingman::sim wingman::team)
+target_link_libraries(wingman_rl_core PUBLIC wingman::sim wingman::team PRIVATE fmt::fmt)
 
 # --- wingman::team: role and target allocation (paper Table I). No LibTorch.
 add_library(wingman_team
   src/team/allocation.cc
+  src/team/assignment_solver.cc
 )
 add_library(wingman::team ALIAS wingman_team)
 target_link_libraries(wingman_team PUBLIC wingman::sim)
@@ -69,6 +72,7 @@ target_link_libraries(wingman_team PUBLIC wingman::sim)
 # --- wingman::config: TOML presets, validation, --set overrides. ---------------
 add_library(wingman_config
   src/config/config.cc
+  src/config/strict_number.cc
 )
 add_library(wingman::config ALIAS wingman_config)
 target_link_libraries(wingman_config PUBLIC wingman::sim wingman::rl_core PRIVATE tomlplusplus::tomlplusplus fmt::fmt)

@@ -20,7 +20,7 @@ target_link_libraries(wingman_sim_tests PRIVATE wingman::sim GTest::gtest_main)
 target_include_directories(wingman_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(wingman_sim_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(wingman_config_tests config/config_test.cc)
+add_executable(wingman_config_tests config/config_test.cc config/strict_number_test.cc)
 target_link_libraries(wingman_config_tests PRIVATE wingman::config GTest::gtest_main)
 target_compile_definitions(wingman_config_tests PRIVATE WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(wingman_config_tests DISCOVERY_TIMEOUT 60)
@@ -35,15 +35,17 @@ add_executable(wingman_io_tests
 target_link_libraries(wingman_io_tests PRIVATE wingman::io nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(wingman_io_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(wingman_cli_tests cli/eval_test.cc cli/policy_spec_test.cc cli/simulate_test.cc)
+add_executable(wingman_cli_tests cli/eval_test.cc cli/hostile_input_test.cc cli/policy_spec_test.cc cli/simulate_test.cc)
 target_link_libraries(wingman_cli_tests PRIVATE wingman_cli nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(wingman_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wingman_cli_tests PRIVATE
   WINGMAN_BINARY="$<TARGET_FILE:wingman>" WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(wingman_cli_tests wingman)
 gtest_discover_tests(wingman_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The replay and environment tests need no LibTorch: they also run under ThreadSanitizer.
-add_executable(wingman_rl_core_tests rl/duel_env_test.cc rl/replay_test.cc rl/sum_tree_test.cc rl/team_env_test.cc)
+add_executable(wingman_rl_core_tests rl/duel_env_test.cc rl/model_file_test.cc rl/replay_test.cc rl/stage_files_test.cc
+  rl/sum_tree_test.cc rl/team_env_test.cc)
 target_link_libraries(wingman_rl_core_tests PRIVATE wingman::rl_core GTest::gtest_main Threads::Threads)
 gtest_discover_tests(wingman_rl_core_tests DISCOVERY_TIMEOUT 60)
 
@@ -55,7 +57,7 @@ if(WINGMAN_WITH_TORCH)
   gtest_discover_tests(wingman_rl_tests DISCOVERY_TIMEOUT 120)
 endif()
 
-add_executable(wingman_team_tests team/allocation_test.cc)
+add_executable(wingman_team_tests team/allocation_test.cc team/assignment_solver_test.cc)
 target_link_libraries(wingman_team_tests PRIVATE wingman::team GTest::gtest_main)
 target_include_directories(wingman_team_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(wingman_team_tests DISCOVERY_TIMEOUT 60)

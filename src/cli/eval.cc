@@ -4,7 +4,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <limits>
 #include <mutex>
+#include <system_error>
 #include <thread>
 
 #include <fmt/format.h>
@@ -74,6 +77,26 @@ void SampleDistances(const sim::Engagement& e, EpisodeResult& r) {
   }
 }
 
+EpisodeResult PlayEpisode(const config::Settings& settings, const sim::Scenario& scenario, double time_limit_s,
+                          std::uint64_t seed, sim::Policy& red, sim::Policy& blue) {
+  sim::Engagement e(settings.model, scenario, time_limit_s, seed);
+  EpisodeResult r;
+  SampleDistances(e, r);
+  RemovalLog removals(e, red, blue);
+  sim::RunEngagement(e, red, blue, seed, [&](const sim::Engagement& now) {
+    SampleDistances(now, r);
+    removals.AfterStep(now, r.record.removals);
+  });
+  if (e.numerical_fault()) throw std::runtime_error(e.fault_message());
+  r.record.scenario = scenario.Name();
+  r.record.time_limit_s = time_limit_s;
+  r.record.seed = seed;
+  r.record.outcome = e.outcome();
+  r.record.duration_s = e.time_s();
+  for (int id = 0; id < e.uav_count(); ++id) r.record.uav_names.push_back(e.UavName(id));
+  return r;
+}
+
 void CheckOptions(const EvalOptions& o) {
   if (o.scenarios.empty()) throw UsageError("--scenarios: expected at least one NvM scenario");
   for (const std::string& s : o.scenarios) {
@@ -85,10 +108,14 @@ void CheckOptions(const EvalOptions& o) {
   }
   if (o.time_limits_s.empty()) throw UsageError("--time-limits: expected at least one time limit in seconds");
   for (double t : o.time_limits_s)
-    if (!(t > 0.0) || !std::isfinite(t))
-      throw UsageError(fmt::format("--time-limits: {} is not a positive number of seconds", t));
-  if (o.episodes < 1) throw UsageError(fmt::format("--episodes {}: expected at least 1", o.episodes));
-  if (o.jobs < 0) throw UsageError(fmt::format("--jobs {}: expected 0 (one per core) or more", o.jobs));
+    if (!(t > 0.0) || !(t <= sim::kMaxTimeLimitS))
+      throw UsageError(fmt::format("--time-limits: {} is not a positive number of seconds up to {:g}", t, sim::kMaxTimeLimitS));
+  if (o.episodes < 1 || o.episodes > kMaxEpisodes)
+    throw UsageError(fmt::format("--episodes {}: expected 1 to {}", o.episodes, kMaxEpisodes));
+  if (o.seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.episodes))
+    throw UsageError(fmt::format("--seed {}: seed + episodes must stay below 2^64", o.seed));
+  if (o.jobs < 0 || o.jobs > kMaxJobs)
+    throw UsageError(fmt::format("--jobs {}: expected 0 (one per core) to {}", o.jobs, kMaxJobs));
   MakePolicy(o.red, "--red");  // fail early on a bad spec
   MakePolicy(o.blue, "--blue");
 }
@@ -112,42 +139,44 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
   std::mutex error_mutex;
   std::string error;
 
+  // Any exception in a worker (a bad model, bad_alloc, a numerical fault) stops
+  // the others at their next episode and is rethrown here, on the calling thread.
+  auto fail = [&](const std::string& what) {
+    const std::lock_guard lock(error_mutex);
+    if (error.empty()) error = what;
+    next = total;
+  };
   auto worker = [&] {
-    auto red = MakePolicy(o.red, "--red");
-    auto blue = MakePolicy(o.blue, "--blue");
-    for (std::size_t job = next++; job < total; job = next++) {
-      const Cell& cell = cells[job / o.episodes];
-      const std::uint64_t seed = o.seed + job % o.episodes;
-      try {
-        sim::Engagement e(settings.model, cell.scenario, cell.time_limit_s, seed);
-        EpisodeResult r;
-        SampleDistances(e, r);
-        RemovalLog removals(e, *red, *blue);
-        sim::RunEngagement(e, *red, *blue, seed, [&](const sim::Engagement& now) {
-          SampleDistances(now, r);
-          removals.AfterStep(now, r.record.removals);
-        });
-        if (e.numerical_fault()) throw std::runtime_error(e.fault_message());
-        r.record.scenario = cell.scenario.Name();
-        r.record.time_limit_s = cell.time_limit_s;
-        r.record.seed = seed;
-        r.record.outcome = e.outcome();
-        r.record.duration_s = e.time_s();
-        for (int id = 0; id < e.uav_count(); ++id) r.record.uav_names.push_back(e.UavName(id));
-        results[job] = r;
-      } catch (const std::exception& ex) {
-        const std::lock_guard lock(error_mutex);
-        if (error.empty()) error = fmt::format("{} seed {}: {}", cell.scenario.Name(), seed, ex.what());
-        next = total;
+    try {
+      auto red = MakePolicy(o.red, "--red");
+      auto blue = MakePolicy(o.blue, "--blue");
+      for (std::size_t job = next++; job < total; job = next++) {
+        const Cell& cell = cells[job / o.episodes];
+        const std::uint64_t seed = o.seed + job % o.episodes;
+        try {
+          results[job] = PlayEpisode(settings, cell.scenario, cell.time_limit_s, seed, *red, *blue);
+        } catch (const std::exception& ex) {
+          fail(fmt::format("{} seed {}: {}", cell.scenario.Name(), seed, ex.what()));
+          break;
+        }
+        const std::size_t done = ++finished;
+        if (done % std::max<std::size_t>(1, total / 10) == 0) spdlog::info("eval: {}/{} episodes", done, total);
       }
-      const std::size_t done = ++finished;
-      if (done % std::max<std::size_t>(1, total / 10) == 0)
-        spdlog::info("eval: {}/{} episodes", done, total);
+    } catch (const std::exception& ex) {
+      fail(ex.what());
+    } catch (...) {
+      fail("an unknown exception in an eval worker");
     }
   };
-  const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t jobs = std::min<std::size_t>(o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores, total);
   std::vector<std::thread> threads;
-  for (int t = 0; t < jobs; ++t) threads.emplace_back(worker);
+  try {
+    for (std::size_t t = 0; t < jobs; ++t) threads.emplace_back(worker);
+  } catch (const std::system_error& ex) {  // the system refused another thread: run with those started
+    if (threads.empty()) throw std::runtime_error(std::string("cannot start an eval worker thread: ") + ex.what());
+    spdlog::warn("eval: {} of {} worker threads started ({})", threads.size(), jobs, ex.what());
+  }
   for (std::thread& t : threads) t.join();
   if (!error.empty()) throw std::runtime_error("episode failed: " + error);
 

@@ -14,6 +14,10 @@
 
 namespace wingman::cli {
 
+/// Bounds of --episodes and --jobs.
+inline constexpr int kMaxEpisodes = 1000000;
+inline constexpr int kMaxJobs = 256;
+
 struct EvalOptions {
   std::vector<std::string> scenarios = {"1v1"};
   std::string red = "matrix";

@@ -12,6 +12,7 @@
 
 #include "cli/errors.h"
 #include "cli/eval.h"
+#include "cli/number_options.h"
 #include "cli/policy_spec.h"
 #include "cli/simulate.h"
 #ifdef WINGMAN_WITH_TORCH
@@ -20,6 +21,9 @@
 #endif
 
 int main(int argc, char** argv) {
+  using wingman::cli::DecimalInteger;
+  using wingman::cli::DecimalNumber;
+  using wingman::cli::DecimalUnsigned;
   // Two spinning OpenMP pools (the learner's and the actors') fight on a small
   // machine; a passive wait policy must be in the environment before libgomp
   // starts, so training re-executes itself once with it set.
@@ -28,7 +32,7 @@ int main(int argc, char** argv) {
     setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
     execv("/proc/self/exe", argv);  // returns only on failure: then run as we are
   }
-  spdlog::set_default_logger(spdlog::stderr_color_st("wingman"));
+  spdlog::set_default_logger(spdlog::stderr_color_mt("wingman"));
   spdlog::set_pattern("[%H:%M:%S] %v");
 
   CLI::App app{"Wingman: multi-UAV pursuit-evasion games with deep reinforcement learning"};
@@ -40,8 +44,8 @@ int main(int argc, char** argv) {
   simulate->add_option("--scenario", sim_options.scenario, "Team sizes NvM (red v blue), e.g. 1v1, 2v1, 2v2, 3v2")->capture_default_str();
   simulate->add_option("--red", sim_options.red, std::string("Red policy: ") + wingman::cli::PolicySpecHelp())->capture_default_str();
   simulate->add_option("--blue", sim_options.blue, std::string("Blue policy: ") + wingman::cli::PolicySpecHelp())->capture_default_str();
-  simulate->add_option("--seed", sim_options.seed, "Seed of the initialisation and of every random stream")->capture_default_str();
-  simulate->add_option("--time-limit", sim_options.time_limit_s, "Time limit, s")->capture_default_str();
+  simulate->add_option("--seed", sim_options.seed, "Seed of the initialisation and of every random stream")->transform(DecimalUnsigned())->capture_default_str();
+  simulate->add_option("--time-limit", sim_options.time_limit_s, "Time limit, s (at most 3600)")->transform(DecimalNumber())->capture_default_str();
   simulate->add_option("--out", sim_options.out, "Output directory")->capture_default_str();
   simulate->add_option("--config", sim_options.config, "TOML settings file (default: built-in defaults, as configs/default.toml)");
   simulate->add_option("--set", sim_options.overrides, "Override one setting: section.key=value (repeatable)");
@@ -51,10 +55,10 @@ int main(int argc, char** argv) {
   eval->add_option("--scenarios", eval_options.scenarios, "Comma-separated NvM scenarios")->delimiter(',')->capture_default_str();
   eval->add_option("--red", eval_options.red, std::string("Red policy: ") + wingman::cli::PolicySpecHelp())->capture_default_str();
   eval->add_option("--blue", eval_options.blue, std::string("Blue policy: ") + wingman::cli::PolicySpecHelp())->capture_default_str();
-  eval->add_option("--time-limits", eval_options.time_limits_s, "Comma-separated time limits, s")->delimiter(',')->capture_default_str();
-  eval->add_option("--episodes", eval_options.episodes, "Episodes per (scenario, time limit) cell")->capture_default_str();
-  eval->add_option("--seed", eval_options.seed, "Episode k flies seed + k")->capture_default_str();
-  eval->add_option("--jobs", eval_options.jobs, "Worker threads (0: one per core)")->capture_default_str();
+  eval->add_option("--time-limits", eval_options.time_limits_s, "Comma-separated time limits, s (each at most 3600)")->delimiter(',')->transform(DecimalNumber())->capture_default_str();
+  eval->add_option("--episodes", eval_options.episodes, "Episodes per (scenario, time limit) cell")->transform(DecimalInteger())->capture_default_str();
+  eval->add_option("--seed", eval_options.seed, "Episode k flies seed + k")->transform(DecimalUnsigned())->capture_default_str();
+  eval->add_option("--jobs", eval_options.jobs, "Worker threads (0: one per core; at most 256)")->transform(DecimalInteger())->capture_default_str();
   eval->add_option("--out", eval_options.out, "Output directory")->capture_default_str();
   eval->add_option("--config", eval_options.config, "TOML settings file");
   eval->add_option("--set", eval_options.overrides, "Override one setting: section.key=value (repeatable)");
@@ -82,7 +86,7 @@ int main(int argc, char** argv) {
   compare->add_option("--config", compare_options.config, "TOML settings file");
   compare->add_option("--set", compare_options.overrides, "Override one setting: section.key=value (repeatable)");
   compare->add_option("--stage", compare_options.stage, "The task, a stage name")->capture_default_str();
-  compare->add_option("--steps", compare_options.steps, "Env steps per algorithm (default: the stage's budget)");
+  compare->add_option("--steps", compare_options.steps, "Env steps per algorithm (default: the stage's budget)")->transform(DecimalInteger());
   compare->add_option("--algorithms", compare_options.algorithms, "Comma-separated algorithms")->delimiter(',')->capture_default_str();
   compare->add_option("--init", compare_options.init, "Start every algorithm from this model file");
   compare->add_option("--out", compare_options.out, "Output directory")->capture_default_str();

@@ -92,8 +92,9 @@ int Simulate(const SimulateOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--scenario: ") + e.what());
   }
-  if (!(o.time_limit_s > 0.0) || !std::isfinite(o.time_limit_s))
-    throw UsageError(fmt::format("--time-limit {}: expected a positive number of seconds", o.time_limit_s));
+  if (!(o.time_limit_s > 0.0) || !(o.time_limit_s <= sim::kMaxTimeLimitS))
+    throw UsageError(fmt::format("--time-limit {}: expected a positive number of seconds, at most {:g}", o.time_limit_s,
+                                 sim::kMaxTimeLimitS));
   const config::Settings settings = ResolveSettings(o.config, o.overrides);
   auto red = MakePolicy(o.red, "--red");
   auto blue = MakePolicy(o.blue, "--blue");

@@ -73,7 +73,7 @@ int Train(const TrainOptions& o) {
   for (const rl::StageSpec& stage : stages) {
     const fs::path dir = stages.size() == 1 ? o.out : o.out / stage.name;
     const int role = static_cast<int>(stage.role);
-    if (stages.size() > 1 && o.resume && Completed(dir)) {
+    if (o.resume && Completed(dir)) {
       spdlog::info("{}: already complete in {}, skipped", stage.name, dir.string());
       previous[role] = dir / "model.pt";
       continue;

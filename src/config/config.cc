@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "config/strict_number.h"
+#include "sim/engagement.h"
 #include "sim/scenario.h"
 
 namespace wingman::config {
@@ -161,7 +163,7 @@ std::vector<Field> BuildFields() {
   f.push_back(Integer("schedule.multi_rounds", "multi-UAV training: rounds of a pursuit turn then a bait turn", WINGMAN_INT(schedule.multi_rounds), 1, 1000));
   f.push_back(String("schedule.multi_scenarios", "multi-UAV training: comma-separated NvM scenarios drawn per episode", WINGMAN_STR(schedule.multi_scenarios)));
   f.push_back(Boolean("schedule.multi_reallocate_roles", "multi-UAV training: true re-allocates roles by Table I as evaluation does; false fixes them at the start (the paper)", WINGMAN_BOOL(schedule.multi_reallocate_roles)));
-  f.push_back(Number("schedule.episode_time_limit_s", "training episodes end in a standoff after this, s", WINGMAN_REF(schedule.episode_time_limit_s), 1.0, 1e6));
+  f.push_back(Number("schedule.episode_time_limit_s", "training episodes end in a standoff after this, s", WINGMAN_REF(schedule.episode_time_limit_s), 1.0, sim::kMaxTimeLimitS));
   f.push_back(Integer("schedule.checkpoint_every_updates", "a checkpoint every this many updates", WINGMAN_INT(schedule.checkpoint_every_updates), 1, 1e9));
   f.push_back(Integer("schedule.log_every_steps", "a progress line every this many env steps", WINGMAN_INT(schedule.log_every_steps), 1, 1e10));
   return f;
@@ -286,12 +288,25 @@ void ApplyToml(Settings& settings, std::string_view toml_text, std::string_view 
 }
 
 Settings LoadSettings(const std::filesystem::path& path) {
-  std::ifstream in(path);
+  // a FIFO or /dev/zero would block or fill memory: only regular files, and small ones
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw ConfigError(path.string() + ": no such config file (expected a TOML file, e.g. configs/default.toml)");
+  if (!std::filesystem::is_regular_file(status))
+    throw ConfigError(path.string() + ": not a regular file (expected a TOML file, e.g. configs/default.toml)");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size > kMaxConfigBytes) {
+    throw ConfigError(path.string() + ": " + std::to_string(size) + " bytes is too large for a config file (expected at most " +
+                      std::to_string(kMaxConfigBytes) + ")");
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path.string() + ": cannot open the config file (expected a TOML file, e.g. configs/default.toml)");
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  text.resize(static_cast<std::size_t>(in.gcount()));
   Settings settings;
-  ApplyToml(settings, text.str(), path.string());
+  ApplyToml(settings, text, path.string());
   Validate(settings, path.string());
   return settings;
 }
@@ -306,15 +321,18 @@ void ApplyOverride(Settings& settings, std::string_view assignment) {
   const Field* f = FindField(key);
   if (f == nullptr) Fail(origin, key, "is unknown: " + KnownKeysNear(key));
   if (IsNumberField(*f)) {
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
+    const bool integer = std::holds_alternative<std::function<std::int64_t&(Settings&)>>(f->ref);
+    std::optional<double> v;
+    if (integer) {
+      if (const auto i = ParseDecimalInteger(value)) v = static_cast<double>(*i);
+    } else {
+      v = ParseDecimalNumber(value);
     }
-    if (used == 0 || used != value.size()) Fail(origin, key, std::string("= '") + value + "': expected " + ExpectedType(*f));
-    SetNumber(settings, *f, v, origin);
+    if (!v) {
+      Fail(origin, key, std::string("= '") + value + "': expected " + ExpectedType(*f) +
+                            (integer ? " in base 10" : " in decimal notation (e.g. 0.05 or 5e-2)"));
+    }
+    SetNumber(settings, *f, *v, origin);
   } else if (std::holds_alternative<std::function<bool&(Settings&)>>(f->ref)) {
     if (value != "true" && value != "false") Fail(origin, key, "= '" + value + "': expected true or false");
     std::get<std::function<bool&(Settings&)>>(f->ref)(settings) = value == "true";

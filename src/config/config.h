@@ -48,7 +48,11 @@ struct Field {
 /// The schema: every key, in documentation order.
 const std::vector<Field>& Fields();
 
-/// Defaults overlaid with the TOML file at `path`.
+/// The largest config file LoadSettings reads, bytes.
+inline constexpr std::uintmax_t kMaxConfigBytes = 1 << 20;
+
+/// Defaults overlaid with the TOML file at `path` (a regular file of at most
+/// kMaxConfigBytes).
 Settings LoadSettings(const std::filesystem::path& path);
 /// Overlays a TOML document (for tests and embedded presets); `origin` names it in errors.
 void ApplyToml(Settings& settings, std::string_view toml_text, std::string_view origin);

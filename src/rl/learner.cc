@@ -64,15 +64,25 @@ UpdateResult Learner::Update(const Batch& batch, std::vector<float>& td_errors) 
   const torch::Tensor per_sample =
       F::huber_loss(q, y, F::HuberLossFuncOptions().reduction(torch::kNone).delta(config_.huber_delta));
   const torch::Tensor loss = (weights * per_sample).mean();
+  // a non-finite number stops training before it reaches the weights or the
+  // replay priorities (a NaN priority would collapse sampling onto one slot)
+  const double loss_value = loss.item<double>();
+  const torch::Tensor td = (y - q.detach()).contiguous();
+  if (!std::isfinite(loss_value) || !torch::isfinite(td).all().item<bool>()) {
+    throw NumericalError(fmt::format("update {}: the loss is {} and {} of {} TD errors are not finite (the weights are "
+                                     "left as they were)", updates_ + 1, loss_value,
+                                     (~torch::isfinite(td)).sum().item<std::int64_t>(), n));
+  }
   optimizer_->zero_grad();
   loss.backward();
-  torch::nn::utils::clip_grad_norm_(online_->parameters(), config_.grad_clip_norm);
+  const double grad_norm = torch::nn::utils::clip_grad_norm_(online_->parameters(), config_.grad_clip_norm);
+  if (!std::isfinite(grad_norm))
+    throw NumericalError(fmt::format("update {}: the gradient norm is {} (the weights are left as they were)", updates_ + 1, grad_norm));
   optimizer_->step();
   ++updates_;
 
-  const torch::Tensor td = (y - q.detach()).contiguous();
   td_errors.assign(td.data_ptr<float>(), td.data_ptr<float>() + n);
-  return {loss.item<double>(), q.detach().mean().item<double>()};
+  return {loss_value, q.detach().mean().item<double>()};
 }
 
 namespace {
@@ -106,8 +116,39 @@ void Learner::SaveCheckpoint(const fs::path& dir) const {
 
 namespace {
 
+// After InputArchive has replaced each parameter (it swaps in the file's tensors
+// without comparing shapes): every layer as declared, every weight finite.
+void CheckWeights(const QNetwork& net, const fs::path& origin) {
+  std::int64_t width = net->inputs();
+  std::size_t layer = 0;
+  for (const auto& item : net->named_parameters()) {
+    const std::string& name = item.key();
+    const torch::Tensor& t = item.value();
+    const std::size_t i = layer / 2;
+    const std::int64_t out = i < net->hidden().size() ? net->hidden()[i] : net->actions();
+    const bool weight = layer % 2 == 0;
+    const std::vector<std::int64_t> expected = weight ? std::vector<std::int64_t>{out, width} : std::vector<std::int64_t>{out};
+    if (t.sizes().vec() != expected) {
+      throw ModelError(fmt::format("{}: tensor {} has shape [{}] but the network the file declares needs [{}]",
+                                   origin.string(), name, fmt::join(t.sizes().vec(), ","), fmt::join(expected, ",")));
+    }
+    if (t.scalar_type() != torch::kFloat32)
+      throw ModelError(fmt::format("{}: tensor {} is not float32", origin.string(), name));
+    if (!torch::isfinite(t).all().item<bool>())
+      throw ModelError(fmt::format("{}: tensor {} holds non-finite weights (NaN or infinity)", origin.string(), name));
+    if (!weight) width = out;
+    ++layer;
+  }
+  if (layer != 2 * (net->hidden().size() + 1))
+    throw ModelError(fmt::format("{}: {} tensors where the network needs {}", origin.string(), layer, 2 * (net->hidden().size() + 1)));
+}
+
+}  // namespace
+
+namespace {
+
 void LoadInto(torch::nn::Module& module, const fs::path& file) {
-  if (!fs::exists(file)) throw ModelError(file.string() + ": missing (expected a checkpoint written by wingman train)");
+  CheckModelFile(file, "checkpoint file");
   try {
     torch::serialize::InputArchive a;
     a.load_from(file.string());
@@ -122,9 +163,11 @@ void LoadInto(torch::nn::Module& module, const fs::path& file) {
 
 void Learner::LoadCheckpoint(const fs::path& dir) {
   LoadInto(*online_, dir / "online.pt");
+  CheckWeights(online_, dir / "online.pt");
   LoadInto(*target_, dir / "target.pt");
+  CheckWeights(target_, dir / "target.pt");
   const fs::path opt = dir / "optimizer.pt";
-  if (!fs::exists(opt)) throw ModelError(opt.string() + ": missing (expected a checkpoint written by wingman train)");
+  CheckModelFile(opt, "checkpoint file");
   try {
     torch::serialize::InputArchive a;
     a.load_from(opt.string());
@@ -155,34 +198,35 @@ void SaveModel(const QNetwork& network, const std::string& role, const fs::path&
 }
 
 QNetwork LoadModel(const fs::path& file, ModelInfo* info_out) {
-  if (!fs::exists(file)) throw ModelError(file.string() + ": model file not found (expected a .pt file written by wingman train)");
+  CheckModelFile(file);
   torch::serialize::InputArchive a;
   ModelInfo info;
   try {
     a.load_from(file.string());
     c10::IValue role;
     a.read("wingman_role", role);
-    info.role = role.toStringRef();
+    info.role = role.isString() ? role.toStringRef() : std::string("?");
     torch::Tensor hidden, inputs, actions;
     a.read("wingman_hidden", hidden);
     a.read("wingman_inputs", inputs);
     a.read("wingman_actions", actions);
+    if (hidden.dim() != 1 || hidden.scalar_type() != torch::kInt64 || inputs.numel() != 1 || actions.numel() != 1 ||
+        hidden.numel() > static_cast<std::int64_t>(kMaxHiddenLayers))
+      throw ModelError(file.string() + ": the model's description is malformed (expected wingman_hidden, _inputs, _actions as int64)");
     for (std::int64_t i = 0; i < hidden.numel(); ++i) info.hidden.push_back(hidden[i].item<std::int64_t>());
     info.inputs = inputs.item<std::int64_t>();
     info.actions = actions.item<std::int64_t>();
   } catch (const c10::Error&) {
     throw ModelError(file.string() + ": not a Wingman model file (expected a .pt file written by wingman train)");
   }
-  if (info.inputs != sim::kObservationSize || info.actions != sim::kActionCount) {
-    throw ModelError(fmt::format("{}: the model maps {} observations to {} actions; expected {} to {}", file.string(),
-                                 info.inputs, info.actions, sim::kObservationSize, sim::kActionCount));
-  }
+  CheckModelInfo(info, sim::kObservationSize, sim::kActionCount, file);
   QNetwork net(info.inputs, info.hidden, info.actions);
   try {
     net->load(a);
   } catch (const c10::Error&) {
     throw ModelError(file.string() + ": the weights do not match the network the file describes");
   }
+  CheckWeights(net, file);
   net->eval();
   if (info_out != nullptr) *info_out = info;
   return net;

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,12 @@
 #include "rl/replay.h"
 
 namespace wingman::rl {
+
+/// A non-finite loss, TD error or gradient: training stops, the last checkpoint stays.
+class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct UpdateResult {
   double loss = 0.0;

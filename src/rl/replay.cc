@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace wingman::rl {
 
@@ -69,6 +71,7 @@ void ReplayBuffer::UpdatePriorities(const Batch& batch, std::span<const float> t
     const std::size_t i = batch.indices[b];
     if (generation_[i] != batch.generations[b]) continue;  // overwritten meanwhile
     const double p = std::pow(std::abs(static_cast<double>(td_errors[b])) + config_.epsilon, config_.alpha);
+    if (!std::isfinite(p)) throw std::invalid_argument("replay: a non-finite priority from TD error " + std::to_string(td_errors[b]));
     tree_.Set(i, p);
     max_priority_ = std::max(max_priority_, p);
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <fstream>
 #include <mutex>
 #include <stdexcept>
@@ -21,6 +22,7 @@
 #include "io/plot.h"
 #include "rl/learner.h"
 #include "rl/replay.h"
+#include "rl/stage_files.h"
 #include "rl/team_env.h"
 #include "sim/actions.h"
 #include "team/allocation.h"
@@ -101,6 +103,7 @@ struct Shared {
   std::int64_t updates = 0;
   bool actor_done = false;
   bool stop = false;
+  std::exception_ptr actor_error;  // what ended the actor early, for the learner's thread to rethrow
   std::deque<EpisodeRecord> episodes;  // finished, not yet written
   std::mutex weights_mutex;
   std::int64_t weights_version = 0;
@@ -126,6 +129,73 @@ void WriteCheckpoint(const fs::path& out, const Learner& learner, const config::
   if (fs::exists(dir)) fs::rename(dir, old);
   fs::rename(tmp, dir);
   fs::remove_all(old);
+}
+
+/// Where a stage continues from: nothing (a fresh start) or its checkpoint.
+struct ResumePoint {
+  bool resumed = false;
+  std::int64_t env_steps = 0, episodes = 0;
+  double wall_s = 0.0;
+};
+
+/// What a checkpoint must have been written under to be resumed: every setting,
+/// the stage, and the frozen partner of a multi-UAV turn.
+std::string SettingsDigest(const config::Settings& settings, const StageSpec& stage, const StageOptions& options) {
+  return Digest(config::ToToml(settings) + "\nstage = " + stage.name + "\npartner = " + options.partner_model.string() + "\n");
+}
+
+/// Loads the learner from out/checkpoint when it is of this stage and these
+/// settings, and cuts metrics.csv back to it; a stage never started starts.
+ResumePoint Resume(const fs::path& out, const StageSpec& stage, const std::string& digest,
+                   const std::string& expected_hidden, Learner& learner) {
+  const fs::path checkpoint = RecoverCheckpoint(out);
+  const fs::path state_file = checkpoint / "state.json", metrics = out / "metrics.csv";
+  if (!fs::exists(state_file)) {
+    if (fs::exists(metrics)) {
+      throw ModelError(fmt::format("{}: the stage has metrics but no checkpoint to resume from (expected {}; "
+                                   "start over without --resume)", out.string(), state_file.string()));
+    }
+    spdlog::info("{}: nothing to resume in {}: starting the stage", stage.name, out.string());
+    return {};
+  }
+  ResumePoint p;
+  std::string stage_name, hidden, written_digest;
+  std::int64_t updates = 0;
+  try {
+    std::ifstream in(state_file);
+    const nlohmann::json state = nlohmann::json::parse(in);
+    stage_name = state.at("stage").get<std::string>();
+    hidden = state.at("hidden").get<std::string>();
+    written_digest = state.value("settings_digest", std::string());
+    updates = state.at("updates").get<std::int64_t>();
+    p.env_steps = state.at("env_steps").get<std::int64_t>();
+    p.episodes = state.at("episodes").get<std::int64_t>();
+    p.wall_s = state.at("wall_s").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw ModelError(fmt::format("{}: not a Wingman checkpoint state ({})", state_file.string(), e.what()));
+  }
+  if (stage_name != stage.name)
+    throw ModelError(fmt::format("{}: the checkpoint is of stage '{}', not '{}'", checkpoint.string(), stage_name, stage.name));
+  if (hidden != expected_hidden)
+    throw ModelError(fmt::format("{}: the checkpoint has hidden layers {} but the config expects {} (learner.hidden)",
+                                 checkpoint.string(), hidden, expected_hidden));
+  if (written_digest.empty()) {
+    spdlog::warn("{}: the checkpoint predates settings digests: its settings cannot be checked", checkpoint.string());
+  } else if (written_digest != digest) {
+    throw ModelError(fmt::format("{}: the checkpoint was written under other settings (digest {}, now {}): resume with "
+                                 "the same --config, --set, --pursuit and --bait, or start over without --resume",
+                                 checkpoint.string(), written_digest, digest));
+  }
+  if (p.env_steps < 0 || p.episodes < 0 || updates < 0 || !std::isfinite(p.wall_s) || p.env_steps > stage.env_steps)
+    throw ModelError(fmt::format("{}: the checkpoint's counters are out of range for stage {}", state_file.string(), stage.name));
+  learner.LoadCheckpoint(checkpoint);
+  learner.set_updates(updates);
+  if (fs::exists(metrics)) TruncateMetrics(metrics, p.episodes);
+  else if (p.episodes > 0)
+    throw ModelError(fmt::format("{}: missing, but the checkpoint counts {} episodes", metrics.string(), p.episodes));
+  p.resumed = true;
+  spdlog::info("{}: resuming at {} env steps, {} updates", stage.name, p.env_steps, updates);
+  return p;
 }
 
 }  // namespace
@@ -179,26 +249,12 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   torch::set_num_threads(static_cast<int>(lc.threads));
 
   Learner learner(lc);
-  nlohmann::json resumed;
-  std::int64_t start_steps = 0, start_episodes = 0;
-  double start_wall_s = 0.0;
+  const std::string digest = SettingsDigest(settings, stage, options);
+  const ResumePoint start = options.resume ? Resume(options.out, stage, digest, lc.hidden, learner) : ResumePoint{};
+  const std::int64_t start_steps = start.env_steps, start_episodes = start.episodes;
+  const double start_wall_s = start.wall_s;
   const fs::path checkpoint = options.out / "checkpoint";
-  if (options.resume && fs::exists(checkpoint / "state.json")) {
-    std::ifstream in(checkpoint / "state.json");
-    resumed = nlohmann::json::parse(in);
-    if (resumed.value("stage", "") != stage.name)
-      throw ModelError(fmt::format("{}: the checkpoint is of stage '{}', not '{}'", checkpoint.string(),
-                                   resumed.value("stage", ""), stage.name));
-    if (resumed.value("hidden", "") != lc.hidden)
-      throw ModelError(fmt::format("{}: the checkpoint has hidden layers {} but the config expects {} (learner.hidden)",
-                                   checkpoint.string(), resumed.value("hidden", ""), lc.hidden));
-    learner.LoadCheckpoint(checkpoint);
-    learner.set_updates(resumed["updates"].get<std::int64_t>());
-    start_steps = resumed["env_steps"].get<std::int64_t>();
-    start_episodes = resumed["episodes"].get<std::int64_t>();
-    start_wall_s = resumed["wall_s"].get<double>();
-    spdlog::info("{}: resuming at {} env steps, {} updates", stage.name, start_steps, learner.updates());
-  } else if (!options.init_model.empty()) {
+  if (!start.resumed && !options.init_model.empty()) {
     learner.InitFromModel(options.init_model);
     spdlog::info("{}: starting from {}", stage.name, options.init_model.string());
   }
@@ -238,6 +294,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
 
   // ---- the actor: every environment, one batched forward pass per network per step ----
   auto actor = [&] {
+   try {
     at::init_num_threads();
     torch::set_num_threads(1);
     torch::NoGradGuard no_grad;
@@ -326,6 +383,10 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
       }
       shared.changed.notify_all();
     }
+   } catch (...) {  // handed to the learner's thread, which stops and rethrows it
+    const std::lock_guard lock(shared.mutex);
+    shared.actor_error = std::current_exception();
+   }
     {
       const std::lock_guard lock(shared.mutex);
       shared.actor_done = true;
@@ -334,14 +395,35 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   };
 
   // ---- the learner, on this thread ----
-  const bool append = options.resume && !resumed.is_null() && fs::exists(options.out / "metrics.csv");
+  // a fresh stage's first checkpoint comes before its metrics, so that a started
+  // stage always has a checkpoint to resume from
+  auto state_json = [&](std::int64_t steps, std::int64_t episodes_done, double wall_s) {
+    return nlohmann::json{{"stage", stage.name}, {"algorithm", lc.algorithm}, {"hidden", lc.hidden},
+                          {"settings_digest", digest}, {"env_steps", steps}, {"updates", learner.updates()},
+                          {"episodes", episodes_done}, {"wall_s", wall_s}};
+  };
+  if (!start.resumed) WriteCheckpoint(options.out, learner, settings, state_json(0, 0, 0.0));
+  const bool append = start.resumed && fs::exists(options.out / "metrics.csv");
   std::ofstream metrics(options.out / "metrics.csv", append ? std::ios::app : std::ios::trunc);
   if (!metrics) throw std::runtime_error((options.out / "metrics.csv").string() + ": cannot write");
-  if (!append) metrics << "step,episode,env,episode_reward,outcome,epsilon,loss,wall_s\n";
+  if (!append) metrics << kMetricsHeader << "\n";
 
   const auto t0 = Clock::now();
   auto wall = [&] { return start_wall_s + std::chrono::duration<double>(Clock::now() - t0).count(); };
   std::thread actor_thread(actor);
+  // whatever ends this thread (an error included) stops the actor and joins it first
+  struct StopActor {
+    Shared& shared;
+    std::thread& thread;
+    ~StopActor() {
+      {
+        const std::lock_guard lock(shared.mutex);
+        shared.stop = true;
+      }
+      shared.changed.notify_all();
+      if (thread.joinable()) thread.join();
+    }
+  } stop_actor{shared, actor_thread};
   Batch batch;
   std::vector<float> td;
   sim::Rng sample_rng(sim::DeriveSeed(lc.seed + static_cast<std::uint64_t>(start_steps), 98));
@@ -363,10 +445,10 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
     }
     records.clear();
   };
-  auto state_json = [&](std::int64_t steps) {
-    return nlohmann::json{{"stage", stage.name}, {"algorithm", lc.algorithm}, {"hidden", lc.hidden},
-                          {"env_steps", steps}, {"updates", learner.updates()}, {"episodes", episodes},
-                          {"wall_s", wall()}};
+  auto checkpoint_now = [&](std::int64_t steps) {
+    metrics.flush();  // every episode the checkpoint counts is on disk before it
+    if (!metrics) throw std::runtime_error((options.out / "metrics.csv").string() + ": cannot write");
+    WriteCheckpoint(options.out, learner, settings, state_json(steps, episodes, wall()));
   };
 
   double waited_s = 0.0;  // the learner waiting for the actor, since the last progress line
@@ -380,6 +462,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
         return shared.actor_done || allowed_updates(shared.env_steps) > shared.updates ||
                !shared.episodes.empty() || (options.interrupt && options.interrupt->load());
       });
+      if (shared.actor_error) break;
       if (shared.env_steps >= warmup_base + lc.learning_starts)
         waited_s += std::chrono::duration<double>(Clock::now() - wait_start).count();
       steps = shared.env_steps;
@@ -404,7 +487,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
         CopyParameters(learner.online(), published);
         ++shared.weights_version;
       }
-      if (learner.updates() % sc.checkpoint_every_updates == 0) WriteCheckpoint(options.out, learner, settings, state_json(steps));
+      if (learner.updates() % sc.checkpoint_every_updates == 0) checkpoint_now(steps);
       {
         const std::lock_guard lock(shared.mutex);
         shared.updates = learner.updates();
@@ -442,7 +525,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   }
   shared.changed.notify_all();
   actor_thread.join();
-  metrics.flush();
+  if (shared.actor_error) std::rethrow_exception(shared.actor_error);  // the last checkpoint stays as it was
 
   StageResult result;
   result.env_steps = shared.env_steps;
@@ -457,7 +540,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   }
   result.mean_reward_last100 = recent.empty() ? 0.0 : mean / recent.size();
   result.win_rate_last100 = recent.empty() ? 0.0 : wins / recent.size();
-  WriteCheckpoint(options.out, learner, settings, state_json(result.env_steps));
+  checkpoint_now(result.env_steps);
   if (interrupted) {
     spdlog::info("{}: interrupted at {} env steps; checkpoint saved to {} (continue with --resume)", stage.name,
                  result.env_steps, checkpoint.string());

@@ -34,6 +34,10 @@ struct Uav {
   bool alive = true;
 };
 
+/// The longest engagement any command flies, s: bounds the recording (36 000
+/// decisions of up to 32 UAVs) and the time an episode can take.
+inline constexpr double kMaxTimeLimitS = 3600.0;
+
 class Engagement {
  public:
   /// A fresh engagement with the paper's initialisation drawn from `seed`.

@@ -4,6 +4,7 @@
 #include <limits>
 #include <numeric>
 
+#include "team/assignment_solver.h"
 
 namespace wingman::team {
 
@@ -32,34 +33,15 @@ Assignment Empty(const sim::Engagement& e) {
   return a;
 }
 
-// Each bait a distinct blue, maximising the summed bait score.
+// Each bait a distinct blue, maximising the summed bait score (exactly, by the
+// Hungarian method: 16 v 16 costs microseconds; bench BM_Allocate).
 void AssignBaits(const sim::Engagement& e, const std::vector<int>& baits, const std::vector<int>& blues, Assignment& a) {
   if (baits.empty()) return;
-  if (baits.size() <= 7) {
-    std::vector<int> order(blues.size());
-    std::iota(order.begin(), order.end(), 0);
-    double best = -std::numeric_limits<double>::infinity();
-    std::vector<int> best_order;
-    do {  // permutations of the blues; the first baits.size() entries are used
-      double s = 0.0;
-      for (std::size_t k = 0; k < baits.size(); ++k) s += BaitScore(e, baits[k], blues[order[k]]);
-      if (s > best + 1e-12) {
-        best = s;
-        best_order = order;
-      }
-      std::reverse(order.begin() + static_cast<std::ptrdiff_t>(baits.size()), order.end());
-    } while (std::next_permutation(order.begin(), order.end()));
-    for (std::size_t k = 0; k < baits.size(); ++k) a.target[baits[k]] = blues[best_order[k]];
-    return;
-  }
-  std::vector<bool> taken(blues.size(), false);
-  for (int bait : baits) {
-    int best = -1;
-    for (std::size_t j = 0; j < blues.size(); ++j)
-      if (!taken[j] && (best < 0 || BaitScore(e, bait, blues[j]) > BaitScore(e, bait, blues[best]))) best = static_cast<int>(j);
-    taken[best] = true;
-    a.target[bait] = blues[best];
-  }
+  std::vector<std::vector<double>> score(baits.size(), std::vector<double>(blues.size()));
+  for (std::size_t k = 0; k < baits.size(); ++k)
+    for (std::size_t j = 0; j < blues.size(); ++j) score[k][j] = BaitScore(e, baits[k], blues[j]);
+  const std::vector<int> column = MaxScoreAssignment(score);
+  for (std::size_t k = 0; k < baits.size(); ++k) a.target[baits[k]] = blues[column[k]];
 }
 
 struct Group {
@@ -73,16 +55,18 @@ Group BestGroup(const sim::Engagement& e, const std::vector<int>& reds, int purs
   Group best;
   if (pursuers <= 0) return best;
   double best_score = -std::numeric_limits<double>::infinity();
+  std::vector<double> scores(reds.size());
+  std::vector<std::size_t> order(reds.size());
   for (int blue : blues) {
-    std::vector<int> ranked = reds;
-    std::stable_sort(ranked.begin(), ranked.end(),
-                     [&](int x, int y) { return PursuitScore(e, x, blue) > PursuitScore(e, y, blue); });
-    ranked.resize(pursuers);
+    for (std::size_t k = 0; k < reds.size(); ++k) scores[k] = PursuitScore(e, reds[k], blue);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return scores[x] > scores[y]; });
     double score = 0.0;
-    for (int r : ranked) score += PursuitScore(e, r, blue);
+    for (int k = 0; k < pursuers; ++k) score += scores[order[k]];
     if (score > best_score + 1e-12) {
       best_score = score;
-      best.reds = ranked;
+      best.reds.clear();
+      for (int k = 0; k < pursuers; ++k) best.reds.push_back(reds[order[k]]);
       best.target = blue;
     }
   }

@@ -6,8 +6,8 @@
 // blue j, the p reds with the highest pursuit reward against j, taking the blue
 // whose group scores highest (the score is a sum over reds, so the best group
 // for a blue is simply its top p). Each bait gets a distinct remaining blue, the
-// assignment that maximises the summed bait reward (exhaustive up to 7 baits,
-// greedy beyond). So 2v1 and 3v1 are all-pursuit, 2v2 is one pursuer and one
+// assignment that maximises the summed bait reward (the Hungarian method,
+// team/assignment_solver.h). So 2v1 and 3v1 are all-pursuit, 2v2 is one pursuer and one
 // bait, 3v2 is a 2-on-1 pursuit group and one bait; when the group's target
 // falls, the next allocation sees one blue fewer and switches mode by itself.
 #pragma once

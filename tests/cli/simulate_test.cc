@@ -10,43 +10,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/cli_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr together
-};
-
-Result RunWingman(const std::string& args) {
-  const std::string cmd = std::string(WINGMAN_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("wingman_cli_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-int CountLines(const std::string& text) {
-  int n = 0;
-  for (char c : text) n += c == '\n' ? 1 : 0;
-  return n;
-}
+using wingman::testing::CountLines;
+using wingman::testing::Result;
+using wingman::testing::RunWingman;
+using wingman::testing::Slurp;
+using wingman::testing::TempDir;
 
 TEST(Simulate, WritesAllFourOutputs) {
   const fs::path out = TempDir("outputs");
@@ -109,7 +83,7 @@ TEST(Simulate, BadArgumentsGetOneLineAndANonZeroExit) {
       {"simulate --time-limit -5", "--time-limit"},
       {"simulate --set flight.nope=1", "key 'flight.nope' is unknown"},
       {"simulate --set flight.substep_s=-1", "out of range"},
-      {"simulate --config /nonexistent.toml", "/nonexistent.toml: cannot open"},
+      {"simulate --config /nonexistent.toml", "/nonexistent.toml: no such config file"},
       {"simulate --seed banana", "--seed"},
       {"simulate --bogus", "bogus"},
       {"fly", "fly"},

@@ -1,6 +1,7 @@
 #include "config/config.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -120,7 +121,33 @@ TEST(Config, MultiScenariosAreValidated) {
 
 TEST(Config, MissingFileIsClear) {
   const std::string e = ErrorOf([] { LoadSettings("/nonexistent/x.toml"); });
-  EXPECT_TRUE(Contains(e, "/nonexistent/x.toml: cannot open")) << e;
+  EXPECT_TRUE(Contains(e, "/nonexistent/x.toml: no such config file")) << e;
+}
+
+TEST(Config, OnlySmallRegularFilesAreRead) {
+  // /dev/zero would fill memory and a FIFO block: neither is opened
+  EXPECT_TRUE(Contains(ErrorOf([] { LoadSettings("/dev/zero"); }), "/dev/zero: not a regular file"));
+  EXPECT_TRUE(Contains(ErrorOf([] { LoadSettings("/tmp"); }), "/tmp: not a regular file"));
+  const std::filesystem::path big = std::filesystem::temp_directory_path() / ("wingman_big_" + std::to_string(::getpid()) + ".toml");
+  {
+    std::ofstream out(big);
+    out << std::string(kMaxConfigBytes + 1, '#');
+  }
+  EXPECT_TRUE(Contains(ErrorOf([&] { LoadSettings(big); }), "too large for a config file"));
+  std::filesystem::remove(big);
+}
+
+TEST(Config, OverridesTakeBaseTenIntegersAndDecimalNumbersOnly) {
+  Settings s;
+  ApplyOverride(s, "learner.batch_size=010");
+  EXPECT_EQ(s.learner.batch_size, 10);
+  EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "learner.batch_size=0x10"); }), "expected an integer in base 10"));
+  EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "learner.batch_size=1e3"); }), "expected an integer in base 10"));
+  EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "flight.substep_s=0x1p-3"); }), "expected a number"));
+  EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "flight.substep_s= 0.05"); }), "expected a number"));
+  EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "flight.substep_s=inf"); }), "expected a number"));
+  ApplyOverride(s, "flight.substep_s=5e-2");
+  EXPECT_DOUBLE_EQ(s.model.flight.substep_s, 0.05);
 }
 
 TEST(Config, SwitchesAreBooleans) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "sim/actions.h"
 #include "sim/observation.h"
@@ -149,6 +150,91 @@ TEST(Learner, ModelFileRoundTripAndItsErrors) {
   a.SaveCheckpoint(dir / "ckpt");
   EXPECT_THROW(b.LoadCheckpoint(dir / "ckpt"), ModelError);
   fs::remove_all(dir);
+}
+
+std::string ModelErrorOf(const fs::path& file) {
+  try {
+    LoadModel(file);
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A model file as SaveModel writes it, but with the description and weights given.
+void WriteModel(const fs::path& file, QNetwork net, const std::vector<std::int64_t>& declared_hidden,
+                std::int64_t declared_actions, const std::string& role = "pursuit") {
+  torch::serialize::OutputArchive a;
+  net->save(a);
+  a.write("wingman_role", c10::IValue(role));
+  a.write("wingman_hidden", torch::tensor(declared_hidden, torch::kInt64));
+  a.write("wingman_inputs", torch::tensor(net->inputs(), torch::kInt64));
+  a.write("wingman_actions", torch::tensor(declared_actions, torch::kInt64));
+  a.save_to(file.string());
+}
+
+TEST(Learner, HostileModelFilesAreRefusedWithTheReason) {
+  const fs::path dir = TempDir("hostile");
+  // a tiny file asking for a layer 10^9 wide: refused before anything is allocated
+  WriteModel(dir / "wide.pt", QNetwork(sim::kObservationSize, std::vector<std::int64_t>{8}, sim::kActionCount),
+             {1000000000}, sim::kActionCount);
+  EXPECT_NE(ModelErrorOf(dir / "wide.pt").find("widths from 1 to 4096"), std::string::npos) << ModelErrorOf(dir / "wide.pt");
+  // weights of another shape than the file declares (InputArchive alone would swap them in)
+  WriteModel(dir / "shape.pt", QNetwork(sim::kObservationSize, std::vector<std::int64_t>{64}, sim::kActionCount), {32},
+             sim::kActionCount);
+  EXPECT_NE(ModelErrorOf(dir / "shape.pt").find("tensor fc0.weight has shape [64,13] but the network the file declares needs [32,13]"),
+            std::string::npos) << ModelErrorOf(dir / "shape.pt");
+  // an output layer wider than the action table, declared as 15
+  WriteModel(dir / "outputs.pt", QNetwork(sim::kObservationSize, std::vector<std::int64_t>{16}, 16), {16}, sim::kActionCount);
+  EXPECT_NE(ModelErrorOf(dir / "outputs.pt").find("tensor fc1.weight has shape [16,16]"), std::string::npos)
+      << ModelErrorOf(dir / "outputs.pt");
+  // NaN weights
+  QNetwork nan_net(sim::kObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount);
+  {
+    torch::NoGradGuard g;
+    nan_net->named_parameters()["fc1.bias"][3] = std::numeric_limits<float>::quiet_NaN();
+  }
+  WriteModel(dir / "nan.pt", nan_net, {16}, sim::kActionCount);
+  EXPECT_NE(ModelErrorOf(dir / "nan.pt").find("tensor fc1.bias holds non-finite weights"), std::string::npos)
+      << ModelErrorOf(dir / "nan.pt");
+  // a role that is neither
+  WriteModel(dir / "role.pt", QNetwork(sim::kObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount), {16},
+             sim::kActionCount, "spy");
+  EXPECT_NE(ModelErrorOf(dir / "role.pt").find("expected pursuit or bait"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(Learner, ANonFiniteLossStopsTheUpdateBeforeTheWeightsChange) {
+  Learner learner(Small("meaddqn_per"));
+  Batch b;
+  for (int i = 0; i < 4; ++i) {
+    b.indices.push_back(i);
+    b.generations.push_back(1);
+    for (int k = 0; k < sim::kObservationSize; ++k) {
+      b.obs.push_back(0.1f * k);
+      b.next_obs.push_back(0.1f * k);
+    }
+    b.actions.push_back(i);
+    b.rewards.push_back(i == 2 ? std::numeric_limits<float>::quiet_NaN() : 1.0f);
+    b.terminals.push_back(0.0f);
+    b.weights.push_back(1.0f);
+  }
+  const torch::Tensor obs = RandomObs(3, 16);
+  torch::Tensor before;
+  {
+    torch::NoGradGuard g;
+    before = learner.online()->forward(obs).clone();
+  }
+  std::vector<float> td;
+  try {
+    learner.Update(b, td);
+    FAIL() << "a NaN reward must stop the update";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("update 1: the loss is nan"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(learner.updates(), 0);
+  torch::NoGradGuard g;
+  EXPECT_TRUE(torch::equal(before, learner.online()->forward(obs)));
 }
 
 TEST(ShippedModels, LoadWithThePaperArchitecture) {

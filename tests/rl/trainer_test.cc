@@ -106,7 +106,38 @@ TEST(Trainer, ResumesAnInterruptedRun) {
   config::Settings wide = s;
   wide.learner.hidden = "128";
   EXPECT_THROW(TrainStage(wide, stage, o), ModelError);
+  // and so is one written under other settings
+  config::Settings faster = s;
+  faster.learner.learning_rate = 1e-3;
+  try {
+    TrainStage(faster, stage, o);
+    FAIL() << "resumed under other settings";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("written under other settings"), std::string::npos) << e.what();
+  }
   fs::remove_all(out);
+}
+
+TEST(Trainer, AnErrorInTheActorEndsTheStageWithItsMessageAndKeepsTheCheckpoint) {
+  config::Settings s = Quick();
+  // no blue can be placed 9 km from the red in a 10 m box: the actor's environments throw
+  s.model.init.vacuum_x_m = s.model.init.vacuum_y_m = s.model.init.vacuum_z_m = 1.0;
+  s.model.init.box_x_m = s.model.init.box_y_m = s.model.init.box_z_m = 10.0;
+  s.model.init.min_separation_m = 9000.0;
+  const StageSpec stage{"pursuit-straight", Role::kPursuit, Opponent::kStraight, 4000, {}};
+  StageOptions o;
+  o.out = TempDir("actor_error");
+  try {
+    TrainStage(s, stage, o);
+    FAIL() << "the actor's error was lost";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("could not place a blue UAV"), std::string::npos) << e.what();
+  }
+  // the stage's first checkpoint is whole and resumable; no model was written
+  EXPECT_TRUE(fs::exists(o.out / "checkpoint" / "online.pt"));
+  EXPECT_EQ(ReadJson(o.out / "checkpoint" / "state.json")["env_steps"], 0);
+  EXPECT_FALSE(fs::exists(o.out / "model.pt"));
+  fs::remove_all(o.out);
 }
 
 TEST(Trainer, QuickTrainingBeatsARandomPolicyAgainstTheStraightTarget) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "sim/policy.h"
 #include "sim/scripted.h"
 #include "test_support.h"
@@ -168,6 +170,19 @@ TEST(Allocation, GeneralRuleForLargerTeams) {
   // 1v2: a lone red pursues
   sim::Engagement lone(m, sim::Scenario{1, 2}, 300.0, 12);
   EXPECT_EQ(Allocate(lone, sim::Team::kRed).pursuers, 1);
+}
+
+TEST(Allocation, SixteenVersusSixteenGivesEveryBaitItsOwnBlue) {
+  const sim::Model m;
+  sim::Engagement e(m, sim::Scenario{16, 16}, 300.0, 3);
+  const Assignment a = Allocate(e, sim::Team::kRed);
+  EXPECT_EQ(a.baits, 15);
+  EXPECT_EQ(a.pursuers, 1);
+  std::vector<int> targets;
+  for (int r = 0; r < 16; ++r) targets.push_back(a.target[r]);
+  std::sort(targets.begin(), targets.end());
+  EXPECT_EQ(std::adjacent_find(targets.begin(), targets.end()), targets.end()) << "two reds share a blue";
+  EXPECT_GE(targets.front(), 16);
 }
 
 TEST(Allocation, NearestPursuitIgnoresRoles) {
