@@ -13,11 +13,19 @@ option(WINGMAN_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(WINGMAN_BUILD_BENCH "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
 option(WINGMAN_WITH_TORCH "Build the LibTorch learner (wingman::rl); OFF leaves the simulator, writers and CLI" ON)
 set(WINGMAN_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
+option(WINGMAN_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(WINGMAN_SANITIZE)
   add_compile_options(-fsanitize=${WINGMAN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${WINGMAN_SANITIZE})
+endif()
+if(WINGMAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WINGMAN_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(tomlplusplus REQUIRED)
@@ -52,6 +60,7 @@ target_link_libraries(wingman_sim PRIVATE fmt::fmt)
 add_library(wingman_rl_core
   src/rl/duel_env.cc
   src/rl/learner_config.cc
+  src/rl/model_archive.cc
   src/rl/model_file.cc
   src/rl/replay.cc
   src/rl/stage_files.cc
@@ -128,6 +137,9 @@ if(WINGMAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(WINGMAN_BUILD_BENCH AND NOT WINGMAN_SANITIZE)
+if(WINGMAN_BUILD_BENCH AND NOT WINGMAN_SANITIZE AND NOT WINGMAN_FUZZ)
   add_subdirectory(bench)
+endif()
+if(WINGMAN_FUZZ)
+  add_subdirectory(fuzz)
 endif()

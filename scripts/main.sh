@@ -11,6 +11,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
+# a model file is code to LibTorch's loader: fly only the bytes that were shipped
+(cd models && sha256sum --check --quiet SHA256SUMS) || {
+  echo "main: error: a shipped model differs from models/SHA256SUMS (expected the committed files)" >&2
+  exit 1
+}
 build/wingman eval --scenarios 2v1,2v2,3v2 --time-limits 60,180,300 --episodes 100 --seed 9001 \
   --red team+shield --blue matrix --out out/report "$@"
 build/wingman eval --scenarios 2v1,2v2,3v2 --time-limits 60,180,300 --episodes 100 --seed 9001 \

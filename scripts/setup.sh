@@ -9,6 +9,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
   libtorch-dev libopenblas0-openmp
+  clang libclang-rt-14-dev  # the libFuzzer targets (scripts/fuzz.sh)
+  python3                   # the kill-and-resume test's checks
 )
 
 missing=()

@@ -2,7 +2,8 @@
 # Sets everything up, builds, and runs the whole test suite: the Release build
 # (everything, LibTorch learner included); then the simulator, writers, CLI and
 # replay tests built with AddressSanitizer + UndefinedBehaviorSanitizer; then the
-# replay and environment tests under ThreadSanitizer. (LibTorch is not
+# replay, environment and eval tests under ThreadSanitizer; both with assert()
+# on; then each libFuzzer target for 60 s (scripts/fuzz.sh). (LibTorch is not
 # instrumented, so the sanitizer builds leave the torch learner out.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,12 +11,19 @@ scripts/setup.sh
 scripts/build.sh
 (cd build && ctest --output-on-failure -j"$(nproc)")
 echo "test: release suite passed; building with ASan+UBSan" >&2
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWINGMAN_WITH_TORCH=OFF \
+# The sanitizer builds keep assert() on: RelWithDebInfo without its -DNDEBUG.
+debug_flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g")
+cmake -S . -B build-asan "${debug_flags[@]}" -DWINGMAN_WITH_TORCH=OFF \
   -DWINGMAN_SANITIZE=address,undefined >/dev/null
 cmake --build build-asan -j"$(nproc)"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j"$(nproc)")
-echo "test: sanitizer suite passed; building the replay tests with TSan" >&2
-cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWINGMAN_WITH_TORCH=OFF -DWINGMAN_SANITIZE=thread >/dev/null
-cmake --build build-tsan -j"$(nproc)" --target wingman_rl_core_tests
-TSAN_OPTIONS=halt_on_error=1 build-tsan/tests/wingman_rl_core_tests
+echo "test: sanitizer suite passed; building the replay, environment and eval tests with TSan" >&2
+cmake -S . -B build-tsan "${debug_flags[@]}" -DWINGMAN_WITH_TORCH=OFF -DWINGMAN_SANITIZE=thread >/dev/null
+cmake --build build-tsan -j"$(nproc)" --target wingman_rl_core_tests wingman_cli_tests wingman
+export TSAN_OPTIONS=halt_on_error=1
+build-tsan/tests/wingman_rl_core_tests
+# eval's worker threads, in process and in the binary at 1, 2 and 8 jobs
+build-tsan/tests/wingman_cli_tests --gtest_filter='Eval.*:Golden.SmallEval*:HostileInput.ErrorsInsideEvalWorkers*'
+echo "test: thread-sanitizer suite passed; fuzzing each parser for 60 s" >&2
+scripts/fuzz.sh 60
 echo "test: all suites passed" >&2

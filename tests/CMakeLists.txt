@@ -35,7 +35,7 @@ add_executable(wingman_io_tests
 target_link_libraries(wingman_io_tests PRIVATE wingman::io nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(wingman_io_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(wingman_cli_tests cli/eval_test.cc cli/hostile_input_test.cc cli/policy_spec_test.cc cli/simulate_test.cc)
+add_executable(wingman_cli_tests cli/eval_test.cc cli/golden_test.cc cli/hostile_input_test.cc cli/policy_spec_test.cc cli/simulate_test.cc)
 target_link_libraries(wingman_cli_tests PRIVATE wingman_cli nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(wingman_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wingman_cli_tests PRIVATE
@@ -47,6 +47,7 @@ gtest_discover_tests(wingman_cli_tests DISCOVERY_TIMEOUT 60)
 add_executable(wingman_rl_core_tests rl/duel_env_test.cc rl/model_file_test.cc rl/replay_test.cc rl/stage_files_test.cc
   rl/sum_tree_test.cc rl/team_env_test.cc)
 target_link_libraries(wingman_rl_core_tests PRIVATE wingman::rl_core GTest::gtest_main Threads::Threads)
+target_compile_definitions(wingman_rl_core_tests PRIVATE WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(wingman_rl_core_tests DISCOVERY_TIMEOUT 60)
 
 if(WINGMAN_WITH_TORCH)
@@ -55,9 +56,16 @@ if(WINGMAN_WITH_TORCH)
   target_compile_definitions(wingman_rl_tests PRIVATE WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(wingman_rl_tests PRIVATE -Wno-shadow -Wno-conversion -Wno-pedantic -Wno-unused-parameter)
   gtest_discover_tests(wingman_rl_tests DISCOVERY_TIMEOUT 120)
+  # SIGKILL at random points of a training run, then --resume, many times over
+  add_test(NAME Trainer.KillAndResume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill_resume.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Trainer.KillAndResume PROPERTIES TIMEOUT 300)
 endif()
 
 add_executable(wingman_team_tests team/allocation_test.cc team/assignment_solver_test.cc)
 target_link_libraries(wingman_team_tests PRIVATE wingman::team GTest::gtest_main)
 target_include_directories(wingman_team_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(wingman_team_tests DISCOVERY_TIMEOUT 60)
+
+# The shipped models are the bytes their provenance describes (the main job checks the same).
+add_test(NAME ShippedModels.MatchSha256Sums COMMAND sha256sum --check --quiet SHA256SUMS
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/models)

@@ -148,10 +148,10 @@ void CheckWeights(const QNetwork& net, const fs::path& origin) {
 namespace {
 
 void LoadInto(torch::nn::Module& module, const fs::path& file) {
-  CheckModelFile(file, "checkpoint file");
+  const std::string bytes = ReadModelFile(file, "checkpoint file");
   try {
     torch::serialize::InputArchive a;
-    a.load_from(file.string());
+    a.load_from(bytes.data(), bytes.size());
     module.load(a);
   } catch (const c10::Error& e) {
     const std::string what = e.what_without_backtrace();
@@ -167,10 +167,10 @@ void Learner::LoadCheckpoint(const fs::path& dir) {
   LoadInto(*target_, dir / "target.pt");
   CheckWeights(target_, dir / "target.pt");
   const fs::path opt = dir / "optimizer.pt";
-  CheckModelFile(opt, "checkpoint file");
+  const std::string opt_bytes = ReadModelFile(opt, "checkpoint file");
   try {
     torch::serialize::InputArchive a;
-    a.load_from(opt.string());
+    a.load_from(opt_bytes.data(), opt_bytes.size());
     optimizer_->load(a);
   } catch (const c10::Error& e) {
     const std::string what = e.what_without_backtrace();
@@ -198,11 +198,11 @@ void SaveModel(const QNetwork& network, const std::string& role, const fs::path&
 }
 
 QNetwork LoadModel(const fs::path& file, ModelInfo* info_out) {
-  CheckModelFile(file);
+  const std::string bytes = ReadModelFile(file);
   torch::serialize::InputArchive a;
   ModelInfo info;
   try {
-    a.load_from(file.string());
+    a.load_from(bytes.data(), bytes.size());
     c10::IValue role;
     a.read("wingman_role", role);
     info.role = role.isString() ? role.toStringRef() : std::string("?");

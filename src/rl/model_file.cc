@@ -1,9 +1,12 @@
 #include "rl/model_file.h"
 
+#include <fstream>
 #include <system_error>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+
+#include "rl/model_archive.h"
 
 namespace wingman::rl {
 
@@ -21,6 +24,17 @@ void CheckModelFile(const fs::path& file, const char* what) {
     throw ModelError(fmt::format("{}: {} bytes is too large for a {} (expected at most {})", file.string(), size, what,
                                  kMaxModelFileBytes));
   }
+}
+
+std::string ReadModelFile(const fs::path& file, const char* what) {
+  CheckModelFile(file, what);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ModelError(fmt::format("{}: cannot open the {}", file.string(), what));
+  std::string bytes(static_cast<std::size_t>(fs::file_size(file)), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  CheckModelArchive(bytes, file.string());
+  return bytes;
 }
 
 void CheckModelInfo(const ModelInfo& info, std::int64_t inputs, std::int64_t actions, const fs::path& origin) {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdlib>
 #include <deque>
 #include <exception>
 #include <fstream>
@@ -115,19 +116,35 @@ std::int64_t AllowedUpdates(const LearnerConfig& c, std::int64_t env_steps) {
   return static_cast<std::int64_t>(std::floor(static_cast<double>(env_steps - c.learning_starts) * c.updates_per_env_step));
 }
 
+// Fault injection for the kill-and-resume test (tests/scripts/kill_resume.sh):
+// WINGMAN_FAULT_CHECKPOINT_DELAY_MS widens each step of a checkpoint write so
+// that random kills land inside it. Unset in normal runs.
+void FaultDelay() {
+  static const int ms = [] {
+    const char* v = std::getenv("WINGMAN_FAULT_CHECKPOINT_DELAY_MS");
+    return v == nullptr ? 0 : std::max(0, std::atoi(v));
+  }();
+  if (ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+}
+
 void WriteCheckpoint(const fs::path& out, const Learner& learner, const config::Settings& settings,
                      const nlohmann::json& state) {
-  // a complete new directory is built beside the old one, then swapped in
+  // a complete new directory is built beside the old one, then swapped in; a
+  // kill between the renames leaves checkpoint.old whole (RecoverCheckpoint)
   const fs::path tmp = out / "checkpoint.tmp";
   const fs::path dir = out / "checkpoint";
   const fs::path old = out / "checkpoint.old";
   fs::remove_all(tmp);
   learner.SaveCheckpoint(tmp);
+  FaultDelay();
   io::WriteFileAtomically(tmp / "state.json", state.dump(2) + "\n");
   io::WriteFileAtomically(tmp / "config.toml", config::ToToml(settings));
+  RecoverCheckpoint(out);  // a swap a kill left half done is finished first
   fs::remove_all(old);
   if (fs::exists(dir)) fs::rename(dir, old);
+  FaultDelay();
   fs::rename(tmp, dir);
+  FaultDelay();
   fs::remove_all(old);
 }
 

@@ -9,6 +9,23 @@
 namespace wingman::cli {
 namespace {
 
+TEST(PolicySpec, ParsingReadsNoFiles) {
+  const PolicySpec team = ParsePolicySpec("team:/p.pt,/b.pt+shield", "--red");
+  EXPECT_EQ(team.kind, PolicyKind::kTeam);
+  EXPECT_EQ(team.pursuit_model, "/p.pt");
+  EXPECT_EQ(team.bait_model, "/b.pt");
+  EXPECT_TRUE(team.shield);
+  EXPECT_EQ(ParsePolicySpec("team", "--red").pursuit_model, "models/team-pursuit.pt");
+  const PolicySpec bait = ParsePolicySpec("bait:/nonexistent.pt", "--red");
+  EXPECT_EQ(bait.kind, PolicyKind::kBaitModel);
+  EXPECT_EQ(bait.bait_model, "/nonexistent.pt");
+  EXPECT_FALSE(bait.shield);
+  EXPECT_EQ(ParsePolicySpec("team-no-roles:/q.pt", "--red").pursuit_model, "/q.pt");
+  EXPECT_EQ(ParsePolicySpec("random", "--blue").kind, PolicyKind::kRandom);
+  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,", "team-no-roles:", "Matrix"})
+    EXPECT_THROW(ParsePolicySpec(bad, "--red"), UsageError) << "'" << bad << "'";
+}
+
 TEST(PolicySpec, BuildsEveryNamedPolicy) {
   for (const char* spec : {"matrix", "straight", "circle", "random"}) EXPECT_EQ(MakePolicy(spec, "--red")->Name(), spec);
 }

@@ -1,5 +1,7 @@
 #include "rl/model_file.h"
 
+#include "rl/model_archive.h"
+
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -7,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 
 namespace wingman::rl {
@@ -58,6 +61,38 @@ TEST(ModelFile, OnlyRegularFilesOfBoundedSizeAreOpened) {
   std::ofstream(file) << "x";
   EXPECT_EQ(ErrorOf([&] { CheckModelFile(file); }), "");
   fs::remove(file);
+}
+
+std::string TinyModel() {
+  std::ifstream in(fs::path(WINGMAN_SOURCE_DIR) / "fuzz" / "corpus" / "model" / "tiny.pt", std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ModelArchive, AcceptsAModelAsTrainWritesIt) {
+  const std::string bytes = TinyModel();
+  ASSERT_GT(bytes.size(), 1000u);
+  EXPECT_EQ(ErrorOf([&] { CheckModelArchive(bytes, "tiny.pt"); }), "");
+}
+
+TEST(ModelArchive, RefusesCutPaddedAndForeignFiles) {
+  const std::string bytes = TinyModel();
+  const std::string cut = bytes.substr(0, bytes.size() - 7);
+  EXPECT_NE(ErrorOf([&] { CheckModelArchive(cut, "cut.pt"); }).find("no zip directory at its end"), std::string::npos);
+  const std::string head_cut = bytes.substr(100);  // every offset now points 100 bytes off
+  EXPECT_NE(ErrorOf([&] { CheckModelArchive(head_cut, "head.pt"); }), "");
+  EXPECT_NE(ErrorOf([&] { CheckModelArchive(bytes + "garbage", "padded.pt"); }), "");
+  EXPECT_NE(ErrorOf([&] { CheckModelArchive("not a model", "junk.pt"); }).find("too short"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { CheckModelArchive(std::string(4096, '\0'), "zeros.pt"); }), "");
+  // a record whose size claims more than the file holds
+  std::string lying = bytes;
+  const std::size_t dir = lying.find("PK\x01\x02");
+  ASSERT_NE(dir, std::string::npos);
+  lying[dir + 20] = lying[dir + 24] = '\xff';
+  lying[dir + 21] = lying[dir + 25] = '\x7f';
+  EXPECT_NE(ErrorOf([&] { CheckModelArchive(lying, "lying.pt"); }).find("outside the file"), std::string::npos)
+      << ErrorOf([&] { CheckModelArchive(lying, "lying.pt"); });
 }
 
 }  // namespace
