@@ -10,6 +10,8 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
 (cd build && ctest --output-on-failure -j"$(nproc)")
+# the allocation at 2v2, 8v8 and 16v16 (issue 9's bound), briefly: a figure, not a pass/fail
+build/bench/wingman_team_bench --benchmark_min_time=0.05 >&2
 echo "test: release suite passed; building with ASan+UBSan" >&2
 # The sanitizer builds keep assert() on: RelWithDebInfo without its -DNDEBUG.
 debug_flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g")

@@ -31,10 +31,13 @@ fs::path RecoverCheckpoint(const fs::path& out) {
 void TruncateMetrics(const fs::path& csv, std::int64_t episodes) {
   std::ifstream in(csv, std::ios::binary);
   if (!in) throw std::runtime_error(csv.string() + ": cannot read the metrics");
-  std::string line, kept;
-  if (!std::getline(in, line) || line != kMetricsHeader)
-    throw std::runtime_error(csv.string() + ": not a Wingman metrics file (expected the header " + std::string(kMetricsHeader) + ")");
-  kept = line + "\n";
+  std::string line, kept = std::string(kMetricsHeader) + "\n";
+  if (!std::getline(in, line) || line != kMetricsHeader) {
+    // a kill right after the stage began can leave the header unwritten or cut
+    const bool header_cut = in.eof() && kMetricsHeader.substr(0, line.size()) == line;
+    if (!(header_cut && episodes == 0))
+      throw std::runtime_error(csv.string() + ": not a Wingman metrics file (expected the header " + std::string(kMetricsHeader) + ")");
+  }
   std::int64_t rows = 0;
   while (rows < episodes && std::getline(in, line)) {
     if (in.eof()) break;  // the last line had no newline: cut short by a kill

@@ -423,7 +423,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   const bool append = start.resumed && fs::exists(options.out / "metrics.csv");
   std::ofstream metrics(options.out / "metrics.csv", append ? std::ios::app : std::ios::trunc);
   if (!metrics) throw std::runtime_error((options.out / "metrics.csv").string() + ": cannot write");
-  if (!append) metrics << kMetricsHeader << "\n";
+  if (!append) metrics << kMetricsHeader << "\n" << std::flush;
 
   const auto t0 = Clock::now();
   auto wall = [&] { return start_wall_s + std::chrono::duration<double>(Clock::now() - t0).count(); };

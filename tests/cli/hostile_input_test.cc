@@ -113,7 +113,12 @@ TEST(HostileInput, SixteenVersusSixteenWithTheTeamFinishesInSeconds) {
   // the bait allocation enumerated orderings of the free blues; now it is exact and polynomial
   const fs::path out = TempDir("large");
   for (const char* scenario : {"8v16", "16v16"}) {
-    const Result r = RunWingman(std::string("simulate --scenario ") + scenario + " --red team --time-limit 20 --out " +
+#ifdef WINGMAN_WITH_TORCH
+    const std::string red = "team:" WINGMAN_SOURCE_DIR "/models/team-pursuit.pt," WINGMAN_SOURCE_DIR "/models/team-bait.pt";
+#else
+    const std::string red = "matrix";  // no models without LibTorch: the matrix game at the same size
+#endif
+    const Result r = RunWingman(std::string("simulate --scenario ") + scenario + " --red " + red + " --time-limit 20 --out " +
                                 out.string(), "timeout -s KILL 20 ");
     EXPECT_EQ(r.code, 0) << scenario << ": " << r.output;
   }

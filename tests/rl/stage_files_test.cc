@@ -47,6 +47,14 @@ TEST(StageFiles, MetricsAreCutBackToTheCheckpointAndAHalfRowIsDropped) {
   EXPECT_EQ(Slurp(d / "metrics.csv"), kHeader + "10,1,0,1.0,win,0.1,0.0,1.0\n");
   TruncateMetrics(d / "metrics.csv", 0);
   EXPECT_EQ(Slurp(d / "metrics.csv"), kHeader);
+  // killed before the header was on disk: empty or cut, and nothing to keep
+  for (const std::string& cut : {std::string(), kHeader.substr(0, 9)}) {
+    Write(d / "metrics.csv", cut);
+    TruncateMetrics(d / "metrics.csv", 0);
+    EXPECT_EQ(Slurp(d / "metrics.csv"), kHeader);
+  }
+  Write(d / "metrics.csv", "");
+  EXPECT_THROW(TruncateMetrics(d / "metrics.csv", 1), std::runtime_error);
   fs::remove_all(d);
 }
 
