@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -76,17 +77,18 @@ TEST(HostileInput, SpecialFilesAreRefusedNotRead) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const fs::path tiny = dir / "tiny.pt";
   std::ofstream(tiny) << "not a model";
-  ExpectOneLineErrors(
-      {
-          {"simulate --config /dev/zero", "/dev/zero: not a regular file"},
-          {"simulate --config " + fifo.string(), fifo.string() + ": not a regular file"},
-          {"simulate --config " + dir.string(), "not a regular file"},
-          {"simulate --red pursuit:/dev/zero", "/dev/zero: not a regular file"},
-          {"simulate --red pursuit:" + fifo.string(), "not a regular file"},
-          {"simulate --red pursuit:" + tiny.string(), "not a Wingman model file"},
-          {"eval --red team:" + tiny.string() + "," + tiny.string() + " --episodes 2", "not a Wingman model file"},
-      },
-      out);
+  std::vector<Case> cases = {
+      {"simulate --config /dev/zero", "/dev/zero: not a regular file"},
+      {"simulate --config " + fifo.string(), fifo.string() + ": not a regular file"},
+      {"simulate --config " + dir.string(), "not a regular file"},
+  };
+#ifdef WINGMAN_WITH_TORCH  // model-flown policies need LibTorch
+  cases.push_back({"simulate --red pursuit:/dev/zero", "/dev/zero: not a regular file"});
+  cases.push_back({"simulate --red pursuit:" + fifo.string(), "not a regular file"});
+  cases.push_back({"simulate --red pursuit:" + tiny.string(), "not a Wingman model file"});
+  cases.push_back({"eval --red team:" + tiny.string() + "," + tiny.string() + " --episodes 2", "not a Wingman model file"});
+#endif
+  ExpectOneLineErrors(cases, out);
   fs::remove_all(dir);
 }
 
