@@ -170,6 +170,9 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
   };
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const std::size_t jobs = std::min<std::size_t>(o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores, total);
+  // the logger registry is built on first use: build it here, before any worker
+  // logs, so that its construction happens before every thread that uses it
+  spdlog::default_logger_raw();
   std::vector<std::thread> threads;
   try {
     for (std::size_t t = 0; t < jobs; ++t) threads.emplace_back(worker);
