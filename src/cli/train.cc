@@ -3,6 +3,7 @@
 #include <csignal>
 #include <filesystem>
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "cli/errors.h"
@@ -77,6 +78,12 @@ int Train(const TrainOptions& o) {
       spdlog::info("{}: already complete in {}, skipped", stage.name, dir.string());
       previous[role] = dir / "model.pt";
       continue;
+    }
+    // one stage resumed must have something to resume; a schedule starts its later stages
+    if (o.resume && stages.size() == 1 && !fs::exists(dir / "checkpoint" / "state.json") &&
+        !fs::exists(dir / "checkpoint.old" / "state.json")) {
+      throw UsageError(fmt::format("--resume: nothing to resume in {} (no checkpoint of {}; run without --resume to start it)",
+                                   dir.string(), stage.name));
     }
     rl::StageOptions options;
     options.out = dir;

@@ -140,6 +140,7 @@ TEST(TrainCommand, BadInputIsOneLine) {
       {"train --config " + quick + " --set learner.algorithm=ppo", "expected one of dqn, double_dqn"},
       {"simulate --red pursuit:/nonexistent.pt", "/nonexistent.pt: model file not found"},
       {"compare --config " + quick + " --algorithms dqn,a3c", "unknown algorithm 'a3c'"},
+      {"train --config " + quick + " --stage pursuit-straight --resume", "--resume: nothing to resume in"},
   };
   for (const Case& c : cases) {
     const Result r = RunWingman(c.args + " --out " + out.string());

@@ -18,8 +18,9 @@ export WINGMAN_FAULT_CHECKPOINT_DELAY_MS=60
 RANDOM=${KILL_RESUME_SEED:-7}
 in_write=0
 for ((k = 1; k <= kills; ++k)); do
+  # as a user would: --resume once the stage has a checkpoint (a kill during start-up leaves none)
   resume=()
-  ((k > 1)) && resume=(--resume)
+  if [ -e "$run/checkpoint/state.json" ] || [ -e "$run/checkpoint.old/state.json" ]; then resume=(--resume); fi
   "$wingman" "${args[@]}" "${resume[@]}" >>"$work/log" 2>&1 &
   pid=$!
   # 0.8 to 3.0 s: past the start-up (LibTorch loads in about a second) into training
@@ -36,7 +37,9 @@ for ((k = 1; k <= kills; ++k)); do
 done
 echo "kill_resume: $((k - 1)) kills, $in_write of them during a checkpoint write" >&2
 unset WINGMAN_FAULT_CHECKPOINT_DELAY_MS
-"$wingman" "${args[@]}" --resume >>"$work/log" 2>&1 || { echo "kill_resume: the last resume failed:" >&2; tail -5 "$work/log" >&2; exit 1; }
+resume=()
+if [ -e "$run/checkpoint/state.json" ] || [ -e "$run/checkpoint.old/state.json" ]; then resume=(--resume); fi
+"$wingman" "${args[@]}" "${resume[@]}" >>"$work/log" 2>&1 || { echo "kill_resume: the last resume failed:" >&2; tail -5 "$work/log" >&2; exit 1; }
 ((in_write >= 2)) || { echo "kill_resume: only $in_write kills landed in a checkpoint write (expected 2 or more)" >&2; exit 1; }
 
 # a finished stage: a model that flies, a summary, and metrics that agree with it
