@@ -4,6 +4,7 @@
 # from its seed corpus in fuzz/corpus/TARGET. A crash is copied to
 # fuzz/regressions/TARGET/ (commit it: it is replayed on every run from then on)
 # and the script exits non-zero. Usage: scripts/fuzz.sh [SECONDS]
+# (WINGMAN_FUZZ_LOADER=1 also fuzzes whole model loads through LibTorch; see below.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -35,4 +36,27 @@ for t in "${targets[@]}"; do
     echo "fuzz: $t: $(grep -m1 -oE 'stat::number_of_executed_units: *[0-9]+' "build-fuzz/$t.log" | grep -oE '[0-9]+') runs in ${seconds} s, no failure" >&2
   fi
 done
+# The whole model load through LibTorch (fuzz/model_load_fuzz.cc): only the driver is
+# clang-built, linked against the Release tree's GCC-built libraries, so it mutates
+# blindly. Its kept regressions are replayed whenever build/ exists; fuzzing it is
+# opt-in (WINGMAN_FUZZ_LOADER=1), because it finds crashes inside LibTorch itself
+# that no change here can fix (fuzz/findings/README.md).
+if [ -f build/libwingman_rl.a ] && [ -f build/CMakeFiles/wingman.dir/link.txt ]; then
+  libs=$(tr ' ' '\n' < build/CMakeFiles/wingman.dir/link.txt | grep -E '^/usr/lib.*[.]so|^-Wl|^-lpthread' | tr -d '"' | tr '\n' ' ')
+  # shellcheck disable=SC2086
+  clang++ -std=c++20 -O1 -g -fsanitize=fuzzer -Isrc fuzz/model_load_fuzz.cc -o build-fuzz/wingman_fuzz_model_load \
+    build/libwingman_rl.a build/libwingman_config.a build/libwingman_io.a build/libwingman_rl_core.a \
+    build/libwingman_team.a build/libwingman_sim.a $libs
+  if compgen -G "fuzz/regressions/model_load/*" >/dev/null; then
+    build-fuzz/wingman_fuzz_model_load -runs=0 fuzz/regressions/model_load/* 2>build-fuzz/model_load-regressions.log ||
+      { echo "fuzz: model_load fails on a kept regression input (build-fuzz/model_load-regressions.log)" >&2; status=1; }
+  fi
+  if [ "${WINGMAN_FUZZ_LOADER:-0}" = 1 ]; then
+    mkdir -p build-fuzz/corpus-model_load build-fuzz/crashes-model_load
+    build-fuzz/wingman_fuzz_model_load -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -max_len=16384 \
+      -artifact_prefix=build-fuzz/crashes-model_load/ build-fuzz/corpus-model_load fuzz/corpus/model \
+      >build-fuzz/model_load.log 2>&1 ||
+      { echo "fuzz: model_load crashed (build-fuzz/crashes-model_load/; log: build-fuzz/model_load.log)" >&2; status=1; }
+  fi
+fi
 exit $status

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "rl/model_inspect.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
 
@@ -147,15 +148,26 @@ void CheckWeights(const QNetwork& net, const fs::path& origin) {
 
 namespace {
 
+// The first line of what LibTorch says, without its backtrace. LibTorch throws
+// c10::Error and also plain std::exceptions (torch::jit::ErrorReport from the
+// TorchScript type parser on a damaged file): every kind becomes a ModelError.
+std::string FirstLine(const std::exception& e) {
+  const auto* c10 = dynamic_cast<const c10::Error*>(&e);
+  std::string what = c10 != nullptr ? c10->what_without_backtrace() : e.what();
+  const std::size_t start = what.find_first_not_of(" \t\r\n");
+  what = start == std::string::npos ? std::string("no message") : what.substr(start);
+  what = what.substr(0, what.find('\n'));
+  return what.size() > 200 ? what.substr(0, 200) + "..." : what;
+}
+
 void LoadInto(torch::nn::Module& module, const fs::path& file) {
   const std::string bytes = ReadModelFile(file, "checkpoint file");
   try {
     torch::serialize::InputArchive a;
     a.load_from(bytes.data(), bytes.size());
     module.load(a);
-  } catch (const c10::Error& e) {
-    const std::string what = e.what_without_backtrace();
-    throw ModelError(file.string() + ": does not match the configured network (" + what.substr(0, what.find('\n')) + ")");
+  } catch (const std::exception& e) {
+    throw ModelError(file.string() + ": does not match the configured network (" + FirstLine(e) + ")");
   }
 }
 
@@ -172,9 +184,8 @@ void Learner::LoadCheckpoint(const fs::path& dir) {
     torch::serialize::InputArchive a;
     a.load_from(opt_bytes.data(), opt_bytes.size());
     optimizer_->load(a);
-  } catch (const c10::Error& e) {
-    const std::string what = e.what_without_backtrace();
-    throw ModelError(opt.string() + ": cannot be loaded (" + what.substr(0, what.find('\n')) + ")");
+  } catch (const std::exception& e) {
+    throw ModelError(opt.string() + ": cannot be loaded (" + FirstLine(e) + ")");
   }
 }
 
@@ -216,20 +227,28 @@ QNetwork LoadModel(const fs::path& file, ModelInfo* info_out) {
     for (std::int64_t i = 0; i < hidden.numel(); ++i) info.hidden.push_back(hidden[i].item<std::int64_t>());
     info.inputs = inputs.item<std::int64_t>();
     info.actions = actions.item<std::int64_t>();
-  } catch (const c10::Error&) {
-    throw ModelError(file.string() + ": not a Wingman model file (expected a .pt file written by wingman train)");
+  } catch (const ModelError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ModelError(file.string() + ": not a Wingman model file (" + FirstLine(e) + "; expected a .pt file written by wingman train)");
   }
   CheckModelInfo(info, sim::kObservationSize, sim::kActionCount, file);
   QNetwork net(info.inputs, info.hidden, info.actions);
   try {
     net->load(a);
-  } catch (const c10::Error&) {
-    throw ModelError(file.string() + ": the weights do not match the network the file describes");
+  } catch (const std::exception& e) {
+    throw ModelError(file.string() + ": the weights do not match the network the file describes (" + FirstLine(e) + ")");
   }
   CheckWeights(net, file);
   net->eval();
   if (info_out != nullptr) *info_out = info;
   return net;
+}
+
+ModelInfo InspectModel(const fs::path& file) {
+  ModelInfo info;
+  LoadModel(file, &info);
+  return info;
 }
 
 void CheckArchitecture(const QNetwork& network, const std::vector<std::int64_t>& hidden, const fs::path& origin) {

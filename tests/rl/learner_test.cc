@@ -204,6 +204,14 @@ TEST(Learner, HostileModelFilesAreRefusedWithTheReason) {
   fs::remove_all(dir);
 }
 
+TEST(Learner, ADamagedTorchScriptTypeIsAModelErrorNotAnEscape) {
+  // found by fuzz/model_load_fuzz.cc: one byte changed in data.pkl's type names makes LibTorch's
+  // TorchScript parser throw torch::jit::ErrorReport, which is no c10::Error
+  const fs::path file = fs::path(WINGMAN_SOURCE_DIR) / "fuzz" / "regressions" / "model_load" / "torchscript-type-name.pt";
+  const std::string e = ModelErrorOf(file);
+  EXPECT_NE(e.find("torchscript-type-name.pt: not a Wingman model file (Unknown type name"), std::string::npos) << e;
+}
+
 TEST(Learner, ANonFiniteLossStopsTheUpdateBeforeTheWeightsChange) {
   Learner learner(Small("meaddqn_per"));
   Batch b;
