@@ -66,6 +66,7 @@ add_library(wingman_rl_core
   src/rl/stage_files.cc
   src/rl/sum_tree.cc
   src/rl/team_env.cc
+  src/rl/weights_file.cc
 )
 add_library(wingman::rl_core ALIAS wingman_rl_core)
 target_link_libraries(wingman_rl_core PUBLIC wingman::sim wingman::team PRIVATE fmt::fmt)

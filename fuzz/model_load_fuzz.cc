@@ -1,9 +1,11 @@
-// libFuzzer target: whole model-file loads, through LibTorch's reader. The bytes
-// are written to a file and loaded with every check (rl::InspectModel); the load
-// must return or throw ModelError, never crash or hang. Only this driver is
-// clang-instrumented (LibTorch and the GCC-built loader are not), so libFuzzer
-// mutates the seed corpus without coverage feedback: a blind fuzzer of the
-// loader, beside the guided one of the container check (model_fuzz.cc).
+// libFuzzer target: whole model-file loads, as `simulate --red pursuit:FILE` does
+// them. The bytes are written to a file and loaded with every check
+// (rl::InspectModel); the load must return or throw ModelError, never crash or
+// hang. Only this driver is clang-instrumented (the GCC-built loader is not), so
+// libFuzzer mutates the seed corpus without coverage feedback: a blind fuzzer of
+// the loader, beside the guided one of the readers (model_fuzz.cc). Run on
+// LibTorch archives it found a segfault inside LibTorch (fuzz/regressions/model_load/),
+// which is why model files are now Wingman weights files.
 #include <unistd.h>
 
 #include <cstddef>

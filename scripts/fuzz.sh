@@ -36,11 +36,11 @@ for t in "${targets[@]}"; do
     echo "fuzz: $t: $(grep -m1 -oE 'stat::number_of_executed_units: *[0-9]+' "build-fuzz/$t.log" | grep -oE '[0-9]+') runs in ${seconds} s, no failure" >&2
   fi
 done
-# The whole model load through LibTorch (fuzz/model_load_fuzz.cc): only the driver is
-# clang-built, linked against the Release tree's GCC-built libraries, so it mutates
-# blindly. Its kept regressions are replayed whenever build/ exists; fuzzing it is
-# opt-in (WINGMAN_FUZZ_LOADER=1), because it finds crashes inside LibTorch itself
-# that no change here can fix (fuzz/findings/README.md).
+# The whole model load as simulate does it (fuzz/model_load_fuzz.cc): only the driver
+# is clang-built, linked against the Release tree's GCC-built libraries, so it
+# mutates blindly. Its kept regressions (the two it found when model files were
+# LibTorch archives) are replayed whenever build/ exists; fuzzing it is opt-in
+# (WINGMAN_FUZZ_LOADER=1).
 if [ -f build/libwingman_rl.a ] && [ -f build/CMakeFiles/wingman.dir/link.txt ]; then
   libs=$(tr ' ' '\n' < build/CMakeFiles/wingman.dir/link.txt | grep -E '^/usr/lib.*[.]so|^-Wl|^-lpthread' | tr -d '"' | tr '\n' ' ')
   # shellcheck disable=SC2086

@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "io/atomic_file.h"
+#include "rl/model_archive.h"
 #include "rl/model_inspect.h"
+#include "rl/weights_file.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
 
@@ -162,6 +165,7 @@ std::string FirstLine(const std::exception& e) {
 
 void LoadInto(torch::nn::Module& module, const fs::path& file) {
   const std::string bytes = ReadModelFile(file, "checkpoint file");
+  CheckModelArchive(bytes, file.string());
   try {
     torch::serialize::InputArchive a;
     a.load_from(bytes.data(), bytes.size());
@@ -180,6 +184,7 @@ void Learner::LoadCheckpoint(const fs::path& dir) {
   CheckWeights(target_, dir / "target.pt");
   const fs::path opt = dir / "optimizer.pt";
   const std::string opt_bytes = ReadModelFile(opt, "checkpoint file");
+  CheckModelArchive(opt_bytes, opt.string());
   try {
     torch::serialize::InputArchive a;
     a.load_from(opt_bytes.data(), opt_bytes.size());
@@ -198,50 +203,36 @@ void Learner::InitFromModel(const fs::path& model_file) {
 }
 
 void SaveModel(const QNetwork& network, const std::string& role, const fs::path& file) {
-  torch::serialize::OutputArchive a;
-  network->save(a);
-  a.write("wingman_role", c10::IValue(role));
-  a.write("wingman_hidden", torch::tensor(network->hidden(), torch::kInt64));
-  a.write("wingman_inputs", torch::tensor(network->inputs(), torch::kInt64));
-  a.write("wingman_actions", torch::tensor(network->actions(), torch::kInt64));
+  Weights w;
+  w.info = ModelInfo{role, network->hidden(), network->inputs(), network->actions()};
+  torch::NoGradGuard no_grad;
+  for (const auto& p : network->parameters()) {
+    const torch::Tensor t = p.detach().to(torch::kFloat32).contiguous();
+    w.tensors.emplace_back(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+  }
   if (file.has_parent_path()) fs::create_directories(file.parent_path());
-  SaveArchiveAtomically(a, file);
+  io::WriteFileAtomically(file, EncodeWeights(w));
 }
 
 QNetwork LoadModel(const fs::path& file, ModelInfo* info_out) {
   const std::string bytes = ReadModelFile(file);
-  torch::serialize::InputArchive a;
-  ModelInfo info;
-  try {
-    a.load_from(bytes.data(), bytes.size());
-    c10::IValue role;
-    a.read("wingman_role", role);
-    info.role = role.isString() ? role.toStringRef() : std::string("?");
-    torch::Tensor hidden, inputs, actions;
-    a.read("wingman_hidden", hidden);
-    a.read("wingman_inputs", inputs);
-    a.read("wingman_actions", actions);
-    if (hidden.dim() != 1 || hidden.scalar_type() != torch::kInt64 || inputs.numel() != 1 || actions.numel() != 1 ||
-        hidden.numel() > static_cast<std::int64_t>(kMaxHiddenLayers))
-      throw ModelError(file.string() + ": the model's description is malformed (expected wingman_hidden, _inputs, _actions as int64)");
-    for (std::int64_t i = 0; i < hidden.numel(); ++i) info.hidden.push_back(hidden[i].item<std::int64_t>());
-    info.inputs = inputs.item<std::int64_t>();
-    info.actions = actions.item<std::int64_t>();
-  } catch (const ModelError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw ModelError(file.string() + ": not a Wingman model file (" + FirstLine(e) + "; expected a .pt file written by wingman train)");
+  if (!LooksLikeWeights(bytes)) {
+    throw ModelError(file.string() + ": not a Wingman model file (expected a weights file written by wingman train; "
+                     "it does not start with WINGMANW)");
   }
-  CheckModelInfo(info, sim::kObservationSize, sim::kActionCount, file);
-  QNetwork net(info.inputs, info.hidden, info.actions);
-  try {
-    net->load(a);
-  } catch (const std::exception& e) {
-    throw ModelError(file.string() + ": the weights do not match the network the file describes (" + FirstLine(e) + ")");
+  const Weights w = DecodeWeights(bytes, sim::kObservationSize, sim::kActionCount, file.string());
+  QNetwork net(w.info.inputs, w.info.hidden, w.info.actions);
+  {
+    torch::NoGradGuard no_grad;
+    std::size_t k = 0;
+    for (auto& p : net->parameters()) {
+      const std::vector<float>& t = w.tensors.at(k++);
+      p.copy_(torch::from_blob(const_cast<float*>(t.data()), p.sizes(), torch::kFloat32));
+    }
   }
   CheckWeights(net, file);
   net->eval();
-  if (info_out != nullptr) *info_out = info;
+  if (info_out != nullptr) *info_out = w.info;
   return net;
 }
 

@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "rl/model_archive.h"
 
 namespace wingman::rl {
 
@@ -33,7 +32,6 @@ std::string ReadModelFile(const fs::path& file, const char* what) {
   std::string bytes(static_cast<std::size_t>(fs::file_size(file)), '\0');
   in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   bytes.resize(static_cast<std::size_t>(in.gcount()));
-  CheckModelArchive(bytes, file.string());
   return bytes;
 }
 

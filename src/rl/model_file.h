@@ -36,8 +36,8 @@ inline constexpr std::uintmax_t kMaxModelFileBytes = std::uintmax_t{1} << 30;
 /// (a FIFO would block the loader, /dev/zero fill memory). `what` names the kind.
 void CheckModelFile(const std::filesystem::path& file, const char* what = "model file");
 
-/// CheckModelFile, then the whole file's bytes, their zip container checked
-/// (CheckModelArchive), for LibTorch to read from memory.
+/// CheckModelFile, then the whole file's bytes (read once: what is checked is
+/// what is loaded).
 std::string ReadModelFile(const std::filesystem::path& file, const char* what = "model file");
 
 /// Throws ModelError unless the declared role is pursuit or bait, the inputs and

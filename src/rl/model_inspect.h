@@ -9,7 +9,7 @@
 
 namespace wingman::rl {
 
-/// Loads `file` as LoadModel does — container, description, shapes, finiteness —
+/// Loads `file` as LoadModel does — format, description, sizes, finiteness, digest —
 /// and returns its description; throws ModelError naming what is wrong.
 ModelInfo InspectModel(const std::filesystem::path& file);
 

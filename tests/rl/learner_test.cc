@@ -152,6 +152,11 @@ TEST(Learner, ModelFileRoundTripAndItsErrors) {
   fs::remove_all(dir);
 }
 
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 std::string ModelErrorOf(const fs::path& file) {
   try {
     LoadModel(file);
@@ -161,55 +166,35 @@ std::string ModelErrorOf(const fs::path& file) {
   return "";
 }
 
-// A model file as SaveModel writes it, but with the description and weights given.
-void WriteModel(const fs::path& file, QNetwork net, const std::vector<std::int64_t>& declared_hidden,
-                std::int64_t declared_actions, const std::string& role = "pursuit") {
-  torch::serialize::OutputArchive a;
-  net->save(a);
-  a.write("wingman_role", c10::IValue(role));
-  a.write("wingman_hidden", torch::tensor(declared_hidden, torch::kInt64));
-  a.write("wingman_inputs", torch::tensor(net->inputs(), torch::kInt64));
-  a.write("wingman_actions", torch::tensor(declared_actions, torch::kInt64));
-  a.save_to(file.string());
-}
-
-TEST(Learner, HostileModelFilesAreRefusedWithTheReason) {
-  const fs::path dir = TempDir("hostile");
-  // a tiny file asking for a layer 10^9 wide: refused before anything is allocated
-  WriteModel(dir / "wide.pt", QNetwork(sim::kObservationSize, std::vector<std::int64_t>{8}, sim::kActionCount),
-             {1000000000}, sim::kActionCount);
-  EXPECT_NE(ModelErrorOf(dir / "wide.pt").find("widths from 1 to 4096"), std::string::npos) << ModelErrorOf(dir / "wide.pt");
-  // weights of another shape than the file declares (InputArchive alone would swap them in)
-  WriteModel(dir / "shape.pt", QNetwork(sim::kObservationSize, std::vector<std::int64_t>{64}, sim::kActionCount), {32},
-             sim::kActionCount);
-  EXPECT_NE(ModelErrorOf(dir / "shape.pt").find("tensor fc0.weight has shape [64,13] but the network the file declares needs [32,13]"),
-            std::string::npos) << ModelErrorOf(dir / "shape.pt");
-  // an output layer wider than the action table, declared as 15
-  WriteModel(dir / "outputs.pt", QNetwork(sim::kObservationSize, std::vector<std::int64_t>{16}, 16), {16}, sim::kActionCount);
-  EXPECT_NE(ModelErrorOf(dir / "outputs.pt").find("tensor fc1.weight has shape [16,16]"), std::string::npos)
-      << ModelErrorOf(dir / "outputs.pt");
-  // NaN weights
+TEST(Learner, ModelFilesAreWeightsFilesAndLibTorchArchivesAreRefused) {
+  const fs::path dir = TempDir("formats");
+  Learner a(Small("meaddqn_per"));
+  SaveModel(a.online(), "bait", dir / "m.pt");
+  EXPECT_EQ(Slurp(dir / "m.pt").substr(0, 8), "WINGMANW");
+  // a LibTorch archive (the format before) is code to LibTorch's reader: never opened
+  torch::serialize::OutputArchive archive;
+  a.online()->save(archive);
+  archive.save_to((dir / "archive.pt").string());
+  EXPECT_NE(ModelErrorOf(dir / "archive.pt").find("it does not start with WINGMANW"), std::string::npos)
+      << ModelErrorOf(dir / "archive.pt");
+  // the inputs the whole-load fuzzer found (fuzz/regressions/model_load/): one crashed LibTorch's
+  // TorchScript parser, the other made it throw an exception type the loader let escape
+  for (const char* name : {"libtorch-segv-parse-class-constant.pt", "torchscript-type-name.pt"}) {
+    const fs::path file = fs::path(WINGMAN_SOURCE_DIR) / "fuzz" / "regressions" / "model_load" / name;
+    EXPECT_NE(ModelErrorOf(file).find("not a Wingman model file"), std::string::npos) << ModelErrorOf(file);
+  }
+  // a NaN weight
   QNetwork nan_net(sim::kObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount);
   {
     torch::NoGradGuard g;
     nan_net->named_parameters()["fc1.bias"][3] = std::numeric_limits<float>::quiet_NaN();
   }
-  WriteModel(dir / "nan.pt", nan_net, {16}, sim::kActionCount);
-  EXPECT_NE(ModelErrorOf(dir / "nan.pt").find("tensor fc1.bias holds non-finite weights"), std::string::npos)
-      << ModelErrorOf(dir / "nan.pt");
+  SaveModel(nan_net, "pursuit", dir / "nan.pt");
+  EXPECT_NE(ModelErrorOf(dir / "nan.pt").find("non-finite weight"), std::string::npos) << ModelErrorOf(dir / "nan.pt");
   // a role that is neither
-  WriteModel(dir / "role.pt", QNetwork(sim::kObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount), {16},
-             sim::kActionCount, "spy");
+  SaveModel(a.online(), "spy", dir / "role.pt");
   EXPECT_NE(ModelErrorOf(dir / "role.pt").find("expected pursuit or bait"), std::string::npos);
   fs::remove_all(dir);
-}
-
-TEST(Learner, ADamagedTorchScriptTypeIsAModelErrorNotAnEscape) {
-  // found by fuzz/model_load_fuzz.cc: one byte changed in data.pkl's type names makes LibTorch's
-  // TorchScript parser throw torch::jit::ErrorReport, which is no c10::Error
-  const fs::path file = fs::path(WINGMAN_SOURCE_DIR) / "fuzz" / "regressions" / "model_load" / "torchscript-type-name.pt";
-  const std::string e = ModelErrorOf(file);
-  EXPECT_NE(e.find("torchscript-type-name.pt: not a Wingman model file (Unknown type name"), std::string::npos) << e;
 }
 
 TEST(Learner, ANonFiniteLossStopsTheUpdateBeforeTheWeightsChange) {

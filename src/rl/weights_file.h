@@ -1,0 +1,41 @@
+// Wingman's own model-file format: what a trained policy is, and its weights as
+// plain float32 arrays, read without LibTorch. A LibTorch archive is code (its
+// reader unpickles and parses TorchScript, and a damaged one can crash it:
+// fuzz/regressions/model_load/); a weights file is data, checked field by field before any
+// allocation that its declared sizes ask for.
+//
+// Layout, little-endian: "WINGMANW", u32 version (1), u32 role length, role bytes,
+// i64 inputs, i64 actions, u32 hidden layers, i64 width each, then for each
+// linear layer its weight [out x in] row-major and its bias [out] as float32,
+// then the u64 FNV-1a digest of every byte before it.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rl/model_file.h"
+
+namespace wingman::rl {
+
+inline constexpr std::string_view kWeightsMagic = "WINGMANW";
+
+/// A policy network's description and its parameters: per linear layer
+/// (inputs -> hidden... -> actions) the weight and then the bias.
+struct Weights {
+  ModelInfo info;
+  std::vector<std::vector<float>> tensors;
+};
+
+/// The bytes of a weights file. Throws ModelError when the tensors do not match the description.
+std::string EncodeWeights(const Weights& weights);
+
+/// Parses a weights file; throws ModelError naming `origin` and what is wrong
+/// (not this format, a bad description — CheckModelInfo against `inputs` and
+/// `actions` — sizes that do not add up, a non-finite weight, a wrong digest).
+Weights DecodeWeights(std::string_view bytes, std::int64_t inputs, std::int64_t actions, const std::string& origin);
+
+/// True when `bytes` starts like a weights file.
+bool LooksLikeWeights(std::string_view bytes);
+
+}  // namespace wingman::rl
