@@ -11,26 +11,26 @@
 
 namespace wingman::cli {
 
-inline CLI::Validator DecimalUnsigned() {
+// A check that also rewrites the text to its canonical base-10 form: CLI11
+// would read a leading 0 as octal.
+template <typename Parse>
+CLI::Validator CanonicalInteger(Parse parse, const char* what, const char* name) {
   return CLI::Validator(
-      [](std::string& text) -> std::string {
-        const auto value = config::ParseDecimalUnsigned(text);
-        if (!value) return "'" + text + "' is not a non-negative base-10 integer";
-        text = std::to_string(*value);  // CLI11 would read a leading 0 as octal
+      [parse, what](std::string& text) -> std::string {
+        const auto value = parse(text);
+        if (!value) return "'" + text + "' is not " + what;
+        text = std::to_string(*value);
         return "";
       },
-      "UINT");
+      name);
+}
+
+inline CLI::Validator DecimalUnsigned() {
+  return CanonicalInteger(config::ParseDecimalUnsigned, "a non-negative base-10 integer", "UINT");
 }
 
 inline CLI::Validator DecimalInteger() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        const auto value = config::ParseDecimalInteger(text);
-        if (!value) return "'" + text + "' is not a base-10 integer";
-        text = std::to_string(*value);  // CLI11 would read a leading 0 as octal
-        return "";
-      },
-      "INT");
+  return CanonicalInteger(config::ParseDecimalInteger, "a base-10 integer", "INT");
 }
 
 inline CLI::Validator DecimalNumber() {

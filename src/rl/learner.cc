@@ -227,10 +227,11 @@ QNetwork LoadModel(const fs::path& file, ModelInfo* info_out) {
     std::size_t k = 0;
     for (auto& p : net->parameters()) {
       const std::vector<float>& t = w.tensors.at(k++);
+      // DecodeWeights checked the sizes (from the description) and the finiteness
+      if (static_cast<std::int64_t>(t.size()) != p.numel()) throw ModelError(file.string() + ": tensor sizes disagree");
       p.copy_(torch::from_blob(const_cast<float*>(t.data()), p.sizes(), torch::kFloat32));
     }
   }
-  CheckWeights(net, file);
   net->eval();
   if (info_out != nullptr) *info_out = w.info;
   return net;

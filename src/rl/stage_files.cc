@@ -11,14 +11,16 @@ namespace wingman::rl {
 
 namespace fs = std::filesystem;
 
-std::string Digest(std::string_view text) {
+std::uint64_t Fnv1a64(std::string_view text) {
   std::uint64_t h = 14695981039346656037ull;
   for (unsigned char c : text) {
     h ^= c;
     h *= 1099511628211ull;
   }
-  return fmt::format("{:016x}", h);
+  return h;
 }
+
+std::string Digest(std::string_view text) { return fmt::format("{:016x}", Fnv1a64(text)); }
 
 fs::path RecoverCheckpoint(const fs::path& out) {
   const fs::path dir = out / "checkpoint", old = out / "checkpoint.old";

@@ -14,8 +14,11 @@ namespace wingman::rl {
 /// The header line of metrics.csv (one row per finished episode).
 inline constexpr std::string_view kMetricsHeader = "step,episode,env,episode_reward,outcome,epsilon,loss,wall_s";
 
-/// A stable 64-bit FNV-1a digest of `text`, as 16 hex digits (the effective
-/// settings' TOML: a checkpoint resumes only under the settings it was written with).
+/// The 64-bit FNV-1a hash of `text`: stable across builds and platforms.
+std::uint64_t Fnv1a64(std::string_view text);
+
+/// Fnv1a64 as 16 hex digits (of the effective settings' TOML: a checkpoint
+/// resumes only under the settings it was written with).
 std::string Digest(std::string_view text);
 
 /// The checkpoint directory of a stage written to `out` (out/checkpoint),

@@ -1,10 +1,13 @@
 #include "rl/weights_file.h"
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 
 #include <fmt/format.h>
+
+#include "rl/stage_files.h"
 
 namespace wingman::rl {
 
@@ -12,20 +15,14 @@ namespace {
 
 constexpr std::uint32_t kVersion = 1;
 
+// The file is little-endian; memcpy of native values is only right on such a machine.
+static_assert(std::endian::native == std::endian::little, "weights files are little-endian");
+
 template <typename T>
 void Put(std::string& out, T value) {
   char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));  // the build targets little-endian x86-64 and aarch64
+  std::memcpy(bytes, &value, sizeof(T));
   out.append(bytes, sizeof(T));
-}
-
-std::uint64_t Fnv1a(std::string_view text) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
 }
 
 // The element count of each tensor of a network, in file order.
@@ -90,7 +87,7 @@ std::string EncodeWeights(const Weights& w) {
   Put(out, static_cast<std::uint32_t>(w.info.hidden.size()));
   for (std::int64_t width : w.info.hidden) Put(out, width);
   for (const std::vector<float>& t : w.tensors) out.append(reinterpret_cast<const char*>(t.data()), t.size() * sizeof(float));
-  Put(out, Fnv1a(out));
+  Put(out, Fnv1a64(out));
   return out;
 }
 
@@ -120,7 +117,7 @@ Weights DecodeWeights(std::string_view bytes, std::int64_t inputs, std::int64_t 
   }
   const std::size_t body = r.at();
   const auto digest = r.Get<std::uint64_t>("the digest");
-  if (digest != Fnv1a(bytes.substr(0, body))) throw r.Fail("the digest does not match the contents");
+  if (digest != Fnv1a64(bytes.substr(0, body))) throw r.Fail("the digest does not match the contents");
   if (r.at() != bytes.size()) throw r.Fail(fmt::format("{} bytes after the digest", bytes.size() - r.at()));
   return w;
 }
