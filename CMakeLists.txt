@@ -87,14 +87,36 @@ add_library(wingman_config
 add_library(wingman::config ALIAS wingman_config)
 target_link_libraries(wingman_config PUBLIC wingman::sim wingman::rl_core PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
 
-# --- wingman::io: writers for recordings (CSV, JSON, Tacview ACMI, gnuplot). ---
+# --- the browser viewer (web/), bundled by esbuild and linked into wingman::io. --
+find_program(WINGMAN_NODE node)
+if(NOT WINGMAN_NODE)
+  message(FATAL_ERROR "Node.js not found: the replay viewer (web/) is bundled at build time; run scripts/setup.sh")
+endif()
+file(GLOB WINGMAN_VIEWER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/src/*)
+set(WINGMAN_VIEWER_BUNDLE ${CMAKE_BINARY_DIR}/viewer/viewer.js)
+add_custom_command(
+  OUTPUT ${WINGMAN_VIEWER_BUNDLE}
+  COMMAND ${WINGMAN_NODE} ${PROJECT_SOURCE_DIR}/web/build.mjs --out ${WINGMAN_VIEWER_BUNDLE}
+  DEPENDS ${PROJECT_SOURCE_DIR}/web/build.mjs ${PROJECT_SOURCE_DIR}/web/package-lock.json ${WINGMAN_VIEWER_SOURCES}
+  COMMENT "Bundling the replay viewer (web/) with esbuild"
+  VERBATIM)
+add_custom_target(wingman_viewer_bundle DEPENDS ${WINGMAN_VIEWER_BUNDLE})
+set_source_files_properties(src/io/viewer_bundle.cc PROPERTIES
+  OBJECT_DEPENDS ${WINGMAN_VIEWER_BUNDLE}
+  COMPILE_DEFINITIONS "WINGMAN_VIEWER_BUNDLE=\"${WINGMAN_VIEWER_BUNDLE}\"")
+
+# --- wingman::io: writers for recordings (CSV, JSON, Tacview ACMI, gnuplot, HTML). ---
 add_library(wingman_io
   src/io/acmi_writer.cc
   src/io/atomic_file.cc
   src/io/plot.cc
+  src/io/replay_html.cc
+  src/io/table.cc
   src/io/summary_json.cc
   src/io/trajectory_csv.cc
+  src/io/viewer_bundle.cc
 )
+add_dependencies(wingman_io wingman_viewer_bundle)
 add_library(wingman::io ALIAS wingman_io)
 target_link_libraries(wingman_io PUBLIC wingman::sim PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian package Wingman needs to build, test, benchmark and plot.
+# Installs every Debian package Wingman needs to build, test, benchmark and plot,
+# then the replay viewer's npm packages (web/, exactly as web/package-lock.json pins them).
 # Idempotent: packages already present are left alone.
 set -euo pipefail
 
@@ -11,7 +12,12 @@ packages=(
   libtorch-dev libopenblas0-openmp
   clang libclang-rt-14-dev  # the libFuzzer targets (scripts/fuzz.sh)
   python3                   # the kill-and-resume test's checks
+  chromium                  # the replay viewer's browser tests (headless, software WebGL)
 )
+# Node.js and npm bundle the viewer at build time; a machine that has them already
+# (e.g. from NodeSource, whose nodejs package includes npm) keeps its own.
+command -v node > /dev/null || packages+=(nodejs)
+command -v npm > /dev/null || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -26,4 +32,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
 else
   echo "setup: all packages present" >&2
+fi
+
+# the viewer's bundler (esbuild), libraries (three.js, uPlot) and browser driver (playwright-core)
+web="$(dirname "$0")/../web"
+if [ ! -f "$web/node_modules/.package-lock.json" ] || ! cmp -s "$web/package-lock.json" "$web/node_modules/.wingman-lock"; then
+  echo "setup: npm ci in web/" >&2
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error && cp package-lock.json node_modules/.wingman-lock)
 fi

@@ -29,7 +29,9 @@ add_executable(wingman_io_tests
   io/acmi_writer_test.cc
   io/atomic_file_test.cc
   io/plot_test.cc
+  io/replay_html_test.cc
   io/summary_json_test.cc
+  io/table_test.cc
   io/trajectory_csv_test.cc
 )
 target_link_libraries(wingman_io_tests PRIVATE wingman::io nlohmann_json::nlohmann_json GTest::gtest_main)
@@ -56,6 +58,14 @@ if(WINGMAN_WITH_TORCH)
   target_compile_definitions(wingman_rl_tests PRIVATE WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(wingman_rl_tests PRIVATE -Wno-shadow -Wno-conversion -Wno-pedantic -Wno-unused-parameter)
   gtest_discover_tests(wingman_rl_tests DISCOVERY_TIMEOUT 120)
+  # the replay viewer in headless Chromium (web/test), against pages this build's wingman writes;
+  # not in the sanitizer builds, whose wingman is the same code slowed down
+  if(NOT WINGMAN_SANITIZE)
+    add_test(NAME Viewer.Browser COMMAND ${WINGMAN_NODE} --test ${PROJECT_SOURCE_DIR}/web/test/browser.test.mjs
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(Viewer.Browser PROPERTIES TIMEOUT 300 ENVIRONMENT
+      "WINGMAN_BINARY=$<TARGET_FILE:wingman>;WINGMAN_TEST_OUT=${CMAKE_BINARY_DIR}/viewer-test")
+  endif()
   # SIGKILL at random points of a training run, then --resume, many times over
   add_test(NAME Trainer.KillAndResume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill_resume.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
   set_tests_properties(Trainer.KillAndResume PROPERTIES TIMEOUT 300)
@@ -69,3 +79,6 @@ gtest_discover_tests(wingman_team_tests DISCOVERY_TIMEOUT 60)
 # The shipped models are the bytes their provenance describes (the main job checks the same).
 add_test(NAME ShippedModels.MatchSha256Sums COMMAND sha256sum --check --quiet SHA256SUMS
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/models)
+
+# the viewer's own logic (web/src/replay_data.js) in Node, no browser
+add_test(NAME Viewer.ReplayData COMMAND ${WINGMAN_NODE} --test ${PROJECT_SOURCE_DIR}/web/test/replay_data.test.mjs)

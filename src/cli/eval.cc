@@ -17,6 +17,7 @@
 #include "cli/policy_spec.h"
 #include "cli/simulate.h"
 #include "io/atomic_file.h"
+#include "io/replay_html.h"
 #include "sim/engagement.h"
 #include "sim/policy.h"
 #include "sim/scenario.h"
@@ -245,12 +246,16 @@ int Eval(const EvalOptions& o) {
   io::WriteFileAtomically(o.out / "config.toml", config::ToToml(settings));
   // one replay and one plot per scenario: its first episode at the longest time limit
   const double longest = *std::max_element(o.time_limits_s.begin(), o.time_limits_s.end());
+  std::vector<std::string> replays;
   for (const std::string& name : o.scenarios) {
     auto red = MakePolicy(o.red, "--red");
     auto blue = MakePolicy(o.blue, "--blue");
     const sim::Scenario scenario = sim::ParseScenario(name);
-    RecordEngagement(settings, scenario, *red, *blue, o.seed, longest, o.out / scenario.Name(), false);
+    replays.push_back(
+        RecordEngagement(settings, scenario, *red, *blue, o.seed, longest, o.out / scenario.Name(), false).replay_json);
   }
+  io::WriteFileAtomically(o.out / "report.html",
+                          io::ViewerPage("Wingman evaluation: " + o.red + " vs " + o.blue, ReportHtmlBody(o, rows), replays));
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::string report = "# Wingman evaluation\n\n" + md + "\n" + LossCausesMarkdown(rows);
   report += fmt::format("\n{} episodes in {:.0f} s of wall time. Every episode replays with "
@@ -259,12 +264,12 @@ int Eval(const EvalOptions& o) {
   for (const std::string& name : o.scenarios) {
     const std::string s = sim::ParseScenario(name).Name();
     report += fmt::format("\n## {}: first episode (seed {}, {:g} s)\n\n![{} tracks]({}/tracks.png)\n\n"
-                          "Tacview replay: `{}/replay.acmi`; trajectory: `{}/trajectory.csv`; summary: `{}/summary.json`.\n",
-                          s, o.seed, longest, s, s, s, s, s);
+                          "Browser replay: `{}/replay.html` (all of them in `report.html`); Tacview replay: `{}/replay.acmi`; trajectory: `{}/trajectory.csv`; summary: `{}/summary.json`.\n",
+                          s, o.seed, longest, s, s, s, s, s, s);
   }
   io::WriteFileAtomically(o.out / "report.md", report);
   std::fputs(md.c_str(), stdout);
-  spdlog::info("eval: wrote report.md, winrates.json, winrates.md, episodes.csv, config.toml and, per scenario, replay.acmi and tracks.png "
+  spdlog::info("eval: wrote report.md, report.html, winrates.json, winrates.md, episodes.csv, config.toml and, per scenario, replay.html, replay.acmi and tracks.png "
                "of its first episode (seed {}, {:g} s) to {}", o.seed, longest, o.out.string());
   return 0;
 }

@@ -82,6 +82,9 @@ std::string EpisodesCsv(const std::vector<EpisodeRecord>& episodes);
 /// Per cell: the red UAVs removed, by cause, in the lost episodes and in all of them.
 std::string LossCausesMarkdown(const std::vector<EvalRow>& rows);
 
+/// The tables of report.html (winrates and loss causes) as HTML.
+std::string ReportHtmlBody(const EvalOptions& options, const std::vector<EvalRow>& rows);
+
 /// Runs Evaluate and writes winrates.json, winrates.md and config.toml to options.out.
 int Eval(const EvalOptions& options);
 

@@ -6,6 +6,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "io/replay_html.h"
+#include "io/table.h"
+
 namespace wingman::cli {
 
 namespace {
@@ -64,19 +67,34 @@ const char* PaperCell(const std::string& scenario, double time_limit_s) {
 
 }  // namespace
 
-std::string WinratesMarkdown(const EvalOptions& o, const std::vector<EvalRow>& rows) {
-  std::string md = fmt::format("Red `{}` vs blue `{}`, episodes seeded {}..{} (win/standoff/lose from red's side)\n\n",
-                               o.red, o.blue, o.seed, o.seed + o.episodes - 1);
-  md += "| scenario | time limit | episodes | win | standoff | lose | paper (w/s/l %) | mean win time | mean lose time | red survival | mean red-blue distance |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+namespace {
+
+std::string WinratesCaption(const EvalOptions& o) {
+  return fmt::format("Red {} vs blue {}, episodes seeded {}..{} (win/standoff/lose from red's side)", o.red, o.blue,
+                     o.seed, o.seed + o.episodes - 1);
+}
+
+io::Table WinratesTable(const EvalOptions& o, const std::vector<EvalRow>& rows) {
+  io::Table t;
+  t.header = {"scenario", "time limit", "episodes", "win", "standoff", "lose", "paper (w/s/l %)", "mean win time",
+              "mean lose time", "red survival", "mean red-blue distance"};
   for (const EvalRow& r : rows) {
-    auto mean = [](int n, double t) { return n > 0 ? fmt::format("{:.1f} s", t) : std::string("–"); };
+    auto mean = [](int n, double time) { return n > 0 ? fmt::format("{:.1f} s", time) : std::string("–"); };
     const char* paper = o.blue == "matrix" ? PaperCell(r.scenario, r.time_limit_s) : nullptr;
-    md += fmt::format("| {} | {:g} s | {} | {} | {} | {} | {} | {} | {} | {:.0f}% | {:.0f} m |\n", r.scenario, r.time_limit_s,
-                      r.episodes, r.win, r.standoff, r.lose, paper ? paper : "–", mean(r.win, r.mean_win_time_s),
-                      mean(r.lose, r.mean_lose_time_s), 100.0 * r.red_survival, r.mean_distance_m);
+    t.rows.push_back({r.scenario, fmt::format("{:g} s", r.time_limit_s), std::to_string(r.episodes),
+                      std::to_string(r.win), std::to_string(r.standoff), std::to_string(r.lose), paper ? paper : "–",
+                      mean(r.win, r.mean_win_time_s), mean(r.lose, r.mean_lose_time_s),
+                      fmt::format("{:.0f}%", 100.0 * r.red_survival), fmt::format("{:.0f} m", r.mean_distance_m)});
   }
-  return md;
+  return t;
+}
+
+}  // namespace
+
+std::string WinratesMarkdown(const EvalOptions& o, const std::vector<EvalRow>& rows) {
+  return fmt::format("Red `{}` vs blue `{}`, episodes seeded {}..{} (win/standoff/lose from red's side)\n\n", o.red,
+                     o.blue, o.seed, o.seed + o.episodes - 1) +
+         io::MarkdownTable(WinratesTable(o, rows));
 }
 
 std::string EpisodesCsv(const std::vector<EpisodeRecord>& episodes) {
@@ -93,20 +111,39 @@ std::string EpisodesCsv(const std::vector<EpisodeRecord>& episodes) {
   return csv;
 }
 
-std::string LossCausesMarkdown(const std::vector<EvalRow>& rows) {
-  std::string md =
-      "Red UAVs removed, by cause: in the lost episodes, and (in brackets) in every episode of the cell "
-      "(`episodes.csv` has each removal)\n\n"
-      "| scenario | time limit | lost | intercepted by its target | intercepted by another blue | "
-      "collided with a teammate | collided with a blue | left the airspace |\n"
-      "|---|---|---|---|---|---|---|---|\n";
+namespace {
+
+const char* const kLossCausesCaption =
+    "Red UAVs removed, by cause: in the lost episodes, and (in brackets) in every episode of the cell "
+    "(episodes.csv has each removal)";
+
+io::Table LossCausesTable(const std::vector<EvalRow>& rows) {
+  io::Table t;
+  t.header = {"scenario", "time limit", "lost", "intercepted by its target", "intercepted by another blue",
+              "collided with a teammate", "collided with a blue", "left the airspace"};
   for (const EvalRow& r : rows) {
-    md += fmt::format("| {} | {:g} s | {} |", r.scenario, r.time_limit_s, r.lose);
+    std::vector<std::string> cells = {r.scenario, fmt::format("{:g} s", r.time_limit_s), std::to_string(r.lose)};
     for (int c = 0; c < sim::kRemovalCauseCount; ++c)
-      md += fmt::format(" {} ({}) |", r.red_removals_in_losses[c], r.red_removals[c]);
-    md += "\n";
+      cells.push_back(fmt::format("{} ({})", r.red_removals_in_losses[c], r.red_removals[c]));
+    t.rows.push_back(std::move(cells));
   }
-  return md;
+  return t;
+}
+
+}  // namespace
+
+std::string LossCausesMarkdown(const std::vector<EvalRow>& rows) {
+  return "Red UAVs removed, by cause: in the lost episodes, and (in brackets) in every episode of the cell "
+         "(`episodes.csv` has each removal)\n\n" +
+         io::MarkdownTable(LossCausesTable(rows));
+}
+
+std::string ReportHtmlBody(const EvalOptions& o, const std::vector<EvalRow>& rows) {
+  std::string html = "<h1>Wingman evaluation</h1>\n<p>" + io::EscapeHtml(WinratesCaption(o)) + "</p>\n" +
+                     io::HtmlTable(WinratesTable(o, rows));
+  html += "<p>" + io::EscapeHtml(kLossCausesCaption) + "</p>\n" + io::HtmlTable(LossCausesTable(rows));
+  html += "<p>Below: each scenario's first episode at the longest time limit, in the replay viewer.</p>\n";
+  return html;
 }
 
 }  // namespace wingman::cli

@@ -11,6 +11,7 @@
 #include "io/acmi_writer.h"
 #include "io/atomic_file.h"
 #include "io/plot.h"
+#include "io/replay_html.h"
 #include "io/summary_json.h"
 #include "io/trajectory_csv.h"
 #include "sim/engagement.h"
@@ -46,11 +47,23 @@ std::vector<double> RedPursuitRewards(const sim::Engagement& e, const sim::Polic
   return values;
 }
 
+/// What both policies had decided at `t_s` (their last decision).
+sim::DecisionLabels LabelsOf(const sim::Engagement& e, const sim::Policy& red, const sim::Policy& blue, double t_s) {
+  sim::DecisionLabels labels;
+  labels.t_s = t_s;
+  for (int i = 0; i < e.uav_count(); ++i) {
+    const sim::Policy& p = e.uav(i).team == sim::Team::kRed ? red : blue;
+    labels.target.push_back(p.AssignedTarget(i));
+    labels.role.push_back(p.AssignedRole(i));
+  }
+  return labels;
+}
+
 }  // namespace
 
-sim::Outcome RecordEngagement(const config::Settings& settings, const sim::Scenario& scenario, sim::Policy& red,
-                              sim::Policy& blue, std::uint64_t seed, double time_limit_s,
-                              const std::filesystem::path& dir, bool verbose) {
+RecordedEngagement RecordEngagement(const config::Settings& settings, const sim::Scenario& scenario, sim::Policy& red,
+                                    sim::Policy& blue, std::uint64_t seed, double time_limit_s,
+                                    const std::filesystem::path& dir, bool verbose) {
   io::EnsureDirectory(dir);
   sim::Recording recording;
   sim::Engagement engagement(settings.model, scenario, time_limit_s, seed, &recording);
@@ -58,8 +71,11 @@ sim::Outcome RecordEngagement(const config::Settings& settings, const sim::Scena
     recording.series_names.push_back(engagement.UavName(r) + " pursuit reward");
   recording.series_values.push_back(RedPursuitRewards(engagement, nullptr));
   double next_progress_s = 60.0;
+  double decided_at_s = 0.0;  // the policies decided the period that just ended at this time
   sim::RunEngagement(engagement, red, blue, seed, [&](const sim::Engagement& e) {
     recording.series_values.push_back(RedPursuitRewards(e, &red));
+    recording.labels.push_back(LabelsOf(e, red, blue, decided_at_s));
+    decided_at_s = e.time_s();
     if (!verbose) return;
     for (const sim::Event& ev : e.LastStepEvents())
       spdlog::info("t={:6.1f} s  {} {}{}", ev.t_s, e.UavName(ev.target), sim::EventKindName(ev.kind),
@@ -73,16 +89,22 @@ sim::Outcome RecordEngagement(const config::Settings& settings, const sim::Scena
   io::WriteFileAtomically(dir / "summary.json", io::SummaryJson(recording));
   io::WriteFileAtomically(dir / "trajectory.csv", io::TrajectoryCsv(recording));
   io::WriteFileAtomically(dir / "replay.acmi", io::AcmiReplay(recording));
+  const io::ReplayInfo info{scenario.Name(),
+                            fmt::format("{}: red {} vs blue {}, seed {}, {:g} s", scenario.Name(), red.Name(),
+                                        blue.Name(), seed, time_limit_s),
+                            red.Name(), blue.Name()};
+  RecordedEngagement recorded{engagement.outcome(), io::ReplayDataJson(recording, settings.model, info)};
+  io::WriteFileAtomically(dir / "replay.html", io::ViewerPage(info.title, "", {recorded.replay_json}));
   io::PlotTracks3d(recording, dir / "tracks.png");
   if (verbose) {
-    spdlog::info("outcome {} after {:.1f} s; wrote summary.json, trajectory.csv, replay.acmi, tracks.png, config.toml to {}",
+    spdlog::info("outcome {} after {:.1f} s; wrote summary.json, trajectory.csv, replay.acmi, replay.html, tracks.png, config.toml to {}",
                  sim::OutcomeName(engagement.outcome()), engagement.time_s(), dir.string());
   }
   if (engagement.numerical_fault()) {
     throw std::runtime_error("numerical fault: " + engagement.fault_message() +
                              " (outputs up to the fault were written to " + dir.string() + ")");
   }
-  return engagement.outcome();
+  return recorded;
 }
 
 int Simulate(const SimulateOptions& o) {

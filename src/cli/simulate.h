@@ -27,14 +27,21 @@ struct SimulateOptions {
 config::Settings ResolveSettings(const std::filesystem::path& config_file,
                                  const std::vector<std::string>& overrides);
 
+/// One recorded engagement: how it ended, and its data for the browser viewer.
+struct RecordedEngagement {
+  sim::Outcome outcome = sim::Outcome::kOngoing;
+  std::string replay_json;  // io::ReplayDataJson
+};
+
 /// Flies one engagement with a recording and writes summary.json, trajectory.csv,
-/// replay.acmi and tracks.png (with each red UAV's real-time pursuit reward) into `dir`.
-sim::Outcome RecordEngagement(const config::Settings& settings, const sim::Scenario& scenario, sim::Policy& red,
+/// replay.acmi, replay.html and tracks.png (with each red UAV's real-time pursuit
+/// reward) into `dir`.
+RecordedEngagement RecordEngagement(const config::Settings& settings, const sim::Scenario& scenario, sim::Policy& red,
                               sim::Policy& blue, std::uint64_t seed, double time_limit_s,
                               const std::filesystem::path& dir, bool verbose);
 
 /// Runs the engagement and writes summary.json, trajectory.csv, replay.acmi,
-/// tracks.png and config.toml into options.out. Returns the exit code.
+/// replay.html, tracks.png and config.toml into options.out. Returns the exit code.
 int Simulate(const SimulateOptions& options);
 
 }  // namespace wingman::cli

@@ -25,6 +25,10 @@ class TeamPolicy final : public sim::Policy {
   int AssignedTarget(int id) const override {
     return id >= 0 && id < static_cast<int>(assignment_.target.size()) ? assignment_.target[id] : -1;
   }
+  std::optional<sim::Role> AssignedRole(int id) const override {
+    if (id < 0 || id >= static_cast<int>(assignment_.role.size()) || assignment_.target[id] < 0) return std::nullopt;
+    return assignment_.role[id];
+  }
   /// The allocation behind the last decision.
   const team::Assignment& assignment() const { return assignment_; }
 

@@ -3,10 +3,12 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 
 #include "sim/engagement.h"
+#include "sim/reward.h"
 
 namespace wingman::sim {
 
@@ -30,6 +32,11 @@ class Policy {
   virtual int AssignedTarget(int id) const {
     (void)id;
     return -1;
+  }
+  /// The role UAV `id` flew at the last decision, or none when the policy has no roles.
+  virtual std::optional<Role> AssignedRole(int id) const {
+    (void)id;
+    return std::nullopt;
   }
 };
 

@@ -2,10 +2,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sim/events.h"
+#include "sim/reward.h"
 #include "sim/types.h"
 
 namespace wingman::sim {
@@ -26,6 +28,14 @@ struct Frame {
   std::vector<std::uint8_t> alive;
 };
 
+/// What the policies had decided at one decision instant, by UAV id: the
+/// opponent each UAV was assigned (-1: none) and its role (none: the policy has no roles).
+struct DecisionLabels {
+  double t_s = 0.0;
+  std::vector<int> target;
+  std::vector<std::optional<Role>> role;
+};
+
 struct Recording {
   std::string scenario;  // "2v2"
   std::uint64_t seed = 0;
@@ -39,6 +49,8 @@ struct Recording {
   // series_names[k] names series_values[f][k] at decision frame f.
   std::vector<std::string> series_names;
   std::vector<std::vector<double>> series_values;
+  // Optional: the policies' assignments at every decision instant, in time order.
+  std::vector<DecisionLabels> labels;
 };
 
 }  // namespace wingman::sim

@@ -1,0 +1,195 @@
+#include "io/replay_html.h"
+
+#include <cassert>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "io/viewer_bundle.h"
+
+namespace wingman::io {
+
+namespace {
+
+std::string Number(double v, int decimals) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("null");
+}
+
+// Columns of numbers at a fixed precision: far smaller than shortest round-trip
+// doubles, and exact enough for a viewer (10 cm, 10 microradians).
+void AppendColumn(std::string& out, std::string_view key, const sim::Recording& rec, std::size_t uav,
+                  int decimals, double (*field)(const sim::UavState&)) {
+  out += fmt::format("\"{}\":[", key);
+  for (std::size_t f = 0; f < rec.frames.size(); ++f) {
+    if (f > 0) out += ',';
+    out += Number(field(rec.frames[f].states[uav]), decimals);
+  }
+  out += ']';
+}
+
+std::string Json(const nlohmann::ordered_json& j) { return j.dump(); }
+
+std::string FramesJson(const sim::Recording& rec) {
+  std::string out = "{\"t\":[";
+  for (std::size_t f = 0; f < rec.frames.size(); ++f) {
+    if (f > 0) out += ',';
+    out += Number(rec.frames[f].t_s, 3);
+  }
+  out += "],\"uav\":[";
+  for (std::size_t k = 0; k < rec.uavs.size(); ++k) {
+    if (k > 0) out += ',';
+    out += '{';
+    AppendColumn(out, "x", rec, k, 1, [](const sim::UavState& s) { return s.x_m; });
+    out += ',';
+    AppendColumn(out, "y", rec, k, 1, [](const sim::UavState& s) { return s.y_m; });
+    out += ',';
+    AppendColumn(out, "z", rec, k, 1, [](const sim::UavState& s) { return s.z_m; });
+    out += ',';
+    AppendColumn(out, "v", rec, k, 1, [](const sim::UavState& s) { return s.v_mps; });
+    out += ',';
+    AppendColumn(out, "gamma", rec, k, 5, [](const sim::UavState& s) { return s.gamma_rad; });
+    out += ',';
+    AppendColumn(out, "psi", rec, k, 5, [](const sim::UavState& s) { return s.psi_rad; });
+    out += ",\"phi\":[";
+    for (std::size_t f = 0; f < rec.frames.size(); ++f) {
+      if (f > 0) out += ',';
+      out += Number(rec.frames[f].controls[k].phi_rad, 5);
+    }
+    out += "],\"alive\":[";
+    for (std::size_t f = 0; f < rec.frames.size(); ++f) {
+      if (f > 0) out += ',';
+      out += rec.frames[f].alive[k] ? '1' : '0';
+    }
+    out += "]}";
+  }
+  return out + "]}";
+}
+
+std::string LabelsJson(const sim::Recording& rec) {
+  nlohmann::ordered_json t = nlohmann::ordered_json::array();
+  nlohmann::ordered_json target = nlohmann::ordered_json::array();
+  nlohmann::ordered_json role = nlohmann::ordered_json::array();
+  for (const sim::DecisionLabels& l : rec.labels) {
+    t.push_back(std::round(l.t_s * 1000.0) / 1000.0);
+    target.push_back(l.target);
+    nlohmann::ordered_json roles = nlohmann::ordered_json::array();
+    for (const std::optional<sim::Role>& r : l.role)
+      roles.push_back(r ? nlohmann::ordered_json(*r == sim::Role::kBait ? "bait" : "pursuit") : nlohmann::ordered_json());
+    role.push_back(std::move(roles));
+  }
+  return fmt::format("{{\"t\":{},\"target\":{},\"role\":{}}}", Json(t), Json(target), Json(role));
+}
+
+// series_values[k] belongs to the k-th decision frame (as the plots read it).
+std::string SeriesJson(const sim::Recording& rec) {
+  std::string t = "[";
+  std::string values = "[";
+  std::size_t k = 0;
+  for (const sim::Frame& frame : rec.frames) {
+    if (!frame.decision || k == rec.series_values.size()) continue;
+    const std::vector<double>& row = rec.series_values[k];
+    assert(row.size() == rec.series_names.size());
+    if (k > 0) {
+      t += ',';
+      values += ',';
+    }
+    t += Number(frame.t_s, 3);
+    values += '[';
+    for (std::size_t s = 0; s < row.size(); ++s) {
+      if (s > 0) values += ',';
+      values += Number(row[s], 6);
+    }
+    values += ']';
+    ++k;
+  }
+  return fmt::format("{{\"names\":{},\"t\":{}],\"values\":{}]}}", Json(rec.series_names), t, values);
+}
+
+std::string EventsJson(const sim::Recording& rec) {
+  nlohmann::ordered_json events = nlohmann::ordered_json::array();
+  for (const sim::Event& e : rec.events)
+    events.push_back({{"t_s", std::round(e.t_s * 1000.0) / 1000.0}, {"kind", std::string(sim::EventKindName(e.kind))},
+                      {"by", e.by}, {"target", e.target}});
+  return Json(events);
+}
+
+// '<' cannot start "</script" or "<!--" inside the page's data element once escaped.
+std::string EscapeForScript(std::string json) {
+  std::string out;
+  out.reserve(json.size());
+  for (char c : json) {
+    if (c == '<') out += "\\u003c";
+    else out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string ReplayDataJson(const sim::Recording& rec, const sim::Model& model, const ReplayInfo& info) {
+  nlohmann::ordered_json head;
+  head["format"] = "wingman-replay";
+  head["version"] = 1;
+  head["name"] = info.name;
+  head["title"] = info.title;
+  head["red_policy"] = info.red_policy;
+  head["blue_policy"] = info.blue_policy;
+  head["scenario"] = rec.scenario;
+  head["seed"] = rec.seed;
+  head["time_limit_s"] = rec.time_limit_s;
+  head["outcome"] = std::string(sim::OutcomeName(rec.outcome));
+  head["duration_s"] = std::round(rec.duration_s * 1000.0) / 1000.0;
+  head["airspace"] = {{"floor_m", model.airspace.altitude_min_m}, {"ceiling_m", model.airspace.altitude_max_m}};
+  head["interception"] = {{"range_m", model.interception.range_m},
+                          {"antenna_train_max_deg", model.interception.antenna_train_max_rad / sim::kDegToRad},
+                          {"aspect_max_deg", model.interception.aspect_max_rad / sim::kDegToRad}};
+  nlohmann::ordered_json uavs = nlohmann::ordered_json::array();
+  for (const sim::RecordedUav& u : rec.uavs) uavs.push_back({{"name", u.name}, {"team", sim::TeamName(u.team)}});
+  head["uavs"] = std::move(uavs);
+  std::string doc = head.dump();
+  doc.pop_back();  // the closing brace: the bulky members follow
+  doc += ",\"frames\":" + FramesJson(rec);
+  doc += ",\"decisions\":" + LabelsJson(rec);
+  doc += ",\"series\":" + SeriesJson(rec);
+  doc += ",\"events\":" + EventsJson(rec);
+  doc += '}';
+  return EscapeForScript(std::move(doc));
+}
+
+std::string EscapeHtml(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string ViewerPage(std::string_view title, std::string_view report_html, const std::vector<std::string>& replays_json) {
+  std::string page = fmt::format(
+      "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+      "<meta name=\"generator\" content=\"wingman\">\n<title>{}</title>\n</head>\n<body>\n",
+      EscapeHtml(title));
+  if (!report_html.empty()) page += fmt::format("<section id=\"wingman-report\">\n{}</section>\n", report_html);
+  for (const std::string& json : replays_json)
+    page += "<script type=\"application/json\" class=\"wingman-replay\">" + json + "</script>\n";
+  page += "<script>\n";
+  page += ViewerBundle();
+  page += "\n</script>\n</body>\n</html>\n";
+  return page;
+}
+
+std::string ReplayHtml(const sim::Recording& recording, const sim::Model& model, const ReplayInfo& info) {
+  return ViewerPage(info.title, "", {ReplayDataJson(recording, model, info)});
+}
+
+}  // namespace wingman::io
