@@ -4,8 +4,9 @@
 # and models/team-bait.pt, behind the safety shield) against the matrix-game blue
 # team in 2v1, 2v2 and 3v2, 100 episodes at each of 60, 180 and 300 s, on the report
 # seeds 9001-9100 (never used to train or to choose anything), written to out/report/
-# (report.md with the tables, loss causes and plots, winrates.json/.md, episodes.csv,
-# one Tacview replay per scenario). Then the same table for the pure policy (no
+# (report.md with the tables, loss causes and plots, report.html with the tables and
+# each scenario's first episode in the browser replay viewer, winrates.json/.md,
+# episodes.csv, per scenario replay.html and a Tacview replay). Then the same table for the pure policy (no
 # shield) into out/report-pure/. Extra arguments go to both evals.
 set -euo pipefail
 cd "$(dirname "$0")/.."
