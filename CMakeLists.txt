@@ -5,6 +5,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the Python module links the static libraries
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -14,6 +15,7 @@ option(WINGMAN_BUILD_BENCH "Build the Google Benchmark suite" ${PROJECT_IS_TOP_L
 option(WINGMAN_WITH_TORCH "Build the LibTorch learner (wingman::rl); OFF leaves the simulator, writers and CLI" ON)
 set(WINGMAN_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
 option(WINGMAN_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
+option(WINGMAN_BUILD_PYTHON "Build the wingman Python module (pybind11, for Debian's python3)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(WINGMAN_SANITIZE)
@@ -58,6 +60,7 @@ target_link_libraries(wingman_sim PRIVATE fmt::fmt)
 
 # --- wingman::rl_core: replay, training environments, learner settings. No LibTorch.
 add_library(wingman_rl_core
+  src/rl/agent_env.cc
   src/rl/duel_env.cc
   src/rl/learner_config.cc
   src/rl/model_archive.cc
@@ -155,6 +158,31 @@ if(WINGMAN_WITH_TORCH)
 endif()
 add_executable(wingman src/cli/main.cc)
 target_link_libraries(wingman PRIVATE wingman_cli)
+
+# --- the Python package: python/wingman around the _wingman extension, in build/python/.
+if(WINGMAN_WITH_TORCH AND WINGMAN_BUILD_PYTHON AND NOT WINGMAN_SANITIZE AND NOT WINGMAN_FUZZ)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's, whose numpy and torch the package uses
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(wingman_python MODULE src/python/module.cc)
+  set_target_properties(wingman_python PROPERTIES OUTPUT_NAME _wingman
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/wingman)
+  target_link_libraries(wingman_python PRIVATE wingman_cli)
+  target_compile_options(wingman_python PRIVATE -Wno-shadow -Wno-conversion -Wno-pedantic -Wno-unused-parameter)
+  file(GLOB WINGMAN_PYTHON_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/wingman/*.py)
+  set(WINGMAN_PYTHON_COPIES)
+  foreach(f ${WINGMAN_PYTHON_FILES})
+    get_filename_component(name ${f} NAME)
+    set(copy ${CMAKE_BINARY_DIR}/python/wingman/${name})
+    add_custom_command(OUTPUT ${copy} COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${copy} DEPENDS ${f})
+    list(APPEND WINGMAN_PYTHON_COPIES ${copy})
+  endforeach()
+  add_custom_target(wingman_python_files ALL DEPENDS ${WINGMAN_PYTHON_COPIES})
+  add_dependencies(wingman_python wingman_python_files)
+endif()
 
 if(WINGMAN_BUILD_TESTS)
   enable_testing()

@@ -13,6 +13,8 @@ packages=(
   clang libclang-rt-14-dev  # the libFuzzer targets (scripts/fuzz.sh)
   python3                   # the kill-and-resume test's checks
   chromium                  # the replay viewer's browser tests (headless, software WebGL)
+  pybind11-dev python3-dev python3-numpy python3-pytest  # the Python package and its tests
+  python3-torch             # the Python examples' DQN
 )
 # Node.js and npm bundle the viewer at build time; a machine that has them already
 # (e.g. from NodeSource, whose nodejs package includes npm) keeps its own.

@@ -46,7 +46,7 @@ add_dependencies(wingman_cli_tests wingman)
 gtest_discover_tests(wingman_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The replay and environment tests need no LibTorch: they also run under ThreadSanitizer.
-add_executable(wingman_rl_core_tests rl/duel_env_test.cc rl/model_file_test.cc rl/replay_test.cc rl/stage_files_test.cc
+add_executable(wingman_rl_core_tests rl/agent_env_test.cc rl/duel_env_test.cc rl/model_file_test.cc rl/replay_test.cc rl/stage_files_test.cc
   rl/sum_tree_test.cc rl/team_env_test.cc rl/weights_file_test.cc)
 target_link_libraries(wingman_rl_core_tests PRIVATE wingman::rl_core GTest::gtest_main Threads::Threads)
 target_compile_definitions(wingman_rl_core_tests PRIVATE WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -82,3 +82,16 @@ add_test(NAME ShippedModels.MatchSha256Sums COMMAND sha256sum --check --quiet SH
 
 # the viewer's own logic (web/src/replay_data.js) in Node, no browser
 add_test(NAME Viewer.ReplayData COMMAND ${WINGMAN_NODE} --test ${PROJECT_SOURCE_DIR}/web/test/replay_data.test.mjs)
+
+# the Python package (tests/python, pytest from Debian): one ctest per test file
+if(TARGET wingman_python)
+  file(GLOB WINGMAN_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${WINGMAN_PYTHON_TESTS})
+    get_filename_component(name ${test_file} NAME_WE)
+    add_test(NAME Python.${name}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(Python.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WINGMAN_BINARY=$<TARGET_FILE:wingman>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

@@ -1,0 +1,50 @@
+// One decision step of the agent environment that the Python package wraps
+// (rl::AgentEnv): the C++ figure beside python/bench_env.py's Python ones.
+// Run: build/bench/wingman_env_bench
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
+
+#include "rl/agent_env.h"
+#include "sim/matrix_game.h"
+#include "sim/scripted.h"
+
+namespace wingman::rl {
+namespace {
+
+// A 1v1 pursuit duel against the straight target (what DuelEnv and VectorEnv step),
+// restarting when an episode ends; counts decision steps.
+void BM_DuelStepStraight(benchmark::State& state) {
+  const sim::Model model;
+  AgentEnvConfig c;
+  c.fixed_role = sim::Role::kPursuit;
+  AgentEnv env(model, c, std::make_unique<sim::StraightPolicy>());
+  std::uint64_t seed = 1;
+  env.Reset(seed);
+  const std::vector<int> action = {3};
+  for (auto _ : state) {
+    if (env.Step(action).done) env.Reset(++seed);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DuelStepStraight)->Unit(benchmark::kMicrosecond);
+
+// The same against the matrix game (its one-step rollouts dominate).
+void BM_DuelStepMatrix(benchmark::State& state) {
+  const sim::Model model;
+  AgentEnvConfig c;
+  c.fixed_role = sim::Role::kPursuit;
+  AgentEnv env(model, c, std::make_unique<sim::MatrixGamePolicy>());
+  std::uint64_t seed = 1;
+  env.Reset(seed);
+  const std::vector<int> action = {3};
+  for (auto _ : state) {
+    if (env.Step(action).done) env.Reset(++seed);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DuelStepMatrix)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace wingman::rl
