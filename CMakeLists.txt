@@ -113,6 +113,7 @@ add_library(wingman_io
   src/io/acmi_writer.cc
   src/io/atomic_file.cc
   src/io/plot.cc
+  src/io/recording_files.cc
   src/io/replay_html.cc
   src/io/table.cc
   src/io/summary_json.cc

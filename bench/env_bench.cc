@@ -1,5 +1,5 @@
 // One decision step of the agent environment that the Python package wraps
-// (rl::AgentEnv): the C++ figure beside python/bench_env.py's Python ones.
+// (rl::AgentEnv): the C++ figure beside bench/python_env_bench.py's Python ones.
 // Run: build/bench/wingman_env_bench
 #include <benchmark/benchmark.h>
 

@@ -6,8 +6,6 @@ recorded and written as a replay (open replay.html in a browser).
 
 import argparse
 
-import numpy as np
-
 import wingman
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -18,7 +16,8 @@ args = parser.parse_args()
 env = wingman.ParallelEnv(scenario="3v2", blue="matrix", time_limit_s=300, record=True)
 observations, infos = env.reset(seed=args.seed)
 print("agents:", env.agents, "roles:", {a: (i["role"], i["target"]) for a, i in infos.items()})
-rng = np.random.default_rng(args.seed)
+for a in env.possible_agents:  # seeded samplers: the same --seed flies the same episode
+    env.action_space(a).seed(args.seed + int(a[3:]))
 returns = {a: 0.0 for a in env.possible_agents}
 while env.agents:
     actions = {a: env.action_space(a).sample() for a in env.agents}

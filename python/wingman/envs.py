@@ -10,7 +10,7 @@ import numpy as np
 from . import _wingman
 from . import spaces
 
-_OUTCOMES = ("ongoing", "win", "standoff", "lose")
+_OUTCOMES = np.array(_wingman.OUTCOMES, dtype=object)  # by the simulator's outcome code
 _MAX_SEED = 2**64 - 1
 
 
@@ -80,6 +80,7 @@ class ParallelEnv:
     """
 
     metadata = {"name": "wingman_parallel_v0", "render_modes": []}
+    render_mode = None  # replays are written with write_replay, not rendered live
 
     def __init__(self, scenario="2v2", blue="matrix", time_limit_s=300.0, roles=True, observation="paper",
                  record=False, config=None, set=None):
@@ -122,9 +123,9 @@ class ParallelEnv:
             raise KeyError(f"agent {agent!r}: expected one of {self.possible_agents}")
         return agent
 
-    def _infos(self, events):
+    def _infos(self, agents, events):
         infos = {}
-        for a in self.agents:
+        for a in agents:
             i = self._index[a]
             t = self._env.target(i)
             infos[a] = {"role": self._env.role(i), "target": self._names[t] if t >= 0 else None, "events": events}
@@ -142,7 +143,7 @@ class ParallelEnv:
         self._started = True
         self.agents = [self.possible_agents[i] for i in self._env.agents()]
         obs = self._env.observations()
-        return {a: obs[self._index[a]] for a in self.agents}, self._infos([])
+        return {a: obs[self._index[a]] for a in self.agents}, self._infos(self.agents, [])
 
     def step(self, actions):
         if not self._started:
@@ -173,11 +174,10 @@ class ParallelEnv:
             terms[a] = bool(terminated[i])
             truncs[a] = bool(truncated[i])
         self.agents = [self.possible_agents[i] for i in self._env.agents()]
-        infos = self._infos(events)
-        for a in acting:
-            if a not in infos:
-                infos[a] = {"role": None, "target": None, "events": events}
-            if done:
+        # an agent that left this step: its last observation, role and target
+        infos = self._infos(acting, events)
+        if done:
+            for a in acting:
                 infos[a]["outcome"] = self._env.outcome
         return observations, rewards, terms, truncs, infos
 
@@ -216,6 +216,7 @@ class DuelEnv:
     """
 
     metadata = {"render_modes": []}
+    render_mode = None
 
     def __init__(self, role="pursuit", opponent="matrix", time_limit_s=300.0, observation="paper", record=False,
                  config=None, set=None):
@@ -267,13 +268,17 @@ class VectorEnv:
 
     reset(seed=K) starts environment i on seed K + i; each later episode of
     environment i takes seed K + i + num_envs * k, so the batch plays every seed
-    from K on exactly once. Automatic reset in the same step (as Stable-Baselines3's
-    vector environments): where an episode ended, `obs` is the next episode's first
+    from K on exactly once (an unseeded reset() continues past the seeds played).
+    Automatic reset in the same step (Gymnasium's "same-step" autoreset mode): where
+    an episode ended, `obs` is the next episode's first
     observation and infos["final_observation"] the last one of the ended episode
     (rows valid where infos["_final_observation"]); infos["outcome"] holds "win",
     "standoff" or "lose" there and "ongoing" elsewhere, infos["seed"] the seed of the
     episode each step belonged to.
     """
+
+    metadata = {"render_modes": [], "autoreset_mode": "same-step"}
+    render_mode = None
 
     def __init__(self, num_envs, role="pursuit", opponent="matrix", time_limit_s=300.0, observation="paper",
                  config=None, set=None):
@@ -299,8 +304,9 @@ class VectorEnv:
     def reset(self, seed=None, options=None):
         if options:
             raise ValueError(f"options {options!r}: this environment takes none")
+        if seed is None and self._started:
+            seed = self._env.next_base_seed
         base = self._seeds.take(seed)
-        self._seeds.next = (base + self.num_envs) & _MAX_SEED
         self._started = True
         return self._env.reset(base), {"seed": base + np.arange(self.num_envs, dtype=np.uint64)}
 
@@ -310,12 +316,15 @@ class VectorEnv:
         a = np.asarray(actions)
         if a.shape != (self.num_envs,) or not np.issubdtype(a.dtype, np.integer):
             raise ValueError(f"actions: expected {self.num_envs} integers in [0, 15), got {a.dtype} of shape {a.shape}")
+        bad = np.flatnonzero((a < 0) | (a >= spaces.ACTION_COUNT))
+        if bad.size:  # before the cast to int32, which would wrap 2**32 + 3 to 3
+            raise ValueError(f"environment {bad[0]}: action {a[bad[0]]}, expected an integer in [0, 15)")
         obs, reward, terminated, truncated, final_obs, outcome, seeds = self._env.step(a.astype(np.int32, copy=False))
         ended = terminated | truncated
         infos = {
             "final_observation": final_obs,
             "_final_observation": ended,
-            "outcome": np.array(_OUTCOMES, dtype=object)[outcome],
+            "outcome": _OUTCOMES[outcome],
             "seed": seeds,
         }
         return obs, reward, terminated, truncated, infos

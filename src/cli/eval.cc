@@ -100,17 +100,25 @@ EpisodeResult PlayEpisode(const config::Settings& settings, const sim::Scenario&
 
 void CheckOptions(const EvalOptions& o) {
   if (o.scenarios.empty()) throw UsageError("--scenarios: expected at least one NvM scenario");
+  std::vector<std::string> names;
   for (const std::string& s : o.scenarios) {
     try {
-      sim::ParseScenario(s);
+      names.push_back(sim::ParseScenario(s).Name());
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--scenarios: ") + e.what());
     }
+    if (std::count(names.begin(), names.end(), names.back()) > 1)
+      throw UsageError("--scenarios: " + names.back() + " is listed twice (expected each scenario once)");
   }
   if (o.time_limits_s.empty()) throw UsageError("--time-limits: expected at least one time limit in seconds");
-  for (double t : o.time_limits_s)
+  for (std::size_t k = 0; k < o.time_limits_s.size(); ++k) {
+    const double t = o.time_limits_s[k];
     if (!(t > 0.0) || !(t <= sim::kMaxTimeLimitS))
       throw UsageError(fmt::format("--time-limits: {} is not a positive number of seconds up to {:g}", t, sim::kMaxTimeLimitS));
+    if (std::find(o.time_limits_s.begin(), o.time_limits_s.begin() + static_cast<std::ptrdiff_t>(k), t) !=
+        o.time_limits_s.begin() + static_cast<std::ptrdiff_t>(k))
+      throw UsageError(fmt::format("--time-limits: {:g} is listed twice (expected each time limit once)", t));
+  }
   if (o.episodes < 1 || o.episodes > kMaxEpisodes)
     throw UsageError(fmt::format("--episodes {}: expected 1 to {}", o.episodes, kMaxEpisodes));
   if (o.seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.episodes))

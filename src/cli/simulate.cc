@@ -8,12 +8,9 @@
 
 #include "cli/errors.h"
 #include "cli/policy_spec.h"
-#include "io/acmi_writer.h"
 #include "io/atomic_file.h"
 #include "io/plot.h"
-#include "io/replay_html.h"
-#include "io/summary_json.h"
-#include "io/trajectory_csv.h"
+#include "io/recording_files.h"
 #include "sim/engagement.h"
 #include "sim/reward.h"
 #include "sim/scenario.h"
@@ -86,15 +83,10 @@ RecordedEngagement RecordEngagement(const config::Settings& settings, const sim:
       next_progress_s += 60.0;
     }
   });
-  io::WriteFileAtomically(dir / "summary.json", io::SummaryJson(recording));
-  io::WriteFileAtomically(dir / "trajectory.csv", io::TrajectoryCsv(recording));
-  io::WriteFileAtomically(dir / "replay.acmi", io::AcmiReplay(recording));
-  const io::ReplayInfo info{scenario.Name(),
-                            fmt::format("{}: red {} vs blue {}, seed {}, {:g} s", scenario.Name(), red.Name(),
-                                        blue.Name(), seed, time_limit_s),
+  const io::ReplayInfo info{scenario.Name(), io::ReplayTitle(scenario.Name(), red.Name(), blue.Name(), seed, time_limit_s),
                             red.Name(), blue.Name()};
-  RecordedEngagement recorded{engagement.outcome(), io::ReplayDataJson(recording, settings.model, info)};
-  io::WriteFileAtomically(dir / "replay.html", io::ViewerPage(info.title, "", {recorded.replay_json}));
+  const RecordedEngagement recorded{engagement.outcome(),
+                                    io::WriteRecordingFiles(dir, recording, settings.model, info)};
   io::PlotTracks3d(recording, dir / "tracks.png");
   if (verbose) {
     spdlog::info("outcome {} after {:.1f} s; wrote summary.json, trajectory.csv, replay.acmi, replay.html, tracks.png, config.toml to {}",

@@ -123,6 +123,7 @@ std::vector<Field> BuildFields() {
   f.push_back(Boolean("shield.teammates", "safety shield: also avoid collisions with teammates that decided earlier", WINGMAN_BOOL(model.shield.teammates)));
   f.push_back(Number("shield.margin_range_m", "safety shield: ending the look-ahead within this range of an opponent that points at it (margin_antenna_train_deg) is a threat; 0 disables, m", WINGMAN_REF(model.shield.margin_range_m), 0.0, 100000.0));
   f.push_back(Number("shield.margin_antenna_train_deg", "safety shield: the margin zone's antenna train angle, degrees", WINGMAN_REF(model.shield.margin_antenna_train_rad), 0.0, 180.0, kDegToRad));
+  f.push_back(Number("shield.airspace_margin_m", "safety shield: an action from whose end the UAV cannot level off (pull-up at the climb load, push-over at the dive load) this far inside the floor and ceiling counts as leaving the airspace; 0 disables, m", WINGMAN_REF(model.shield.airspace_margin_m), 0.0, 5000.0));
   // [scripted]
   f.push_back(Number("scripted.circle_radius_min_m", "circling target: smallest radius, m", WINGMAN_REF(model.scripted.circle_radius_min_m), 100.0, 1e6));
   f.push_back(Number("scripted.circle_radius_max_m", "circling target: largest radius, m", WINGMAN_REF(model.scripted.circle_radius_max_m), 100.0, 1e6));

@@ -7,9 +7,11 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,11 +22,7 @@
 #include "cli/policy_spec.h"
 #include "cli/simulate.h"
 #include "config/config.h"
-#include "io/acmi_writer.h"
-#include "io/atomic_file.h"
-#include "io/replay_html.h"
-#include "io/summary_json.h"
-#include "io/trajectory_csv.h"
+#include "io/recording_files.h"
 #include "rl/agent_env.h"
 #include "rl/duel_env.h"
 #include "rl/model_file.h"
@@ -67,6 +65,19 @@ std::shared_ptr<const config::Settings> Settings(const std::filesystem::path& co
   return std::make_shared<const config::Settings>(cli::ResolveSettings(config, overrides));
 }
 
+/// Held while an object steps with the GIL released: a second Python thread that
+/// steps the same object meanwhile gets an error instead of a data race.
+class BusyGuard {
+ public:
+  explicit BusyGuard(std::mutex& m) : lock_(m, std::try_to_lock) {
+    if (!lock_.owns_lock())
+      throw std::runtime_error("the environment is stepping in another thread: step each environment from one thread");
+  }
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+};
+
 /// One engagement with its settings (the model must outlive the environment).
 class Env {
  public:
@@ -79,11 +90,14 @@ class Env {
     if (role) c.fixed_role = ParseRoleOption(*role);
     c.roles = roles;
     c.record = record;
-    env_ = std::make_unique<rl::AgentEnv>(settings_->model, c, cli::MakePolicy(blue, "opponent"));
+    env_ = std::make_unique<rl::AgentEnv>(settings_->model, c, cli::MakePolicy(blue, role ? "opponent" : "blue"));
     actions_.assign(env_->possible_agents().size(), -1);
   }
 
-  void Reset(std::uint64_t seed) { env_->Reset(seed); }
+  void Reset(std::uint64_t seed) {
+    const BusyGuard busy(busy_);
+    env_->Reset(seed);
+  }
   int RedCount() const { return static_cast<int>(env_->possible_agents().size()); }
   std::vector<std::string> UavNames() const {
     std::vector<std::string> names;
@@ -117,6 +131,7 @@ class Env {
     if (actions.ndim() != 1 || actions.shape(0) != RedCount())
       throw std::invalid_argument(fmt::format("expected {} actions, got an array of shape ({})", RedCount(),
                                               actions.ndim() == 1 ? std::to_string(actions.shape(0)) : "..."));
+    const BusyGuard busy(busy_);
     std::copy_n(actions.data(), RedCount(), actions_.begin());
     const rl::AgentEnv::StepResult* r = nullptr;
     {
@@ -136,6 +151,7 @@ class Env {
 
   /// The duel's step for one agent, as Gymnasium returns it: (obs, reward, terminated, truncated).
   py::tuple DuelStep(int action) {
+    const BusyGuard busy(busy_);
     actions_[0] = action;
     const rl::AgentEnv::StepResult* r = nullptr;
     {
@@ -188,15 +204,9 @@ class Env {
   void WriteReplay(const std::filesystem::path& dir, const std::string& red_name) const {
     if (!env_->config().record) throw std::logic_error("write_replay needs an environment made with record=True");
     const sim::Recording& rec = env_->recording();
-    io::EnsureDirectory(dir);
-    io::WriteFileAtomically(dir / "summary.json", io::SummaryJson(rec));
-    io::WriteFileAtomically(dir / "trajectory.csv", io::TrajectoryCsv(rec));
-    io::WriteFileAtomically(dir / "replay.acmi", io::AcmiReplay(rec));
-    const io::ReplayInfo info{rec.scenario,
-                              fmt::format("{}: red {} vs blue {}, seed {}, {:g} s", rec.scenario, red_name, blue_spec_,
-                                          rec.seed, rec.time_limit_s),
+    const io::ReplayInfo info{rec.scenario, io::ReplayTitle(rec.scenario, red_name, blue_spec_, rec.seed, rec.time_limit_s),
                               red_name, blue_spec_};
-    io::WriteFileAtomically(dir / "replay.html", io::ReplayHtml(rec, env_->model(), info));
+    io::WriteRecordingFiles(dir, rec, env_->model(), info);
   }
 
  private:
@@ -204,6 +214,7 @@ class Env {
   std::shared_ptr<const config::Settings> settings_;
   std::unique_ptr<rl::AgentEnv> env_;
   std::vector<int> actions_;
+  std::mutex busy_;
 };
 
 /// N duels stepped in one call: same-step automatic reset, environment i's episodes
@@ -221,15 +232,25 @@ class VectorDuel {
     for (int i = 0; i < num_envs; ++i)
       envs_.push_back(std::make_unique<rl::AgentEnv>(settings_->model, c, cli::MakePolicy(opponent, "opponent")));
     next_seed_.assign(num_envs, 0);
-    outcome_.assign(num_envs, 0);
-    episode_seed_.assign(num_envs, 0);
+    episodes_.assign(num_envs, 0);
+    actions_.assign(num_envs, 0);
   }
 
   int Size() const { return static_cast<int>(envs_.size()); }
+  /// The first seed of a reset that continues the batch without replaying any seed:
+  /// environment i's seeds are base + i mod N, so the next round starts past the
+  /// environment that went furthest.
+  std::uint64_t NextBaseSeed() const {
+    const std::uint64_t rounds = *std::max_element(episodes_.begin(), episodes_.end());
+    return base_seed_ + rounds * static_cast<std::uint64_t>(Size());
+  }
 
   py::array_t<float> Reset(std::uint64_t seed) {
+    const BusyGuard busy(busy_);
+    base_seed_ = seed;
     for (int i = 0; i < Size(); ++i) {
       next_seed_[i] = seed + static_cast<std::uint64_t>(i);
+      episodes_[i] = 0;
       StartEpisode(i);
     }
     py::array_t<float> obs({Size(), sim::kObservationSize});
@@ -242,11 +263,12 @@ class VectorDuel {
   py::tuple Step(py::array_t<int, py::array::c_style | py::array::forcecast> actions) {
     if (actions.ndim() != 1 || actions.shape(0) != Size())
       throw std::invalid_argument(fmt::format("expected an array of {} actions", Size()));
-    const int* a = actions.data();
+    const BusyGuard busy(busy_);
+    std::copy_n(actions.data(), Size(), actions_.begin());  // the caller's array may change once the GIL is released
     for (int i = 0; i < Size(); ++i)
-      if (a[i] < 0 || a[i] >= sim::kActionCount)
-        throw std::invalid_argument(
-            fmt::format("environment {}: action {}, expected an integer in [0, {})", i, a[i], sim::kActionCount));
+      if (actions_[i] < 0 || actions_[i] >= sim::kActionCount)
+        throw std::invalid_argument(fmt::format("environment {}: action {}, expected an integer in [0, {})", i,
+                                                actions_[i], sim::kActionCount));
     const int n = Size();
     py::array_t<float> obs({n, sim::kObservationSize});
     py::array_t<float> final_obs({n, sim::kObservationSize});
@@ -265,7 +287,7 @@ class VectorDuel {
     {
       py::gil_scoped_release release;
       for (int i = 0; i < n; ++i) {
-        int action[1] = {a[i]};
+        int action[1] = {actions_[i]};
         const rl::AgentEnv::StepResult& r = envs_[i]->Step(action);
         rw[i] = r.reward[0];
         tr[i] = r.truncated[0] != 0;
@@ -286,9 +308,9 @@ class VectorDuel {
 
  private:
   void StartEpisode(int i) {
-    episode_seed_[i] = next_seed_[i];
     envs_[i]->Reset(next_seed_[i]);
     next_seed_[i] += static_cast<std::uint64_t>(Size());
+    ++episodes_[i];
   }
   void CopyObservation(int i, float* out) const {
     const sim::Observation& x = envs_[i]->observation(0);
@@ -298,8 +320,10 @@ class VectorDuel {
   std::shared_ptr<const config::Settings> settings_;
   std::vector<std::unique_ptr<rl::AgentEnv>> envs_;
   std::vector<std::uint64_t> next_seed_;
-  std::vector<std::uint64_t> episode_seed_;
-  std::vector<std::int8_t> outcome_;
+  std::vector<std::uint64_t> episodes_;  // started since the last Reset, by environment
+  std::uint64_t base_seed_ = 0;
+  std::vector<int> actions_;
+  std::mutex busy_;
 };
 
 /// A trained model as a callable: observations (n, 13) -> greedy actions (n,).
@@ -357,6 +381,8 @@ PYBIND11_MODULE(_wingman, m) {
   py::register_exception<rl::ModelError>(m, "ModelError", PyExc_ValueError);
   m.attr("OBSERVATION_SIZE") = sim::kObservationSize;
   m.attr("ACTION_COUNT") = sim::kActionCount;
+  m.attr("OUTCOMES") = py::make_tuple(sim::OutcomeName(sim::Outcome::kOngoing), sim::OutcomeName(sim::Outcome::kWin),
+                                      sim::OutcomeName(sim::Outcome::kStandoff), sim::OutcomeName(sim::Outcome::kLose));
   m.def("derive_seed", &sim::DeriveSeed, "The seed stream wingman derives from a seed and an index");
 
   py::class_<Env>(m, "Env")
@@ -390,6 +416,7 @@ PYBIND11_MODULE(_wingman, m) {
            py::arg("num_envs"), py::arg("role"), py::arg("opponent"), py::arg("time_limit_s"), py::arg("config"),
            py::arg("overrides"))
       .def_property_readonly("num_envs", &VectorDuel::Size)
+      .def_property_readonly("next_base_seed", &VectorDuel::NextBaseSeed)
       .def("reset", &VectorDuel::Reset)
       .def("step", &VectorDuel::Step);
 

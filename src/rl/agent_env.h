@@ -38,6 +38,8 @@ class AgentEnv {
   /// `blue` flies the blue team; the environment owns it. Throws std::invalid_argument
   /// for a time limit outside (0, sim::kMaxTimeLimitS].
   AgentEnv(const sim::Model& model, AgentEnvConfig config, std::unique_ptr<sim::Policy> blue);
+  AgentEnv(const AgentEnv&) = delete;  // the engagement points into recording_
+  AgentEnv& operator=(const AgentEnv&) = delete;
 
   /// Starts an episode initialised from `seed`: the same engagement as
   /// `wingman simulate --seed seed`, with the blue policy reset as simulate resets it.
@@ -65,7 +67,8 @@ class AgentEnv {
   /// One decision period: `actions[k]` for red possible_agents()[k], an action index
   /// in [0, 15) for every agent and -1 for every other. Throws std::invalid_argument
   /// (naming the UAV and what was expected) for a missing, extra or out-of-range action
-  /// and std::logic_error after the episode ended, leaving the state unchanged.
+  /// and std::logic_error after the episode ended, leaving the state unchanged;
+  /// std::runtime_error when the simulator hit a numerical fault (the episode is over).
   const StepResult& Step(std::span<const int> actions);
 
   const sim::Engagement& engagement() const { return *engagement_; }

@@ -122,6 +122,10 @@ struct ShieldParams {
   // threat too; 0 disables it
   double margin_range_m = 1500.0;                  // chosen on validation seeds (docs/MODEL.md §18)
   double margin_antenna_train_rad = 30.0 * kDegToRad;
+  // the airspace's own margin: an action whose end state cannot level off (pulling up at
+  // the climb load, pushing over at the dive load, both from the action table) at least
+  // this far inside the floor and the ceiling counts as leaving the airspace; 0 disables it
+  double airspace_margin_m = 0.0;
 };
 
 struct ScriptedParams {

@@ -1,6 +1,11 @@
 #include "sim/shield.h"
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
+#include <utility>
+
+#include "sim/actions.h"
 
 namespace wingman::sim {
 
@@ -8,7 +13,34 @@ namespace {
 
 bool Removes(PeriodEvent event) { return event == PeriodEvent::kIntercepted || event == PeriodEvent::kCollision; }
 
+// The action table's strongest pull-up and push-over normal loads.
+std::pair<double, double> LoadRange() {
+  double low = ActionControls(0).nz, high = low;
+  for (int a = 1; a < kActionCount; ++a) {
+    low = std::min(low, ActionControls(a).nz);
+    high = std::max(high, ActionControls(a).nz);
+  }
+  return {low, high};
+}
+
 }  // namespace
+
+bool SafetyShield::LevelsInside(const UavState& s) const {
+  const double margin = model_.shield.airspace_margin_m;
+  if (margin <= 0.0) return true;
+  static const std::pair<double, double> loads = LoadRange();
+  // levelling from pitch gamma on a vertical circle: the lift turns the path at
+  // g (n - cos gamma) / v, gravity helping a push-over and hindering a pull-up; with
+  // the load at its weakest over the manoeuvre (cos gamma -> 1 for the pull-up,
+  // cos gamma for the push-over) the circle's radius is v^2 / (g n_eff)
+  const double g = model_.flight.gravity_mps2;
+  const double c = std::cos(s.gamma_rad);
+  const double n_eff = s.gamma_rad >= 0.0 ? c - loads.first : loads.second - 1.0;
+  if (n_eff <= 0.0) return false;
+  const double height_to_level = s.v_mps * s.v_mps / (g * n_eff) * (1.0 - c);
+  if (s.gamma_rad >= 0.0) return s.z_m + height_to_level < model_.airspace.altitude_max_m - margin;
+  return s.z_m - height_to_level > model_.airspace.altitude_min_m + margin;
+}
 
 void SafetyShield::Prepare(const Engagement& e) {
   if (source_model_ != &e.model()) {
@@ -51,7 +83,7 @@ bool SafetyShield::Doomed(int id, int i, int k, int j) {
   const ActionRollouts& own = Next(own_next_, own_ready_, i, rollouts_[id].End(i));
   const ActionRollouts& opp = Next(opp_next_, opp_ready_, k * kActionCount + j, rollouts_[k].End(j));
   for (int i2 = 0; i2 < kActionCount; ++i2) {
-    if (own.LeavesAirspace(i2)) continue;
+    if (own.LeavesAirspace(i2) || !LevelsInside(own.End(i2))) continue;
     bool threatened = false;
     for (int j2 = 0; j2 < kActionCount && !threatened; ++j2) threatened = LastPeriodThreat(own, i2, opp, j2);
     if (!threatened) return false;  // i2 escapes whatever opp does
@@ -83,7 +115,7 @@ ThreatCounts SafetyShield::Threats(const Engagement& e, int id, std::span<const 
     }
   }
   for (int i = 0; i < kActionCount; ++i) {
-    bool bad = own.LeavesAirspace(i);
+    bool bad = own.LeavesAirspace(i) || !LevelsInside(own.End(i));
     for (std::size_t mate = 0; mate < chosen.size() && !bad && model_.shield.teammates; ++mate) {
       const int m = static_cast<int>(mate);
       if (m == id || chosen[mate] < 0 || !e.uav(m).alive || e.uav(m).team != e.uav(id).team) continue;

@@ -39,6 +39,8 @@ class SafetyShield {
   // whether own action i against opponent k's action j leads to a state from
   // which every own action of the next period is threatened
   bool Doomed(int id, int i, int k, int j);
+  // whether from `s` the UAV can level off inside the airspace's margin (ShieldParams::airspace_margin_m)
+  bool LevelsInside(const UavState& s) const;
   // whether the look-ahead's last period, own action i against opp action j, threatens
   bool LastPeriodThreat(const ActionRollouts& own, int i, const ActionRollouts& opp, int j) const;
   const ActionRollouts& Next(std::vector<ActionRollouts>& cache, std::vector<std::uint8_t>& ready, int slot,

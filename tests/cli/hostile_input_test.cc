@@ -56,6 +56,8 @@ TEST(HostileInput, NumbersAreStrict) {
           {"eval --jobs 200000", "--jobs 200000: expected 0 (one per core) to 256"},
           {"eval --episodes 0", "--episodes 0: expected 1 to"},
           {"eval --time-limits 60,1e9", "up to 3600"},
+          {"eval --scenarios 2v1,2v2,2v1", "--scenarios: 2v1 is listed twice"},
+          {"eval --time-limits 60,180,60", "--time-limits: 60 is listed twice"},
           {"eval --seed 18446744073709551610 --episodes 100", "seed + episodes must stay below 2^64"},
       },
       out);

@@ -169,7 +169,7 @@ def test_bad_input_raises_with_a_clear_message(root, tmp_path):
         wingman.ParallelEnv(scenario="2x2")
     with pytest.raises(ValueError, match="scenario"):
         wingman.ParallelEnv(scenario="17v1")
-    with pytest.raises(ValueError, match="opponent"):
+    with pytest.raises(ValueError, match="unknown policy 'nonsense' for blue"):
         wingman.ParallelEnv(blue="nonsense")
     with pytest.raises(ValueError, match="time limit"):
         wingman.ParallelEnv(time_limit_s=-1)

@@ -72,8 +72,19 @@ def test_another_python_thread_runs_while_step_runs():
     finally:
         stop.set()
         worker.join()
-    assert elapsed > 0.03, f"one step took {elapsed * 1e3:.2f} ms: too short to tell"
+    if elapsed < 0.03:
+        pytest.skip(f"one step took {elapsed * 1e3:.2f} ms: too short to tell on this machine")
     assert max(during) > 0.4 * solo_rate, f"counting at {max(during) / solo_rate:.0%} of its own rate during step"
+
+
+def test_an_unseeded_reset_continues_past_every_seed_played():
+    vec = wingman.VectorEnv(3, opponent="straight", time_limit_s=2)
+    vec.reset(seed=10)
+    seen = set()
+    for _ in range(5):  # 2-s episodes: every environment restarts twice
+        seen.update(int(s) for s in vec.step([0, 0, 0])[4]["seed"])
+    _, info = vec.reset()
+    assert not seen & set(int(s) for s in info["seed"]), (seen, info["seed"])
 
 
 def test_bad_input_raises():
@@ -91,3 +102,5 @@ def test_bad_input_raises():
         vec.step([0.5, 0, 0])
     with pytest.raises(ValueError, match=r"environment 1: action 15"):
         vec.step([0, 15, 0])
+    with pytest.raises(ValueError, match=r"environment 2: action 4294967299"):
+        vec.step(np.array([0, 0, 2**32 + 3], dtype=np.int64))

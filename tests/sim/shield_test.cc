@@ -51,6 +51,30 @@ TEST(SafetyShield, ABlueOnTheTailThreatensFlyingStraightOn) {
   EXPECT_EQ(t[chosen], *std::min_element(t.begin(), t.end()));
 }
 
+TEST(SafetyShield, TheAirspaceMarginFlagsAClimbThatCanNoLongerPushOverBelowTheCeiling) {
+  // climbing at 0.4 rad and 300 m/s, 600 m below the ceiling, no opponent near: pushing
+  // over at -2 g takes about 240 m of climb, so every action that keeps climbing for
+  // another second ends where levelling off reaches the last 300 m under the ceiling
+  UavState red = Level(0, 0, 12400, 0.0, 300.0);
+  red.gamma_rad = 0.4;
+  Model m;
+  const Engagement without = Make(m, {1, 1}, {red, Level(0, 30000, 7000, kPi)});
+  SafetyShield plain;
+  plain.Prepare(without);
+  const ThreatCounts before = plain.Threats(without, 0);
+  m.shield.airspace_margin_m = 300.0;
+  const Engagement with = Make(m, {1, 1}, {red, Level(0, 30000, 7000, kPi)});
+  SafetyShield margin;
+  margin.Prepare(with);
+  const ThreatCounts after = margin.Threats(with, 0);
+  const int climb = ActionIndex(Direction::kClimb, Throttle::kAccelerate);
+  const int dive = ActionIndex(Direction::kDive, Throttle::kHold);
+  EXPECT_EQ(before[climb], 0);  // the one-period rollouts alone still see it inside
+  EXPECT_GT(after[climb], 0);
+  EXPECT_EQ(after[dive], 0);  // pushing over now still levels off in time
+  for (int i = 0; i < kActionCount; ++i) EXPECT_GE(after[i], before[i]) << ActionName(i);
+}
+
 TEST(SafetyShield, LeavingTheAirspaceIsWorseThanAnyOpponentThreat) {
   Model m;
   UavState red = Level(0, 0, 1800, 0.0, 250.0);

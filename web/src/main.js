@@ -35,6 +35,8 @@ function start() {
   const roots = new Map();
   let active = null;
 
+  const names = new Set(docs.map((d) => d.name));
+  if (names.size !== docs.length) throw new Error('replay data: two replays share a name');
   const select = (name) => {
     const k = docs.findIndex((d) => d.name === name);
     if (k < 0) throw new Error(`replay ${name}: expected one of ${docs.map((d) => d.name).join(', ')}`);
@@ -85,15 +87,24 @@ function start() {
     },
     state: () => ({ name: active.doc.name, ...active.state() }),
     data: () => active.doc,
-    firstFrameMs: performance.now(),
+    firstFrameMs: null,  // from navigation to the first frame the browser presented
   };
-  document.documentElement.dataset.replayReady = '1';
+  // the scene has been drawn; the next animation frame comes after it was presented
+  requestAnimationFrame(() => {
+    window.replay.firstFrameMs = performance.now();
+    document.documentElement.dataset.replayReady = '1';
+  });
 }
 
-try {
-  if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', start);
-  else start();
-} catch (e) {
-  showError(String(e && e.message ? e.message : e));
-  throw e;
+// the page's script sits at the end of <body>: start once the document is parsed,
+// and show whatever goes wrong (bad data, no WebGL) on the page instead of a blank one
+function startShowingErrors() {
+  try {
+    start();
+  } catch (e) {
+    showError(String(e && e.message ? e.message : e));
+    throw e;
+  }
 }
+if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', startShowingErrors);
+else startShowingErrors();

@@ -35,10 +35,12 @@ export class Panels {
     ];
     if (doc.series.names.length > 0 && doc.series.t.length > 0) {
       const byName = doc.series.names.map((_, j) => doc.series.values.map((row) => row[j]));
+      // simulate records each red's pursuit shaping; the Python environments each agent's role reward
+      const pursuit = doc.series.names.every((n) => n.endsWith(' pursuit reward'));
       panels.push({
-        title: 'real-time pursuit reward',
+        title: pursuit ? 'real-time pursuit reward' : 'reward',
         unit: '',
-        names: doc.series.names.map((n) => n.replace(/ pursuit reward$/, '')),
+        names: doc.series.names.map((n) => n.replace(/ (pursuit )?reward$/, '')),
         colours: doc.series.names.map((n) => colour[doc.uavs.findIndex((u) => n.startsWith(u.name + ' '))] ?? '#555'),
         data: [doc.series.t, ...byName],
       });

@@ -114,23 +114,25 @@ export class Viewer {
   }
 
   play() {
+    if (this.playing) return;
     if (this.time >= this.duration) this.seek(0);
     this.playing = true;
     this.playButton.textContent = 'pause';
-    let last = performance.now();
+    let last = null;  // the first frame's timestamp: rAF times, never mixed with performance.now()
     const tick = (now) => {
       if (!this.playing) return;
-      const dt = ((now - last) / 1000) * this.speed;
+      if (last !== null) this.seek(this.time + ((now - last) / 1000) * this.speed);
       last = now;
-      this.seek(this.time + dt);
       if (this.time >= this.duration) this.pause();
-      else requestAnimationFrame(tick);
+      else this.frame = requestAnimationFrame(tick);
     };
-    requestAnimationFrame(tick);
+    this.frame = requestAnimationFrame(tick);
   }
 
   pause() {
     this.playing = false;
+    if (this.frame !== undefined) cancelAnimationFrame(this.frame);
+    this.frame = undefined;
     this.playButton.textContent = 'play';
   }
 
@@ -162,6 +164,7 @@ export class Viewer {
       playing: this.playing,
       speed: this.speed,
       cone: this.scene.coneUav,
+      coneVisible: this.scene.cone.visible,
       follow: this.scene.follow,
       uavs: this.scene.drawn().map((u, k) => ({ ...u, role: labels[k].role, target: labels[k].target })),
     };

@@ -67,9 +67,9 @@ async function shot(entry, label) {
 }
 
 /// Luminance variance of what the WebGL canvas shows now.
-function canvasVariance(page) {
-  return page.evaluate(() => {
-    const gl = document.querySelector('.wm-scene canvas');
+function canvasVariance(page, selector = '.wm-scene canvas') {
+  return page.evaluate((sel) => {
+    const gl = document.querySelector(sel);
     const c = document.createElement('canvas');
     c.width = gl.width;
     c.height = gl.height;
@@ -85,7 +85,7 @@ function canvasVariance(page) {
       sq += y * y;
     }
     return sq / n - (sum / n) ** 2;
-  });
+  }, selector);
 }
 
 const dir3v2 = join(out, '3v2');
@@ -130,18 +130,19 @@ describe('replay.html written by wingman simulate', () => {
     const variance = await canvasVariance(e.page);
     await shot(e, 'painted');
     assert.ok(variance > 20, `canvas luminance variance ${variance.toFixed(2)}: looks blank`);
-    // a blank WebGL canvas for contrast: the check can fail
-    const blank = await e.page.evaluate(() => {
+    // for contrast, a WebGL canvas cleared to the scene's background: the check can fail
+    await e.page.evaluate(() => {
       const c = document.createElement('canvas');
-      c.width = 200;
-      c.height = 100;
-      const ctx = c.getContext('2d');
-      ctx.fillStyle = '#f4f6f8';
-      ctx.fillRect(0, 0, 200, 100);
-      const px = ctx.getImageData(0, 0, 200, 100).data;
-      return px[0] === px[400] && px[1] === px[401];
+      c.id = 'blank';
+      c.width = 400;
+      c.height = 300;
+      document.body.appendChild(c);
+      const gl = c.getContext('webgl', { preserveDrawingBuffer: true });
+      gl.clearColor(0.957, 0.965, 0.973, 1);
+      gl.clear(gl.COLOR_BUFFER_BIT);
     });
-    assert.ok(blank);
+    const blank = await canvasVariance(e.page, '#blank');
+    assert.ok(blank <= 20, `a blank canvas measured ${blank}`);
   });
 
   it('puts every UAV where trajectory.csv says, and removed ones are gone', async () => {
@@ -219,13 +220,22 @@ describe('replay.html written by wingman simulate', () => {
     assert.ok(roles.every((r) => r === 'pursuit' || r === 'bait'), `red roles ${roles}`);
     const labels = await e.page.locator('.wm-label').allTextContents();
     assert.ok(labels.some((l) => /red\d · (pursuit|bait) → blue\d/.test(l)), `labels ${labels}`);
-    const before = await canvasVariance(e.page);
+    assert.equal((await e.page.evaluate(() => window.replay.state())).coneVisible, false);
     await e.page.locator('.wm-cone').selectOption('1');
+    let s = await e.page.evaluate(() => window.replay.state());
+    assert.equal(s.cone, 1);
+    assert.equal(s.coneVisible, true);
+    const before = await canvasVariance(e.page);
     await e.page.locator('.wm-follow').selectOption('1');
-    const cone = await e.page.evaluate(() => window.replay.state().cone);
-    assert.equal(cone, 1);
+    s = await e.page.evaluate(() => window.replay.state());
+    assert.equal(s.follow, 1);
     await shot(e, 'cone-follow');
-    assert.notEqual(await canvasVariance(e.page), before);
+    assert.notEqual(await canvasVariance(e.page), before);  // the camera moved to red1
+    // the cone goes with its UAV: gone once red0's cone is asked for after red0's removal
+    const removal = (await e.page.evaluate(() => window.replay.data().events)).find((ev) => ev.target === 0);
+    await e.page.evaluate((t) => window.replay.seek(t + 1), removal.t_s);
+    await e.page.locator('.wm-cone').selectOption('0');
+    assert.equal((await e.page.evaluate(() => window.replay.state())).coneVisible, false);
   });
 });
 
@@ -241,8 +251,11 @@ describe('report.html written by wingman eval', () => {
     assert.equal(state.uavs.length, 4);
     const trajectory = readTrajectory(join(dirEval, '2v2', 'trajectory.csv'));
     const moved = await e.page.evaluate(() => window.replay.seek(30));
-    const row = trajectory.red0.find((r) => r.t === 30);
-    if (row && row.alive) assert.ok(Math.hypot(moved.uavs[0].x - row.x, moved.uavs[0].y - row.y, moved.uavs[0].z - row.z) < 1);
+    const row = trajectory.blue0.find((r) => r.t === 10);
+    assert.ok(row && row.alive, 'blue0 should fly at 10 s');
+    const drawn = (await e.page.evaluate(() => window.replay.seek(10))).uavs.find((u) => u.name === 'blue0');
+    assert.ok(Math.hypot(drawn.x - row.x, drawn.y - row.y, drawn.z - row.z) < 1);
+    assert.equal(moved.time, 30);
     await shot(e, 'second-tab');
     for (const s of ['2v1', '2v2']) statSync(join(dirEval, s, 'replay.html'));
   });
