@@ -65,6 +65,7 @@ add_library(wingman_rl_core
   src/rl/learner_config.cc
   src/rl/model_archive.cc
   src/rl/model_file.cc
+  src/rl/rate_limiter.cc
   src/rl/replay.cc
   src/rl/stage_files.cc
   src/rl/sum_tree.cc
@@ -128,6 +129,7 @@ target_link_libraries(wingman_io PUBLIC wingman::sim PRIVATE nlohmann_json::nloh
 if(WINGMAN_WITH_TORCH)
   find_package(Torch REQUIRED)
   add_library(wingman_rl
+    src/rl/actor.cc
     src/rl/learner.cc
     src/rl/network_policy.cc
     src/rl/q_network.cc

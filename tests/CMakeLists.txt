@@ -46,7 +46,7 @@ add_dependencies(wingman_cli_tests wingman)
 gtest_discover_tests(wingman_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The replay and environment tests need no LibTorch: they also run under ThreadSanitizer.
-add_executable(wingman_rl_core_tests rl/agent_env_test.cc rl/duel_env_test.cc rl/model_file_test.cc rl/replay_test.cc rl/stage_files_test.cc
+add_executable(wingman_rl_core_tests rl/agent_env_test.cc rl/duel_env_test.cc rl/model_file_test.cc rl/rate_limiter_test.cc rl/replay_test.cc rl/stage_files_test.cc
   rl/sum_tree_test.cc rl/team_env_test.cc rl/weights_file_test.cc)
 target_link_libraries(wingman_rl_core_tests PRIVATE wingman::rl_core GTest::gtest_main Threads::Threads)
 target_compile_definitions(wingman_rl_core_tests PRIVATE WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

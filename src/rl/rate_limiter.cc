@@ -86,4 +86,9 @@ void RateLimiter::Stop() {
   changed_.notify_all();
 }
 
+std::int64_t RateLimiter::EnvSteps() {
+  const std::lock_guard lock(mutex_);
+  return env_steps_;
+}
+
 }  // namespace wingman::rl

@@ -64,6 +64,8 @@ class RateLimiter {
   bool Finished(std::int64_t updates);
   /// Stops the actor (at its next WaitToAct).
   void Stop();
+  /// The environment steps in so far.
+  std::int64_t EnvSteps();
 
  private:
   double ratio_;

@@ -42,13 +42,20 @@ struct Batch {
   std::size_t size() const { return indices.size(); }
 };
 
-class ReplayBuffer {
+/// Where an actor's transitions go: the replay buffer in one process.
+class TransitionSink {
+ public:
+  virtual ~TransitionSink() = default;
+  virtual void Add(std::span<const Transition> transitions) = 0;
+};
+
+class ReplayBuffer final : public TransitionSink {
  public:
   explicit ReplayBuffer(const ReplayConfig& config);
 
   /// Appends transitions (overwriting the oldest when full), each at the running
   /// maximum priority so that every new transition is replayed at least once soon.
-  void Add(std::span<const Transition> transitions);
+  void Add(std::span<const Transition> transitions) override;
   void Add(const Transition& t) { Add(std::span<const Transition>(&t, 1)); }
 
   /// Samples `batch_size` transitions: stratified over the priority mass (one

@@ -1,5 +1,6 @@
 #include "rl/stage_files.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -58,6 +59,62 @@ void TruncateMetrics(const fs::path& csv, std::int64_t episodes) {
     if (!outf) throw std::runtime_error(tmp.string() + ": cannot write");
   }
   fs::rename(tmp, csv);
+}
+
+MetricsWriter::MetricsWriter(const fs::path& csv, bool append)
+    : path_(csv), out_(csv, append ? std::ios::app : std::ios::trunc) {
+  if (!out_) throw std::runtime_error(csv.string() + ": cannot write");
+  if (!append) {
+    out_ << kMetricsHeader << "\n";
+    Flush();
+  }
+}
+
+void MetricsWriter::Write(const EpisodeRecord& r, std::int64_t episode, double loss, double wall_s) {
+  out_ << fmt::format("{},{},{},{:.4f},{},{:.5f},{:.6f},{:.2f}\n", r.step, episode, r.env, r.reward,
+                      sim::OutcomeName(r.outcome), r.epsilon, loss, wall_s);
+}
+
+void MetricsWriter::Flush() {
+  out_.flush();
+  if (!out_) throw std::runtime_error(path_.string() + ": cannot write");
+}
+
+std::vector<EpisodePoint> ReadMetrics(const fs::path& csv) {
+  std::ifstream in(csv);
+  if (!in) throw std::runtime_error(csv.string() + ": cannot read the metrics");
+  std::string line;
+  if (!std::getline(in, line) || line != kMetricsHeader)
+    throw std::runtime_error(fmt::format("{}: not a metrics file (expected the header {})", csv.string(), kMetricsHeader));
+  std::vector<EpisodePoint> points;
+  for (std::size_t row = 2; std::getline(in, line); ++row) {
+    // step,episode,env,episode_reward,outcome,epsilon,loss,wall_s
+    std::vector<std::string> f;
+    std::size_t start = 0;
+    for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
+      f.push_back(line.substr(start, comma - start));
+    f.push_back(line.substr(start));
+    try {
+      if (f.size() != 8) throw std::invalid_argument("fields");
+      points.push_back({std::stod(f[0]), std::stod(f[3]), std::stod(f[7]), f[4] == "win", std::stod(f[5])});
+    } catch (const std::exception&) {
+      throw std::runtime_error(fmt::format("{}:{}: expected 8 fields ({}), got '{}'", csv.string(), row,
+                                           kMetricsHeader, line));
+    }
+  }
+  return points;
+}
+
+std::vector<std::pair<double, double>> MovingAverage(const std::vector<EpisodePoint>& points, bool by_wall, int window) {
+  std::vector<std::pair<double, double>> curve;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    sum += points[i].reward;
+    if (i >= static_cast<std::size_t>(window)) sum -= points[i - window].reward;
+    const double n = static_cast<double>(std::min<std::size_t>(i + 1, window));
+    curve.emplace_back(by_wall ? points[i].wall_s : points[i].step, sum / n);
+  }
+  return curve;
 }
 
 }  // namespace wingman::rl

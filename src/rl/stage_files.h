@@ -1,18 +1,53 @@
 // A training stage's files on disk, and what keeps them honest across a kill:
 // the checkpoint directory's crash recovery, metrics.csv cut back to the
-// checkpoint, and a digest of the settings a checkpoint was written under.
+// checkpoint, and a digest of the settings a checkpoint was written under; the
+// metrics.csv schema, written by the trainer and read by `compare`.
 // No LibTorch: the trainer writes the tensors, this module the bookkeeping.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <fstream>
 #include <string_view>
+#include <utility>
+#include <vector>
+
+#include "rl/rate_limiter.h"
 
 namespace wingman::rl {
 
 /// The header line of metrics.csv (one row per finished episode).
 inline constexpr std::string_view kMetricsHeader = "step,episode,env,episode_reward,outcome,epsilon,loss,wall_s";
+
+/// Appends metrics.csv rows as episodes finish.
+class MetricsWriter {
+ public:
+  /// `append`: continue the file (a resumed stage); else start it with the header.
+  MetricsWriter(const std::filesystem::path& csv, bool append);
+  /// One row: the episode (its `episode` number from 1), the last loss and the wall time.
+  void Write(const EpisodeRecord& record, std::int64_t episode, double loss, double wall_s);
+  /// Everything written is on disk; throws std::runtime_error when it could not be.
+  void Flush();
+
+ private:
+  std::filesystem::path path_;
+  std::ofstream out_;
+};
+
+/// One finished episode as metrics.csv records it.
+struct EpisodePoint {
+  double step = 0.0;
+  double reward = 0.0;
+  double wall_s = 0.0;
+  bool won = false;
+  double epsilon = 0.0;
+};
+/// Every row of a stage's metrics.csv; throws std::runtime_error for a file that
+/// cannot be read, has another header, or a row that is not one of its rows.
+std::vector<EpisodePoint> ReadMetrics(const std::filesystem::path& metrics_csv);
+/// Mean episode reward over the last `window` episodes, against steps or wall time.
+std::vector<std::pair<double, double>> MovingAverage(const std::vector<EpisodePoint>& points, bool by_wall, int window);
 
 /// The 64-bit FNV-1a hash of `text`: stable across builds and platforms.
 std::uint64_t Fnv1a64(std::string_view text);

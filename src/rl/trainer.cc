@@ -21,7 +21,9 @@
 
 #include "io/atomic_file.h"
 #include "io/plot.h"
+#include "rl/actor.h"
 #include "rl/learner.h"
+#include "rl/rate_limiter.h"
 #include "rl/replay.h"
 #include "rl/stage_files.h"
 #include "rl/team_env.h"
@@ -87,34 +89,6 @@ double EnvironmentEpsilon(const LearnerConfig& c, int i, int n) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-struct EpisodeRecord {
-  std::int64_t step = 0;  // env steps when it ended
-  int env = 0;
-  double reward = 0.0;
-  sim::Outcome outcome = sim::Outcome::kOngoing;
-  double epsilon = 0.0;
-};
-
-/// What the actor and the learner share.
-struct Shared {
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::int64_t env_steps = 0;
-  std::int64_t updates = 0;
-  bool actor_done = false;
-  bool stop = false;
-  std::exception_ptr actor_error;  // what ended the actor early, for the learner's thread to rethrow
-  std::deque<EpisodeRecord> episodes;  // finished, not yet written
-  std::mutex weights_mutex;
-  std::int64_t weights_version = 0;
-};
-
-/// Updates the learner may have made after `env_steps` steps.
-std::int64_t AllowedUpdates(const LearnerConfig& c, std::int64_t env_steps) {
-  if (env_steps < c.learning_starts) return 0;
-  return static_cast<std::int64_t>(std::floor(static_cast<double>(env_steps - c.learning_starts) * c.updates_per_env_step));
-}
 
 // Fault injection for the kill-and-resume test (tests/scripts/kill_resume.sh):
 // WINGMAN_FAULT_CHECKPOINT_DELAY_MS widens each step of a checkpoint write so
@@ -217,37 +191,6 @@ ResumePoint Resume(const fs::path& out, const StageSpec& stage, const std::strin
 
 }  // namespace
 
-std::vector<EpisodePoint> ReadMetrics(const fs::path& csv) {
-  std::ifstream in(csv);
-  if (!in) throw std::runtime_error(csv.string() + ": cannot read the metrics");
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<EpisodePoint> points;
-  while (std::getline(in, line)) {
-    // step,episode,env,episode_reward,outcome,epsilon,loss,wall_s
-    std::vector<std::string> f;
-    std::size_t start = 0;
-    for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
-      f.push_back(line.substr(start, comma - start));
-    f.push_back(line.substr(start));
-    if (f.size() < 8) continue;
-    points.push_back({std::stod(f[0]), std::stod(f[3]), std::stod(f[7]), f[4] == "win", std::stod(f[5])});
-  }
-  return points;
-}
-
-std::vector<std::pair<double, double>> MovingAverage(const std::vector<EpisodePoint>& points, bool by_wall, int window) {
-  std::vector<std::pair<double, double>> curve;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    sum += points[i].reward;
-    if (i >= static_cast<std::size_t>(window)) sum -= points[i - window].reward;
-    const double n = static_cast<double>(std::min<std::size_t>(i + 1, window));
-    curve.emplace_back(by_wall ? points[i].wall_s : points[i].step, sum / n);
-  }
-  return curve;
-}
-
 void PlotRewardCurve(const fs::path& metrics_csv, const fs::path& png, const std::string& title) {
   const std::vector<EpisodePoint> points = ReadMetrics(metrics_csv);
   std::vector<std::pair<double, double>> raw;
@@ -282,17 +225,9 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   rc.alpha = lc.per_alpha;
   rc.epsilon = lc.per_epsilon;
   ReplayBuffer replay(rc);
-
-  Shared shared;
-  shared.env_steps = start_steps;
-  shared.updates = learner.updates();
-  // the steps this run must still make before its first update: a resumed run refills its buffer
-  const std::int64_t warmup_base = start_steps;
-  const std::int64_t base_updates = learner.updates();
-  auto allowed_updates = [&](std::int64_t steps) { return base_updates + AllowedUpdates(lc, steps - warmup_base); };
-
-  QNetwork published(sim::kObservationSize, ParseHidden(lc.hidden), sim::kActionCount);
-  CopyParameters(learner.online(), published);
+  // a resumed run refills its buffer: the warm-up counts from where it resumed
+  RateLimiter limiter(lc.updates_per_env_step, lc.learning_starts, start_steps, learner.updates());
+  PublishedWeights published(learner.online());
 
   // the other role's frozen policy, for multi-UAV stages; only the actor uses it after this
   const bool multi = !stage.scenarios.empty();
@@ -309,108 +244,6 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
                                    info.role, expected, stage.name));
   }
 
-  // ---- the actor: every environment, one batched forward pass per network per step ----
-  auto actor = [&] {
-   try {
-    at::init_num_threads();
-    torch::set_num_threads(1);
-    torch::NoGradGuard no_grad;
-    QNetwork net(sim::kObservationSize, ParseHidden(lc.hidden), sim::kActionCount);
-    std::int64_t version = -1;
-    std::vector<std::unique_ptr<TrainingEnv>> envs;
-    std::vector<double> eps(n_envs);
-    for (int i = 0; i < n_envs; ++i) {
-      const std::uint64_t env_seed = sim::DeriveSeed(lc.seed + static_cast<std::uint64_t>(start_steps), 100 + i);
-      if (multi)
-        envs.push_back(std::make_unique<TeamEnv>(settings.model, stage.role, stage.scenarios, sc.episode_time_limit_s,
-                                                 env_seed, sc.multi_reallocate_roles));
-      else
-        envs.push_back(std::make_unique<DuelEnv>(settings.model, stage.role, stage.opponent, sc.episode_time_limit_s,
-                                                 env_seed, sc.matrix_scripted_share));
-      eps[i] = EnvironmentEpsilon(lc, i, n_envs);
-    }
-    sim::Rng rng(sim::DeriveSeed(lc.seed + static_cast<std::uint64_t>(start_steps), 99));
-    std::vector<float> learner_obs, partner_obs;
-    std::vector<std::size_t> learner_end(n_envs), partner_end(n_envs);  // per env, in rows
-    std::vector<int> learner_actions, partner_actions;
-    std::vector<Transition> transitions;
-    std::vector<EpisodeRecord> finished;
-    // greedy actions of `network` for the rows of `obs`
-    auto greedy = [](QNetwork& network, std::vector<float>& obs, std::vector<int>& actions) {
-      const std::int64_t rows = static_cast<std::int64_t>(obs.size()) / sim::kObservationSize;
-      actions.assign(rows, 0);
-      if (rows == 0) return;
-      const torch::Tensor best =
-          network->forward(torch::from_blob(obs.data(), {rows, sim::kObservationSize})).argmax(1).contiguous();
-      const std::int64_t* a = best.data_ptr<std::int64_t>();
-      for (std::int64_t k = 0; k < rows; ++k) actions[k] = static_cast<int>(a[k]);
-    };
-    std::int64_t steps = start_steps;
-    while (steps < stage.env_steps) {
-      {
-        std::unique_lock lock(shared.mutex);
-        // the ratio is enforced: the actor may run at most one update's worth of steps ahead
-        shared.changed.wait(lock, [&] {
-          return shared.stop || allowed_updates(shared.env_steps) <= shared.updates + 1;
-        });
-        if (shared.stop) break;
-      }
-      {
-        const std::lock_guard wl(shared.weights_mutex);
-        if (shared.weights_version != version) {
-          CopyParameters(published, net);
-          version = shared.weights_version;
-        }
-      }
-      learner_obs.clear();
-      partner_obs.clear();
-      for (int i = 0; i < n_envs; ++i) {
-        envs[i]->Observe(learner_obs, partner_obs);
-        learner_end[i] = learner_obs.size() / sim::kObservationSize;
-        partner_end[i] = partner_obs.size() / sim::kObservationSize;
-      }
-      greedy(net, learner_obs, learner_actions);
-      if (multi) greedy(partner, partner_obs, partner_actions);
-      double e = 0.0;
-      if (n_envs == 1) {  // single-environment algorithms: linear decay
-        const double frac = std::min(1.0, static_cast<double>(steps) /
-                                              (lc.single_env_epsilon_decay_fraction * static_cast<double>(stage.env_steps)));
-        e = lc.single_env_epsilon_start + frac * (lc.single_env_epsilon_end - lc.single_env_epsilon_start);
-      }
-      finished.clear();
-      transitions.clear();
-      std::size_t l0 = 0, p0 = 0;
-      for (int i = 0; i < n_envs; ++i) {
-        if (n_envs > 1) e = eps[i];
-        for (std::size_t k = l0; k < learner_end[i]; ++k)
-          if (rng.Uniform01() < e) learner_actions[k] = static_cast<int>(rng.UniformInt(sim::kActionCount));
-        const EpisodeStep r = envs[i]->Step(std::span<const int>(learner_actions).subspan(l0, learner_end[i] - l0),
-                                            std::span<const int>(partner_actions).subspan(p0, partner_end[i] - p0),
-                                            transitions);
-        l0 = learner_end[i];
-        p0 = partner_end[i];
-        if (r.done) finished.push_back({steps + i + 1, i, r.episode_reward, r.outcome, e});
-      }
-      replay.Add(transitions);
-      steps += n_envs;
-      {
-        const std::lock_guard lock(shared.mutex);
-        shared.env_steps = steps;
-        for (const EpisodeRecord& rec : finished) shared.episodes.push_back(rec);
-      }
-      shared.changed.notify_all();
-    }
-   } catch (...) {  // handed to the learner's thread, which stops and rethrows it
-    const std::lock_guard lock(shared.mutex);
-    shared.actor_error = std::current_exception();
-   }
-    {
-      const std::lock_guard lock(shared.mutex);
-      shared.actor_done = true;
-    }
-    shared.changed.notify_all();
-  };
-
   // ---- the learner, on this thread ----
   // a fresh stage's first checkpoint comes before its metrics, so that a started
   // stage always has a checkpoint to resume from
@@ -420,27 +253,22 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
                           {"episodes", episodes_done}, {"wall_s", wall_s}};
   };
   if (!start.resumed) WriteCheckpoint(options.out, learner, settings, state_json(0, 0, 0.0));
-  const bool append = start.resumed && fs::exists(options.out / "metrics.csv");
-  std::ofstream metrics(options.out / "metrics.csv", append ? std::ios::app : std::ios::trunc);
-  if (!metrics) throw std::runtime_error((options.out / "metrics.csv").string() + ": cannot write");
-  if (!append) metrics << kMetricsHeader << "\n" << std::flush;
+  MetricsWriter metrics(options.out / "metrics.csv", start.resumed && fs::exists(options.out / "metrics.csv"));
 
   const auto t0 = Clock::now();
   auto wall = [&] { return start_wall_s + std::chrono::duration<double>(Clock::now() - t0).count(); };
-  std::thread actor_thread(actor);
+  std::thread actor_thread(RunActor, std::cref(settings), std::cref(stage), n_envs,
+                           lc.seed + static_cast<std::uint64_t>(start_steps), partner, start_steps, std::ref(limiter),
+                           std::ref(replay), std::ref(published));
   // whatever ends this thread (an error included) stops the actor and joins it first
   struct StopActor {
-    Shared& shared;
+    RateLimiter& limiter;
     std::thread& thread;
     ~StopActor() {
-      {
-        const std::lock_guard lock(shared.mutex);
-        shared.stop = true;
-      }
-      shared.changed.notify_all();
+      limiter.Stop();
       if (thread.joinable()) thread.join();
     }
-  } stop_actor{shared, actor_thread};
+  } stop_actor{limiter, actor_thread};
   Batch batch;
   std::vector<float> td;
   sim::Rng sample_rng(sim::DeriveSeed(lc.seed + static_cast<std::uint64_t>(start_steps), 98));
@@ -455,43 +283,33 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   auto drain_episodes = [&](std::deque<EpisodeRecord>& records) {
     for (const EpisodeRecord& r : records) {
       ++episodes;
-      metrics << fmt::format("{},{},{},{:.4f},{},{:.5f},{:.6f},{:.2f}\n", r.step, episodes, r.env, r.reward,
-                             sim::OutcomeName(r.outcome), r.epsilon, last_loss, wall());
+      metrics.Write(r, episodes, last_loss, wall());
       recent.emplace_back(r.reward, r.outcome == sim::Outcome::kWin);
       if (recent.size() > 100) recent.pop_front();
     }
     records.clear();
   };
   auto checkpoint_now = [&](std::int64_t steps) {
-    metrics.flush();  // every episode the checkpoint counts is on disk before it
-    if (!metrics) throw std::runtime_error((options.out / "metrics.csv").string() + ": cannot write");
+    metrics.Flush();  // every episode the checkpoint counts is on disk before it
     WriteCheckpoint(options.out, learner, settings, state_json(steps, episodes, wall()));
   };
 
   double waited_s = 0.0;  // the learner waiting for the actor, since the last progress line
+  std::exception_ptr actor_error;
   while (true) {
-    std::int64_t steps;
-    std::deque<EpisodeRecord> records;
-    {
-      std::unique_lock lock(shared.mutex);
-      const auto wait_start = Clock::now();
-      shared.changed.wait(lock, [&] {
-        return shared.actor_done || allowed_updates(shared.env_steps) > shared.updates ||
-               !shared.episodes.empty() || (options.interrupt && options.interrupt->load());
-      });
-      if (shared.actor_error) break;
-      if (shared.env_steps >= warmup_base + lc.learning_starts)
-        waited_s += std::chrono::duration<double>(Clock::now() - wait_start).count();
-      steps = shared.env_steps;
-      records.swap(shared.episodes);
-      if (options.interrupt && options.interrupt->load()) {
-        shared.stop = true;
-        interrupted = true;
-      }
+    RateLimiter::Progress progress = limiter.WaitToLearn(options.interrupt);
+    if (progress.actor_error) {
+      actor_error = progress.actor_error;
+      break;
     }
-    drain_episodes(records);
-    if (interrupted) break;
-    const bool may_update = allowed_updates(steps) > learner.updates() && replay.size() > 0;
+    const std::int64_t steps = progress.env_steps;
+    if (steps >= start_steps + lc.learning_starts) waited_s += progress.waited_s;
+    drain_episodes(progress.episodes);
+    if (progress.interrupted) {
+      interrupted = true;
+      break;
+    }
+    const bool may_update = limiter.AllowedUpdates(steps) > learner.updates() && replay.size() > 0;
     if (may_update) {
       const double progress = std::min(1.0, static_cast<double>(steps) / static_cast<double>(stage.env_steps));
       const double beta = lc.per_beta_start + progress * (1.0 - lc.per_beta_start);
@@ -499,20 +317,11 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
       last_loss = learner.Update(batch, td).loss;
       replay.UpdatePriorities(batch, td);
       if (learner.updates() % lc.target_sync_updates == 0) learner.SyncTarget();
-      if (learner.updates() % lc.publish_every_updates == 0) {
-        const std::lock_guard wl(shared.weights_mutex);
-        CopyParameters(learner.online(), published);
-        ++shared.weights_version;
-      }
+      if (learner.updates() % lc.publish_every_updates == 0) published.Publish(learner.online());
       if (learner.updates() % sc.checkpoint_every_updates == 0) checkpoint_now(steps);
-      {
-        const std::lock_guard lock(shared.mutex);
-        shared.updates = learner.updates();
-      }
-      shared.changed.notify_all();
-    } else {
-      const std::lock_guard lock(shared.mutex);
-      if (shared.actor_done && shared.episodes.empty() && allowed_updates(shared.env_steps) <= learner.updates()) break;
+      limiter.Updated(learner.updates());
+    } else if (limiter.Finished(learner.updates())) {
+      break;
     }
     if (steps >= next_log) {
       next_log += sc.log_every_steps;
@@ -536,16 +345,12 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
       last_log_updates = learner.updates();
     }
   }
-  {
-    const std::lock_guard lock(shared.mutex);
-    shared.stop = true;
-  }
-  shared.changed.notify_all();
+  limiter.Stop();
   actor_thread.join();
-  if (shared.actor_error) std::rethrow_exception(shared.actor_error);  // the last checkpoint stays as it was
+  if (actor_error) std::rethrow_exception(actor_error);  // the last checkpoint stays as it was
 
   StageResult result;
-  result.env_steps = shared.env_steps;
+  result.env_steps = limiter.EnvSteps();
   result.updates = learner.updates();
   result.episodes = episodes;
   result.wall_s = wall();

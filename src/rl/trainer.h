@@ -12,6 +12,7 @@
 
 #include "config/config.h"
 #include "rl/duel_env.h"
+#include "rl/stage_files.h"
 #include "sim/scenario.h"
 
 namespace wingman::rl {
@@ -61,17 +62,6 @@ struct StageResult {
 /// out/summary.json, out/config.toml and checkpoints under out/checkpoint.
 StageResult TrainStage(const config::Settings& settings, const StageSpec& stage, const StageOptions& options);
 
-/// One finished episode as metrics.csv records it.
-struct EpisodePoint {
-  double step = 0.0;
-  double reward = 0.0;
-  double wall_s = 0.0;
-  bool won = false;
-  double epsilon = 0.0;
-};
-std::vector<EpisodePoint> ReadMetrics(const std::filesystem::path& metrics_csv);
-/// Mean episode reward over the last `window` episodes, against steps or wall time.
-std::vector<std::pair<double, double>> MovingAverage(const std::vector<EpisodePoint>& points, bool by_wall, int window);
 /// The stage's reward curve (paper Figs. 6-8) from its metrics.csv.
 void PlotRewardCurve(const std::filesystem::path& metrics_csv, const std::filesystem::path& png, const std::string& title);
 

@@ -125,7 +125,7 @@ struct ShieldParams {
   // the airspace's own margin: an action whose end state cannot level off (pulling up at
   // the climb load, pushing over at the dive load, both from the action table) at least
   // this far inside the floor and the ceiling counts as leaving the airspace; 0 disables it
-  double airspace_margin_m = 0.0;
+  double airspace_margin_m = 300.0;  // chosen on validation seeds (docs/MODEL.md §18)
 };
 
 struct ScriptedParams {

@@ -68,6 +68,43 @@ TEST(StageFiles, MetricsWithFewerRowsThanTheCheckpointOrAnotherHeaderAreRefused)
   fs::remove_all(d);
 }
 
+TEST(StageFiles, MetricsWrittenAreReadBackAndAResumeAppends) {
+  const fs::path csv = TempDir("metrics_rw") / "metrics.csv";
+  {
+    MetricsWriter w(csv, false);
+    w.Write({120, 3, 12.5, sim::Outcome::kWin, 0.25}, 1, 0.5, 10.0);
+    w.Flush();
+  }
+  {
+    MetricsWriter w(csv, true);
+    w.Write({240, 1, -4.0, sim::Outcome::kLose, 0.5}, 2, 0.25, 20.0);
+  }
+  EXPECT_EQ(Slurp(csv), kHeader + "120,1,3,12.5000,win,0.25000,0.500000,10.00\n240,2,1,-4.0000,lose,0.50000,0.250000,20.00\n");
+  const std::vector<EpisodePoint> points = ReadMetrics(csv);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0].step, 120.0);
+  EXPECT_TRUE(points[0].won);
+  EXPECT_EQ(points[1].reward, -4.0);
+  EXPECT_EQ(points[1].wall_s, 20.0);
+  EXPECT_FALSE(points[1].won);
+  const auto curve = MovingAverage(points, false, 2);
+  EXPECT_EQ(curve[1], std::make_pair(240.0, 4.25));
+}
+
+TEST(StageFiles, ReadMetricsRefusesAnotherFileOrABrokenRow) {
+  const fs::path dir = TempDir("metrics_bad");
+  Write(dir / "other.csv", "a,b,c\n1,2,3\n");
+  EXPECT_THROW(ReadMetrics(dir / "other.csv"), std::runtime_error);
+  Write(dir / "broken.csv", kHeader + "1,1,0,2.0,win,0.1,0.0,1.0\n1,2,0,x,win\n");
+  try {
+    ReadMetrics(dir / "broken.csv");
+    FAIL() << "a broken row was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.csv:3: expected 8 fields"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ReadMetrics(dir / "missing.csv"), std::runtime_error);
+}
+
 TEST(StageFiles, AKillBetweenTheSwapsRenamesPutsTheOldCheckpointBack) {
   const fs::path d = TempDir("recover");
   Write(d / "checkpoint.old" / "state.json", "{}");

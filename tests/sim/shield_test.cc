@@ -58,6 +58,7 @@ TEST(SafetyShield, TheAirspaceMarginFlagsAClimbThatCanNoLongerPushOverBelowTheCe
   UavState red = Level(0, 0, 12400, 0.0, 300.0);
   red.gamma_rad = 0.4;
   Model m;
+  m.shield.airspace_margin_m = 0.0;
   const Engagement without = Make(m, {1, 1}, {red, Level(0, 30000, 7000, kPi)});
   SafetyShield plain;
   plain.Prepare(without);

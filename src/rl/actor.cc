@@ -1,0 +1,131 @@
+#include "rl/actor.h"
+
+#include <algorithm>
+
+#include <ATen/Parallel.h>
+#include <torch/torch.h>
+
+#include "rl/duel_env.h"
+#include "rl/learner_config.h"
+#include "rl/team_env.h"
+#include "sim/actions.h"
+#include "sim/observation.h"
+
+namespace wingman::rl {
+
+namespace {
+
+// Greedy actions of `network` for the rows of `obs`.
+void Greedy(QNetwork& network, std::vector<float>& obs, std::vector<int>& actions) {
+  const std::int64_t rows = static_cast<std::int64_t>(obs.size()) / sim::kObservationSize;
+  actions.assign(rows, 0);
+  if (rows == 0) return;
+  const torch::Tensor best =
+      network->forward(torch::from_blob(obs.data(), {rows, sim::kObservationSize})).argmax(1).contiguous();
+  const std::int64_t* a = best.data_ptr<std::int64_t>();
+  for (std::int64_t k = 0; k < rows; ++k) actions[k] = static_cast<int>(a[k]);
+}
+
+}  // namespace
+
+PublishedWeights::PublishedWeights(const QNetwork& initial)
+    : weights_(initial->inputs(), initial->hidden(), initial->actions()) {
+  CopyParameters(initial, weights_);
+}
+
+void PublishedWeights::Publish(const QNetwork& from) {
+  const std::lock_guard lock(mutex_);
+  CopyParameters(from, weights_);
+  ++version_;
+}
+
+bool PublishedWeights::CopyIfNewer(std::int64_t& version, QNetwork& into) {
+  const std::lock_guard lock(mutex_);
+  if (version == version_) return false;
+  CopyParameters(weights_, into);
+  version = version_;
+  return true;
+}
+
+Actor::Actor(const config::Settings& settings, const StageSpec& stage, int environments, std::uint64_t seed,
+             QNetwork partner)
+    : config_(&settings.learner),
+      stage_steps_(stage.env_steps),
+      net_(sim::kObservationSize, ParseHidden(settings.learner.hidden), sim::kActionCount),
+      partner_(std::move(partner)),
+      rng_(sim::DeriveSeed(seed, 99)),
+      learner_end_(environments),
+      partner_end_(environments) {
+  const ScheduleConfig& sc = settings.schedule;
+  for (int i = 0; i < environments; ++i) {
+    const std::uint64_t env_seed = sim::DeriveSeed(seed, 100 + i);
+    if (!stage.scenarios.empty())
+      envs_.push_back(std::make_unique<TeamEnv>(settings.model, stage.role, stage.scenarios, sc.episode_time_limit_s,
+                                                env_seed, sc.multi_reallocate_roles));
+    else
+      envs_.push_back(std::make_unique<DuelEnv>(settings.model, stage.role, stage.opponent, sc.episode_time_limit_s,
+                                                env_seed, sc.matrix_scripted_share));
+    ladder_.push_back(EnvironmentEpsilon(*config_, i, environments));
+  }
+}
+
+double Actor::Epsilon(int env, std::int64_t steps) const {
+  if (envs_.size() > 1) return ladder_[env];
+  // single-environment algorithms: linear decay over the stage's first fraction
+  const LearnerConfig& c = *config_;
+  const double frac = std::min(1.0, static_cast<double>(steps) /
+                                        (c.single_env_epsilon_decay_fraction * static_cast<double>(stage_steps_)));
+  return c.single_env_epsilon_start + frac * (c.single_env_epsilon_end - c.single_env_epsilon_start);
+}
+
+void Actor::Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRecord>& finished) {
+  const int n = environments();
+  learner_obs_.clear();
+  partner_obs_.clear();
+  for (int i = 0; i < n; ++i) {
+    envs_[i]->Observe(learner_obs_, partner_obs_);
+    learner_end_[i] = learner_obs_.size() / sim::kObservationSize;
+    partner_end_[i] = partner_obs_.size() / sim::kObservationSize;
+  }
+  Greedy(net_, learner_obs_, learner_actions_);
+  if (!partner_.is_empty()) Greedy(partner_, partner_obs_, partner_actions_);
+  transitions_.clear();
+  std::size_t l0 = 0, p0 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double e = Epsilon(i, steps);
+    for (std::size_t k = l0; k < learner_end_[i]; ++k)
+      if (rng_.Uniform01() < e) learner_actions_[k] = static_cast<int>(rng_.UniformInt(sim::kActionCount));
+    const EpisodeStep r = envs_[i]->Step(std::span<const int>(learner_actions_).subspan(l0, learner_end_[i] - l0),
+                                         std::span<const int>(partner_actions_).subspan(p0, partner_end_[i] - p0),
+                                         transitions_);
+    l0 = learner_end_[i];
+    p0 = partner_end_[i];
+    if (r.done) finished.push_back({steps + i + 1, i, r.episode_reward, r.outcome, e});
+  }
+  sink.Add(transitions_);
+}
+
+void RunActor(const config::Settings& settings, const StageSpec& stage, int environments, std::uint64_t seed,
+              QNetwork partner, std::int64_t start_steps, RateLimiter& limiter, TransitionSink& sink,
+              WeightSource& weights) {
+  try {
+    at::init_num_threads();
+    torch::set_num_threads(1);
+    torch::NoGradGuard no_grad;
+    Actor actor(settings, stage, environments, seed, std::move(partner));
+    std::vector<EpisodeRecord> finished;
+    for (std::int64_t steps = start_steps; steps < stage.env_steps;) {
+      if (!limiter.WaitToAct()) break;
+      actor.Refresh(weights);
+      finished.clear();
+      actor.Step(steps, sink, finished);
+      steps += environments;
+      limiter.Inserted(steps, finished);
+    }
+    limiter.ActorDone(nullptr);
+  } catch (...) {  // handed to the learner's thread, which stops and rethrows it
+    limiter.ActorDone(std::current_exception());
+  }
+}
+
+}  // namespace wingman::rl

@@ -1,0 +1,82 @@
+// The MEADDQN actor: N training environments stepped together, one batched greedy
+// forward pass per network per step, Ape-X's per-environment exploration ladder.
+// It reads weights from a WeightSource and writes transitions to a TransitionSink,
+// so an in-process buffer, another rank or a service can stand on either side.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <vector>
+
+#include "config/config.h"
+#include "rl/q_network.h"
+#include "rl/rate_limiter.h"
+#include "rl/trainer.h"
+#include "rl/training_env.h"
+#include "sim/rng.h"
+
+namespace wingman::rl {
+
+/// Where the actor's weights come from.
+class WeightSource {
+ public:
+  virtual ~WeightSource() = default;
+  /// Copies the newest weights into `into` when they are newer than `version`
+  /// (then updated); returns whether it copied.
+  virtual bool CopyIfNewer(std::int64_t& version, QNetwork& into) = 0;
+};
+
+/// The learner's weights as the in-process actor reads them: published every few updates.
+class PublishedWeights final : public WeightSource {
+ public:
+  explicit PublishedWeights(const QNetwork& initial);
+  void Publish(const QNetwork& from);
+  bool CopyIfNewer(std::int64_t& version, QNetwork& into) override;
+
+ private:
+  std::mutex mutex_;
+  QNetwork weights_;
+  std::int64_t version_ = 0;
+};
+
+class Actor {
+ public:
+  /// The stage's environments (TeamEnv for multi-UAV stages, DuelEnv otherwise),
+  /// seeded from `seed`; `partner` flies the other role of a multi-UAV stage.
+  Actor(const config::Settings& settings, const StageSpec& stage, int environments, std::uint64_t seed,
+        QNetwork partner);
+  /// One decision of every environment, `steps` environment steps into the stage:
+  /// exploration, then the environments' transitions into `sink` and the episodes
+  /// that finished into `finished`.
+  void Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRecord>& finished);
+  /// Takes the newest weights from `source` if there are newer ones.
+  void Refresh(WeightSource& source) { source.CopyIfNewer(version_, net_); }
+  int environments() const { return static_cast<int>(envs_.size()); }
+
+ private:
+  double Epsilon(int env, std::int64_t steps) const;
+
+  const LearnerConfig* config_;
+  std::int64_t stage_steps_;
+  QNetwork net_;
+  QNetwork partner_;  // null outside multi-UAV stages
+  std::int64_t version_ = -1;
+  std::vector<std::unique_ptr<TrainingEnv>> envs_;
+  std::vector<double> ladder_;  // per-environment epsilon (several environments)
+  sim::Rng rng_;
+  std::vector<float> learner_obs_, partner_obs_;
+  std::vector<std::size_t> learner_end_, partner_end_;  // per env, in rows
+  std::vector<int> learner_actions_, partner_actions_;
+  std::vector<Transition> transitions_;
+};
+
+/// The actor's thread: builds the actor there (its LibTorch thread settings are
+/// per thread) and steps it from `start_steps` to `end_steps` at the pace
+/// `limiter` allows; any exception ends it and goes to the limiter.
+void RunActor(const config::Settings& settings, const StageSpec& stage, int environments, std::uint64_t seed,
+              QNetwork partner, std::int64_t start_steps, RateLimiter& limiter, TransitionSink& sink,
+              WeightSource& weights);
+
+}  // namespace wingman::rl
