@@ -12,86 +12,12 @@
 
 namespace wingman::cli {
 
-const char* PolicySpecHelp() {
-#ifdef WINGMAN_WITH_TORCH
-  return "matrix, straight, circle, random, pursuit:PATH, bait:PATH (a trained model file), "
-         "team[:PURSUIT,BAIT] (allocator + models, default models/team-pursuit.pt,models/team-bait.pt) or "
-         "team-no-roles[:PURSUIT] (default models/team-pursuit.pt); a model-flown spec may end in +shield "
-         "(the safety shield)";
-#else
-  return "matrix, straight, circle or random";
-#endif
-}
-
 namespace {
 
-bool StartsWith(std::string_view text, std::string_view prefix) { return text.substr(0, prefix.size()) == prefix; }
+constexpr std::string_view kShieldSuffix = "+shield";
 
-}  // namespace
-
-PolicySpec ParsePolicySpec(std::string_view spec, std::string_view option) {
-  PolicySpec p;
-  p.text = std::string(spec);
-  auto unknown = [&](const std::string& why) {
-    return UsageError("unknown policy '" + p.text + "' for " + std::string(option) + ": " + why);
-  };
-  if (spec == "matrix") return p;
-  if (spec == "straight" || spec == "circle" || spec == "random") {
-    p.kind = spec == "straight" ? PolicyKind::kStraight : spec == "circle" ? PolicyKind::kCircle : PolicyKind::kRandom;
-    return p;
-  }
-  constexpr std::string_view kShield = "+shield";
-  if (spec.size() > kShield.size() && spec.substr(spec.size() - kShield.size()) == kShield) {
-    p.shield = true;
-    spec.remove_suffix(kShield.size());
-  }
-  const std::string text(spec);
-  if (text == "team" || StartsWith(text, "team:")) {
-    p.kind = PolicyKind::kTeam;
-    p.pursuit_model = "models/team-pursuit.pt";
-    p.bait_model = "models/team-bait.pt";
-    if (text != "team") {
-      const std::string paths = text.substr(5);
-      const auto comma = paths.find(',');
-      if (comma == std::string::npos || comma == 0 || comma + 1 == paths.size())
-        throw UsageError(std::string(option) + " " + text + ": expected team:PURSUIT_MODEL,BAIT_MODEL");
-      p.pursuit_model = paths.substr(0, comma);
-      p.bait_model = paths.substr(comma + 1);
-    }
-    return p;
-  }
-  if (text == "team-no-roles" || StartsWith(text, "team-no-roles:")) {
-    p.kind = PolicyKind::kTeamNoRoles;
-    p.pursuit_model = text == "team-no-roles" ? "models/team-pursuit.pt" : text.substr(14);
-    if (p.pursuit_model.empty()) throw UsageError(std::string(option) + " " + text + ": expected team-no-roles:PURSUIT_MODEL");
-    return p;
-  }
-  for (const auto& [role, kind] : {std::pair{std::string_view("pursuit"), PolicyKind::kPursuitModel},
-                                   std::pair{std::string_view("bait"), PolicyKind::kBaitModel}}) {
-    if (spec.size() > role.size() + 1 && StartsWith(spec, role) && spec[role.size()] == ':') {
-      p.kind = kind;
-      (kind == PolicyKind::kPursuitModel ? p.pursuit_model : p.bait_model) = std::string(spec.substr(role.size() + 1));
-      return p;
-    }
-  }
-  if (p.shield) throw unknown("+shield needs a model-flown spec (pursuit:PATH, bait:PATH, team, team-no-roles)");
-  throw unknown(std::string("expected ") + PolicySpecHelp());
-}
-
-std::unique_ptr<sim::Policy> MakePolicy(std::string_view spec_text, std::string_view option) {
-  const PolicySpec spec = ParsePolicySpec(spec_text, option);
-  switch (spec.kind) {
-    case PolicyKind::kMatrix: return std::make_unique<sim::MatrixGamePolicy>();
-    case PolicyKind::kStraight: return std::make_unique<sim::StraightPolicy>();
-    case PolicyKind::kCircle: return std::make_unique<sim::CirclePolicy>();
-    case PolicyKind::kRandom: return std::make_unique<sim::RandomPolicy>();
-    default: break;
-  }
 #ifdef WINGMAN_WITH_TORCH
-  if (spec.kind == PolicyKind::kTeam)
-    return std::make_unique<rl::TeamPolicy>(spec.pursuit_model, spec.bait_model, true, spec.text, spec.shield);
-  if (spec.kind == PolicyKind::kTeamNoRoles)
-    return std::make_unique<rl::TeamPolicy>(spec.pursuit_model, "", false, spec.text, spec.shield);
+std::unique_ptr<sim::Policy> MakeModelPolicy(const PolicySpec& spec, std::string_view option) {
   const bool pursuit = spec.kind == PolicyKind::kPursuitModel;
   const std::string role = pursuit ? "pursuit" : "bait";
   const std::string& file = pursuit ? spec.pursuit_model : spec.bait_model;
@@ -101,10 +27,118 @@ std::unique_ptr<sim::Policy> MakePolicy(std::string_view spec_text, std::string_
                      " policy, not a " + role + " one");
   }
   return policy;
-#else
-  throw UsageError("unknown policy '" + spec.text + "' for " + std::string(option) + ": expected " + PolicySpecHelp() +
-                   " (this wingman was built without LibTorch, so without model-flown policies)");
+}
 #endif
+
+template <typename P>
+std::unique_ptr<sim::Policy> Make(const PolicySpec&, std::string_view) {
+  return std::make_unique<P>();
+}
+
+void NoArgument(std::string_view, PolicySpec&) {}
+
+void TeamModels(std::string_view arg, PolicySpec& p) {
+  p.pursuit_model = "models/team-pursuit.pt";
+  p.bait_model = "models/team-bait.pt";
+  if (arg.empty()) return;
+  const auto comma = arg.find(',');
+  if (comma == std::string_view::npos || comma == 0 || comma + 1 == arg.size())
+    throw std::invalid_argument("expected team:PURSUIT_MODEL,BAIT_MODEL");
+  p.pursuit_model = std::string(arg.substr(0, comma));
+  p.bait_model = std::string(arg.substr(comma + 1));
+}
+
+void NoRolesModel(std::string_view arg, PolicySpec& p) { p.pursuit_model = arg.empty() ? "models/team-pursuit.pt" : std::string(arg); }
+void PursuitModel(std::string_view arg, PolicySpec& p) { p.pursuit_model = std::string(arg); }
+void BaitModel(std::string_view arg, PolicySpec& p) { p.bait_model = std::string(arg); }
+
+const PolicyEntry kRegistry[] = {
+    {"matrix", PolicyKind::kMatrix, "matrix", "", PolicyArgument::kNone, false, NoArgument, Make<sim::MatrixGamePolicy>},
+    {"straight", PolicyKind::kStraight, "straight", "", PolicyArgument::kNone, false, NoArgument, Make<sim::StraightPolicy>},
+    {"circle", PolicyKind::kCircle, "circle", "", PolicyArgument::kNone, false, NoArgument, Make<sim::CirclePolicy>},
+    {"random", PolicyKind::kRandom, "random", "", PolicyArgument::kNone, false, NoArgument, Make<sim::RandomPolicy>},
+#ifdef WINGMAN_WITH_TORCH
+    {"pursuit", PolicyKind::kPursuitModel, "pursuit:PATH", "", PolicyArgument::kRequired, true, PursuitModel,
+     MakeModelPolicy},
+    {"bait", PolicyKind::kBaitModel, "bait:PATH", "a trained model file", PolicyArgument::kRequired, true, BaitModel,
+     MakeModelPolicy},
+    {"team", PolicyKind::kTeam, "team[:PURSUIT,BAIT]",
+     "allocator + models, default models/team-pursuit.pt,models/team-bait.pt", PolicyArgument::kOptional, true,
+     TeamModels,
+     [](const PolicySpec& s, std::string_view) -> std::unique_ptr<sim::Policy> {
+       return std::make_unique<rl::TeamPolicy>(s.pursuit_model, s.bait_model, true, s.text, s.shield);
+     }},
+    {"team-no-roles", PolicyKind::kTeamNoRoles, "team-no-roles[:PURSUIT]", "default models/team-pursuit.pt",
+     PolicyArgument::kOptional, true, NoRolesModel,
+     [](const PolicySpec& s, std::string_view) -> std::unique_ptr<sim::Policy> {
+       return std::make_unique<rl::TeamPolicy>(s.pursuit_model, "", false, s.text, s.shield);
+     }},
+#endif
+};
+
+}  // namespace
+
+std::span<const PolicyEntry> PolicyRegistry() { return kRegistry; }
+
+const char* PolicySpecHelp() {
+  static const std::string help = [] {
+    std::string h;
+    bool any_model = false;
+    const std::span<const PolicyEntry> entries = PolicyRegistry();
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      if (k > 0) h += k + 1 == entries.size() ? " or " : ", ";
+      h += entries[k].usage;
+      if (!entries[k].help.empty()) h += " (" + std::string(entries[k].help) + ")";
+      any_model = any_model || entries[k].model_flown;
+    }
+    if (any_model) h += "; a model-flown spec may end in +shield (the safety shield)";
+    return h;
+  }();
+  return help.c_str();
+}
+
+PolicySpec ParsePolicySpec(std::string_view spec, std::string_view option) {
+  PolicySpec p;
+  p.text = std::string(spec);
+  auto unknown = [&](const std::string& why) {
+    return UsageError("unknown policy '" + p.text + "' for " + std::string(option) + ": " + why);
+  };
+  if (spec.size() > kShieldSuffix.size() && spec.substr(spec.size() - kShieldSuffix.size()) == kShieldSuffix) {
+    p.shield = true;
+    spec.remove_suffix(kShieldSuffix.size());
+  }
+  const std::size_t colon = spec.find(':');
+  const std::string_view name = spec.substr(0, colon);
+  const bool has_argument = colon != std::string_view::npos;
+  const std::string_view argument = has_argument ? spec.substr(colon + 1) : std::string_view();
+  for (const PolicyEntry& entry : PolicyRegistry()) {
+    if (entry.name != name) continue;
+    const bool bad_argument = (entry.argument == PolicyArgument::kNone && has_argument) ||
+                              (entry.argument != PolicyArgument::kNone && has_argument && argument.empty()) ||
+                              (entry.argument == PolicyArgument::kRequired && !has_argument);
+    if (bad_argument) {
+      if (entry.argument == PolicyArgument::kOptional)
+        throw UsageError(std::string(option) + " " + std::string(spec) + ": expected " + std::string(entry.usage));
+      break;
+    }
+    if (p.shield && !entry.model_flown) break;
+    p.kind = entry.kind;
+    try {
+      entry.parse_argument(argument, p);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string(option) + " " + std::string(spec) + ": " + e.what());
+    }
+    return p;
+  }
+  if (p.shield) throw unknown("+shield needs a model-flown spec (pursuit:PATH, bait:PATH, team, team-no-roles)");
+  throw unknown(std::string("expected ") + PolicySpecHelp());
+}
+
+std::unique_ptr<sim::Policy> MakePolicy(std::string_view spec_text, std::string_view option) {
+  const PolicySpec spec = ParsePolicySpec(spec_text, option);
+  for (const PolicyEntry& entry : PolicyRegistry())
+    if (entry.kind == spec.kind) return entry.make(spec, option);
+  throw UsageError("unknown policy '" + spec.text + "' for " + std::string(option));  // unreachable: parsed above
 }
 
 }  // namespace wingman::cli

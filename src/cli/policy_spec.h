@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -20,13 +21,32 @@ struct PolicySpec {
   std::string text;           // the spec as written
 };
 
+/// Whether a registry entry takes an argument after a colon ("pursuit:PATH").
+enum class PolicyArgument { kNone, kOptional, kRequired };
+
+/// One kind of policy the command line names: what it is called, how it is written
+/// and explained, and how it is built. The registry is the one list of them.
+struct PolicyEntry {
+  std::string_view name;   // before the colon: "matrix", "pursuit", "team", ...
+  PolicyKind kind;
+  std::string_view usage;  // "pursuit:PATH", "team[:PURSUIT,BAIT]"
+  std::string_view help;   // a short explanation for --help (may be empty)
+  PolicyArgument argument;
+  bool model_flown;        // flies trained models: may end in +shield, needs LibTorch
+  void (*parse_argument)(std::string_view argument, PolicySpec& spec);  // throws std::invalid_argument
+  std::unique_ptr<sim::Policy> (*make)(const PolicySpec& spec, std::string_view option);
+};
+
+/// Every policy this build can fly (without LibTorch: the matrix game and the scripted targets).
+std::span<const PolicyEntry> PolicyRegistry();
+
 /// Parses `spec`; throws UsageError naming `option`, the spec and the choices.
 PolicySpec ParsePolicySpec(std::string_view spec, std::string_view option);
 
 /// The policy named by `spec` (ParsePolicySpec, then the models are loaded).
 std::unique_ptr<sim::Policy> MakePolicy(std::string_view spec, std::string_view option);
 
-/// The specs MakePolicy accepts, for help texts.
+/// The specs MakePolicy accepts, for help texts (from the registry).
 const char* PolicySpecHelp();
 
 }  // namespace wingman::cli

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <filesystem>
 
 #include "cli/errors.h"
@@ -76,6 +78,29 @@ TEST(PolicySpec, BadTeamSpecsAreClearErrors) {
   EXPECT_THROW(MakePolicy("team-no-roles:/nonexistent/p.pt", "--red"), std::exception);
 }
 #endif
+
+}  // namespace
+}  // namespace wingman::cli
+
+namespace wingman::cli {
+namespace {
+
+TEST(PolicySpec, TheRegistryIsTheOneListOfPoliciesAndTheirHelp) {
+  std::set<std::string_view> names;
+  for (const PolicyEntry& entry : PolicyRegistry()) {
+    EXPECT_TRUE(names.insert(entry.name).second) << "two entries named " << entry.name;
+    EXPECT_NE(std::string(PolicySpecHelp()).find(entry.usage), std::string::npos) << entry.usage;
+    if (entry.argument == PolicyArgument::kNone) {
+      EXPECT_EQ(ParsePolicySpec(entry.name, "--red").kind, entry.kind);
+      EXPECT_THROW(ParsePolicySpec(std::string(entry.name) + ":x", "--red"), UsageError) << entry.name;
+    }
+    if (entry.argument == PolicyArgument::kRequired)
+      EXPECT_THROW(ParsePolicySpec(entry.name, "--red"), UsageError) << entry.name;
+    if (!entry.model_flown)
+      EXPECT_THROW(ParsePolicySpec(std::string(entry.name) + "+shield", "--red"), UsageError) << entry.name;
+  }
+  EXPECT_TRUE(names.count("matrix") && names.count("team"));
+}
 
 }  // namespace
 }  // namespace wingman::cli
