@@ -73,7 +73,8 @@ add_library(wingman_rl_core
   src/rl/weights_file.cc
 )
 add_library(wingman::rl_core ALIAS wingman_rl_core)
-target_link_libraries(wingman_rl_core PUBLIC wingman::sim wingman::team PRIVATE fmt::fmt)
+target_link_libraries(wingman_rl_core PUBLIC wingman::sim wingman::team
+  PRIVATE wingman::io fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json)
 
 # --- wingman::team: role and target allocation (paper Table I). No LibTorch.
 add_library(wingman_team

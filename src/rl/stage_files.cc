@@ -1,16 +1,41 @@
 #include "rl/stage_files.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <thread>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "io/atomic_file.h"
+#include "rl/model_file.h"
 
 namespace wingman::rl {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// Fault injection for the kill-and-resume test (tests/scripts/kill_resume.sh):
+// WINGMAN_FAULT_CHECKPOINT_DELAY_MS widens each step of a checkpoint write so
+// that random kills land inside it. Unset in normal runs.
+void FaultDelay() {
+  static const int ms = [] {
+    const char* v = std::getenv("WINGMAN_FAULT_CHECKPOINT_DELAY_MS");
+    return v == nullptr ? 0 : std::max(0, std::atoi(v));
+  }();
+  if (ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+}
+
+}  // namespace
 
 std::uint64_t Fnv1a64(std::string_view text) {
   std::uint64_t h = 14695981039346656037ull;
@@ -115,6 +140,79 @@ std::vector<std::pair<double, double>> MovingAverage(const std::vector<EpisodePo
     curve.emplace_back(by_wall ? points[i].wall_s : points[i].step, sum / n);
   }
   return curve;
+}
+
+void WriteCheckpoint(const fs::path& out, const std::function<void(const fs::path&)>& save_weights,
+                     const std::string& state_json, const std::string& settings_toml) {
+  // a complete new directory is built beside the old one, then swapped in; a
+  // kill between the renames leaves checkpoint.old whole (RecoverCheckpoint)
+  const fs::path tmp = out / "checkpoint.tmp";
+  const fs::path dir = out / "checkpoint";
+  const fs::path old = out / "checkpoint.old";
+  fs::remove_all(tmp);
+  save_weights(tmp);
+  FaultDelay();
+  io::WriteFileAtomically(tmp / "state.json", state_json);
+  io::WriteFileAtomically(tmp / "config.toml", settings_toml);
+  RecoverCheckpoint(out);  // a swap a kill left half done is finished first
+  fs::remove_all(old);
+  if (fs::exists(dir)) fs::rename(dir, old);
+  FaultDelay();
+  fs::rename(tmp, dir);
+  FaultDelay();
+  fs::remove_all(old);
+}
+
+ResumePoint Resume(const fs::path& out, const std::string& stage_name_expected, std::int64_t stage_env_steps,
+                   const std::string& digest, const std::string& expected_hidden,
+                   const std::function<void(const fs::path&, std::int64_t)>& load) {
+  const fs::path checkpoint = RecoverCheckpoint(out);
+  const fs::path state_file = checkpoint / "state.json", metrics = out / "metrics.csv";
+  if (!fs::exists(state_file)) {
+    if (fs::exists(metrics)) {
+      throw ModelError(fmt::format("{}: the stage has metrics but no checkpoint to resume from (expected {}; "
+                                   "start over without --resume)", out.string(), state_file.string()));
+    }
+    spdlog::info("{}: nothing to resume in {}: starting the stage", stage_name_expected, out.string());
+    return {};
+  }
+  ResumePoint p;
+  std::string stage_name, hidden, written_digest;
+  std::int64_t updates = 0;
+  try {
+    std::ifstream in(state_file);
+    const nlohmann::json state = nlohmann::json::parse(in);
+    stage_name = state.at("stage").get<std::string>();
+    hidden = state.at("hidden").get<std::string>();
+    written_digest = state.value("settings_digest", std::string());
+    updates = state.at("updates").get<std::int64_t>();
+    p.env_steps = state.at("env_steps").get<std::int64_t>();
+    p.episodes = state.at("episodes").get<std::int64_t>();
+    p.wall_s = state.at("wall_s").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw ModelError(fmt::format("{}: not a Wingman checkpoint state ({})", state_file.string(), e.what()));
+  }
+  if (stage_name != stage_name_expected)
+    throw ModelError(fmt::format("{}: the checkpoint is of stage '{}', not '{}'", checkpoint.string(), stage_name, stage_name_expected));
+  if (hidden != expected_hidden)
+    throw ModelError(fmt::format("{}: the checkpoint has hidden layers {} but the config expects {} (learner.hidden)",
+                                 checkpoint.string(), hidden, expected_hidden));
+  if (written_digest.empty()) {
+    spdlog::warn("{}: the checkpoint predates settings digests: its settings cannot be checked", checkpoint.string());
+  } else if (written_digest != digest) {
+    throw ModelError(fmt::format("{}: the checkpoint was written under other settings (digest {}, now {}): resume with "
+                                 "the same --config, --set, --pursuit and --bait, or start over without --resume",
+                                 checkpoint.string(), written_digest, digest));
+  }
+  if (p.env_steps < 0 || p.episodes < 0 || updates < 0 || !std::isfinite(p.wall_s) || p.env_steps > stage_env_steps)
+    throw ModelError(fmt::format("{}: the checkpoint's counters are out of range for stage {}", state_file.string(), stage_name_expected));
+  load(checkpoint, updates);
+  if (fs::exists(metrics)) TruncateMetrics(metrics, p.episodes);
+  else if (p.episodes > 0)
+    throw ModelError(fmt::format("{}: missing, but the checkpoint counts {} episodes", metrics.string(), p.episodes));
+  p.resumed = true;
+  spdlog::info("{}: resuming at {} env steps, {} updates", stage_name_expected, p.env_steps, updates);
+  return p;
 }
 
 }  // namespace wingman::rl

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 #include <fstream>
+#include <functional>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -61,6 +62,29 @@ std::string Digest(std::string_view text);
 /// out/checkpoint is missing but out/checkpoint.old is whole, the old one is
 /// put back. Returns out/checkpoint (which may not exist: no checkpoint yet).
 std::filesystem::path RecoverCheckpoint(const std::filesystem::path& out);
+
+/// Writes a checkpoint into out/checkpoint without ever leaving none: a complete
+/// out/checkpoint.tmp (the weights by `save_weights`, state.json, config.toml) is
+/// swapped in by two renames, and RecoverCheckpoint repairs a kill between them.
+void WriteCheckpoint(const std::filesystem::path& out, const std::function<void(const std::filesystem::path&)>& save_weights,
+                     const std::string& state_json, const std::string& settings_toml);
+
+/// Where a stage continues from: nothing (a fresh start) or its checkpoint.
+struct ResumePoint {
+  bool resumed = false;
+  std::int64_t env_steps = 0, episodes = 0;
+  double wall_s = 0.0;
+};
+
+/// Resumes stage `stage_name` from out/checkpoint when it is of that stage, of
+/// `expected_hidden` layers and written under settings `digest` (older checkpoints
+/// without a digest: a warning), with counters in range; `load` then reads the
+/// weights and sets the update count, and metrics.csv is cut back to the checkpoint.
+/// A stage never started starts (no checkpoint, no metrics). Throws ModelError
+/// naming the file and what was expected otherwise.
+ResumePoint Resume(const std::filesystem::path& out, const std::string& stage_name, std::int64_t stage_env_steps,
+                   const std::string& digest, const std::string& expected_hidden,
+                   const std::function<void(const std::filesystem::path&, std::int64_t)>& load);
 
 /// Rewrites `csv` (atomically) with its header and its first `episodes` rows, so
 /// that the file agrees with a checkpoint taken after that many episodes; a row

@@ -3,12 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
-#include <cstdlib>
 #include <deque>
 #include <exception>
-#include <fstream>
-#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -90,103 +86,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Fault injection for the kill-and-resume test (tests/scripts/kill_resume.sh):
-// WINGMAN_FAULT_CHECKPOINT_DELAY_MS widens each step of a checkpoint write so
-// that random kills land inside it. Unset in normal runs.
-void FaultDelay() {
-  static const int ms = [] {
-    const char* v = std::getenv("WINGMAN_FAULT_CHECKPOINT_DELAY_MS");
-    return v == nullptr ? 0 : std::max(0, std::atoi(v));
-  }();
-  if (ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(ms));
-}
-
-void WriteCheckpoint(const fs::path& out, const Learner& learner, const config::Settings& settings,
-                     const nlohmann::json& state) {
-  // a complete new directory is built beside the old one, then swapped in; a
-  // kill between the renames leaves checkpoint.old whole (RecoverCheckpoint)
-  const fs::path tmp = out / "checkpoint.tmp";
-  const fs::path dir = out / "checkpoint";
-  const fs::path old = out / "checkpoint.old";
-  fs::remove_all(tmp);
-  learner.SaveCheckpoint(tmp);
-  FaultDelay();
-  io::WriteFileAtomically(tmp / "state.json", state.dump(2) + "\n");
-  io::WriteFileAtomically(tmp / "config.toml", config::ToToml(settings));
-  RecoverCheckpoint(out);  // a swap a kill left half done is finished first
-  fs::remove_all(old);
-  if (fs::exists(dir)) fs::rename(dir, old);
-  FaultDelay();
-  fs::rename(tmp, dir);
-  FaultDelay();
-  fs::remove_all(old);
-}
-
-/// Where a stage continues from: nothing (a fresh start) or its checkpoint.
-struct ResumePoint {
-  bool resumed = false;
-  std::int64_t env_steps = 0, episodes = 0;
-  double wall_s = 0.0;
-};
-
 /// What a checkpoint must have been written under to be resumed: every setting,
 /// the stage, and the frozen partner of a multi-UAV turn.
 std::string SettingsDigest(const config::Settings& settings, const StageSpec& stage, const StageOptions& options) {
   return Digest(config::ToToml(settings) + "\nstage = " + stage.name + "\npartner = " + options.partner_model.string() + "\n");
-}
-
-/// Loads the learner from out/checkpoint when it is of this stage and these
-/// settings, and cuts metrics.csv back to it; a stage never started starts.
-ResumePoint Resume(const fs::path& out, const StageSpec& stage, const std::string& digest,
-                   const std::string& expected_hidden, Learner& learner) {
-  const fs::path checkpoint = RecoverCheckpoint(out);
-  const fs::path state_file = checkpoint / "state.json", metrics = out / "metrics.csv";
-  if (!fs::exists(state_file)) {
-    if (fs::exists(metrics)) {
-      throw ModelError(fmt::format("{}: the stage has metrics but no checkpoint to resume from (expected {}; "
-                                   "start over without --resume)", out.string(), state_file.string()));
-    }
-    spdlog::info("{}: nothing to resume in {}: starting the stage", stage.name, out.string());
-    return {};
-  }
-  ResumePoint p;
-  std::string stage_name, hidden, written_digest;
-  std::int64_t updates = 0;
-  try {
-    std::ifstream in(state_file);
-    const nlohmann::json state = nlohmann::json::parse(in);
-    stage_name = state.at("stage").get<std::string>();
-    hidden = state.at("hidden").get<std::string>();
-    written_digest = state.value("settings_digest", std::string());
-    updates = state.at("updates").get<std::int64_t>();
-    p.env_steps = state.at("env_steps").get<std::int64_t>();
-    p.episodes = state.at("episodes").get<std::int64_t>();
-    p.wall_s = state.at("wall_s").get<double>();
-  } catch (const nlohmann::json::exception& e) {
-    throw ModelError(fmt::format("{}: not a Wingman checkpoint state ({})", state_file.string(), e.what()));
-  }
-  if (stage_name != stage.name)
-    throw ModelError(fmt::format("{}: the checkpoint is of stage '{}', not '{}'", checkpoint.string(), stage_name, stage.name));
-  if (hidden != expected_hidden)
-    throw ModelError(fmt::format("{}: the checkpoint has hidden layers {} but the config expects {} (learner.hidden)",
-                                 checkpoint.string(), hidden, expected_hidden));
-  if (written_digest.empty()) {
-    spdlog::warn("{}: the checkpoint predates settings digests: its settings cannot be checked", checkpoint.string());
-  } else if (written_digest != digest) {
-    throw ModelError(fmt::format("{}: the checkpoint was written under other settings (digest {}, now {}): resume with "
-                                 "the same --config, --set, --pursuit and --bait, or start over without --resume",
-                                 checkpoint.string(), written_digest, digest));
-  }
-  if (p.env_steps < 0 || p.episodes < 0 || updates < 0 || !std::isfinite(p.wall_s) || p.env_steps > stage.env_steps)
-    throw ModelError(fmt::format("{}: the checkpoint's counters are out of range for stage {}", state_file.string(), stage.name));
-  learner.LoadCheckpoint(checkpoint);
-  learner.set_updates(updates);
-  if (fs::exists(metrics)) TruncateMetrics(metrics, p.episodes);
-  else if (p.episodes > 0)
-    throw ModelError(fmt::format("{}: missing, but the checkpoint counts {} episodes", metrics.string(), p.episodes));
-  p.resumed = true;
-  spdlog::info("{}: resuming at {} env steps, {} updates", stage.name, p.env_steps, updates);
-  return p;
 }
 
 }  // namespace
@@ -210,7 +113,13 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
 
   Learner learner(lc);
   const std::string digest = SettingsDigest(settings, stage, options);
-  const ResumePoint start = options.resume ? Resume(options.out, stage, digest, lc.hidden, learner) : ResumePoint{};
+  const ResumePoint start =
+      options.resume ? Resume(options.out, stage.name, stage.env_steps, digest, lc.hidden,
+                              [&](const fs::path& dir, std::int64_t updates) {
+                                learner.LoadCheckpoint(dir);
+                                learner.set_updates(updates);
+                              })
+                     : ResumePoint{};
   const std::int64_t start_steps = start.env_steps, start_episodes = start.episodes;
   const double start_wall_s = start.wall_s;
   const fs::path checkpoint = options.out / "checkpoint";
@@ -252,7 +161,11 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
                           {"settings_digest", digest}, {"env_steps", steps}, {"updates", learner.updates()},
                           {"episodes", episodes_done}, {"wall_s", wall_s}};
   };
-  if (!start.resumed) WriteCheckpoint(options.out, learner, settings, state_json(0, 0, 0.0));
+  auto write_checkpoint = [&](const nlohmann::json& state) {
+    WriteCheckpoint(options.out, [&](const fs::path& dir) { learner.SaveCheckpoint(dir); }, state.dump(2) + "\n",
+                    config::ToToml(settings));
+  };
+  if (!start.resumed) write_checkpoint(state_json(0, 0, 0.0));
   MetricsWriter metrics(options.out / "metrics.csv", start.resumed && fs::exists(options.out / "metrics.csv"));
 
   const auto t0 = Clock::now();
@@ -291,7 +204,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   };
   auto checkpoint_now = [&](std::int64_t steps) {
     metrics.Flush();  // every episode the checkpoint counts is on disk before it
-    WriteCheckpoint(options.out, learner, settings, state_json(steps, episodes, wall()));
+    write_checkpoint(state_json(steps, episodes, wall()));
   };
 
   double waited_s = 0.0;  // the learner waiting for the actor, since the last progress line
