@@ -1,6 +1,7 @@
 #include "cli/policy_spec.h"
 
 #include <string>
+#include <vector>
 
 #include "cli/errors.h"
 #include "sim/matrix_game.h"
@@ -17,6 +18,8 @@ namespace {
 constexpr std::string_view kShieldSuffix = "+shield";
 
 #ifdef WINGMAN_WITH_TORCH
+constexpr bool kWithTorch = true;
+
 std::unique_ptr<sim::Policy> MakeModelPolicy(const PolicySpec& spec, std::string_view option) {
   const bool pursuit = spec.kind == PolicyKind::kPursuitModel;
   const std::string role = pursuit ? "pursuit" : "bait";
@@ -28,6 +31,25 @@ std::unique_ptr<sim::Policy> MakeModelPolicy(const PolicySpec& spec, std::string
   }
   return policy;
 }
+
+std::unique_ptr<sim::Policy> MakeTeam(const PolicySpec& s, std::string_view) {
+  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, s.bait_model, true, s.text, s.shield);
+}
+
+std::unique_ptr<sim::Policy> MakeTeamNoRoles(const PolicySpec& s, std::string_view) {
+  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, "", false, s.text, s.shield);
+}
+#else
+constexpr bool kWithTorch = false;
+
+// Model-flown specs still parse (parsing reads no file); flying one needs LibTorch.
+std::unique_ptr<sim::Policy> WithoutTorch(const PolicySpec& spec, std::string_view option) {
+  throw UsageError("unknown policy '" + spec.text + "' for " + std::string(option) + ": expected " + PolicySpecHelp() +
+                   " (this wingman was built without LibTorch, so without model-flown policies)");
+}
+constexpr auto MakeModelPolicy = WithoutTorch;
+constexpr auto MakeTeam = WithoutTorch;
+constexpr auto MakeTeamNoRoles = WithoutTorch;
 #endif
 
 template <typename P>
@@ -57,24 +79,19 @@ const PolicyEntry kRegistry[] = {
     {"straight", PolicyKind::kStraight, "straight", "", PolicyArgument::kNone, false, NoArgument, Make<sim::StraightPolicy>},
     {"circle", PolicyKind::kCircle, "circle", "", PolicyArgument::kNone, false, NoArgument, Make<sim::CirclePolicy>},
     {"random", PolicyKind::kRandom, "random", "", PolicyArgument::kNone, false, NoArgument, Make<sim::RandomPolicy>},
-#ifdef WINGMAN_WITH_TORCH
     {"pursuit", PolicyKind::kPursuitModel, "pursuit:PATH", "", PolicyArgument::kRequired, true, PursuitModel,
      MakeModelPolicy},
     {"bait", PolicyKind::kBaitModel, "bait:PATH", "a trained model file", PolicyArgument::kRequired, true, BaitModel,
      MakeModelPolicy},
     {"team", PolicyKind::kTeam, "team[:PURSUIT,BAIT]",
      "allocator + models, default models/team-pursuit.pt,models/team-bait.pt", PolicyArgument::kOptional, true,
-     TeamModels,
-     [](const PolicySpec& s, std::string_view) -> std::unique_ptr<sim::Policy> {
-       return std::make_unique<rl::TeamPolicy>(s.pursuit_model, s.bait_model, true, s.text, s.shield);
-     }},
+     TeamModels, MakeTeam},
     {"team-no-roles", PolicyKind::kTeamNoRoles, "team-no-roles[:PURSUIT]", "default models/team-pursuit.pt",
-     PolicyArgument::kOptional, true, NoRolesModel,
-     [](const PolicySpec& s, std::string_view) -> std::unique_ptr<sim::Policy> {
-       return std::make_unique<rl::TeamPolicy>(s.pursuit_model, "", false, s.text, s.shield);
-     }},
-#endif
+     PolicyArgument::kOptional, true, NoRolesModel, MakeTeamNoRoles},
 };
+
+// What this build can fly: the help lists only these.
+bool Available(const PolicyEntry& entry) { return !entry.model_flown || kWithTorch; }
 
 }  // namespace
 
@@ -84,7 +101,9 @@ const char* PolicySpecHelp() {
   static const std::string help = [] {
     std::string h;
     bool any_model = false;
-    const std::span<const PolicyEntry> entries = PolicyRegistry();
+    std::vector<PolicyEntry> entries;
+    for (const PolicyEntry& e : PolicyRegistry())
+      if (Available(e)) entries.push_back(e);
     for (std::size_t k = 0; k < entries.size(); ++k) {
       if (k > 0) h += k + 1 == entries.size() ? " or " : ", ";
       h += entries[k].usage;

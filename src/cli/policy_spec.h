@@ -37,7 +37,8 @@ struct PolicyEntry {
   std::unique_ptr<sim::Policy> (*make)(const PolicySpec& spec, std::string_view option);
 };
 
-/// Every policy this build can fly (without LibTorch: the matrix game and the scripted targets).
+/// Every policy the command line names (built without LibTorch, the model-flown ones
+/// still parse but MakePolicy refuses them, and the help leaves them out).
 std::span<const PolicyEntry> PolicyRegistry();
 
 /// Parses `spec`; throws UsageError naming `option`, the spec and the choices.

@@ -89,15 +89,21 @@ TEST(PolicySpec, TheRegistryIsTheOneListOfPoliciesAndTheirHelp) {
   std::set<std::string_view> names;
   for (const PolicyEntry& entry : PolicyRegistry()) {
     EXPECT_TRUE(names.insert(entry.name).second) << "two entries named " << entry.name;
+#ifdef WINGMAN_WITH_TORCH
     EXPECT_NE(std::string(PolicySpecHelp()).find(entry.usage), std::string::npos) << entry.usage;
+#else
+    EXPECT_EQ(std::string(PolicySpecHelp()).find(entry.usage) != std::string::npos, !entry.model_flown) << entry.usage;
+#endif
     if (entry.argument == PolicyArgument::kNone) {
       EXPECT_EQ(ParsePolicySpec(entry.name, "--red").kind, entry.kind);
       EXPECT_THROW(ParsePolicySpec(std::string(entry.name) + ":x", "--red"), UsageError) << entry.name;
     }
-    if (entry.argument == PolicyArgument::kRequired)
+    if (entry.argument == PolicyArgument::kRequired) {
       EXPECT_THROW(ParsePolicySpec(entry.name, "--red"), UsageError) << entry.name;
-    if (!entry.model_flown)
+    }
+    if (!entry.model_flown) {
       EXPECT_THROW(ParsePolicySpec(std::string(entry.name) + "+shield", "--red"), UsageError) << entry.name;
+    }
   }
   EXPECT_TRUE(names.count("matrix") && names.count("team"));
 }
