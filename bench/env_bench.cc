@@ -13,13 +13,15 @@
 namespace wingman::rl {
 namespace {
 
-// A 1v1 pursuit duel against the straight target (what DuelEnv and VectorEnv step),
-// restarting when an episode ends; counts decision steps.
-void BM_DuelStepStraight(benchmark::State& state) {
+// A 1v1 pursuit duel against `Blue` (straight: what DuelEnv and VectorEnv step in
+// the Python bench; matrix: its one-step rollouts dominate), restarting when an
+// episode ends; counts decision steps.
+template <typename Blue>
+void BM_DuelStep(benchmark::State& state) {
   const sim::Model model;
   AgentEnvConfig c;
   c.fixed_role = sim::Role::kPursuit;
-  AgentEnv env(model, c, std::make_unique<sim::StraightPolicy>());
+  AgentEnv env(model, c, std::make_unique<Blue>());
   std::uint64_t seed = 1;
   env.Reset(seed);
   const std::vector<int> action = {3};
@@ -28,23 +30,8 @@ void BM_DuelStepStraight(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_DuelStepStraight)->Unit(benchmark::kMicrosecond);
-
-// The same against the matrix game (its one-step rollouts dominate).
-void BM_DuelStepMatrix(benchmark::State& state) {
-  const sim::Model model;
-  AgentEnvConfig c;
-  c.fixed_role = sim::Role::kPursuit;
-  AgentEnv env(model, c, std::make_unique<sim::MatrixGamePolicy>());
-  std::uint64_t seed = 1;
-  env.Reset(seed);
-  const std::vector<int> action = {3};
-  for (auto _ : state) {
-    if (env.Step(action).done) env.Reset(++seed);
-  }
-  state.SetItemsProcessed(state.iterations());
-}
-BENCHMARK(BM_DuelStepMatrix)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DuelStep<sim::StraightPolicy>)->Name("BM_DuelStepStraight")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DuelStep<sim::MatrixGamePolicy>)->Name("BM_DuelStepMatrix")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace wingman::rl

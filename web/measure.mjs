@@ -4,17 +4,14 @@
 import { statSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { chromium } from 'playwright-core';
+import { launchChromium } from './chromium.mjs';
 
 const pages = process.argv.slice(2);
 if (pages.length === 0) {
   console.error('measure.mjs: expected one or more replay.html paths');
   process.exit(2);
 }
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-  args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--no-sandbox'],
-});
+const browser = await launchChromium();
 for (const file of pages) {
   const runs = [];
   for (let i = 0; i < 5; ++i) {

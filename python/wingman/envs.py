@@ -25,6 +25,11 @@ def _settings_args(config, set):
     return os.fspath(config), overrides
 
 
+def _check_observation(observation):
+    if observation != "paper":
+        raise ValueError(f"observation {observation!r}: expected 'paper' (the preset the models use)")
+
+
 def _check_seed(seed):
     if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
         raise TypeError(f"seed {seed!r}: expected an integer in [0, 2**64)")
@@ -62,7 +67,29 @@ def _check_action(agent, action):
     return int(action)
 
 
-class ParallelEnv:
+class _Engagement:
+    """What ParallelEnv and DuelEnv share: one engagement (self._env) and its replay."""
+
+    render_mode = None  # replays are written with write_replay, not rendered live
+
+    @property
+    def outcome(self):
+        """"win", "standoff" or "lose" (red's side) once the episode ended, else "ongoing"."""
+        return self._env.outcome
+
+    def write_replay(self, directory, red_name="python"):
+        """Writes summary.json, trajectory.csv, replay.acmi and replay.html of the
+        episode so far (the environment must be made with record=True)."""
+        self._env.write_replay(os.fspath(directory), str(red_name))
+
+    def render(self):
+        return None
+
+    def close(self):
+        pass
+
+
+class ParallelEnv(_Engagement):
     """An N v M engagement with the PettingZoo Parallel API.
 
     Every live red UAV is an agent ("red0", "red1", ...). Each observes its assigned
@@ -80,12 +107,10 @@ class ParallelEnv:
     """
 
     metadata = {"name": "wingman_parallel_v0", "render_modes": []}
-    render_mode = None  # replays are written with write_replay, not rendered live
 
     def __init__(self, scenario="2v2", blue="matrix", time_limit_s=300.0, roles=True, observation="paper",
                  record=False, config=None, set=None):
-        if observation != "paper":
-            raise ValueError(f"observation {observation!r}: expected 'paper' (the preset the models use)")
+        _check_observation(observation)
         if not isinstance(roles, (bool, np.bool_)):
             raise TypeError(f"roles {roles!r}: expected True or False")
         config, overrides = _settings_args(config, set)
@@ -190,24 +215,9 @@ class ParallelEnv:
     def time_s(self):
         return self._env.time_s
 
-    @property
-    def outcome(self):
-        """"win", "standoff" or "lose" (red's side) once the episode ended, else "ongoing"."""
-        return self._env.outcome
-
-    def write_replay(self, directory, red_name="python"):
-        """Writes summary.json, trajectory.csv, replay.acmi and replay.html of the
-        episode so far (the environment must be made with record=True)."""
-        self._env.write_replay(os.fspath(directory), str(red_name))
-
-    def render(self):
-        return None
-
-    def close(self):
-        pass
 
 
-class DuelEnv:
+class DuelEnv(_Engagement):
     """One red UAV (the agent) against one blue with the Gymnasium API.
 
     `role` "pursuit" or "bait" sets the reward; `opponent` is any policy spec of the
@@ -216,12 +226,10 @@ class DuelEnv:
     """
 
     metadata = {"render_modes": []}
-    render_mode = None
 
     def __init__(self, role="pursuit", opponent="matrix", time_limit_s=300.0, observation="paper", record=False,
                  config=None, set=None):
-        if observation != "paper":
-            raise ValueError(f"observation {observation!r}: expected 'paper' (the preset the models use)")
+        _check_observation(observation)
         config, overrides = _settings_args(config, set)
         self._env = _wingman.Env("1v1", str(opponent), float(time_limit_s), str(role), True, bool(record), config,
                                  overrides)
@@ -249,18 +257,6 @@ class DuelEnv:
             return obs, reward, terminated, truncated, {"outcome": self._env.outcome, "time_s": self._env.time_s}
         return obs, reward, terminated, truncated, {}
 
-    @property
-    def outcome(self):
-        return self._env.outcome
-
-    def write_replay(self, directory, red_name="python"):
-        self._env.write_replay(os.fspath(directory), str(red_name))
-
-    def render(self):
-        return None
-
-    def close(self):
-        pass
 
 
 class VectorEnv:
@@ -282,8 +278,7 @@ class VectorEnv:
 
     def __init__(self, num_envs, role="pursuit", opponent="matrix", time_limit_s=300.0, observation="paper",
                  config=None, set=None):
-        if observation != "paper":
-            raise ValueError(f"observation {observation!r}: expected 'paper' (the preset the models use)")
+        _check_observation(observation)
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
             raise TypeError(f"num_envs {num_envs!r}: expected an integer")
         config, overrides = _settings_args(config, set)

@@ -69,9 +69,16 @@ const char* PaperCell(const std::string& scenario, double time_limit_s) {
 
 namespace {
 
-std::string WinratesCaption(const EvalOptions& o) {
-  return fmt::format("Red {} vs blue {}, episodes seeded {}..{} (win/standoff/lose from red's side)", o.red, o.blue,
-                     o.seed, o.seed + o.episodes - 1);
+// The tables' captions; `quote` marks the names of commands, specs and files (Markdown: "`").
+std::string WinratesCaption(const EvalOptions& o, std::string_view quote) {
+  return fmt::format("Red {0}{1}{0} vs blue {0}{2}{0}, episodes seeded {3}..{4} (win/standoff/lose from red's side)",
+                     quote, o.red, o.blue, o.seed, o.seed + o.episodes - 1);
+}
+
+std::string LossCausesCaption(std::string_view quote) {
+  return fmt::format("Red UAVs removed, by cause: in the lost episodes, and (in brackets) in every episode of the "
+                     "cell ({0}episodes.csv{0} has each removal)",
+                     quote);
 }
 
 io::Table WinratesTable(const EvalOptions& o, const std::vector<EvalRow>& rows) {
@@ -92,9 +99,7 @@ io::Table WinratesTable(const EvalOptions& o, const std::vector<EvalRow>& rows) 
 }  // namespace
 
 std::string WinratesMarkdown(const EvalOptions& o, const std::vector<EvalRow>& rows) {
-  return fmt::format("Red `{}` vs blue `{}`, episodes seeded {}..{} (win/standoff/lose from red's side)\n\n", o.red,
-                     o.blue, o.seed, o.seed + o.episodes - 1) +
-         io::MarkdownTable(WinratesTable(o, rows));
+  return WinratesCaption(o, "`") + "\n\n" + io::MarkdownTable(WinratesTable(o, rows));
 }
 
 std::string EpisodesCsv(const std::vector<EpisodeRecord>& episodes) {
@@ -113,10 +118,6 @@ std::string EpisodesCsv(const std::vector<EpisodeRecord>& episodes) {
 
 namespace {
 
-const char* const kLossCausesCaption =
-    "Red UAVs removed, by cause: in the lost episodes, and (in brackets) in every episode of the cell "
-    "(episodes.csv has each removal)";
-
 io::Table LossCausesTable(const std::vector<EvalRow>& rows) {
   io::Table t;
   t.header = {"scenario", "time limit", "lost", "intercepted by its target", "intercepted by another blue",
@@ -133,15 +134,13 @@ io::Table LossCausesTable(const std::vector<EvalRow>& rows) {
 }  // namespace
 
 std::string LossCausesMarkdown(const std::vector<EvalRow>& rows) {
-  return "Red UAVs removed, by cause: in the lost episodes, and (in brackets) in every episode of the cell "
-         "(`episodes.csv` has each removal)\n\n" +
-         io::MarkdownTable(LossCausesTable(rows));
+  return LossCausesCaption("`") + "\n\n" + io::MarkdownTable(LossCausesTable(rows));
 }
 
 std::string ReportHtmlBody(const EvalOptions& o, const std::vector<EvalRow>& rows) {
-  std::string html = "<h1>Wingman evaluation</h1>\n<p>" + io::EscapeHtml(WinratesCaption(o)) + "</p>\n" +
+  std::string html = "<h1>Wingman evaluation</h1>\n<p>" + io::EscapeHtml(WinratesCaption(o, "")) + "</p>\n" +
                      io::HtmlTable(WinratesTable(o, rows));
-  html += "<p>" + io::EscapeHtml(kLossCausesCaption) + "</p>\n" + io::HtmlTable(LossCausesTable(rows));
+  html += "<p>" + io::EscapeHtml(LossCausesCaption("")) + "</p>\n" + io::HtmlTable(LossCausesTable(rows));
   html += "<p>Below: each scenario's first episode at the longest time limit, in the replay viewer.</p>\n";
   return html;
 }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "io/table.h"
 #include "io/viewer_bundle.h"
 
 namespace wingman::io {
@@ -18,15 +19,21 @@ std::string Number(double v, int decimals) {
 
 // Columns of numbers at a fixed precision: far smaller than shortest round-trip
 // doubles, and exact enough for a viewer (10 cm, 10 microradians).
-void AppendColumn(std::string& out, std::string_view key, const sim::Recording& rec, std::size_t uav,
-                  int decimals, double (*field)(const sim::UavState&)) {
-  out += fmt::format("\"{}\":[", key);
-  for (std::size_t f = 0; f < rec.frames.size(); ++f) {
-    if (f > 0) out += ',';
-    out += Number(field(rec.frames[f].states[uav]), decimals);
-  }
-  out += ']';
-}
+struct Column {
+  const char* key;
+  int decimals;
+  double (*field)(const sim::Frame& frame, std::size_t uav);
+};
+constexpr Column kColumns[] = {
+    {"x", 1, [](const sim::Frame& f, std::size_t k) { return f.states[k].x_m; }},
+    {"y", 1, [](const sim::Frame& f, std::size_t k) { return f.states[k].y_m; }},
+    {"z", 1, [](const sim::Frame& f, std::size_t k) { return f.states[k].z_m; }},
+    {"v", 1, [](const sim::Frame& f, std::size_t k) { return f.states[k].v_mps; }},
+    {"gamma", 5, [](const sim::Frame& f, std::size_t k) { return f.states[k].gamma_rad; }},
+    {"psi", 5, [](const sim::Frame& f, std::size_t k) { return f.states[k].psi_rad; }},
+    {"phi", 5, [](const sim::Frame& f, std::size_t k) { return f.controls[k].phi_rad; }},
+    {"alive", 0, [](const sim::Frame& f, std::size_t k) { return static_cast<double>(f.alive[k]); }},
+};
 
 std::string Json(const nlohmann::ordered_json& j) { return j.dump(); }
 
@@ -38,30 +45,17 @@ std::string FramesJson(const sim::Recording& rec) {
   }
   out += "],\"uav\":[";
   for (std::size_t k = 0; k < rec.uavs.size(); ++k) {
-    if (k > 0) out += ',';
-    out += '{';
-    AppendColumn(out, "x", rec, k, 1, [](const sim::UavState& s) { return s.x_m; });
-    out += ',';
-    AppendColumn(out, "y", rec, k, 1, [](const sim::UavState& s) { return s.y_m; });
-    out += ',';
-    AppendColumn(out, "z", rec, k, 1, [](const sim::UavState& s) { return s.z_m; });
-    out += ',';
-    AppendColumn(out, "v", rec, k, 1, [](const sim::UavState& s) { return s.v_mps; });
-    out += ',';
-    AppendColumn(out, "gamma", rec, k, 5, [](const sim::UavState& s) { return s.gamma_rad; });
-    out += ',';
-    AppendColumn(out, "psi", rec, k, 5, [](const sim::UavState& s) { return s.psi_rad; });
-    out += ",\"phi\":[";
-    for (std::size_t f = 0; f < rec.frames.size(); ++f) {
-      if (f > 0) out += ',';
-      out += Number(rec.frames[f].controls[k].phi_rad, 5);
+    out += k > 0 ? ",{" : "{";
+    for (const Column& c : kColumns) {
+      if (&c != kColumns) out += ',';
+      out += fmt::format("\"{}\":[", c.key);
+      for (std::size_t f = 0; f < rec.frames.size(); ++f) {
+        if (f > 0) out += ',';
+        out += Number(c.field(rec.frames[f], k), c.decimals);
+      }
+      out += ']';
     }
-    out += "],\"alive\":[";
-    for (std::size_t f = 0; f < rec.frames.size(); ++f) {
-      if (f > 0) out += ',';
-      out += rec.frames[f].alive[k] ? '1' : '0';
-    }
-    out += "]}";
+    out += '}';
   }
   return out + "]}";
 }
@@ -157,22 +151,6 @@ std::string ReplayDataJson(const sim::Recording& rec, const sim::Model& model, c
   return EscapeForScript(std::move(doc));
 }
 
-std::string EscapeHtml(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::string ViewerPage(std::string_view title, std::string_view report_html, const std::vector<std::string>& replays_json) {
   std::string page = fmt::format(
       "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
@@ -186,10 +164,6 @@ std::string ViewerPage(std::string_view title, std::string_view report_html, con
   page += ViewerBundle();
   page += "\n</script>\n</body>\n</html>\n";
   return page;
-}
-
-std::string ReplayHtml(const sim::Recording& recording, const sim::Model& model, const ReplayInfo& info) {
-  return ViewerPage(info.title, "", {ReplayDataJson(recording, model, info)});
 }
 
 }  // namespace wingman::io

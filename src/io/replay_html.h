@@ -32,10 +32,4 @@ std::string ReplayDataJson(const sim::Recording& recording, const sim::Model& mo
 std::string ViewerPage(std::string_view title, std::string_view report_html,
                        const std::vector<std::string>& replays_json);
 
-/// One engagement's replay.html.
-std::string ReplayHtml(const sim::Recording& recording, const sim::Model& model, const ReplayInfo& info);
-
-/// `text` with &, <, >, " and ' as character references.
-std::string EscapeHtml(std::string_view text);
-
 }  // namespace wingman::io

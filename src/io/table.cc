@@ -2,9 +2,24 @@
 
 #include <cassert>
 
-#include "io/replay_html.h"
 
 namespace wingman::io {
+
+std::string EscapeHtml(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
 
 std::string MarkdownTable(const Table& table) {
   std::string md = "|";

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace wingman::io {
@@ -10,6 +11,9 @@ struct Table {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;  // each as long as the header
 };
+
+/// `text` with &, <, >, " and ' as character references.
+std::string EscapeHtml(std::string_view text);
 
 /// "| a | b |\n|---|---|\n| 1 | 2 |\n"; cells are written as they are.
 std::string MarkdownTable(const Table& table);

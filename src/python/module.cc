@@ -8,6 +8,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -158,9 +159,8 @@ class Env {
       py::gil_scoped_release release;
       r = &env_->Step(actions_);
     }
-    const bool terminated = r->terminated[0] != 0 || (r->done && !r->truncated[0]);
-    const bool truncated = r->truncated[0] != 0;
-    return py::make_tuple(Observation(0), r->reward[0], terminated, truncated);
+    // AgentEnv ends every episode with its agent terminated (a removal, either side) or truncated
+    return py::make_tuple(Observation(0), r->reward[0], r->terminated[0] != 0, r->truncated[0] != 0);
   }
 
   /// The removals of the last step: (t_s, kind, by, target) with UAV ids (-1: none).
@@ -176,19 +176,16 @@ class Env {
   /// 1 blue) and alive.
   py::array_t<float> State() const {
     const sim::Engagement& e = env_->engagement();
-    const sim::Model& m = env_->model();
     py::array_t<float> out({e.uav_count(), 8});
     auto o = out.mutable_unchecked<2>();
-    const double z_mid = 0.5 * (m.airspace.altitude_min_m + m.airspace.altitude_max_m);
-    const double z_half = 0.5 * (m.airspace.altitude_max_m - m.airspace.altitude_min_m);
-    const double v_mid = 0.5 * (m.flight.speed_min_mps + m.flight.speed_max_mps);
-    const double v_half = 0.5 * (m.flight.speed_max_mps - m.flight.speed_min_mps);
     for (int i = 0; i < e.uav_count(); ++i) {
       const sim::UavState& s = e.uav(i).state;
-      const double row[8] = {s.x_m / 1e4, s.y_m / 1e4, (s.z_m - z_mid) / z_half, (s.v_mps - v_mid) / v_half,
-                             s.gamma_rad / (M_PI / 2), s.psi_rad / M_PI, static_cast<double>(e.uav(i).team),
-                             e.uav(i).alive ? 1.0 : 0.0};
-      for (int j = 0; j < 8; ++j) o(i, j) = static_cast<float>(row[j]);
+      const std::array<float, 4> own = sim::ObserveOwnState(s, env_->model());
+      o(i, 0) = static_cast<float>(s.x_m / 1e4);
+      o(i, 1) = static_cast<float>(s.y_m / 1e4);
+      for (int j = 0; j < 4; ++j) o(i, 2 + j) = own[j];
+      o(i, 6) = static_cast<float>(e.uav(i).team);
+      o(i, 7) = e.uav(i).alive ? 1.0f : 0.0f;
     }
     return out;
   }
@@ -231,7 +228,6 @@ class VectorDuel {
     c.fixed_role = ParseRoleOption(role);
     for (int i = 0; i < num_envs; ++i)
       envs_.push_back(std::make_unique<rl::AgentEnv>(settings_->model, c, cli::MakePolicy(opponent, "opponent")));
-    next_seed_.assign(num_envs, 0);
     episodes_.assign(num_envs, 0);
     actions_.assign(num_envs, 0);
   }
@@ -249,7 +245,6 @@ class VectorDuel {
     const BusyGuard busy(busy_);
     base_seed_ = seed;
     for (int i = 0; i < Size(); ++i) {
-      next_seed_[i] = seed + static_cast<std::uint64_t>(i);
       episodes_[i] = 0;
       StartEpisode(i);
     }
@@ -291,7 +286,7 @@ class VectorDuel {
         const rl::AgentEnv::StepResult& r = envs_[i]->Step(action);
         rw[i] = r.reward[0];
         tr[i] = r.truncated[0] != 0;
-        te[i] = r.terminated[0] != 0 || (r.done && !tr[i]);
+        te[i] = r.terminated[0] != 0;
         sd[i] = envs_[i]->seed();
         oc[i] = 0;
         std::fill_n(f + i * sim::kObservationSize, sim::kObservationSize, 0.0f);
@@ -307,9 +302,9 @@ class VectorDuel {
   }
 
  private:
+  // environment i's k-th episode plays seed base + i + N k
   void StartEpisode(int i) {
-    envs_[i]->Reset(next_seed_[i]);
-    next_seed_[i] += static_cast<std::uint64_t>(Size());
+    envs_[i]->Reset(base_seed_ + static_cast<std::uint64_t>(i) + episodes_[i] * static_cast<std::uint64_t>(Size()));
     ++episodes_[i];
   }
   void CopyObservation(int i, float* out) const {
@@ -319,7 +314,6 @@ class VectorDuel {
 
   std::shared_ptr<const config::Settings> settings_;
   std::vector<std::unique_ptr<rl::AgentEnv>> envs_;
-  std::vector<std::uint64_t> next_seed_;
   std::vector<std::uint64_t> episodes_;  // started since the last Reset, by environment
   std::uint64_t base_seed_ = 0;
   std::vector<int> actions_;

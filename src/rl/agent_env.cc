@@ -130,21 +130,20 @@ const AgentEnv::StepResult& AgentEnv::Step(std::span<const int> actions) {
   result_.done = e.done();
   // an agent whose game ended this step sees it as it ended, against the target it flew at
   const std::vector<int> acted = agents_;
-  std::vector<View> last;
-  for (int r : acted) {
-    View v = views_[Index(r)];
-    v.obs = sim::Observe(e.uav(r).state, e.uav(v.target).state, *model_);
-    // a UAV that just left the airspace is beyond the altitude scaling's [-1, 1]
-    for (int j : {0, 4}) v.obs[j] = std::clamp(v.obs[j], -1.0f, 1.0f);
-    last.push_back(v);
-  }
+  const std::vector<View> flown = views_;
   if (e.done()) {
     agents_.clear();
   } else {
     Decide();
   }
-  for (std::size_t k = 0; k < acted.size(); ++k)
-    if (std::find(agents_.begin(), agents_.end(), acted[k]) == agents_.end()) views_[Index(acted[k])] = last[k];
+  for (int r : acted) {
+    if (std::find(agents_.begin(), agents_.end(), r) != agents_.end()) continue;
+    View& v = views_[Index(r)];
+    v = flown[Index(r)];
+    v.obs = sim::Observe(e.uav(r).state, e.uav(v.target).state, *model_);
+    // a UAV that just left the airspace is beyond the altitude scaling's [-1, 1]
+    for (int j : {0, 4}) v.obs[j] = std::clamp(v.obs[j], -1.0f, 1.0f);
+  }
   if (e.numerical_fault()) throw std::runtime_error("numerical fault: " + e.fault_message());
   return result_;
 }

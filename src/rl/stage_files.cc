@@ -163,7 +163,7 @@ void WriteCheckpoint(const fs::path& out, const std::function<void(const fs::pat
   fs::remove_all(old);
 }
 
-ResumePoint Resume(const fs::path& out, const std::string& stage_name_expected, std::int64_t stage_env_steps,
+ResumePoint Resume(const fs::path& out, const std::string& stage_name, std::int64_t stage_env_steps,
                    const std::string& digest, const std::string& expected_hidden,
                    const std::function<void(const fs::path&, std::int64_t)>& load) {
   const fs::path checkpoint = RecoverCheckpoint(out);
@@ -173,16 +173,16 @@ ResumePoint Resume(const fs::path& out, const std::string& stage_name_expected, 
       throw ModelError(fmt::format("{}: the stage has metrics but no checkpoint to resume from (expected {}; "
                                    "start over without --resume)", out.string(), state_file.string()));
     }
-    spdlog::info("{}: nothing to resume in {}: starting the stage", stage_name_expected, out.string());
+    spdlog::info("{}: nothing to resume in {}: starting the stage", stage_name, out.string());
     return {};
   }
   ResumePoint p;
-  std::string stage_name, hidden, written_digest;
+  std::string written_stage, hidden, written_digest;
   std::int64_t updates = 0;
   try {
     std::ifstream in(state_file);
     const nlohmann::json state = nlohmann::json::parse(in);
-    stage_name = state.at("stage").get<std::string>();
+    written_stage = state.at("stage").get<std::string>();
     hidden = state.at("hidden").get<std::string>();
     written_digest = state.value("settings_digest", std::string());
     updates = state.at("updates").get<std::int64_t>();
@@ -192,8 +192,8 @@ ResumePoint Resume(const fs::path& out, const std::string& stage_name_expected, 
   } catch (const nlohmann::json::exception& e) {
     throw ModelError(fmt::format("{}: not a Wingman checkpoint state ({})", state_file.string(), e.what()));
   }
-  if (stage_name != stage_name_expected)
-    throw ModelError(fmt::format("{}: the checkpoint is of stage '{}', not '{}'", checkpoint.string(), stage_name, stage_name_expected));
+  if (written_stage != stage_name)
+    throw ModelError(fmt::format("{}: the checkpoint is of stage '{}', not '{}'", checkpoint.string(), written_stage, stage_name));
   if (hidden != expected_hidden)
     throw ModelError(fmt::format("{}: the checkpoint has hidden layers {} but the config expects {} (learner.hidden)",
                                  checkpoint.string(), hidden, expected_hidden));
@@ -205,13 +205,13 @@ ResumePoint Resume(const fs::path& out, const std::string& stage_name_expected, 
                                  checkpoint.string(), written_digest, digest));
   }
   if (p.env_steps < 0 || p.episodes < 0 || updates < 0 || !std::isfinite(p.wall_s) || p.env_steps > stage_env_steps)
-    throw ModelError(fmt::format("{}: the checkpoint's counters are out of range for stage {}", state_file.string(), stage_name_expected));
+    throw ModelError(fmt::format("{}: the checkpoint's counters are out of range for stage {}", state_file.string(), stage_name));
   load(checkpoint, updates);
   if (fs::exists(metrics)) TruncateMetrics(metrics, p.episodes);
   else if (p.episodes > 0)
     throw ModelError(fmt::format("{}: missing, but the checkpoint counts {} episodes", metrics.string(), p.episodes));
   p.resumed = true;
-  spdlog::info("{}: resuming at {} env steps, {} updates", stage_name_expected, p.env_steps, updates);
+  spdlog::info("{}: resuming at {} env steps, {} updates", stage_name, p.env_steps, updates);
   return p;
 }
 

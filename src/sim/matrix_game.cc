@@ -11,6 +11,10 @@
 
 namespace wingman::sim {
 
+double LevellingHeight(const UavState& s, double load, double gravity_mps2) {
+  return s.v_mps * s.v_mps / (gravity_mps2 * load) * (1.0 - std::cos(s.gamma_rad));
+}
+
 namespace {
 
 // Whether a UAV can still pull out before the floor (or push over before the
@@ -19,8 +23,7 @@ namespace {
 bool Recoverable(const UavState& s, const Model& model) {
   const double n = model.matrix_game.recovery_load;
   if (n <= 1.0 || model.matrix_game.plain) return true;
-  const double radius = s.v_mps * s.v_mps / (model.flight.gravity_mps2 * (n - 1.0));
-  const double height_to_level = radius * (1.0 - std::cos(s.gamma_rad));
+  const double height_to_level = LevellingHeight(s, n - 1.0, model.flight.gravity_mps2);
   if (s.gamma_rad < 0.0) return s.z_m - height_to_level > model.airspace.altitude_min_m;
   return s.z_m + height_to_level < model.airspace.altitude_max_m;
 }

@@ -21,6 +21,10 @@
 
 namespace wingman::sim {
 
+/// The height a UAV climbs (or sinks) while levelling off from pitch gamma on a
+/// vertical circle of radius v^2 / (g load): R (1 - cos gamma).
+double LevellingHeight(const UavState& state, double load, double gravity_mps2);
+
 /// One UAV's future under each of the 15 actions: its state after every substep.
 class ActionRollouts {
  public:

@@ -22,4 +22,7 @@ using Observation = std::array<float, kObservationSize>;
 ///   d      -> d / 10 km - 1, clipped to 3 (d <= 40 km)   [-1, 3]
 Observation Observe(const UavState& uav, const UavState& target, const Model& model);
 
+/// One UAV's own part of the observation (z, v, gamma, psi scaled as above).
+std::array<float, 4> ObserveOwnState(const UavState& uav, const Model& model);
+
 }  // namespace wingman::sim

@@ -33,11 +33,9 @@ bool SafetyShield::LevelsInside(const UavState& s) const {
   // g (n - cos gamma) / v, gravity helping a push-over and hindering a pull-up; with
   // the load at its weakest over the manoeuvre (cos gamma -> 1 for the pull-up,
   // cos gamma for the push-over) the circle's radius is v^2 / (g n_eff)
-  const double g = model_.flight.gravity_mps2;
-  const double c = std::cos(s.gamma_rad);
-  const double n_eff = s.gamma_rad >= 0.0 ? c - loads.first : loads.second - 1.0;
+  const double n_eff = s.gamma_rad >= 0.0 ? std::cos(s.gamma_rad) - loads.first : loads.second - 1.0;
   if (n_eff <= 0.0) return false;
-  const double height_to_level = s.v_mps * s.v_mps / (g * n_eff) * (1.0 - c);
+  const double height_to_level = LevellingHeight(s, n_eff, model_.flight.gravity_mps2);
   if (s.gamma_rad >= 0.0) return s.z_m + height_to_level < model_.airspace.altitude_max_m - margin;
   return s.z_m - height_to_level > model_.airspace.altitude_min_m + margin;
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "io/table.h"
 #include "io/viewer_bundle.h"
 #include "sim/engagement.h"
 #include "sim/matrix_game.h"
@@ -50,7 +51,7 @@ TEST(ReplayHtmlTest, EmbeddedDataRoundTripsToTheRecording) {
   const sim::Recording rec = RecordedEngagement(model);
   ASSERT_FALSE(rec.events.empty());
   const std::vector<nlohmann::json> docs =
-      EmbeddedReplays(ReplayHtml(rec, model, {"2v2", "2v2: matrix vs matrix", "matrix", "matrix"}));
+      EmbeddedReplays(ViewerPage("t", "", {ReplayDataJson(rec, model, {"2v2", "2v2: matrix vs matrix", "matrix", "matrix"})}));
   ASSERT_EQ(docs.size(), 1u);
   const nlohmann::json& d = docs[0];
   EXPECT_EQ(d.at("format"), "wingman-replay");
@@ -105,7 +106,7 @@ TEST(ReplayHtmlTest, HostileNamesCannotCloseTheScriptOrInjectMarkup) {
   sim::Recording rec = RecordedEngagement(model);
   const std::string hostile = "</script><script>alert(1)</script><!-- & \"'";
   rec.uavs[0].name = hostile;
-  const std::string page = ReplayHtml(rec, model, {"x", hostile, hostile, "matrix"});
+  const std::string page = ViewerPage(hostile, "", {ReplayDataJson(rec, model, {"x", hostile, hostile, "matrix"})});
   const std::vector<nlohmann::json> docs = EmbeddedReplays(page);
   ASSERT_EQ(docs.size(), 1u);
   EXPECT_EQ(docs[0].at("title"), hostile);

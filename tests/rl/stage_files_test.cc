@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "rl/model_file.h"
+
 namespace wingman::rl {
 namespace {
 
@@ -103,6 +105,33 @@ TEST(StageFiles, ReadMetricsRefusesAnotherFileOrABrokenRow) {
     EXPECT_NE(std::string(e.what()).find("broken.csv:3: expected 8 fields"), std::string::npos) << e.what();
   }
   EXPECT_THROW(ReadMetrics(dir / "missing.csv"), std::runtime_error);
+}
+
+TEST(StageFiles, ResumeNamesAnotherStagesCheckpointAndLoadsAMatchingOne) {
+  const fs::path out = TempDir("resume");
+  WriteCheckpoint(out, [](const fs::path& dir) { Write(dir / "weights", "w"); },
+                  R"({"stage": "pursuit-straight", "hidden": "64,64", "settings_digest": "d", "updates": 7,
+                      "env_steps": 100, "episodes": 0, "wall_s": 1.5})",
+                  "");
+  int loads = 0;
+  const auto load = [&](const fs::path& dir, std::int64_t updates) {
+    EXPECT_TRUE(fs::exists(dir / "weights"));
+    EXPECT_EQ(updates, 7);
+    ++loads;
+  };
+  try {
+    Resume(out, "bait-straight", 1000, "d", "64,64", load);
+    FAIL() << "resumed another stage's checkpoint";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("is of stage 'pursuit-straight', not 'bait-straight'"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(Resume(out, "pursuit-straight", 1000, "other", "64,64", load), ModelError);
+  EXPECT_EQ(loads, 0);
+  const ResumePoint p = Resume(out, "pursuit-straight", 1000, "d", "64,64", load);
+  EXPECT_TRUE(p.resumed);
+  EXPECT_EQ(p.env_steps, 100);
+  EXPECT_EQ(loads, 1);
 }
 
 TEST(StageFiles, AKillBetweenTheSwapsRenamesPutsTheOldCheckpointBack) {

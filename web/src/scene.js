@@ -3,7 +3,7 @@
 // metres is (x, z, -y) / 1000 here.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { bounds, uavAt } from './replay_data.js';
+import { bounds, indexAtOrBefore, uavAt } from './replay_data.js';
 
 const TEAM_COLOUR = { red: 0xe5484d, blue: 0x3e7bfa };
 const TRAIL_S = 60;  // seconds of track behind each UAV
@@ -43,7 +43,7 @@ export function setAttitude(object, psi, gamma, phi) {
   object.rotation.set(gamma, -psi, -phi, 'YXZ');
 }
 
-function textSprite() {
+function labelElement() {
   const div = document.createElement('div');
   div.className = 'wm-label';
   return div;
@@ -131,7 +131,7 @@ export class ReplayScene {
       const trail = new THREE.Line(trailGeometry, new THREE.LineBasicMaterial({ vertexColors: true }));
       trail.frustumCulled = false;
       this.scene.add(trail);
-      const label = textSprite();
+      const label = labelElement();
       this.labelLayer.appendChild(label);
       return { model, trail, label, colour: new THREE.Color(colour) };
     });
@@ -230,9 +230,10 @@ export class ReplayScene {
         col.setXYZ(n, 0.957 + (u.colour.r - 0.957) * k, 0.965 + (u.colour.g - 0.965) * k, 0.973 + (u.colour.b - 0.973) * k);
         ++n;
       };
-      for (let i = 0; i < times.length && times[i] <= t; ++i) {
-        if (times[i] < start) continue;
-        const f = doc.frames.uav[k];
+      const f = doc.frames.uav[k];
+      let first = indexAtOrBefore(times, start);  // the first frame at or after the trail's start
+      if (times[first] < start) ++first;
+      for (let i = first; i < times.length && times[i] <= t; ++i) {
         pushPoint(toScene(f.x[i], f.y[i], f.z[i]), t - times[i]);
         if (f.alive[i] !== 1) break;
       }

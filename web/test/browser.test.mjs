@@ -10,12 +10,11 @@ import { execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { chromium } from 'playwright-core';
+import { launchChromium } from '../chromium.mjs';
 
 const binary = process.env.WINGMAN_BINARY;
 const out = process.env.WINGMAN_TEST_OUT;
 if (!binary || !out) throw new Error('set WINGMAN_BINARY and WINGMAN_TEST_OUT (ctest does)');
-const browserPath = process.env.CHROMIUM || '/usr/bin/chromium';
 const shots = join(out, 'screenshots');
 mkdirSync(shots, { recursive: true });
 
@@ -97,10 +96,7 @@ before(async () => {
     '--time-limit', '300', '--out', dir3v2);
   wingman('eval', '--scenarios', '2v1,2v2', '--time-limits', '60', '--episodes', '2', '--seed', '41',
     '--red', 'team', '--blue', 'matrix', '--out', dirEval);
-  browser = await chromium.launch({
-    executablePath: browserPath,
-    args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--no-sandbox'],
-  });
+  browser = await launchChromium();
 });
 
 after(async () => {
