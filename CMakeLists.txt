@@ -16,6 +16,7 @@ option(WINGMAN_WITH_TORCH "Build the LibTorch learner (wingman::rl); OFF leaves 
 set(WINGMAN_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
 option(WINGMAN_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 option(WINGMAN_BUILD_PYTHON "Build the wingman Python module (pybind11, for Debian's python3)" ON)
+option(WINGMAN_WITH_MPI "Join MPI jobs that mpirun starts (OpenMPI from Debian): data-parallel train, distributed eval" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(WINGMAN_SANITIZE)
@@ -58,9 +59,26 @@ add_library(wingman::sim ALIAS wingman_sim)
 target_include_directories(wingman_sim PUBLIC src)
 target_link_libraries(wingman_sim PRIVATE fmt::fmt)
 
+# --- wingman::dist: the collectives of a multi-process job; MPI when mpirun started it. No LibTorch.
+add_library(wingman_dist
+  src/dist/communicator.cc
+  src/dist/mpi.cc
+)
+add_library(wingman::dist ALIAS wingman_dist)
+target_include_directories(wingman_dist PUBLIC src)
+target_link_libraries(wingman_dist PRIVATE fmt::fmt)
+if(WINGMAN_WITH_MPI)
+  enable_language(C)  # FindMPI probes the C bindings with the C compiler
+  find_package(MPI REQUIRED COMPONENTS C)
+  target_link_libraries(wingman_dist PRIVATE MPI::MPI_C)
+  # the C API only: OpenMPI's mpi.h would pull in the deprecated C++ bindings
+  target_compile_definitions(wingman_dist PRIVATE WINGMAN_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
+
 # --- wingman::rl_core: replay, training environments, learner settings. No LibTorch.
 add_library(wingman_rl_core
   src/rl/agent_env.cc
+  src/rl/data_parallel.cc
   src/rl/duel_env.cc
   src/rl/learner_config.cc
   src/rl/model_archive.cc
@@ -73,7 +91,7 @@ add_library(wingman_rl_core
   src/rl/weights_file.cc
 )
 add_library(wingman::rl_core ALIAS wingman_rl_core)
-target_link_libraries(wingman_rl_core PUBLIC wingman::sim wingman::team
+target_link_libraries(wingman_rl_core PUBLIC wingman::sim wingman::team wingman::dist
   PRIVATE wingman::io fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json)
 
 # --- wingman::team: role and target allocation (paper Table I). No LibTorch.
@@ -152,7 +170,7 @@ add_library(wingman_cli
   src/cli/simulate.cc
   src/cli/policy_spec.cc
 )
-target_link_libraries(wingman_cli PUBLIC wingman::sim wingman::config wingman::io
+target_link_libraries(wingman_cli PUBLIC wingman::sim wingman::config wingman::io wingman::dist
   CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
 if(WINGMAN_WITH_TORCH)
   target_sources(wingman_cli PRIVATE src/cli/compare.cc src/cli/train.cc)

@@ -63,6 +63,21 @@ void BM_LearnerUpdatePaper(benchmark::State& state) {
 BENCHMARK(BM_LearnerUpdatePaper)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The machine's sgemm at the network's largest layer shape (1024 x 512 by 512 x 1024).
+// The update at the batch a rank takes when batch 1024 is split over N ranks
+// (1024 / N): what data-parallel scaling can gain per rank (README's estimate).
+void BM_LearnerUpdatePaperShare(benchmark::State& state) {
+  const auto batch = static_cast<std::size_t>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  at::init_num_threads();
+  torch::set_num_threads(threads);
+  Learner learner(Paper(threads));
+  const Batch b = RandomBatch(batch);
+  std::vector<float> td;
+  for (auto _ : state) benchmark::DoNotOptimize(learner.Update(b, td).loss);
+  state.counters["batch"] = static_cast<double>(batch);
+}
+BENCHMARK(BM_LearnerUpdatePaperShare)->ArgsProduct({{8, 32, 128, 512, 1024}, {2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_Sgemm(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   at::init_num_threads();

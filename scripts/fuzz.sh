@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWINGMAN_WITH_TORCH=OFF \
-  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DWINGMAN_FUZZ=ON -DWINGMAN_BUILD_TESTS=OFF >/dev/null
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DWINGMAN_FUZZ=ON -DWINGMAN_BUILD_TESTS=OFF -DWINGMAN_WITH_MPI=OFF >/dev/null
 targets=(config specs model)
 cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]/#/wingman_fuzz_}"
 export ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1  # LibTorch keeps caches for the process

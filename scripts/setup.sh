@@ -15,6 +15,7 @@ packages=(
   chromium                  # the replay viewer's browser tests (headless, software WebGL)
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python package and its tests
   python3-torch             # the Python examples' DQN
+  openmpi-bin libopenmpi-dev  # mpirun: data-parallel train and distributed eval, their tests
 )
 # Node.js and npm bundle the viewer at build time; a machine that has them already
 # (e.g. from NodeSource, whose nodejs package includes npm) keeps its own.

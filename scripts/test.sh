@@ -15,12 +15,13 @@ build/bench/wingman_team_bench --benchmark_min_time=0.05 >&2
 echo "test: release suite passed; building with ASan+UBSan" >&2
 # The sanitizer builds keep assert() on: RelWithDebInfo without its -DNDEBUG.
 debug_flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g")
-cmake -S . -B build-asan "${debug_flags[@]}" -DWINGMAN_WITH_TORCH=OFF \
+# (without MPI too: its tests need the learner, and OpenMPI's own allocations are not ours to check)
+cmake -S . -B build-asan "${debug_flags[@]}" -DWINGMAN_WITH_TORCH=OFF -DWINGMAN_WITH_MPI=OFF \
   -DWINGMAN_SANITIZE=address,undefined >/dev/null
 cmake --build build-asan -j"$(nproc)"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j"$(nproc)")
 echo "test: sanitizer suite passed; building the replay, environment and eval tests with TSan" >&2
-cmake -S . -B build-tsan "${debug_flags[@]}" -DWINGMAN_WITH_TORCH=OFF -DWINGMAN_SANITIZE=thread >/dev/null
+cmake -S . -B build-tsan "${debug_flags[@]}" -DWINGMAN_WITH_TORCH=OFF -DWINGMAN_WITH_MPI=OFF -DWINGMAN_SANITIZE=thread >/dev/null
 cmake --build build-tsan -j"$(nproc)" --target wingman_rl_core_tests wingman_cli_tests wingman
 export TSAN_OPTIONS=halt_on_error=1
 build-tsan/tests/wingman_rl_core_tests

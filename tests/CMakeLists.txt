@@ -46,7 +46,11 @@ add_dependencies(wingman_cli_tests wingman)
 gtest_discover_tests(wingman_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The replay and environment tests need no LibTorch: they also run under ThreadSanitizer.
-add_executable(wingman_rl_core_tests rl/agent_env_test.cc rl/duel_env_test.cc rl/model_file_test.cc rl/rate_limiter_test.cc rl/replay_test.cc rl/stage_files_test.cc
+add_executable(wingman_dist_tests dist/communicator_test.cc)
+target_link_libraries(wingman_dist_tests PRIVATE wingman::dist GTest::gtest_main)
+gtest_discover_tests(wingman_dist_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(wingman_rl_core_tests rl/agent_env_test.cc rl/data_parallel_test.cc rl/duel_env_test.cc rl/model_file_test.cc rl/rate_limiter_test.cc rl/replay_test.cc rl/stage_files_test.cc
   rl/sum_tree_test.cc rl/team_env_test.cc rl/weights_file_test.cc)
 target_link_libraries(wingman_rl_core_tests PRIVATE wingman::rl_core GTest::gtest_main Threads::Threads)
 target_compile_definitions(wingman_rl_core_tests PRIVATE WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -65,6 +69,23 @@ if(WINGMAN_WITH_TORCH)
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(Viewer.Browser PROPERTIES TIMEOUT 300 ENVIRONMENT
       "WINGMAN_BINARY=$<TARGET_FILE:wingman>;WINGMAN_TEST_OUT=${CMAKE_BINARY_DIR}/viewer-test")
+  endif()
+  # the data-parallel learner and the collectives as ranks of mpirun jobs of 2 and 3,
+  # on loopback (shared memory), oversubscribed on a small machine; as root, OpenMPI
+  # asks for its run-as-root variables
+  if(WINGMAN_WITH_MPI)
+    add_executable(wingman_mpi_tests dist/mpi_main.cc dist/mpi_communicator_test.cc dist/mpi_learner_test.cc)
+    target_link_libraries(wingman_mpi_tests PRIVATE wingman::rl wingman::dist GTest::gtest)
+    target_include_directories(wingman_mpi_tests PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_options(wingman_mpi_tests PRIVATE -Wno-shadow -Wno-conversion -Wno-pedantic -Wno-unused-parameter)
+    set(WINGMAN_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl=self,vader;OMPI_MCA_oob_tcp_if_include=lo;OMPI_MCA_rmaps_base_oversubscribe=1")
+    foreach(ranks 2 3)
+      add_test(NAME Mpi.Ranks${ranks} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:wingman_mpi_tests>)
+      set_tests_properties(Mpi.Ranks${ranks} PROPERTIES TIMEOUT 120 ENVIRONMENT "${WINGMAN_MPI_ENV}")
+    endforeach()
+    # distributed eval = one-process eval; data-parallel training; a failing and a killed rank
+    add_test(NAME Mpi.Cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/mpi_cli.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR} ${MPIEXEC_EXECUTABLE})
+    set_tests_properties(Mpi.Cli PROPERTIES TIMEOUT 300 ENVIRONMENT "${WINGMAN_MPI_ENV}")
   endif()
   # SIGKILL at random points of a training run, then --resume, many times over
   add_test(NAME Trainer.KillAndResume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill_resume.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})

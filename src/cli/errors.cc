@@ -16,16 +16,22 @@ std::string OneLine(std::string text) {
 
 }  // namespace
 
-int ReportErrors(const char* command, const std::function<int()>& body) {
+int ReportErrors(const char* command, const std::function<int()>& body, dist::Communicator& comm) {
+  int code = 0;
   try {
     return body();
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "wingman %s: error: %s\n", command, OneLine(e.what()).c_str());
-    return 2;
+    std::fprintf(stderr, "wingman %s: error: %s%s\n", command, dist::RankPrefix(comm).c_str(), OneLine(e.what()).c_str());
+    code = 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "wingman %s: error: %s\n", command, OneLine(e.what()).c_str());
-    return 1;
+    std::fprintf(stderr, "wingman %s: error: %s%s\n", command, dist::RankPrefix(comm).c_str(), OneLine(e.what()).c_str());
+    code = 1;
   }
+  if (comm.size() > 1) {
+    std::fflush(stderr);
+    comm.Abort(code);
+  }
+  return code;
 }
 
 }  // namespace wingman::cli

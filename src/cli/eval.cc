@@ -98,6 +98,55 @@ EpisodeResult PlayEpisode(const config::Settings& settings, const sim::Scenario&
   return r;
 }
 
+// A rank's played episodes as bytes for rank 0, which knows each job's scenario,
+// time limit and seed from its index; bit-exact, so that the tables rank 0
+// computes are those of one process.
+std::string PackResults(const std::vector<std::size_t>& jobs, const std::vector<EpisodeResult>& results) {
+  dist::Packer p;
+  for (std::size_t job : jobs) {
+    const EpisodeResult& r = results[job];
+    p.Put(static_cast<double>(job));
+    p.Put(static_cast<double>(r.record.outcome));
+    p.Put(r.record.duration_s);
+    p.Put(r.distance_sum_m);
+    p.Put(static_cast<double>(r.distance_samples));
+    p.Put(static_cast<double>(r.record.uav_names.size()));
+    for (const std::string& name : r.record.uav_names) p.Put(name);
+    p.Put(static_cast<double>(r.record.removals.size()));
+    for (const Removal& m : r.record.removals) {
+      p.Put(m.t_s);
+      p.Put(static_cast<double>(m.victim));
+      p.Put(static_cast<double>(m.team));
+      p.Put(static_cast<double>(m.by));
+      p.Put(static_cast<double>(m.cause));
+    }
+  }
+  return p.bytes();
+}
+
+void UnpackResults(const std::string& bytes, std::vector<EpisodeResult>& results) {
+  dist::Unpacker u(bytes);
+  while (!u.done()) {
+    const auto job = static_cast<std::size_t>(u.Double());
+    if (job >= results.size()) throw std::runtime_error("eval: a rank sent an episode that is not in the evaluation");
+    EpisodeResult& r = results[job];
+    r.record.outcome = static_cast<sim::Outcome>(static_cast<int>(u.Double()));
+    r.record.duration_s = u.Double();
+    r.distance_sum_m = u.Double();
+    r.distance_samples = static_cast<std::int64_t>(u.Double());
+    for (auto n = static_cast<std::size_t>(u.Double()); n > 0; --n) r.record.uav_names.push_back(u.String());
+    for (auto n = static_cast<std::size_t>(u.Double()); n > 0; --n) {
+      Removal m;
+      m.t_s = u.Double();
+      m.victim = static_cast<int>(u.Double());
+      m.team = static_cast<sim::Team>(static_cast<int>(u.Double()));
+      m.by = static_cast<int>(u.Double());
+      m.cause = static_cast<sim::RemovalCause>(static_cast<int>(u.Double()));
+      r.record.removals.push_back(m);
+    }
+  }
+}
+
 void CheckOptions(const EvalOptions& o) {
   if (o.scenarios.empty()) throw UsageError("--scenarios: expected at least one NvM scenario");
   std::vector<std::string> names;
@@ -143,6 +192,12 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
     for (double t : o.time_limits_s) cells.push_back({sim::ParseScenario(s), t});
   const std::size_t total = cells.size() * static_cast<std::size_t>(o.episodes);
   std::vector<EpisodeResult> results(total);
+  // this rank's jobs: every one in one process, every N-th of a job of N ranks
+  dist::Communicator& comm = o.comm != nullptr ? *o.comm : dist::Local();
+  std::vector<std::size_t> mine;
+  for (std::size_t job = static_cast<std::size_t>(comm.rank()); job < total; job += static_cast<std::size_t>(comm.size()))
+    mine.push_back(job);
+  const std::size_t count = mine.size();
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> finished{0};
   std::mutex error_mutex;
@@ -153,13 +208,14 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
   auto fail = [&](const std::string& what) {
     const std::lock_guard lock(error_mutex);
     if (error.empty()) error = what;
-    next = total;
+    next = count;
   };
   auto worker = [&] {
     try {
       auto red = MakePolicy(o.red, "--red");
       auto blue = MakePolicy(o.blue, "--blue");
-      for (std::size_t job = next++; job < total; job = next++) {
+      for (std::size_t k = next++; k < count; k = next++) {
+        const std::size_t job = mine[k];
         const Cell& cell = cells[job / o.episodes];
         const std::uint64_t seed = o.seed + job % o.episodes;
         try {
@@ -169,7 +225,8 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
           break;
         }
         const std::size_t done = ++finished;
-        if (done % std::max<std::size_t>(1, total / 10) == 0) spdlog::info("eval: {}/{} episodes", done, total);
+        if (done % std::max<std::size_t>(1, count / 10) == 0)
+          spdlog::info("eval: {}{}/{} episodes", dist::RankPrefix(comm), done, count);
       }
     } catch (const std::exception& ex) {
       fail(ex.what());
@@ -178,7 +235,8 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
     }
   };
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t jobs = std::min<std::size_t>(o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores, total);
+  const std::size_t jobs =
+      std::max<std::size_t>(1, std::min<std::size_t>(o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores, count));
   // the logger registry is built on first use: build it here, before any worker
   // logs, so that its construction happens before every thread that uses it
   spdlog::default_logger_raw();
@@ -191,6 +249,17 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
   }
   for (std::thread& t : threads) t.join();
   if (!error.empty()) throw std::runtime_error("episode failed: " + error);
+  if (comm.size() > 1) {
+    const std::vector<std::string> parts = comm.GatherToRoot(PackResults(mine, results));
+    if (!comm.root()) return {};
+    for (int r = 1; r < comm.size(); ++r) UnpackResults(parts[r], results);
+    for (std::size_t job = 0; job < total; ++job) {  // what the other ranks did not send: each job's cell and seed
+      EpisodeRecord& rec = results[job].record;
+      rec.scenario = cells[job / o.episodes].scenario.Name();
+      rec.time_limit_s = cells[job / o.episodes].time_limit_s;
+      rec.seed = o.seed + job % o.episodes;
+    }
+  }
 
   std::vector<EvalRow> rows;
   for (std::size_t c = 0; c < cells.size(); ++c) {
@@ -242,11 +311,13 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
 int Eval(const EvalOptions& o) {
   const config::Settings settings = ResolveSettings(o.config, o.overrides);
   CheckOptions(o);
-  io::EnsureDirectory(o.out);
+  dist::Communicator& comm = o.comm != nullptr ? *o.comm : dist::Local();
+  if (comm.root()) io::EnsureDirectory(o.out);
   spdlog::info("eval: red {} vs blue {}, {} episode(s) per cell from seed {}", o.red, o.blue, o.episodes, o.seed);
   const auto started = std::chrono::steady_clock::now();
   std::vector<EpisodeRecord> episodes;
   const std::vector<EvalRow> rows = Evaluate(o, settings, &episodes);
+  if (!comm.root()) return 0;  // rank 0 writes the files
   io::WriteFileAtomically(o.out / "winrates.json", WinratesJson(o, rows));
   io::WriteFileAtomically(o.out / "episodes.csv", EpisodesCsv(episodes));
   const std::string md = WinratesMarkdown(o, rows);

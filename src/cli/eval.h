@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "config/config.h"
+#include "dist/communicator.h"
 #include "sim/events.h"
 #include "sim/types.h"
 
@@ -29,6 +30,10 @@ struct EvalOptions {
   std::filesystem::path out = "out/eval";
   std::filesystem::path config;
   std::vector<std::string> overrides;
+  /// The ranks of an MPI job (null: one process): rank r plays the episodes
+  /// k = r, r + N, ... (in its --jobs threads), rank 0 gathers them and writes
+  /// every file, the same bytes as one process writes.
+  dist::Communicator* comm = nullptr;
 };
 
 /// One UAV removed during an episode.
@@ -70,6 +75,7 @@ struct EvalRow {
 
 /// Plays every (scenario, time limit) cell; pure computation, no files. With
 /// `episodes`, also returns every episode's record (cell by cell, seeds in order).
+/// Under options.comm, every rank calls it and rank 0 gets the rows (the others: none).
 std::vector<EvalRow> Evaluate(const EvalOptions& options, const config::Settings& settings,
                               std::vector<EpisodeRecord>* episodes = nullptr);
 

@@ -15,6 +15,7 @@
 #include "cli/number_options.h"
 #include "cli/policy_spec.h"
 #include "cli/simulate.h"
+#include "dist/mpi.h"
 #ifdef WINGMAN_WITH_TORCH
 #include "cli/compare.h"
 #include "cli/train.h"
@@ -34,6 +35,15 @@ int main(int argc, char** argv) {
   }
   spdlog::set_default_logger(spdlog::stderr_color_mt("wingman"));
   spdlog::set_pattern("[%H:%M:%S] %v");
+  // a rank of an MPI job (started by mpirun) joins it here; otherwise one process
+  wingman::dist::Communicator* world = nullptr;
+  try {
+    world = &wingman::dist::JoinJob(&argc, &argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wingman: error: %s\n", e.what());
+    return 1;
+  }
+  if (!world->root()) spdlog::set_level(spdlog::level::warn);  // rank 0 reports progress
 
   CLI::App app{"Wingman: multi-UAV pursuit-evasion games with deep reinforcement learning"};
   app.require_subcommand(1);
@@ -113,6 +123,17 @@ int main(int argc, char** argv) {
     return e.get_exit_code() == 0 ? 2 : e.get_exit_code();
   }
 
+  bool distributable = eval->parsed();
+#ifdef WINGMAN_WITH_TORCH
+  distributable = distributable || train->parsed();
+#endif
+  if (world->size() > 1 && !distributable) {
+    if (!world->root()) return 2;  // rank 0 says it
+    std::fprintf(stderr, "wingman: error: only train and eval run as an MPI job of %d ranks (start %s without mpirun)\n",
+                 world->size(), argv[1]);
+    return 2;
+  }
+  eval_options.comm = world;
   if (simulate->parsed())
     return wingman::cli::ReportErrors("simulate", [&] { return wingman::cli::Simulate(sim_options); });
   if (config->parsed()) {
@@ -122,9 +143,12 @@ int main(int argc, char** argv) {
     });
   }
 #ifdef WINGMAN_WITH_TORCH
-  if (train->parsed()) return wingman::cli::ReportErrors("train", [&] { return wingman::cli::Train(train_options); });
+  train_options.comm = world;
+  if (train->parsed())
+    return wingman::cli::ReportErrors("train", [&] { return wingman::cli::Train(train_options); }, *world);
   if (compare->parsed()) return wingman::cli::ReportErrors("compare", [&] { return wingman::cli::Compare(compare_options); });
 #endif
-  if (eval->parsed()) return wingman::cli::ReportErrors("eval", [&] { return wingman::cli::Eval(eval_options); });
+  if (eval->parsed())
+    return wingman::cli::ReportErrors("eval", [&] { return wingman::cli::Eval(eval_options); }, *world);
   return 2;
 }

@@ -61,7 +61,7 @@ int Train(const TrainOptions& o) {
     require_model("--pursuit", o.pursuit);
     require_model("--bait", o.bait);
   }
-  io::EnsureDirectory(o.out);
+  if (o.comm == nullptr || o.comm->root()) io::EnsureDirectory(o.out);
   InstallInterruptHandlers();
 
   // the last model of each role: the next stage of that role starts from it; in
@@ -91,6 +91,7 @@ int Train(const TrainOptions& o) {
     options.init_model = previous[role].empty() ? o.init : previous[role];
     if (multi) options.partner_model = previous[1 - role];
     options.interrupt = &TrainInterrupt();
+    options.comm = o.comm;
     std::string against = rl::OpponentName(stage.opponent);
     for (std::size_t k = 0; k < stage.scenarios.size(); ++k)
       against += (k == 0 ? " in " : ",") + stage.scenarios[k].Name();

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "dist/communicator.h"
+
 namespace wingman::cli {
 
 struct TrainOptions {
@@ -18,6 +20,7 @@ struct TrainOptions {
   std::filesystem::path pursuit = "models/pursuit.pt";
   std::filesystem::path bait = "models/bait.pt";
   bool resume = false;
+  dist::Communicator* comm = nullptr;  // the ranks of an MPI job (null: one process)
 };
 
 /// Set by SIGINT: the running stage saves a checkpoint and returns.

@@ -47,17 +47,19 @@ bool PublishedWeights::CopyIfNewer(std::int64_t& version, QNetwork& into) {
   return true;
 }
 
-Actor::Actor(const config::Settings& settings, const StageSpec& stage, int environments, std::uint64_t seed,
+Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice slice, std::uint64_t seed,
              QNetwork partner)
     : config_(&settings.learner),
       stage_steps_(stage.env_steps),
+      slice_(slice),
       net_(sim::kObservationSize, ParseHidden(settings.learner.hidden), sim::kActionCount),
       partner_(std::move(partner)),
-      rng_(sim::DeriveSeed(seed, 99)),
-      learner_end_(environments),
-      partner_end_(environments) {
+      // each slice explores with its own stream; the first slice's is the one-process actor's
+      rng_(slice.first == 0 ? sim::DeriveSeed(seed, 99) : sim::DeriveSeed(sim::DeriveSeed(seed, 99), slice.first)),
+      learner_end_(slice.count),
+      partner_end_(slice.count) {
   const ScheduleConfig& sc = settings.schedule;
-  for (int i = 0; i < environments; ++i) {
+  for (int i = slice.first; i < slice.first + slice.count; ++i) {
     const std::uint64_t env_seed = sim::DeriveSeed(seed, 100 + i);
     if (!stage.scenarios.empty())
       envs_.push_back(std::make_unique<TeamEnv>(settings.model, stage.role, stage.scenarios, sc.episode_time_limit_s,
@@ -65,12 +67,12 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, int envir
     else
       envs_.push_back(std::make_unique<DuelEnv>(settings.model, stage.role, stage.opponent, sc.episode_time_limit_s,
                                                 env_seed, sc.matrix_scripted_share));
-    ladder_.push_back(EnvironmentEpsilon(*config_, i, environments));
+    ladder_.push_back(EnvironmentEpsilon(*config_, i, slice.total));
   }
 }
 
 double Actor::Epsilon(int env, std::int64_t steps) const {
-  if (envs_.size() > 1) return ladder_[env];
+  if (slice_.total > 1) return ladder_[env];
   // single-environment algorithms: linear decay over the stage's first fraction
   const LearnerConfig& c = *config_;
   const double frac = std::min(1.0, static_cast<double>(steps) /
@@ -100,26 +102,27 @@ void Actor::Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRe
                                          transitions_);
     l0 = learner_end_[i];
     p0 = partner_end_[i];
-    if (r.done) finished.push_back({steps + i + 1, i, r.episode_reward, r.outcome, e});
+    const int global = slice_.first + i;
+    if (r.done) finished.push_back({steps + global + 1, global, r.episode_reward, r.outcome, e});
   }
   sink.Add(transitions_);
 }
 
-void RunActor(const config::Settings& settings, const StageSpec& stage, int environments, std::uint64_t seed,
+void RunActor(const config::Settings& settings, const StageSpec& stage, EnvSlice slice, std::uint64_t seed,
               QNetwork partner, std::int64_t start_steps, RateLimiter& limiter, TransitionSink& sink,
               WeightSource& weights) {
   try {
     at::init_num_threads();
     torch::set_num_threads(1);
     torch::NoGradGuard no_grad;
-    Actor actor(settings, stage, environments, seed, std::move(partner));
+    Actor actor(settings, stage, slice, seed, std::move(partner));
     std::vector<EpisodeRecord> finished;
     for (std::int64_t steps = start_steps; steps < stage.env_steps;) {
       if (!limiter.WaitToAct()) break;
       actor.Refresh(weights);
       finished.clear();
       actor.Step(steps, sink, finished);
-      steps += environments;
+      steps += slice.total;
       limiter.Inserted(steps, finished);
     }
     limiter.ActorDone(nullptr);

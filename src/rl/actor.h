@@ -41,13 +41,24 @@ class PublishedWeights final : public WeightSource {
   std::int64_t version_ = 0;
 };
 
+/// The environments one actor steps, of all the job's: `count` of them from
+/// global index `first`, of `total` (Ape-X's ladder and the seeds span them all).
+struct EnvSlice {
+  int first = 0;
+  int count = 1;
+  int total = 1;
+  static EnvSlice All(int n) { return {0, n, n}; }
+};
+
 class Actor {
  public:
-  /// The stage's environments (TeamEnv for multi-UAV stages, DuelEnv otherwise),
-  /// seeded from `seed`; `partner` flies the other role of a multi-UAV stage.
-  Actor(const config::Settings& settings, const StageSpec& stage, int environments, std::uint64_t seed,
+  /// The stage's environments of `slice` (TeamEnv for multi-UAV stages, DuelEnv
+  /// otherwise), seeded from `seed` and their global index; `partner` flies the
+  /// other role of a multi-UAV stage.
+  Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice slice, std::uint64_t seed,
         QNetwork partner);
-  /// One decision of every environment, `steps` environment steps into the stage:
+  /// One decision of every environment, `steps` environment steps (of the whole
+  /// job: every slice steps in parallel) into the stage:
   /// exploration, then the environments' transitions into `sink` and the episodes
   /// that finished into `finished`.
   void Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRecord>& finished);
@@ -60,6 +71,7 @@ class Actor {
 
   const LearnerConfig* config_;
   std::int64_t stage_steps_;
+  EnvSlice slice_;
   QNetwork net_;
   QNetwork partner_;  // null outside multi-UAV stages
   std::int64_t version_ = -1;
@@ -73,9 +85,10 @@ class Actor {
 };
 
 /// The actor's thread: builds the actor there (its LibTorch thread settings are
-/// per thread) and steps it from `start_steps` to `end_steps` at the pace
-/// `limiter` allows; any exception ends it and goes to the limiter.
-void RunActor(const config::Settings& settings, const StageSpec& stage, int environments, std::uint64_t seed,
+/// per thread) and steps it from `start_steps` to the stage's steps, counting
+/// slice.total steps per decision, at the pace `limiter` allows; any exception
+/// ends it and goes to the limiter.
+void RunActor(const config::Settings& settings, const StageSpec& stage, EnvSlice slice, std::uint64_t seed,
               QNetwork partner, std::int64_t start_steps, RateLimiter& limiter, TransitionSink& sink,
               WeightSource& weights);
 

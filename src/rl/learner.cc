@@ -49,7 +49,7 @@ torch::Tensor Learner::Targets(const torch::Tensor& rewards, const torch::Tensor
   return rewards + static_cast<float>(config_.gamma) * (1.0f - terminals) * bootstrap;
 }
 
-UpdateResult Learner::Update(const Batch& batch, std::vector<float>& td_errors) {
+double Learner::Backward(const Batch& batch, std::vector<float>& td_errors) {
   const auto n = static_cast<std::int64_t>(batch.size());
   constexpr std::int64_t kObs = sim::kObservationSize;
   // the batch outlives the update, so the tensors can borrow its memory
@@ -67,7 +67,10 @@ UpdateResult Learner::Update(const Batch& batch, std::vector<float>& td_errors) 
   namespace F = torch::nn::functional;
   const torch::Tensor per_sample =
       F::huber_loss(q, y, F::HuberLossFuncOptions().reduction(torch::kNone).delta(config_.huber_delta));
-  const torch::Tensor loss = (weights * per_sample).mean();
+  // the mean over the whole batch: over this rank's share of it, each share's sum
+  // over the whole batch's size, so that the ranks' gradients add up to its mean
+  const torch::Tensor loss = comm_->size() == 1 ? (weights * per_sample).mean()
+                                                : (weights * per_sample).sum() / static_cast<double>(config_.batch_size);
   // a non-finite number stops training before it reaches the weights or the
   // replay priorities (a NaN priority would collapse sampling onto one slot)
   const double loss_value = loss.item<double>();
@@ -79,14 +82,64 @@ UpdateResult Learner::Update(const Batch& batch, std::vector<float>& td_errors) 
   }
   optimizer_->zero_grad();
   loss.backward();
+  ReduceGradients();
+  td_errors.assign(td.data_ptr<float>(), td.data_ptr<float>() + n);
+  return loss_value;
+}
+
+void Learner::ReduceGradients() {
+  if (comm_->size() == 1) return;
+  std::size_t total = 0;
+  for (const auto& p : online_->parameters()) total += static_cast<std::size_t>(p.numel());
+  gradient_.resize(total);
+  std::size_t at = 0;
+  for (const auto& p : online_->parameters()) {
+    const torch::Tensor g = p.grad().contiguous();
+    std::copy(g.data_ptr<float>(), g.data_ptr<float>() + g.numel(), gradient_.begin() + at);
+    at += static_cast<std::size_t>(g.numel());
+  }
+  comm_->AllreduceSum(gradient_);
+  at = 0;
+  torch::NoGradGuard no_grad;
+  for (auto& p : online_->parameters()) {
+    p.mutable_grad().copy_(torch::from_blob(gradient_.data() + at, p.sizes(), torch::kFloat32));
+    at += static_cast<std::size_t>(p.numel());
+  }
+}
+
+UpdateResult Learner::Update(const Batch& batch, std::vector<float>& td_errors) {
+  const double loss_value = Backward(batch, td_errors);
   const double grad_norm = torch::nn::utils::clip_grad_norm_(online_->parameters(), config_.grad_clip_norm);
   if (!std::isfinite(grad_norm))
     throw NumericalError(fmt::format("update {}: the gradient norm is {} (the weights are left as they were)", updates_ + 1, grad_norm));
   optimizer_->step();
   ++updates_;
+  return {loss_value};
+}
 
-  td_errors.assign(td.data_ptr<float>(), td.data_ptr<float>() + n);
-  return {loss_value, q.detach().mean().item<double>()};
+std::vector<float> Learner::Gradient(const Batch& batch) {
+  std::vector<float> td;
+  Backward(batch, td);
+  std::vector<float> flat;
+  for (const auto& p : online_->parameters()) {
+    const torch::Tensor g = p.grad().contiguous();
+    flat.insert(flat.end(), g.data_ptr<float>(), g.data_ptr<float>() + g.numel());
+  }
+  optimizer_->zero_grad();
+  return flat;
+}
+
+std::uint64_t WeightsChecksum(const QNetwork& network) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the weights' bytes
+  for (const auto& p : network->parameters()) {
+    const torch::Tensor t = p.detach().contiguous();
+    const auto* bytes = reinterpret_cast<const unsigned char*>(t.data_ptr<float>());
+    for (std::size_t k = 0; k < static_cast<std::size_t>(t.numel()) * sizeof(float); ++k) {
+      h ^= bytes[k];
+      h *= 1099511628211ull;
+    }
+  }
+  return h;
 }
 
 namespace {

@@ -10,6 +10,7 @@
 
 #include <torch/torch.h>
 
+#include "dist/communicator.h"
 #include "rl/learner_config.h"
 #include "rl/model_file.h"
 #include "rl/q_network.h"
@@ -25,15 +26,24 @@ class NumericalError : public std::runtime_error {
 
 struct UpdateResult {
   double loss = 0.0;
-  double mean_q = 0.0;
 };
 
 class Learner {
  public:
   explicit Learner(const LearnerConfig& config);
 
+  /// Data-parallel learning over the ranks of `comm`: each rank's batch is its
+  /// share of learner.batch_size, and every update applies the gradient of the
+  /// whole batch (the ranks' gradients summed with an allreduce), so the ranks'
+  /// weights stay identical. Every rank must then update in step. Default: one process.
+  void set_communicator(dist::Communicator& comm) { comm_ = &comm; }
+
   /// One gradient step on `batch`; writes each sample's TD error (y - Q(s, a)).
   UpdateResult Update(const Batch& batch, std::vector<float>& td_errors);
+  /// The gradient of the loss on `batch` (the whole job's batch under a
+  /// communicator), flattened parameter by parameter, before clipping; the weights
+  /// are left as they are.
+  std::vector<float> Gradient(const Batch& batch);
   /// The bootstrap targets y = r + gamma (1 - terminal) Q'(s', a*): a* from the
   /// online network (Double DQN) or the target network's max (DQN).
   torch::Tensor Targets(const torch::Tensor& rewards, const torch::Tensor& next_obs,
@@ -60,7 +70,18 @@ class Learner {
   QNetwork target_;
   std::unique_ptr<torch::optim::Adam> optimizer_;
   std::int64_t updates_ = 0;
+  dist::Communicator* comm_ = &dist::Local();
+  std::vector<float> gradient_;  // the flattened gradient, reduced across ranks
+
+  /// The loss on `batch` and its gradient (reduced across the ranks), TD errors
+  /// into `td_errors`; throws NumericalError on a non-finite loss or TD error.
+  double Backward(const Batch& batch, std::vector<float>& td_errors);
+  void ReduceGradients();
 };
+
+/// A hash of the network's weights (bit-exact): equal on every rank of a
+/// data-parallel job whose ranks stayed in step.
+std::uint64_t WeightsChecksum(const QNetwork& network);
 
 void SaveModel(const QNetwork& network, const std::string& role, const std::filesystem::path& file);
 /// Loads a model file; throws ModelError with one line naming the file and what

@@ -22,7 +22,8 @@ void ReplayBuffer::Add(std::span<const Transition> transitions) {
   }
 }
 
-void ReplayBuffer::Sample(std::size_t batch_size, double beta, sim::Rng& rng, Batch& out) const {
+void ReplayBuffer::Sample(std::size_t batch_size, double beta, sim::Rng& rng, Batch& out,
+                          const ShardedReplay* shards) const {
   constexpr int kObs = sim::kObservationSize;
   out.indices.resize(batch_size);
   out.generations.resize(batch_size);
@@ -38,14 +39,16 @@ void ReplayBuffer::Sample(std::size_t batch_size, double beta, sim::Rng& rng, Ba
   if (config_.prioritized) {
     const double total = tree_.Total();
     const double segment = total / static_cast<double>(batch_size);
-    const double n = static_cast<double>(size_);
-    // the largest weight belongs to the smallest priority
-    const double max_weight = std::pow(n * tree_.Min() / total, -beta);
+    // the largest weight belongs to the smallest priority (of any shard)
+    const double n = shards != nullptr ? shards->total_size : static_cast<double>(size_);
+    const double fraction = shards != nullptr ? shards->batch_fraction : 1.0;
+    const double max_weight = shards != nullptr ? std::pow(n * shards->min_probability, -beta)
+                                                : std::pow(n * tree_.Min() / total, -beta);
     for (std::size_t b = 0; b < batch_size; ++b) {
       const double mass = std::min((static_cast<double>(b) + rng.Uniform01()) * segment, std::nextafter(total, 0.0));
       const std::size_t i = tree_.Find(mass);
       out.indices[b] = i;
-      const double p = tree_.Get(i) / total;
+      const double p = fraction * tree_.Get(i) / total;
       out.weights[b] = static_cast<float>(std::pow(n * p, -beta) / max_weight);
     }
   } else {
@@ -75,6 +78,12 @@ void ReplayBuffer::UpdatePriorities(const Batch& batch, std::span<const float> t
     tree_.Set(i, p);
     max_priority_ = std::max(max_priority_, p);
   }
+}
+
+double ReplayBuffer::MinProbability() const {
+  const std::lock_guard lock(mutex_);
+  if (size_ == 0) return 0.0;
+  return config_.prioritized ? tree_.Min() / tree_.Total() : 1.0 / static_cast<double>(size_);
 }
 
 std::size_t ReplayBuffer::size() const {

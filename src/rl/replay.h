@@ -42,6 +42,17 @@ struct Batch {
   std::size_t size() const { return indices.size(); }
 };
 
+/// How one shard's samples weigh in a batch drawn from several shards (the
+/// replay of a data-parallel job: each rank samples its share from its own).
+/// A sample i of this shard was drawn with P(i) = batch_fraction p_i / (this
+/// shard's total priority); its weight is (total_size P(i))^-beta over the
+/// largest such weight in any shard, (total_size min_probability)^-beta.
+struct ShardedReplay {
+  double batch_fraction = 1.0;   // this shard's share of the batch
+  double total_size = 0.0;       // transitions in every shard together
+  double min_probability = 0.0;  // the smallest P(i) in any shard
+};
+
 /// Where an actor's transitions go: the replay buffer in one process.
 class TransitionSink {
  public:
@@ -61,8 +72,14 @@ class ReplayBuffer final : public TransitionSink {
   /// Samples `batch_size` transitions: stratified over the priority mass (one
   /// draw in each of batch_size equal segments) when prioritized, uniform
   /// otherwise. Importance weights w_i = (N P(i))^-beta / max_j w_j, the max over
-  /// the whole buffer (from the smallest priority). Requires size() > 0.
-  void Sample(std::size_t batch_size, double beta, sim::Rng& rng, Batch& out) const;
+  /// the whole buffer (from the smallest priority); over every shard with
+  /// `shards` (see ShardedReplay). Requires size() > 0.
+  void Sample(std::size_t batch_size, double beta, sim::Rng& rng, Batch& out,
+              const ShardedReplay* shards = nullptr) const;
+
+  /// This buffer's smallest sampling probability, min p_i / total (prioritized;
+  /// 1 / size uniform; 0 when empty): its part of ShardedReplay::min_probability.
+  double MinProbability() const;
 
   /// Sets the priorities of a sampled batch from its TD errors: (|delta| + eps)^alpha.
   /// Slots overwritten since the sample keep their new transition's priority.

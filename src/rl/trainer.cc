@@ -5,6 +5,7 @@
 #include <cmath>
 #include <deque>
 #include <exception>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -18,6 +19,7 @@
 #include "io/atomic_file.h"
 #include "io/plot.h"
 #include "rl/actor.h"
+#include "rl/data_parallel.h"
 #include "rl/learner.h"
 #include "rl/rate_limiter.h"
 #include "rl/replay.h"
@@ -92,6 +94,28 @@ std::string SettingsDigest(const config::Settings& settings, const StageSpec& st
   return Digest(config::ToToml(settings) + "\nstage = " + stage.name + "\npartner = " + options.partner_model.string() + "\n");
 }
 
+// Rank 0's resume point on every rank, which then loads the checkpoint rank 0
+// resumed from (left as it is until rank 0's next checkpoint, after the next
+// update round).
+void ShareResumePoint(dist::Communicator& comm, const fs::path& out, ResumePoint& start, Learner& learner) {
+  dist::Packer p;
+  for (double v : {start.resumed ? 1.0 : 0.0, static_cast<double>(start.env_steps), static_cast<double>(start.episodes),
+                   start.wall_s, static_cast<double>(learner.updates())})
+    p.Put(v);
+  std::string bytes = p.bytes();
+  comm.Broadcast(bytes);
+  if (comm.root()) return;
+  dist::Unpacker u(bytes);
+  start.resumed = u.Double() != 0.0;
+  start.env_steps = static_cast<std::int64_t>(u.Double());
+  start.episodes = static_cast<std::int64_t>(u.Double());
+  start.wall_s = u.Double();
+  const auto updates = static_cast<std::int64_t>(u.Double());
+  if (!start.resumed) return;
+  learner.LoadCheckpoint(out / "checkpoint");
+  learner.set_updates(updates);
+}
+
 }  // namespace
 
 void PlotRewardCurve(const fs::path& metrics_csv, const fs::path& png, const std::string& title) {
@@ -107,19 +131,31 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   const ScheduleConfig& sc = settings.schedule;
   const Algorithm algorithm = ParseAlgorithm(lc.algorithm);
   const int n_envs = UsesManyEnvs(algorithm) ? static_cast<int>(lc.environments) : 1;
-  io::EnsureDirectory(options.out);
+  dist::Communicator& comm = options.comm != nullptr ? *options.comm : dist::Local();
+  const int ranks = comm.size();
+  const bool parallel = ranks > 1;
+  if (lc.batch_size < ranks)
+    throw std::invalid_argument(fmt::format("learner.batch_size {} does not split over {} ranks (expected at least one "
+                                            "sample per rank)", lc.batch_size, ranks));
+  const std::int64_t batch_share = dist::ShareOf(lc.batch_size, comm.rank(), ranks);
+  if (comm.root()) io::EnsureDirectory(options.out);
   at::init_num_threads();
   torch::set_num_threads(static_cast<int>(lc.threads));
 
   Learner learner(lc);
+  learner.set_communicator(comm);
   const std::string digest = SettingsDigest(settings, stage, options);
-  const ResumePoint start =
-      options.resume ? Resume(options.out, stage.name, stage.env_steps, digest, lc.hidden,
-                              [&](const fs::path& dir, std::int64_t updates) {
-                                learner.LoadCheckpoint(dir);
-                                learner.set_updates(updates);
-                              })
-                     : ResumePoint{};
+  // rank 0 resumes (repairing the checkpoint, cutting metrics.csv back); the
+  // others then read the same checkpoint's weights
+  ResumePoint start;
+  if (options.resume && comm.root()) {
+    start = Resume(options.out, stage.name, stage.env_steps, digest, lc.hidden,
+                   [&](const fs::path& dir, std::int64_t updates) {
+                     learner.LoadCheckpoint(dir);
+                     learner.set_updates(updates);
+                   });
+  }
+  if (parallel && options.resume) ShareResumePoint(comm, options.out, start, learner);
   const std::int64_t start_steps = start.env_steps, start_episodes = start.episodes;
   const double start_wall_s = start.wall_s;
   const fs::path checkpoint = options.out / "checkpoint";
@@ -127,6 +163,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
     learner.InitFromModel(options.init_model);
     spdlog::info("{}: starting from {}", stage.name, options.init_model.string());
   }
+  if (parallel) CheckInStep(comm, WeightsChecksum(learner.online()), learner.updates());
 
   ReplayConfig rc;
   rc.capacity = static_cast<std::size_t>(lc.buffer_capacity);
@@ -165,12 +202,15 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
     WriteCheckpoint(options.out, [&](const fs::path& dir) { learner.SaveCheckpoint(dir); }, state.dump(2) + "\n",
                     config::ToToml(settings));
   };
-  if (!start.resumed) write_checkpoint(state_json(0, 0, 0.0));
-  MetricsWriter metrics(options.out / "metrics.csv", start.resumed && fs::exists(options.out / "metrics.csv"));
+  if (!start.resumed && comm.root()) write_checkpoint(state_json(0, 0, 0.0));
+  std::optional<MetricsWriter> metrics;
+  if (comm.root()) metrics.emplace(options.out / "metrics.csv", start.resumed && fs::exists(options.out / "metrics.csv"));
 
   const auto t0 = Clock::now();
   auto wall = [&] { return start_wall_s + std::chrono::duration<double>(Clock::now() - t0).count(); };
-  std::thread actor_thread(RunActor, std::cref(settings), std::cref(stage), n_envs,
+  // rank r steps environments r n .. r n + n - 1 of the job's ranks x n
+  const EnvSlice slice{comm.rank() * n_envs, n_envs, ranks * n_envs};
+  std::thread actor_thread(RunActor, std::cref(settings), std::cref(stage), slice,
                            lc.seed + static_cast<std::uint64_t>(start_steps), partner, start_steps, std::ref(limiter),
                            std::ref(replay), std::ref(published));
   // whatever ends this thread (an error included) stops the actor and joins it first
@@ -184,7 +224,10 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   } stop_actor{limiter, actor_thread};
   Batch batch;
   std::vector<float> td;
-  sim::Rng sample_rng(sim::DeriveSeed(lc.seed + static_cast<std::uint64_t>(start_steps), 98));
+  const std::uint64_t sample_seed = sim::DeriveSeed(lc.seed + static_cast<std::uint64_t>(start_steps), 98);
+  sim::Rng sample_rng(comm.rank() == 0 ? sample_seed : sim::DeriveSeed(sample_seed, comm.rank()));
+  const double batch_fraction = static_cast<double>(batch_share) / static_cast<double>(lc.batch_size);
+  std::vector<EpisodeRecord> pending;  // a data-parallel rank's episodes, until the next round
   double last_loss = 0.0;
   std::int64_t episodes = start_episodes;
   std::deque<std::pair<double, bool>> recent;  // (reward, won) of the last 100 episodes
@@ -193,40 +236,60 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   std::int64_t last_log_steps = start_steps, last_log_updates = learner.updates();
   bool interrupted = false;
 
-  auto drain_episodes = [&](std::deque<EpisodeRecord>& records) {
+  auto record_episodes = [&](const auto& records) {
     for (const EpisodeRecord& r : records) {
       ++episodes;
-      metrics.Write(r, episodes, last_loss, wall());
+      metrics->Write(r, episodes, last_loss, wall());
       recent.emplace_back(r.reward, r.outcome == sim::Outcome::kWin);
       if (recent.size() > 100) recent.pop_front();
     }
+  };
+  // one process writes its episodes as they come; data-parallel ranks hand theirs
+  // to rank 0 at the next update round
+  auto take_episodes = [&](std::deque<EpisodeRecord>& records) {
+    if (parallel) pending.insert(pending.end(), records.begin(), records.end());
+    else record_episodes(records);
     records.clear();
   };
   auto checkpoint_now = [&](std::int64_t steps) {
-    metrics.Flush();  // every episode the checkpoint counts is on disk before it
+    if (parallel) CheckInStep(comm, WeightsChecksum(learner.online()), learner.updates());
+    if (!comm.root()) return;
+    metrics->Flush();  // every episode the checkpoint counts is on disk before it
     write_checkpoint(state_json(steps, episodes, wall()));
   };
 
   double waited_s = 0.0;  // the learner waiting for the actor, since the last progress line
   std::exception_ptr actor_error;
   while (true) {
-    RateLimiter::Progress progress = limiter.WaitToLearn(options.interrupt);
+    // data-parallel ranks learn of an interrupt together, at an update round
+    RateLimiter::Progress progress = limiter.WaitToLearn(parallel ? nullptr : options.interrupt);
     if (progress.actor_error) {
       actor_error = progress.actor_error;
       break;
     }
     const std::int64_t steps = progress.env_steps;
     if (steps >= start_steps + lc.learning_starts) waited_s += progress.waited_s;
-    drain_episodes(progress.episodes);
+    take_episodes(progress.episodes);
     if (progress.interrupted) {
       interrupted = true;
       break;
     }
-    const bool may_update = limiter.AllowedUpdates(steps) > learner.updates() && replay.size() > 0;
+    // (a data-parallel rank's replay has its steps' transitions once it may update)
+    const bool may_update = limiter.AllowedUpdates(steps) > learner.updates() && (parallel || replay.size() > 0);
     if (may_update) {
+      UpdateRound round;
+      if (parallel) {
+        round = AgreeOnUpdate(comm, options.interrupt != nullptr && options.interrupt->load(), replay, batch_fraction,
+                              pending);
+        if (comm.root()) record_episodes(round.episodes);
+        if (round.stop) {
+          interrupted = true;
+          break;
+        }
+      }
       const double progress = std::min(1.0, static_cast<double>(steps) / static_cast<double>(stage.env_steps));
       const double beta = lc.per_beta_start + progress * (1.0 - lc.per_beta_start);
-      replay.Sample(static_cast<std::size_t>(lc.batch_size), beta, sample_rng, batch);
+      replay.Sample(static_cast<std::size_t>(batch_share), beta, sample_rng, batch, parallel ? &round.shards : nullptr);
       last_loss = learner.Update(batch, td).loss;
       replay.UpdatePriorities(batch, td);
       if (learner.updates() % lc.target_sync_updates == 0) learner.SyncTarget();
@@ -236,7 +299,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
     } else if (limiter.Finished(learner.updates())) {
       break;
     }
-    if (steps >= next_log) {
+    if (steps >= next_log && comm.root()) {
       next_log += sc.log_every_steps;
       const double dt = std::chrono::duration<double>(Clock::now() - last_log_time).count();
       const double steps_per_s = (steps - last_log_steps) / std::max(dt, 1e-9);
@@ -261,6 +324,10 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   limiter.Stop();
   actor_thread.join();
   if (actor_error) std::rethrow_exception(actor_error);  // the last checkpoint stays as it was
+  if (parallel) {
+    std::vector<EpisodeRecord> last = GatherEpisodes(comm, pending);
+    if (comm.root()) record_episodes(last);
+  }
 
   StageResult result;
   result.env_steps = limiter.EnvSteps();
@@ -276,13 +343,25 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   result.mean_reward_last100 = recent.empty() ? 0.0 : mean / recent.size();
   result.win_rate_last100 = recent.empty() ? 0.0 : wins / recent.size();
   checkpoint_now(result.env_steps);
+  // the other ranks return once rank 0 wrote the files (the next stage reads the model)
+  struct AfterRoot {
+    dist::Communicator& comm;
+    bool parallel;
+    ~AfterRoot() {
+      if (parallel && std::uncaught_exceptions() == 0) comm.Barrier();
+    }
+  } after_root{comm, parallel};
+  result.model = options.out / "model.pt";
+  if (!comm.root()) {
+    result.completed = !interrupted;
+    return result;
+  }
   if (interrupted) {
     spdlog::info("{}: interrupted at {} env steps; checkpoint saved to {} (continue with --resume)", stage.name,
                  result.env_steps, checkpoint.string());
     return result;
   }
   PlotRewardCurve(options.out / "metrics.csv", options.out / "reward_curve.png", stage.name);
-  result.model = options.out / "model.pt";
   SaveModel(learner.online(), RoleName(stage.role), result.model);
   io::WriteFileAtomically(options.out / "config.toml", config::ToToml(settings));
   nlohmann::ordered_json summary = {
@@ -290,7 +369,8 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
       {"algorithm", lc.algorithm}, {"hidden", lc.hidden}, {"env_steps", result.env_steps},
       {"updates", result.updates}, {"episodes", result.episodes}, {"wall_s", result.wall_s},
       {"mean_reward_last100", result.mean_reward_last100}, {"win_rate_last100", result.win_rate_last100},
-      {"init_model", options.init_model.string()}, {"partner_model", options.partner_model.string()}};
+      {"init_model", options.init_model.string()}, {"partner_model", options.partner_model.string()},
+      {"ranks", ranks}};
   if (multi) {
     std::vector<std::string> names;
     for (const sim::Scenario& c : stage.scenarios) names.push_back(c.Name());

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "config/config.h"
+#include "dist/communicator.h"
 #include "rl/duel_env.h"
 #include "rl/stage_files.h"
 #include "sim/scenario.h"
@@ -45,6 +46,12 @@ struct StageOptions {
   std::filesystem::path partner_model;  // multi-UAV stages: the frozen policy of the other role
   bool resume = false;                // continue from out/checkpoint
   const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by Ctrl-C) to save and stop
+  /// The ranks of a data-parallel job (null: one process). Each rank runs its
+  /// actor (its slice of learner.environments per rank) and replay shard, takes
+  /// its share of every batch and the same optimizer step; stage.env_steps and
+  /// the update ratio count over the whole job; rank 0 writes every file, and
+  /// every rank reads `out` (one machine, or a shared filesystem).
+  dist::Communicator* comm = nullptr;
 };
 
 struct StageResult {
@@ -58,7 +65,7 @@ struct StageResult {
   std::filesystem::path model;  // out/model.pt
 };
 
-/// Trains one stage; writes out/metrics.csv, out/reward_curve.png, out/model.pt,
+/// Trains one stage (every rank of options.comm calls it); writes out/metrics.csv, out/reward_curve.png, out/model.pt,
 /// out/summary.json, out/config.toml and checkpoints under out/checkpoint.
 StageResult TrainStage(const config::Settings& settings, const StageSpec& stage, const StageOptions& options);
 

@@ -96,6 +96,42 @@ TEST(Replay, ImportanceWeightsMatchHandComputedValues) {
   }
 }
 
+TEST(Replay, ShardedWeightsAreNormalisedOverEveryShard) {
+  // shard A: priorities 1, 2 (total 3); shard B: 4, 4 (total 8); each gives half
+  // the batch, so P_A(i) = p_i / 6 and P_B(i) = p_i / 16 over N = 4 transitions;
+  // the largest weight belongs to the smallest P of either shard (A's 1/6):
+  // w_i = (N P_i)^-beta / (N P_min)^-beta = (P_i / P_min)^-beta
+  ReplayConfig c = Config(2);
+  c.alpha = 1.0;
+  c.epsilon = 0.0;
+  ReplayBuffer a(c), b(c);
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    a.Add(Tagged(i));
+    b.Add(Tagged(i));
+  }
+  Batch both;
+  both.indices = {0, 1};
+  both.generations = {1, 2};
+  a.UpdatePriorities(both, std::vector<float>{1.0f, 2.0f});
+  b.UpdatePriorities(both, std::vector<float>{4.0f, 4.0f});
+  EXPECT_DOUBLE_EQ(a.MinProbability(), 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(b.MinProbability(), 0.5);
+  const double beta = 0.4, p_min = std::min(0.5 * a.MinProbability(), 0.5 * b.MinProbability());
+  const ShardedReplay view_a{0.5, 4.0, p_min}, view_b{0.5, 4.0, p_min};
+  sim::Rng rng(4);
+  Batch out;
+  a.Sample(4, beta, rng, out, &view_a);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double p = (out.indices[k] == 0 ? 1.0 : 2.0) / 6.0;
+    EXPECT_NEAR(out.weights[k], std::pow(p / p_min, -beta), 1e-6);
+  }
+  b.Sample(4, beta, rng, out, &view_b);
+  for (std::size_t k = 0; k < out.size(); ++k) EXPECT_NEAR(out.weights[k], std::pow((4.0 / 16.0) / p_min, -beta), 1e-6);
+  // B alone would weigh its equal priorities 1: the other shard's smaller one counts
+  b.Sample(4, beta, rng, out);
+  for (std::size_t k = 0; k < out.size(); ++k) EXPECT_FLOAT_EQ(out.weights[k], 1.0f);
+}
+
 TEST(Replay, StratifiedSamplingCoversThePriorityMass) {
   // one draw per equal segment of the mass: 10 equal priorities, a batch of 10
   // visits every slot exactly once
