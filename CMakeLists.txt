@@ -75,12 +75,11 @@ if(WINGMAN_WITH_MPI)
   target_compile_definitions(wingman_dist PRIVATE WINGMAN_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
 
-# --- wingman::rl_core: replay, training environments, learner settings. No LibTorch.
+# --- wingman::rl_core: replay, training environments, stage files. No LibTorch.
 add_library(wingman_rl_core
   src/rl/agent_env.cc
   src/rl/data_parallel.cc
   src/rl/duel_env.cc
-  src/rl/learner_config.cc
   src/rl/model_archive.cc
   src/rl/model_file.cc
   src/rl/rate_limiter.cc
@@ -105,10 +104,11 @@ target_link_libraries(wingman_team PUBLIC wingman::sim)
 # --- wingman::config: TOML presets, validation, --set overrides. ---------------
 add_library(wingman_config
   src/config/config.cc
+  src/config/learner.cc
   src/config/strict_number.cc
 )
 add_library(wingman::config ALIAS wingman_config)
-target_link_libraries(wingman_config PUBLIC wingman::sim wingman::rl_core PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(wingman_config PUBLIC wingman::sim PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
 
 # --- the browser viewer (web/), bundled by esbuild and linked into wingman::io. --
 find_program(WINGMAN_NODE node)

@@ -31,7 +31,7 @@ int Threads() {
 }
 
 std::int64_t PaperParameters() {
-  const QNetwork net(sim::kObservationSize, ParseHidden(LearnerConfig{}.hidden), sim::kActionCount);
+  const QNetwork net(sim::kObservationSize, config::LearnerConfig{}.hidden, sim::kActionCount);
   std::int64_t n = 0;
   for (const auto& p : net->parameters()) n += p.numel();
   return n;
@@ -48,7 +48,7 @@ void BM_AllreduceGradient(benchmark::State& state) {
 void BM_DataParallelUpdatePaper(benchmark::State& state) {
   at::init_num_threads();
   torch::set_num_threads(Threads());
-  LearnerConfig config;  // the paper network and batch 1024
+  config::LearnerConfig config;  // the paper network and batch 1024
   config.threads = Threads();
   Learner learner(config);
   learner.set_communicator(*g_world);

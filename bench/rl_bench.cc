@@ -18,8 +18,8 @@
 namespace wingman::rl {
 namespace {
 
-LearnerConfig Paper(int threads) {
-  LearnerConfig c;  // the defaults are the paper preset's network and batch
+config::LearnerConfig Paper(int threads) {
+  config::LearnerConfig c;  // the defaults are the paper preset's network and batch
   c.threads = threads;
   return c;
 }
@@ -96,7 +96,7 @@ void BM_ActorDecision(benchmark::State& state) {
   torch::set_num_threads(1);
   torch::NoGradGuard no_grad;
   const auto n = state.range(0);
-  QNetwork net(sim::kObservationSize, ParseHidden("512,1024,512"), sim::kActionCount);
+  QNetwork net(sim::kObservationSize, config::ParseHidden("512,1024,512"), sim::kActionCount);
   std::vector<float> obs(static_cast<std::size_t>(n) * sim::kObservationSize, 0.1f);
   for (auto _ : state) {
     const torch::Tensor q = net->forward(torch::from_blob(obs.data(), {n, sim::kObservationSize}));

@@ -20,9 +20,10 @@ namespace fs = std::filesystem;
 int Compare(const CompareOptions& o) {
   config::Settings base = ResolveSettings(o.config, o.overrides);
   rl::StageSpec stage;
+  std::vector<config::Algorithm> algorithms;
   try {
     stage = rl::FindStage(o.stage, base.schedule);
-    for (const std::string& a : o.algorithms) rl::ParseAlgorithm(a);
+    for (const std::string& a : o.algorithms) algorithms.push_back(config::ParseAlgorithm(a));
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -39,9 +40,10 @@ int Compare(const CompareOptions& o) {
                                stage.name, stage.env_steps, base.learner.seed);
   md += "| algorithm | environments | env steps | updates | wall time | env steps/s | final mean reward | final win rate |\n";
   md += "|---|---|---|---|---|---|---|---|\n";
-  for (const std::string& algorithm : o.algorithms) {
+  for (const config::Algorithm a : algorithms) {
+    const std::string algorithm = config::AlgorithmName(a);
     config::Settings s = base;
-    s.learner.algorithm = algorithm;
+    s.learner.algorithm = a;
     rl::StageOptions so;
     so.out = o.out / algorithm;
     so.resume = o.resume;
@@ -68,7 +70,7 @@ int Compare(const CompareOptions& o) {
     names.push_back(algorithm);
     by_steps.push_back(rl::MovingAverage(points, false, 100));
     by_wall.push_back(rl::MovingAverage(points, true, 100));
-    const int envs = rl::UsesManyEnvs(rl::ParseAlgorithm(algorithm)) ? static_cast<int>(s.learner.environments) : 1;
+    const int envs = config::UsesManyEnvs(a) ? static_cast<int>(s.learner.environments) : 1;
     md += fmt::format("| {} | {} | {} | {} | {:.0f} s | {:.0f} | {:.2f} | {:.0f}% |\n", algorithm, envs, r.env_steps,
                       r.updates, r.wall_s, r.env_steps / std::max(r.wall_s, 1e-9), r.mean_reward_last100,
                       100.0 * r.win_rate_last100);

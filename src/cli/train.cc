@@ -96,7 +96,7 @@ int Train(const TrainOptions& o) {
     for (std::size_t k = 0; k < stage.scenarios.size(); ++k)
       against += (k == 0 ? " in " : ",") + stage.scenarios[k].Name();
     spdlog::info("{}: {} env steps vs {} ({}), writing to {}", stage.name, stage.env_steps, against,
-                 settings.learner.algorithm, dir.string());
+                 config::AlgorithmName(settings.learner.algorithm), dir.string());
     const rl::StageResult result = rl::TrainStage(settings, stage, options);
     if (!result.completed) return 130;
     previous[role] = result.model;

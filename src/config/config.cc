@@ -41,9 +41,8 @@ Field Integer(std::string key, std::string doc, std::function<std::int64_t&(Sett
   return MakeField(std::move(key), std::move(doc), std::move(ref), min, max, 1.0, {});
 }
 
-Field String(std::string key, std::string doc, std::function<std::string&(Settings&)> ref,
-             std::vector<std::string> choices = {}) {
-  return MakeField(std::move(key), std::move(doc), std::move(ref), 0.0, 0.0, 1.0, std::move(choices));
+Field Text(std::string key, std::string doc, Field::Text text, std::vector<std::string> choices = {}) {
+  return MakeField(std::move(key), std::move(doc), std::move(text), 0.0, 0.0, 1.0, std::move(choices));
 }
 
 Field Boolean(std::string key, std::string doc, std::function<bool&(Settings&)> ref) {
@@ -52,7 +51,6 @@ Field Boolean(std::string key, std::string doc, std::function<bool&(Settings&)> 
 
 #define WINGMAN_BOOL(expr) [](Settings& s) -> bool& { return s.expr; }
 #define WINGMAN_INT(expr) [](Settings& s) -> std::int64_t& { return s.expr; }
-#define WINGMAN_STR(expr) [](Settings& s) -> std::string& { return s.expr; }
 #define WINGMAN_REF(expr) [](Settings& s) -> double& { return s.expr; }
 
 std::vector<Field> BuildFields() {
@@ -129,9 +127,13 @@ std::vector<Field> BuildFields() {
   f.push_back(Number("scripted.circle_radius_max_m", "circling target: largest radius, m", WINGMAN_REF(model.scripted.circle_radius_max_m), 100.0, 1e6));
   f.push_back(Number("scripted.random_hold_s", "random target: re-draws its manoeuvre this often, s", WINGMAN_REF(model.scripted.random_hold_s), 0.01, 1e4));
   // [learner]
-  f.push_back(String("learner.algorithm", "dqn, double_dqn, double_dqn_per or meaddqn_per", WINGMAN_STR(learner.algorithm),
-                     {"dqn", "double_dqn", "double_dqn_per", "meaddqn_per"}));
-  f.push_back(String("learner.hidden", "hidden layer widths of the Q-network, comma-separated", WINGMAN_STR(learner.hidden)));
+  f.push_back(Text("learner.algorithm", "dqn, double_dqn, double_dqn_per or meaddqn_per",
+                   {[](const Settings& s) { return std::string(AlgorithmName(s.learner.algorithm)); },
+                    [](Settings& s, const std::string& v) { s.learner.algorithm = ParseAlgorithm(v); }},
+                   {"dqn", "double_dqn", "double_dqn_per", "meaddqn_per"}));
+  f.push_back(Text("learner.hidden", "hidden layer widths of the Q-network, comma-separated",
+                   {[](const Settings& s) { return FormatHidden(s.learner.hidden); },
+                    [](Settings& s, const std::string& v) { s.learner.hidden = ParseHidden(v); }}));
   f.push_back(Number("learner.gamma", "discount factor", WINGMAN_REF(learner.gamma), 0.0, 1.0));
   f.push_back(Number("learner.learning_rate", "Adam learning rate", WINGMAN_REF(learner.learning_rate), 1e-8, 1.0));
   f.push_back(Integer("learner.batch_size", "minibatch size", WINGMAN_INT(learner.batch_size), 1, 1 << 20));
@@ -162,7 +164,9 @@ std::vector<Field> BuildFields() {
   f.push_back(Number("schedule.matrix_scripted_share", "share of the matrix stage's episodes flown against a scripted target", WINGMAN_REF(schedule.matrix_scripted_share), 0.0, 1.0));
   f.push_back(Integer("schedule.multi_steps", "multi-UAV training: env steps per turn", WINGMAN_INT(schedule.multi_steps), 1, 1e10));
   f.push_back(Integer("schedule.multi_rounds", "multi-UAV training: rounds of a pursuit turn then a bait turn", WINGMAN_INT(schedule.multi_rounds), 1, 1000));
-  f.push_back(String("schedule.multi_scenarios", "multi-UAV training: comma-separated NvM scenarios drawn per episode", WINGMAN_STR(schedule.multi_scenarios)));
+  f.push_back(Text("schedule.multi_scenarios", "multi-UAV training: comma-separated NvM scenarios drawn per episode",
+                   {[](const Settings& s) { return sim::ScenarioListName(s.schedule.multi_scenarios); },
+                    [](Settings& s, const std::string& v) { s.schedule.multi_scenarios = sim::ParseScenarioList(v); }}));
   f.push_back(Boolean("schedule.multi_reallocate_roles", "multi-UAV training: true re-allocates roles by Table I as evaluation does; false fixes them at the start (the paper)", WINGMAN_BOOL(schedule.multi_reallocate_roles)));
   f.push_back(Number("schedule.episode_time_limit_s", "training episodes end in a standoff after this, s", WINGMAN_REF(schedule.episode_time_limit_s), 1.0, sim::kMaxTimeLimitS));
   f.push_back(Integer("schedule.checkpoint_every_updates", "a checkpoint every this many updates", WINGMAN_INT(schedule.checkpoint_every_updates), 1, 1e9));
@@ -172,7 +176,6 @@ std::vector<Field> BuildFields() {
 
 #undef WINGMAN_BOOL
 #undef WINGMAN_INT
-#undef WINGMAN_STR
 #undef WINGMAN_REF
 
 const Field* FindField(std::string_view key) {
@@ -238,7 +241,11 @@ void SetString(Settings& s, const Field& f, const std::string& value, std::strin
     }
     if (!ok) Fail(origin, f.key, "= '" + value + "': expected one of " + list);
   }
-  std::get<std::function<std::string&(Settings&)>>(f.ref)(s) = value;
+  try {
+    std::get<Field::Text>(f.ref).set(s, value);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string(origin) + ": key '" + f.key + "': " + e.what());
+  }
 }
 
 const char* ExpectedType(const Field& f) {
@@ -358,16 +365,6 @@ void Validate(const Settings& s, std::string_view origin) {
           "init.red_altitude_m, init.box_z_m, airspace.*", "the spawn box inside the airspace");
   require(m.init.vacuum_x_m < m.init.box_x_m || m.init.vacuum_y_m < m.init.box_y_m,
           "init.vacuum_x_m, init.vacuum_y_m", "a vacuum zone smaller than the spawn box");
-  try {
-    rl::ParseHidden(s.learner.hidden);
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string(origin) + ": key 'learner.hidden': " + e.what());
-  }
-  try {
-    sim::ParseScenarioList(s.schedule.multi_scenarios);
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string(origin) + ": key 'schedule.multi_scenarios': " + e.what());
-  }
   require(s.learner.single_env_epsilon_end <= s.learner.single_env_epsilon_start,
           "learner.single_env_epsilon_start, learner.single_env_epsilon_end", "the epsilon decay not to increase");
   require(m.scripted.circle_radius_min_m <= m.scripted.circle_radius_max_m,
@@ -396,7 +393,7 @@ std::string ToToml(const Settings& settings) {
     } else if (auto* bref = std::get_if<std::function<bool&(Settings&)>>(&f.ref)) {
       value = (*bref)(copy) ? "true" : "false";
     } else {
-      value = "\"" + std::get<std::function<std::string&(Settings&)>>(f.ref)(copy) + "\"";
+      value = fmt::format("\"{}\"", std::get<Field::Text>(f.ref).get(copy));
     }
     out += name + " = " + value + "  # " + f.doc + "\n";
   }

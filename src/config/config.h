@@ -15,7 +15,7 @@
 #include <variant>
 #include <vector>
 
-#include "rl/learner_config.h"
+#include "config/learner.h"
 #include "sim/model.h"
 
 namespace wingman::config {
@@ -28,14 +28,21 @@ class ConfigError : public std::runtime_error {
 /// Everything a run is configured by.
 struct Settings {
   sim::Model model;
-  rl::LearnerConfig learner;
-  rl::ScheduleConfig schedule;
+  LearnerConfig learner;
+  ScheduleConfig schedule;
 };
 
 /// One configurable key.
 struct Field {
+  /// A setting written as a string and stored typed (an enum, a list): `set`
+  /// parses and throws std::invalid_argument naming what was expected; `get`
+  /// writes it back as the config reads it.
+  struct Text {
+    std::function<std::string(const Settings&)> get;
+    std::function<void(Settings&, const std::string&)> set;
+  };
   using Ref = std::variant<std::function<double&(Settings&)>, std::function<std::int64_t&(Settings&)>,
-                           std::function<bool&(Settings&)>, std::function<std::string&(Settings&)>>;
+                           std::function<bool&(Settings&)>, Text>;
   std::string key;    // dotted: "flight.gravity_mps2"
   std::string doc;    // one line, with the unit
   Ref ref;

@@ -6,7 +6,7 @@
 #include <torch/torch.h>
 
 #include "rl/duel_env.h"
-#include "rl/learner_config.h"
+#include "config/learner.h"
 #include "rl/team_env.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
@@ -52,13 +52,13 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
     : config_(&settings.learner),
       stage_steps_(stage.env_steps),
       slice_(slice),
-      net_(sim::kObservationSize, ParseHidden(settings.learner.hidden), sim::kActionCount),
+      net_(sim::kObservationSize, settings.learner.hidden, sim::kActionCount),
       partner_(std::move(partner)),
       // each slice explores with its own stream; the first slice's is the one-process actor's
       rng_(slice.first == 0 ? sim::DeriveSeed(seed, 99) : sim::DeriveSeed(sim::DeriveSeed(seed, 99), slice.first)),
       learner_end_(slice.count),
       partner_end_(slice.count) {
-  const ScheduleConfig& sc = settings.schedule;
+  const config::ScheduleConfig& sc = settings.schedule;
   for (int i = slice.first; i < slice.first + slice.count; ++i) {
     const std::uint64_t env_seed = sim::DeriveSeed(seed, 100 + i);
     if (!stage.scenarios.empty())
@@ -74,7 +74,7 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
 double Actor::Epsilon(int env, std::int64_t steps) const {
   if (slice_.total > 1) return ladder_[env];
   // single-environment algorithms: linear decay over the stage's first fraction
-  const LearnerConfig& c = *config_;
+  const config::LearnerConfig& c = *config_;
   const double frac = std::min(1.0, static_cast<double>(steps) /
                                         (c.single_env_epsilon_decay_fraction * static_cast<double>(stage_steps_)));
   return c.single_env_epsilon_start + frac * (c.single_env_epsilon_end - c.single_env_epsilon_start);

@@ -69,7 +69,7 @@ class Actor {
  private:
   double Epsilon(int env, std::int64_t steps) const;
 
-  const LearnerConfig* config_;
+  const config::LearnerConfig* config_;
   std::int64_t stage_steps_;
   EnvSlice slice_;
   QNetwork net_;

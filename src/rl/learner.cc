@@ -17,16 +17,16 @@ namespace fs = std::filesystem;
 namespace {
 
 // The initial weights come from the config's seed, so a run is repeatable.
-QNetwork SeededNetwork(const LearnerConfig& config) {
+QNetwork SeededNetwork(const config::LearnerConfig& config) {
   torch::manual_seed(config.seed);
-  return QNetwork(sim::kObservationSize, ParseHidden(config.hidden), sim::kActionCount);
+  return QNetwork(sim::kObservationSize, config.hidden, sim::kActionCount);
 }
 
 }  // namespace
 
-Learner::Learner(const LearnerConfig& config)
+Learner::Learner(const config::LearnerConfig& config)
     : config_(config),
-      algorithm_(ParseAlgorithm(config.algorithm)),
+      algorithm_(config.algorithm),
       online_(SeededNetwork(config)),
       target_(SeededNetwork(config)) {
   optimizer_ = std::make_unique<torch::optim::Adam>(online_->parameters(),
@@ -40,7 +40,7 @@ torch::Tensor Learner::Targets(const torch::Tensor& rewards, const torch::Tensor
   torch::NoGradGuard no_grad;
   const torch::Tensor next_target = target_->forward(next_obs);
   torch::Tensor bootstrap;
-  if (UsesDoubleQ(algorithm_)) {
+  if (config::UsesDoubleQ(algorithm_)) {
     const torch::Tensor best = online_->forward(next_obs).argmax(1, /*keepdim=*/true);
     bootstrap = next_target.gather(1, best).squeeze(1);
   } else {
@@ -250,7 +250,7 @@ void Learner::LoadCheckpoint(const fs::path& dir) {
 void Learner::InitFromModel(const fs::path& model_file) {
   ModelInfo info;
   QNetwork loaded = LoadModel(model_file, &info);
-  CheckArchitecture(loaded, ParseHidden(config_.hidden), model_file);
+  CheckArchitecture(loaded, config_.hidden, model_file);
   CopyParameters(loaded, online_);
   SyncTarget();
 }

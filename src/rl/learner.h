@@ -11,7 +11,7 @@
 #include <torch/torch.h>
 
 #include "dist/communicator.h"
-#include "rl/learner_config.h"
+#include "config/learner.h"
 #include "rl/model_file.h"
 #include "rl/q_network.h"
 #include "rl/replay.h"
@@ -30,7 +30,7 @@ struct UpdateResult {
 
 class Learner {
  public:
-  explicit Learner(const LearnerConfig& config);
+  explicit Learner(const config::LearnerConfig& config);
 
   /// Data-parallel learning over the ranks of `comm`: each rank's batch is its
   /// share of learner.batch_size, and every update applies the gradient of the
@@ -54,7 +54,7 @@ class Learner {
   QNetwork& target() { return target_; }
   std::int64_t updates() const { return updates_; }
   void set_updates(std::int64_t n) { updates_ = n; }
-  Algorithm algorithm() const { return algorithm_; }
+  config::Algorithm algorithm() const { return algorithm_; }
 
   /// Writes online, target and optimizer into `dir` (created), atomically per file.
   void SaveCheckpoint(const std::filesystem::path& dir) const;
@@ -64,8 +64,8 @@ class Learner {
   void InitFromModel(const std::filesystem::path& model_file);
 
  private:
-  LearnerConfig config_;
-  Algorithm algorithm_;
+  config::LearnerConfig config_;
+  config::Algorithm algorithm_;
   QNetwork online_;
   QNetwork target_;
   std::unique_ptr<torch::optim::Adam> optimizer_;

@@ -7,7 +7,7 @@
 
 #include <torch/torch.h>
 
-#include "rl/learner_config.h"
+#include "config/learner.h"
 
 namespace wingman::rl {
 

@@ -32,7 +32,7 @@ namespace wingman::rl {
 
 namespace fs = std::filesystem;
 
-std::vector<StageSpec> OneVsOneSchedule(const ScheduleConfig& s) {
+std::vector<StageSpec> OneVsOneSchedule(const config::ScheduleConfig& s) {
   std::vector<StageSpec> stages;
   for (Role role : {Role::kPursuit, Role::kBait}) {
     const std::string r = RoleName(role);
@@ -47,19 +47,19 @@ std::vector<StageSpec> OneVsOneSchedule(const ScheduleConfig& s) {
 
 namespace {
 
-StageSpec MultiTurn(const ScheduleConfig& s, Role role, const std::string& name) {
+StageSpec MultiTurn(const config::ScheduleConfig& s, Role role, const std::string& name) {
   StageSpec turn{name, role, Opponent::kMatrix, s.multi_steps, {}};
-  for (const sim::Scenario& c : sim::ParseScenarioList(s.multi_scenarios))
+  for (const sim::Scenario& c : s.multi_scenarios)
     if (role == Role::kPursuit || team::BaitCount(c.red_count, c.blue_count) > 0) turn.scenarios.push_back(c);
   if (turn.scenarios.empty())
-    throw std::invalid_argument("schedule.multi_scenarios '" + s.multi_scenarios +
+    throw std::invalid_argument("schedule.multi_scenarios '" + sim::ScenarioListName(s.multi_scenarios) +
                                 "' has no scenario with a bait (expected one with 2 or more UAVs a side)");
   return turn;
 }
 
 }  // namespace
 
-std::vector<StageSpec> MultiSchedule(const ScheduleConfig& s) {
+std::vector<StageSpec> MultiSchedule(const config::ScheduleConfig& s) {
   std::vector<StageSpec> turns;
   for (std::int64_t round = 1; round <= s.multi_rounds; ++round)
     for (Role role : {Role::kPursuit, Role::kBait})
@@ -67,7 +67,7 @@ std::vector<StageSpec> MultiSchedule(const ScheduleConfig& s) {
   return turns;
 }
 
-StageSpec FindStage(const std::string& name, const ScheduleConfig& schedule) {
+StageSpec FindStage(const std::string& name, const config::ScheduleConfig& schedule) {
   std::string names;
   for (const StageSpec& s : OneVsOneSchedule(schedule)) {
     if (s.name == name) return s;
@@ -79,7 +79,7 @@ StageSpec FindStage(const std::string& name, const ScheduleConfig& schedule) {
                               "multi-pursuit, multi-bait or multi (the whole multi-UAV schedule)");
 }
 
-double EnvironmentEpsilon(const LearnerConfig& c, int i, int n) {
+double EnvironmentEpsilon(const config::LearnerConfig& c, int i, int n) {
   if (n <= 1) return c.epsilon_base;
   return std::pow(c.epsilon_base, 1.0 + c.epsilon_exponent * i / (n - 1.0));
 }
@@ -127,10 +127,10 @@ void PlotRewardCurve(const fs::path& metrics_csv, const fs::path& png, const std
 }
 
 StageResult TrainStage(const config::Settings& settings, const StageSpec& stage, const StageOptions& options) {
-  const LearnerConfig& lc = settings.learner;
-  const ScheduleConfig& sc = settings.schedule;
-  const Algorithm algorithm = ParseAlgorithm(lc.algorithm);
-  const int n_envs = UsesManyEnvs(algorithm) ? static_cast<int>(lc.environments) : 1;
+  const config::LearnerConfig& lc = settings.learner;
+  const config::ScheduleConfig& sc = settings.schedule;
+  const config::Algorithm algorithm = lc.algorithm;
+  const int n_envs = config::UsesManyEnvs(algorithm) ? static_cast<int>(lc.environments) : 1;
   dist::Communicator& comm = options.comm != nullptr ? *options.comm : dist::Local();
   const int ranks = comm.size();
   const bool parallel = ranks > 1;
@@ -149,7 +149,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   // others then read the same checkpoint's weights
   ResumePoint start;
   if (options.resume && comm.root()) {
-    start = Resume(options.out, stage.name, stage.env_steps, digest, lc.hidden,
+    start = Resume(options.out, stage.name, stage.env_steps, digest, config::FormatHidden(lc.hidden),
                    [&](const fs::path& dir, std::int64_t updates) {
                      learner.LoadCheckpoint(dir);
                      learner.set_updates(updates);
@@ -167,7 +167,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
 
   ReplayConfig rc;
   rc.capacity = static_cast<std::size_t>(lc.buffer_capacity);
-  rc.prioritized = UsesPer(algorithm);
+  rc.prioritized = config::UsesPer(algorithm);
   rc.alpha = lc.per_alpha;
   rc.epsilon = lc.per_epsilon;
   ReplayBuffer replay(rc);
@@ -194,8 +194,8 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   // a fresh stage's first checkpoint comes before its metrics, so that a started
   // stage always has a checkpoint to resume from
   auto state_json = [&](std::int64_t steps, std::int64_t episodes_done, double wall_s) {
-    return nlohmann::json{{"stage", stage.name}, {"algorithm", lc.algorithm}, {"hidden", lc.hidden},
-                          {"settings_digest", digest}, {"env_steps", steps}, {"updates", learner.updates()},
+    return nlohmann::json{{"stage", stage.name}, {"algorithm", config::AlgorithmName(lc.algorithm)},
+                          {"hidden", config::FormatHidden(lc.hidden)}, {"settings_digest", digest}, {"env_steps", steps}, {"updates", learner.updates()},
                           {"episodes", episodes_done}, {"wall_s", wall_s}};
   };
   auto write_checkpoint = [&](const nlohmann::json& state) {
@@ -366,7 +366,8 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   io::WriteFileAtomically(options.out / "config.toml", config::ToToml(settings));
   nlohmann::ordered_json summary = {
       {"stage", stage.name}, {"role", RoleName(stage.role)}, {"opponent", OpponentName(stage.opponent)},
-      {"algorithm", lc.algorithm}, {"hidden", lc.hidden}, {"env_steps", result.env_steps},
+      {"algorithm", config::AlgorithmName(lc.algorithm)}, {"hidden", config::FormatHidden(lc.hidden)},
+      {"env_steps", result.env_steps},
       {"updates", result.updates}, {"episodes", result.episodes}, {"wall_s", result.wall_s},
       {"mean_reward_last100", result.mean_reward_last100}, {"win_rate_last100", result.win_rate_last100},
       {"init_model", options.init_model.string()}, {"partner_model", options.partner_model.string()},

@@ -31,14 +31,14 @@ struct StageSpec {
 
 /// The whole 1v1 schedule in order: pursuit vs straight, circle, random, mixed,
 /// matrix; then bait the same way.
-std::vector<StageSpec> OneVsOneSchedule(const ScheduleConfig& schedule);
+std::vector<StageSpec> OneVsOneSchedule(const config::ScheduleConfig& schedule);
 /// The multi-UAV schedule (paper V-C): multi_rounds rounds of a pursuit turn then
 /// a bait turn, "multi-pursuit-1", "multi-bait-1", ...; bait turns leave out the
 /// scenarios where no UAV baits (1vM, Nv1).
-std::vector<StageSpec> MultiSchedule(const ScheduleConfig& schedule);
+std::vector<StageSpec> MultiSchedule(const config::ScheduleConfig& schedule);
 /// The stage called `name` (a 1v1 stage, or one multi-UAV turn "multi-pursuit" /
 /// "multi-bait"); throws std::invalid_argument listing the stages.
-StageSpec FindStage(const std::string& name, const ScheduleConfig& schedule);
+StageSpec FindStage(const std::string& name, const config::ScheduleConfig& schedule);
 
 struct StageOptions {
   std::filesystem::path out;          // the stage's directory
@@ -73,6 +73,6 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
 void PlotRewardCurve(const std::filesystem::path& metrics_csv, const std::filesystem::path& png, const std::string& title);
 
 /// Ape-X exploration of environment i of n: base^(1 + exponent i / (n - 1)).
-double EnvironmentEpsilon(const LearnerConfig& config, int i, int n);
+double EnvironmentEpsilon(const config::LearnerConfig& config, int i, int n);
 
 }  // namespace wingman::rl

@@ -45,4 +45,10 @@ std::vector<Scenario> ParseScenarioList(std::string_view text) {
   return list;
 }
 
+std::string ScenarioListName(const std::vector<Scenario>& scenarios) {
+  std::string names;
+  for (const Scenario& s : scenarios) names += (names.empty() ? "" : ",") + s.Name();
+  return names;
+}
+
 }  // namespace wingman::sim

@@ -21,5 +21,7 @@ Scenario ParseScenario(std::string_view text);
 /// Parses a comma-separated list "2v1,2v2"; throws std::invalid_argument on an
 /// empty list or a bad entry.
 std::vector<Scenario> ParseScenarioList(std::string_view text);
+/// The list as ParseScenarioList reads it: "2v1,2v2".
+std::string ScenarioListName(const std::vector<Scenario>& scenarios);
 
 }  // namespace wingman::sim

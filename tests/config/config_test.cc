@@ -112,11 +112,31 @@ TEST(Config, RelationsAreValidated) {
   EXPECT_TRUE(Contains(e, "t.toml: keys airspace.altitude_min_m, airspace.altitude_max_m")) << e;
 }
 
-TEST(Config, MultiScenariosAreValidated) {
+TEST(Config, MultiScenariosAreValidatedAsTheyAreRead) {
   Settings s;
-  ApplyToml(s, "[schedule]\nmulti_scenarios = \"2v2,3x2\"\n", "t.toml");
-  const std::string e = ErrorOf([&] { Validate(s, "t.toml"); });
+  const std::string e = ErrorOf([&] { ApplyToml(s, "[schedule]\nmulti_scenarios = \"2v2,3x2\"\n", "t.toml"); });
   EXPECT_TRUE(Contains(e, "t.toml: key 'schedule.multi_scenarios': unknown scenario '3x2'")) << e;
+}
+
+TEST(Config, TypedSettingsAreParsedOnceAndWrittenBackAsRead) {
+  Settings s;
+  ApplyToml(s, "[learner]\nalgorithm = \"double_dqn\"\nhidden = \"64,32\"\n[schedule]\nmulti_scenarios = \"3v1,2v2\"\n",
+            "t.toml");
+  EXPECT_EQ(s.learner.algorithm, Algorithm::kDoubleDqn);
+  EXPECT_EQ(s.learner.hidden, (std::vector<std::int64_t>{64, 32}));
+  ASSERT_EQ(s.schedule.multi_scenarios.size(), 2u);
+  EXPECT_EQ(s.schedule.multi_scenarios[0].red_count, 3);
+  EXPECT_EQ(s.schedule.multi_scenarios[1].blue_count, 2);
+  const std::string toml = ToToml(s);
+  EXPECT_TRUE(Contains(toml, "algorithm = \"double_dqn\"")) << toml;
+  EXPECT_TRUE(Contains(toml, "hidden = \"64,32\"")) << toml;
+  EXPECT_TRUE(Contains(toml, "multi_scenarios = \"3v1,2v2\"")) << toml;
+  Settings back;
+  ApplyToml(back, toml, "written");
+  EXPECT_EQ(ToToml(back), toml);
+  const std::string e = ErrorOf([&] { ApplyOverride(s, "learner.hidden=64,0"); });
+  EXPECT_TRUE(Contains(e, "--set learner.hidden=64,0: key 'learner.hidden': hidden layer widths '64,0'")) << e;
+  EXPECT_EQ(s.learner.hidden, (std::vector<std::int64_t>{64, 32}));  // a refused value changes nothing
 }
 
 TEST(Config, MissingFileIsClear) {

@@ -19,10 +19,10 @@ namespace {
 
 using dist::World;
 
-LearnerConfig Config() {
-  LearnerConfig c;
-  c.algorithm = "double_dqn";
-  c.hidden = "32,32";
+config::LearnerConfig Config() {
+  config::LearnerConfig c;
+  c.algorithm = config::Algorithm::kDoubleDqn;
+  c.hidden = {32, 32};
   c.batch_size = 50;  // uneven shares over 3 ranks: 17, 17, 16
   c.learning_rate = 1e-3;
   c.seed = 5;

@@ -14,10 +14,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-LearnerConfig Small(const std::string& algorithm) {
-  LearnerConfig c;
-  c.algorithm = algorithm;
-  c.hidden = "16,16";
+config::LearnerConfig Small(const std::string& algorithm) {
+  config::LearnerConfig c;
+  c.algorithm = config::ParseAlgorithm(algorithm);
+  c.hidden = {16, 16};
   c.batch_size = 8;
   c.learning_rate = 1e-3;
   c.seed = 3;
@@ -103,7 +103,7 @@ TEST(Learner, CheckpointRoundTripGivesIdenticalOutputs) {
   Learner a(Small("meaddqn_per"));
   const torch::Tensor obs = RandomObs(5, 14);
   a.SaveCheckpoint(dir);
-  LearnerConfig other = Small("meaddqn_per");
+  config::LearnerConfig other = Small("meaddqn_per");
   other.seed = 99;  // different initial weights
   Learner b(other);
   torch::NoGradGuard g;
@@ -133,8 +133,8 @@ TEST(Learner, ModelFileRoundTripAndItsErrors) {
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("hidden layers 16,16 but the config expects 512,1024,512"), std::string::npos) << e.what();
   }
-  LearnerConfig big = Small("meaddqn_per");
-  big.hidden = "32";
+  config::LearnerConfig big = Small("meaddqn_per");
+  big.hidden = {32};
   Learner b(big);
   EXPECT_THROW(b.InitFromModel(dir / "m.pt"), ModelError);
   // a missing file and a file that is no model
@@ -236,7 +236,7 @@ TEST(ShippedModels, LoadWithThePaperArchitecture) {
     ModelInfo info;
     QNetwork net = LoadModel(file, &info);
     EXPECT_EQ(info.role, "pursuit") << name;
-    CheckArchitecture(net, ParseHidden(LearnerConfig{}.hidden), file);
+    CheckArchitecture(net, config::LearnerConfig{}.hidden, file);
     torch::NoGradGuard g;
     EXPECT_TRUE(torch::isfinite(net->forward(RandomObs(4, 16))).all().item<bool>()) << name;
   }

@@ -29,7 +29,7 @@ fs::path TempDir(const std::string& name) {
 
 config::Settings Quick() {
   config::Settings s;
-  s.learner.hidden = "64,64";
+  s.learner.hidden = {64, 64};
   s.learner.batch_size = 64;
   s.learner.buffer_capacity = 20000;
   s.learner.learning_rate = 5e-4;
@@ -104,7 +104,7 @@ TEST(Trainer, ResumesAnInterruptedRun) {
   other.name = "pursuit-circle";
   EXPECT_THROW(TrainStage(s, other, o), ModelError);
   config::Settings wide = s;
-  wide.learner.hidden = "128";
+  wide.learner.hidden = {128};
   EXPECT_THROW(TrainStage(wide, stage, o), ModelError);
   // and so is one written under other settings
   config::Settings faster = s;
@@ -203,7 +203,7 @@ TEST(Trainer, MultiUavTurnTrainsOneRoleBesideTheFrozenOther) {
 }
 
 TEST(Trainer, ScheduleAndStages) {
-  const ScheduleConfig sc;
+  const config::ScheduleConfig sc;
   const auto stages = OneVsOneSchedule(sc);
   ASSERT_EQ(stages.size(), 10u);
   EXPECT_EQ(stages[0].name, "pursuit-straight");
@@ -211,9 +211,9 @@ TEST(Trainer, ScheduleAndStages) {
   EXPECT_EQ(stages[9].name, "bait-matrix");
   EXPECT_EQ(FindStage("bait-circle", sc).role, Role::kBait);
   EXPECT_THROW(FindStage("pursuit-loop", sc), std::invalid_argument);
-  LearnerConfig lc;
+  config::LearnerConfig lc;
   EXPECT_DOUBLE_EQ(EnvironmentEpsilon(lc, 0, 8), 0.4);
-  ScheduleConfig two_rounds;
+  config::ScheduleConfig two_rounds;
   two_rounds.multi_rounds = 2;
   const auto turns = MultiSchedule(two_rounds);
   ASSERT_EQ(turns.size(), 4u);
@@ -223,7 +223,7 @@ TEST(Trainer, ScheduleAndStages) {
   EXPECT_EQ(turns[1].scenarios.size(), 2u);  // 2v1 has no bait
   EXPECT_EQ(turns[3].name, "multi-bait-2");
   EXPECT_EQ(FindStage("multi-bait", sc).role, Role::kBait);
-  two_rounds.multi_scenarios = "2v1,3v1";
+  two_rounds.multi_scenarios = sim::ParseScenarioList("2v1,3v1");
   EXPECT_THROW(MultiSchedule(two_rounds), std::invalid_argument);  // no bait anywhere
   EXPECT_NEAR(EnvironmentEpsilon(lc, 7, 8), std::pow(0.4, 8.0), 1e-12);
 }

@@ -1,9 +1,12 @@
-#include "rl/learner_config.h"
+#include "config/learner.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <sstream>
 #include <stdexcept>
 
-namespace wingman::rl {
+namespace wingman::config {
 
 const char* AlgorithmName(Algorithm a) {
   switch (a) {
@@ -41,4 +44,6 @@ std::vector<std::int64_t> ParseHidden(const std::string& text) {
   return widths;
 }
 
-}  // namespace wingman::rl
+std::string FormatHidden(const std::vector<std::int64_t>& widths) { return fmt::format("{}", fmt::join(widths, ",")); }
+
+}  // namespace wingman::config

@@ -1,12 +1,15 @@
-// Settings of the red learner and of its training schedule (no LibTorch here,
-// so that the config module can hold them).
+// Settings of the red learner and of its training schedule, typed once at load
+// (the algorithm as an enum, the hidden widths as numbers, the scenarios as
+// scenarios). No LibTorch: the learner (src/rl) reads them.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-namespace wingman::rl {
+#include "sim/scenario.h"
+
+namespace wingman::config {
 
 /// DQN family member: the comparison of paper Fig. 9 runs all four.
 enum class Algorithm { kDqn, kDoubleDqn, kDoubleDqnPer, kMeaddqnPer };
@@ -20,10 +23,12 @@ inline bool UsesManyEnvs(Algorithm a) { return a == Algorithm::kMeaddqnPer; }
 
 /// Parses hidden layer widths "512,1024,512"; throws std::invalid_argument.
 std::vector<std::int64_t> ParseHidden(const std::string& text);
+/// The widths as the config writes them: "512,1024,512".
+std::string FormatHidden(const std::vector<std::int64_t>& widths);
 
 struct LearnerConfig {
-  std::string algorithm = "meaddqn_per";
-  std::string hidden = "512,1024,512";  // hidden layer widths of the Q-network MLP
+  Algorithm algorithm = Algorithm::kMeaddqnPer;
+  std::vector<std::int64_t> hidden = {512, 1024, 512};  // hidden layer widths of the Q-network MLP
   double gamma = 0.95;
   double learning_rate = 1e-4;
   std::int64_t batch_size = 1024;
@@ -63,7 +68,8 @@ struct ScheduleConfig {
   // multi-UAV training (paper V-C): turns of one role learning while the other is frozen
   std::int64_t multi_steps = 200000;            // env steps per turn
   std::int64_t multi_rounds = 1;                // each round: a pursuit turn, then a bait turn
-  std::string multi_scenarios = "2v1,2v2,3v2";  // drawn per episode (bait turns skip those with no bait)
+  // drawn per episode (bait turns skip those with no bait)
+  std::vector<sim::Scenario> multi_scenarios = {{2, 1}, {2, 2}, {3, 2}};
   // false: roles fixed at the first allocation, targets re-allocated (the paper's
   // training); true: roles re-allocated by Table I as in evaluation
   bool multi_reallocate_roles = false;
@@ -72,4 +78,4 @@ struct ScheduleConfig {
   std::int64_t log_every_steps = 20000;
 };
 
-}  // namespace wingman::rl
+}  // namespace wingman::config
