@@ -9,6 +9,7 @@
 #include <ATen/Parallel.h>
 #include <torch/torch.h>
 
+#include "rl/dense_mlp.h"
 #include "rl/learner.h"
 #include "rl/replay.h"
 #include "rl/team_env.h"
@@ -105,6 +106,39 @@ void BM_ActorDecision(benchmark::State& state) {
   state.counters["decisions_per_s"] = benchmark::Counter(static_cast<double>(n * state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ActorDecision)->Arg(1)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
+
+// The policies' forward pass: the paper network on N observations (one thread),
+// LibTorch's (arg 0) against rl::DenseMlp's (arg 1), in one run.
+void BM_PolicyForward(benchmark::State& state) {
+  at::init_num_threads();
+  torch::set_num_threads(1);
+  torch::NoGradGuard no_grad;
+  const bool dense = state.range(0) == 1;
+  const auto n = state.range(1);
+  torch::manual_seed(1);
+  QNetwork net(sim::kObservationSize, std::vector<std::int64_t>{512, 1024, 512}, sim::kActionCount);
+  Weights w;
+  w.info = ModelInfo{"pursuit", net->hidden(), net->inputs(), net->actions()};
+  for (const auto& p : net->parameters()) {
+    const torch::Tensor t = p.detach().contiguous();
+    w.tensors.emplace_back(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+  }
+  DenseMlp mlp(w);
+  std::vector<float> obs(static_cast<std::size_t>(n) * sim::kObservationSize, 0.1f);
+  std::vector<float> q(static_cast<std::size_t>(n) * sim::kActionCount);
+  for (auto _ : state) {
+    if (dense) {
+      mlp.Forward(obs, static_cast<std::size_t>(n), q);
+      benchmark::DoNotOptimize(q.data());
+    } else {
+      benchmark::DoNotOptimize(net->forward(torch::from_blob(obs.data(), {n, sim::kObservationSize})).contiguous().data_ptr<float>());
+    }
+  }
+  state.counters["MFLOP_per_s"] = benchmark::Counter(2.0 * static_cast<double>(net->MacsPerSample() * n) * 1e-6 *
+                                                     static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(dense ? "DenseMlp" : "LibTorch");
+}
+BENCHMARK(BM_PolicyForward)->ArgsProduct({{0, 1}, {1, 3}})->Unit(benchmark::kMicrosecond);
 
 void BM_ReplayInsert(benchmark::State& state) {
   ReplayBuffer buffer(ReplayConfig{});

@@ -50,14 +50,14 @@ add_executable(wingman_dist_tests dist/communicator_test.cc)
 target_link_libraries(wingman_dist_tests PRIVATE wingman::dist GTest::gtest_main)
 gtest_discover_tests(wingman_dist_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(wingman_rl_core_tests rl/agent_env_test.cc rl/data_parallel_test.cc rl/duel_env_test.cc rl/model_file_test.cc rl/rate_limiter_test.cc rl/replay_test.cc rl/stage_files_test.cc
+add_executable(wingman_rl_core_tests rl/agent_env_test.cc rl/data_parallel_test.cc rl/dense_mlp_test.cc rl/duel_env_test.cc rl/model_file_test.cc rl/rate_limiter_test.cc rl/replay_test.cc rl/stage_files_test.cc
   rl/sum_tree_test.cc rl/team_env_test.cc rl/weights_file_test.cc)
 target_link_libraries(wingman_rl_core_tests PRIVATE wingman::rl_core GTest::gtest_main Threads::Threads)
 target_compile_definitions(wingman_rl_core_tests PRIVATE WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(wingman_rl_core_tests DISCOVERY_TIMEOUT 60)
 
 if(WINGMAN_WITH_TORCH)
-  add_executable(wingman_rl_tests rl/learner_test.cc rl/team_policy_test.cc rl/trainer_test.cc)
+  add_executable(wingman_rl_tests rl/dense_mlp_libtorch_test.cc rl/learner_test.cc rl/team_policy_test.cc rl/trainer_test.cc)
   target_link_libraries(wingman_rl_tests PRIVATE wingman::rl nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(wingman_rl_tests PRIVATE WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(wingman_rl_tests PRIVATE -Wno-shadow -Wno-conversion -Wno-pedantic -Wno-unused-parameter)

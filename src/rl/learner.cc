@@ -268,12 +268,7 @@ void SaveModel(const QNetwork& network, const std::string& role, const fs::path&
 }
 
 QNetwork LoadModel(const fs::path& file, ModelInfo* info_out) {
-  const std::string bytes = ReadModelFile(file);
-  if (!LooksLikeWeights(bytes)) {
-    throw ModelError(file.string() + ": not a Wingman model file (expected a weights file written by wingman train; "
-                     "it does not start with WINGMANW)");
-  }
-  const Weights w = DecodeWeights(bytes, sim::kObservationSize, sim::kActionCount, file.string());
+  const Weights w = LoadWeights(file, sim::kObservationSize, sim::kActionCount);
   QNetwork net(w.info.inputs, w.info.hidden, w.info.actions);
   {
     torch::NoGradGuard no_grad;

@@ -1,41 +1,50 @@
 #include "rl/network_policy.h"
 
-#include <ATen/Parallel.h>
-#include <torch/torch.h>
+#include <algorithm>
 
-#include "rl/learner.h"
+#include "rl/dense_mlp.h"
+#include "rl/weights_file.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
 
 namespace wingman::rl {
 
 struct NetworkPolicy::Network {
-  QNetwork q;
+  DenseMlp q;
 };
+
+namespace {
+
+DenseMlp LoadNetwork(const std::filesystem::path& file, ModelInfo& info) {
+  const Weights w = LoadWeights(file, sim::kObservationSize, sim::kActionCount);
+  info = w.info;
+  return DenseMlp(w);
+}
+
+}  // namespace
 
 NetworkPolicy::NetworkPolicy(const std::filesystem::path& model_file, std::string spec, bool shield)
     : spec_(std::move(spec)),
-      net_(std::make_unique<Network>(Network{LoadModel(model_file, &info_)})),
+      net_(std::make_unique<Network>(Network{LoadNetwork(model_file, info_)})),
       shield_(shield ? std::make_unique<sim::SafetyShield>() : nullptr) {}
 
 NetworkPolicy::~NetworkPolicy() = default;
 
 std::vector<int> NetworkPolicy::Act(const std::vector<float>& observations) {
-  torch::NoGradGuard no_grad;
-  const auto n = static_cast<std::int64_t>(observations.size() / sim::kObservationSize);
-  const torch::Tensor q =
-      net_->q->forward(torch::from_blob(const_cast<float*>(observations.data()), {n, sim::kObservationSize}));
-  const torch::Tensor best = q.argmax(1).contiguous();
-  return std::vector<int>(best.data_ptr<std::int64_t>(), best.data_ptr<std::int64_t>() + n);
+  const std::vector<float> q = QValues(observations);
+  std::vector<int> actions(q.size() / sim::kActionCount);
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    const auto row = q.begin() + static_cast<std::ptrdiff_t>(k * sim::kActionCount);
+    actions[k] = static_cast<int>(std::max_element(row, row + sim::kActionCount) - row);  // the first of ties, as argmax
+  }
+  return actions;
 }
 
 std::vector<float> NetworkPolicy::QValues(const std::vector<float>& observations) {
-  torch::NoGradGuard no_grad;
-  const auto n = static_cast<std::int64_t>(observations.size() / sim::kObservationSize);
-  const torch::Tensor q =
-      net_->q->forward(torch::from_blob(const_cast<float*>(observations.data()), {n, sim::kObservationSize}))
-          .contiguous();
-  return std::vector<float>(q.data_ptr<float>(), q.data_ptr<float>() + q.numel());
+  const std::size_t n = observations.size() / sim::kObservationSize;
+  std::vector<float> q(n * sim::kActionCount);
+  net_->q.Forward(observations, n, q);
+  return q;
 }
 
 std::vector<int> NetworkPolicy::ActFor(const sim::Engagement& e, std::span<const int> ids,

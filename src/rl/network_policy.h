@@ -1,6 +1,6 @@
 // A trained Q-network flying a team: every live UAV observes its target (the
-// nearest live opponent) and takes the greedy action. The header keeps LibTorch
-// out of its includers.
+// nearest live opponent) and takes the greedy action. The forward pass is
+// rl::DenseMlp's (no LibTorch).
 #pragma once
 
 #include <filesystem>

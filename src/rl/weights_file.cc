@@ -122,4 +122,13 @@ Weights DecodeWeights(std::string_view bytes, std::int64_t inputs, std::int64_t 
   return w;
 }
 
+Weights LoadWeights(const std::filesystem::path& file, std::int64_t inputs, std::int64_t actions) {
+  const std::string bytes = ReadModelFile(file);
+  if (!LooksLikeWeights(bytes)) {
+    throw ModelError(file.string() + ": not a Wingman model file (expected a weights file written by wingman train; "
+                     "it does not start with WINGMANW)");
+  }
+  return DecodeWeights(bytes, inputs, actions, file.string());
+}
+
 }  // namespace wingman::rl

@@ -10,6 +10,7 @@
 // then the u64 FNV-1a digest of every byte before it.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,5 +38,9 @@ Weights DecodeWeights(std::string_view bytes, std::int64_t inputs, std::int64_t 
 
 /// True when `bytes` starts like a weights file.
 bool LooksLikeWeights(std::string_view bytes);
+/// Reads and decodes the model file `file` of a policy with `inputs` observations
+/// and `actions` actions; throws ModelError with one line naming the file and
+/// what was expected (missing, not a Wingman model, wrong sizes).
+Weights LoadWeights(const std::filesystem::path& file, std::int64_t inputs, std::int64_t actions);
 
 }  // namespace wingman::rl

@@ -1,0 +1,44 @@
+// The Q-network's forward pass without LibTorch, for the small batches policies
+// decide with (one UAV to a team's few): a float32 ReLU MLP over a weights file's
+// tensors, each layer one pass over its weights for up to four inputs at a time
+// (AVX2 + FMA when the CPU has them, checked at run time; portable C++ otherwise).
+// At batch 1 LibTorch pays for a general matrix product; this is bound by reading
+// the weights once. Matches LibTorch's output to float rounding (tested).
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "rl/weights_file.h"
+
+namespace wingman::rl {
+
+class DenseMlp {
+ public:
+  /// The network `weights` describes (DecodeWeights checked its sizes). With
+  /// `portable`, the portable kernels even where AVX2 runs (for comparisons).
+  explicit DenseMlp(const Weights& weights, bool portable = false);
+
+  std::size_t inputs() const { return layers_.front().in; }
+  std::size_t outputs() const { return layers_.back().out; }
+
+  /// The outputs of `rows` inputs (row-major, rows x inputs()) into `out`
+  /// (rows x outputs()). Not thread-safe (scratch space): one per thread.
+  void Forward(std::span<const float> in, std::size_t rows, std::span<float> out);
+
+  /// Whether this CPU runs the AVX2 + FMA kernels.
+  static bool Vectorised();
+
+ private:
+  struct Layer {
+    std::size_t in = 0, out = 0;
+    std::vector<float> weight;  // out x in, row-major (as LibTorch's Linear)
+    std::vector<float> bias;    // out
+  };
+  std::vector<Layer> layers_;
+  bool vectorised_;
+  std::vector<float> a_, b_;  // activations between layers
+};
+
+}  // namespace wingman::rl
