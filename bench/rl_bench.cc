@@ -79,6 +79,24 @@ void BM_LearnerUpdatePaperShare(benchmark::State& state) {
 }
 BENCHMARK(BM_LearnerUpdatePaperShare)->ArgsProduct({{8, 32, 128, 512, 1024}, {2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Adam's step over the paper network's 1.06 M parameters: LibTorch's (arg 0)
+// against rl::FusedAdamStep (arg 1), at 1 and 2 threads, in one run.
+void BM_AdamStepPaper(benchmark::State& state) {
+  const bool fused = state.range(0) == 1;
+  at::init_num_threads();
+  torch::set_num_threads(static_cast<int>(state.range(1)));
+  torch::manual_seed(1);
+  QNetwork net(sim::kObservationSize, std::vector<std::int64_t>{512, 1024, 512}, sim::kActionCount);
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-4));
+  for (auto& p : net->parameters()) p.mutable_grad() = torch::randn_like(p) * 1e-3;
+  for (auto _ : state) {
+    if (fused) FusedAdamStep(adam);
+    else adam.step();
+  }
+  state.SetLabel(fused ? "FusedAdamStep" : "torch::optim::Adam");
+}
+BENCHMARK(BM_AdamStepPaper)->ArgsProduct({{0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_Sgemm(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   at::init_num_threads();

@@ -79,6 +79,11 @@ class Learner {
   void ReduceGradients();
 };
 
+/// One step of `adam` (no AMSGrad, no weight decay) with LibTorch's arithmetic and
+/// its state tensors (so checkpoints are unchanged), in one pass over each
+/// parameter instead of LibTorch's six: the same result to float rounding.
+void FusedAdamStep(torch::optim::Adam& adam);
+
 /// A hash of the network's weights (bit-exact): equal on every rank of a
 /// data-parallel job whose ranks stayed in step.
 std::uint64_t WeightsChecksum(const QNetwork& network);

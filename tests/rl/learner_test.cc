@@ -73,6 +73,41 @@ TEST(Learner, DqnTargetUsesTheTargetMax) {
     EXPECT_NEAR(y[i].item<float>(), rewards[i].item<float>() + 0.95f * (1.f - terminals[i].item<float>()) * max_q[i].item<float>(), 1e-5);
 }
 
+TEST(Learner, FusedAdamStepIsLibTorchsAdamToFloatRounding) {
+  torch::manual_seed(4);
+  QNetwork a(sim::kObservationSize, std::vector<std::int64_t>{64, 32}, sim::kActionCount);
+  QNetwork b(sim::kObservationSize, std::vector<std::int64_t>{64, 32}, sim::kActionCount);
+  CopyParameters(a, b);
+  torch::optim::Adam libtorch(a->parameters(), torch::optim::AdamOptions(1e-2));
+  torch::optim::Adam fused(b->parameters(), torch::optim::AdamOptions(1e-2));
+  for (int step = 0; step < 5; ++step) {
+    const torch::Tensor x = RandomObs(32, 50 + step);
+    for (auto* net : {&a, &b}) {
+      (*net)->zero_grad();
+      (*net)->forward(x).pow(2).mean().backward();
+    }
+    libtorch.step();
+    FusedAdamStep(fused);
+  }
+  const auto pa = a->parameters(), pb = b->parameters();
+  double moved = 0.0;
+  for (std::size_t k = 0; k < pa.size(); ++k) {
+    EXPECT_TRUE(torch::allclose(pa[k], pb[k], 1e-5, 1e-6)) << "parameter " << k;
+    moved += (pa[k] - pb[k]).abs().max().item<double>();
+  }
+  // the state is LibTorch's, so a checkpoint saves and resumes it: same steps, same moments
+  for (std::size_t k = 0; k < pa.size(); ++k) {
+    const auto& state = static_cast<torch::optim::AdamParamState&>(
+        *fused.state().at(c10::guts::to_string(pb[k].unsafeGetTensorImpl())));
+    const auto& expected = static_cast<torch::optim::AdamParamState&>(
+        *libtorch.state().at(c10::guts::to_string(pa[k].unsafeGetTensorImpl())));
+    EXPECT_EQ(state.step(), expected.step());
+    EXPECT_TRUE(torch::allclose(state.exp_avg(), expected.exp_avg(), 1e-5, 1e-7)) << k;
+    EXPECT_TRUE(torch::allclose(state.exp_avg_sq(), expected.exp_avg_sq(), 1e-5, 1e-9)) << k;
+  }
+  EXPECT_LT(moved, 1e-4);
+}
+
 TEST(Learner, UpdatesReduceTheLossOnAFixedBatch) {
   Learner learner(Small("double_dqn"));
   Batch b;
