@@ -69,7 +69,10 @@ target_include_directories(wingman_dist PUBLIC src)
 target_link_libraries(wingman_dist PRIVATE fmt::fmt)
 if(WINGMAN_WITH_MPI)
   enable_language(C)  # FindMPI probes the C bindings with the C compiler
-  find_package(MPI REQUIRED COMPONENTS C)
+  find_package(MPI COMPONENTS C)
+  if(NOT MPI_C_FOUND)
+    message(FATAL_ERROR "OpenMPI not found: run scripts/setup.sh (openmpi-bin, libopenmpi-dev), or configure with -DWINGMAN_WITH_MPI=OFF")
+  endif()
   target_link_libraries(wingman_dist PRIVATE MPI::MPI_C)
   # the C API only: OpenMPI's mpi.h would pull in the deprecated C++ bindings
   target_compile_definitions(wingman_dist PRIVATE WINGMAN_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)

@@ -46,7 +46,7 @@ if [ -f build/libwingman_rl.a ] && [ -f build/CMakeFiles/wingman.dir/link.txt ];
   # shellcheck disable=SC2086
   clang++ -std=c++20 -O1 -g -fsanitize=fuzzer -Isrc fuzz/model_load_fuzz.cc -o build-fuzz/wingman_fuzz_model_load \
     build/libwingman_rl.a build/libwingman_config.a build/libwingman_io.a build/libwingman_rl_core.a \
-    build/libwingman_team.a build/libwingman_sim.a $libs
+    build/libwingman_team.a build/libwingman_sim.a build/libwingman_dist.a $libs
   if compgen -G "fuzz/regressions/model_load/*" >/dev/null; then
     build-fuzz/wingman_fuzz_model_load -runs=0 fuzz/regressions/model_load/* 2>build-fuzz/model_load-regressions.log ||
       { echo "fuzz: model_load fails on a kept regression input (build-fuzz/model_load-regressions.log)" >&2; status=1; }

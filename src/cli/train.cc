@@ -80,7 +80,9 @@ int Train(const TrainOptions& o) {
       continue;
     }
     // one stage resumed must have something to resume; a schedule starts its later stages
-    if (o.resume && stages.size() == 1 && !fs::exists(dir / "checkpoint" / "state.json") &&
+    // (rank 0's: its Resume may be renaming checkpoint.old while another rank looks)
+    const bool root = o.comm == nullptr || o.comm->root();
+    if (root && o.resume && stages.size() == 1 && !fs::exists(dir / "checkpoint" / "state.json") &&
         !fs::exists(dir / "checkpoint.old" / "state.json")) {
       throw UsageError(fmt::format("--resume: nothing to resume in {} (no checkpoint of {}; run without --resume to start it)",
                                    dir.string(), stage.name));

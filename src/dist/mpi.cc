@@ -1,7 +1,9 @@
 #include "dist/mpi.h"
 
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
+#include <string>
 
 #ifdef WINGMAN_WITH_MPI
 #include <mpi.h>
@@ -28,6 +30,8 @@ class MpiCommunicator final : public Communicator {
   MpiCommunicator(int* argc, char*** argv) {
     int provided = 0;
     MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+    if (provided < MPI_THREAD_FUNNELED)
+      throw std::runtime_error("the MPI library does not support MPI_THREAD_FUNNELED (expected a threaded OpenMPI)");
     // errors end the job with MPI's message rather than returning codes unread
     MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_ARE_FATAL);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
@@ -58,6 +62,8 @@ class MpiCommunicator final : public Communicator {
   }
 
   std::vector<std::string> GatherToRoot(const std::string& bytes) override {
+    if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max() / size_))
+      throw std::runtime_error("dist: a gather of " + std::to_string(bytes.size()) + " bytes per rank is too large for MPI's int counts");
     const int mine = static_cast<int>(bytes.size());
     std::vector<int> counts(size_), offsets(size_);
     MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);

@@ -72,7 +72,9 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
 }
 
 double Actor::Epsilon(int env, std::int64_t steps) const {
-  if (slice_.total > 1) return ladder_[env];
+  // MEADDQN's ladder over the job's environments; the others decay linearly on
+  // every rank (one environment each), as they do in one process
+  if (config::UsesManyEnvs(config_->algorithm) && slice_.total > 1) return ladder_[env];
   // single-environment algorithms: linear decay over the stage's first fraction
   const config::LearnerConfig& c = *config_;
   const double frac = std::min(1.0, static_cast<double>(steps) /

@@ -43,7 +43,8 @@ std::vector<EpisodeRecord> GatherEpisodes(dist::Communicator& comm, std::vector<
     const std::vector<EpisodeRecord> some = UnpackEpisodes(part);
     all.insert(all.end(), some.begin(), some.end());
   }
-  // by step, then by environment: the order one process would have seen them in
+  // by step, then by environment, within the round (a later round may bring a
+  // slower rank's episodes of earlier steps)
   std::stable_sort(all.begin(), all.end(), [](const EpisodeRecord& a, const EpisodeRecord& b) {
     return a.step != b.step ? a.step < b.step : a.env < b.env;
   });

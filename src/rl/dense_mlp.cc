@@ -135,16 +135,15 @@ DenseMlp::DenseMlp(const Weights& weights, bool portable) : vectorised_(!portabl
     layer.bias = weights.tensors[2 * k + 1];
     assert(layer.weight.size() == layer.in * layer.out && layer.bias.size() == layer.out);
     in = layer.out;
+    widest_ = std::max(widest_, layer.out);
     layers_.push_back(std::move(layer));
   }
 }
 
-void DenseMlp::Forward(std::span<const float> in, std::size_t rows, std::span<float> out) {
+void DenseMlp::Forward(std::span<const float> in, std::size_t rows, std::span<float> out) const {
   assert(in.size() >= rows * inputs() && out.size() >= rows * outputs());
-  std::size_t widest = 0;
-  for (const Layer& l : layers_) widest = std::max(widest, l.out);
-  a_.resize(4 * widest);
-  b_.resize(4 * widest);
+  const std::size_t widest = widest_;
+  std::vector<float> a(4 * widest), b(4 * widest);  // activations between layers, four rows at a time
   for (std::size_t first = 0; first < rows; first += 4) {
     const int block = static_cast<int>(std::min<std::size_t>(4, rows - first));
     const LayerFn layer_fn = Kernel(block, vectorised_);
@@ -153,7 +152,7 @@ void DenseMlp::Forward(std::span<const float> in, std::size_t rows, std::span<fl
     for (std::size_t k = 0; k < layers_.size(); ++k) {
       const Layer& l = layers_[k];
       const bool last = k + 1 == layers_.size();
-      float* y = last ? out.data() + first * outputs() : (k % 2 == 0 ? a_.data() : b_.data());
+      float* y = last ? out.data() + first * outputs() : (k % 2 == 0 ? a.data() : b.data());
       const std::size_t y_stride = last ? outputs() : widest;
       layer_fn(l.weight.data(), l.bias.data(), l.in, l.out, x, y, x_stride, y_stride, !last);
       x = y;

@@ -24,8 +24,9 @@ class DenseMlp {
   std::size_t outputs() const { return layers_.back().out; }
 
   /// The outputs of `rows` inputs (row-major, rows x inputs()) into `out`
-  /// (rows x outputs()). Not thread-safe (scratch space): one per thread.
-  void Forward(std::span<const float> in, std::size_t rows, std::span<float> out);
+  /// (rows x outputs()). Thread-safe: the activations live on the call's own
+  /// scratch (a few pages, against ~200 us of reading weights).
+  void Forward(std::span<const float> in, std::size_t rows, std::span<float> out) const;
 
   /// Whether this CPU runs the AVX2 + FMA kernels.
   static bool Vectorised();
@@ -38,7 +39,7 @@ class DenseMlp {
   };
   std::vector<Layer> layers_;
   bool vectorised_;
-  std::vector<float> a_, b_;  // activations between layers
+  std::size_t widest_ = 0;  // the widest layer's outputs
 };
 
 }  // namespace wingman::rl

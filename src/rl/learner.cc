@@ -89,16 +89,16 @@ double Learner::Backward(const Batch& batch, std::vector<float>& td_errors) {
   }
   optimizer_->zero_grad();
   loss.backward();
-  ReduceGradients();
   td_errors.assign(td.data_ptr<float>(), td.data_ptr<float>() + n);
-  return loss_value;
+  return ReduceGradients(loss_value);
 }
 
-void Learner::ReduceGradients() {
-  if (comm_->size() == 1) return;
+double Learner::ReduceGradients(double loss) {
+  if (comm_->size() == 1) return loss;
   std::size_t total = 0;
   for (const auto& p : online_->parameters()) total += static_cast<std::size_t>(p.numel());
-  gradient_.resize(total);
+  gradient_.resize(total + 1);
+  gradient_[total] = static_cast<float>(loss);  // this rank's share of the whole batch's loss
   std::size_t at = 0;
   for (const auto& p : online_->parameters()) {
     const torch::Tensor g = p.grad().contiguous();
@@ -112,6 +112,7 @@ void Learner::ReduceGradients() {
     p.mutable_grad().copy_(torch::from_blob(gradient_.data() + at, p.sizes(), torch::kFloat32));
     at += static_cast<std::size_t>(p.numel());
   }
+  return gradient_[total];
 }
 
 namespace {

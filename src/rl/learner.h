@@ -71,12 +71,14 @@ class Learner {
   std::unique_ptr<torch::optim::Adam> optimizer_;
   std::int64_t updates_ = 0;
   dist::Communicator* comm_ = &dist::Local();
-  std::vector<float> gradient_;  // the flattened gradient, reduced across ranks
+  std::vector<float> gradient_;  // the flattened gradient and the loss, reduced across ranks
 
-  /// The loss on `batch` and its gradient (reduced across the ranks), TD errors
-  /// into `td_errors`; throws NumericalError on a non-finite loss or TD error.
+  /// The loss on `batch` (of the whole job's batch) and its gradient (reduced
+  /// across the ranks), TD errors into `td_errors`; throws NumericalError on a
+  /// non-finite loss or TD error.
   double Backward(const Batch& batch, std::vector<float>& td_errors);
-  void ReduceGradients();
+  /// Sums the ranks' gradients, and their shares of the loss (returned).
+  double ReduceGradients(double loss);
 };
 
 /// One step of `adam` (no AMSGrad, no weight decay) with LibTorch's arithmetic and

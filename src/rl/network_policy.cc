@@ -10,7 +10,7 @@
 namespace wingman::rl {
 
 struct NetworkPolicy::Network {
-  DenseMlp q;
+  const DenseMlp q;
 };
 
 namespace {

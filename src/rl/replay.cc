@@ -42,8 +42,11 @@ void ReplayBuffer::Sample(std::size_t batch_size, double beta, sim::Rng& rng, Ba
     // the largest weight belongs to the smallest priority (of any shard)
     const double n = shards != nullptr ? shards->total_size : static_cast<double>(size_);
     const double fraction = shards != nullptr ? shards->batch_fraction : 1.0;
-    const double max_weight = shards != nullptr ? std::pow(n * shards->min_probability, -beta)
-                                                : std::pow(n * tree_.Min() / total, -beta);
+    // (a shard's own smallest P may have fallen below the job's since it was
+    // gathered, new transitions adding to its total: the smaller one keeps w <= 1)
+    const double max_weight =
+        shards != nullptr ? std::pow(n * std::min(shards->min_probability, fraction * tree_.Min() / total), -beta)
+                          : std::pow(n * tree_.Min() / total, -beta);
     for (std::size_t b = 0; b < batch_size; ++b) {
       const double mass = std::min((static_cast<double>(b) + rng.Uniform01()) * segment, std::nextafter(total, 0.0));
       const std::size_t i = tree_.Find(mass);

@@ -46,7 +46,8 @@ struct Batch {
 /// replay of a data-parallel job: each rank samples its share from its own).
 /// A sample i of this shard was drawn with P(i) = batch_fraction p_i / (this
 /// shard's total priority); its weight is (total_size P(i))^-beta over the
-/// largest such weight in any shard, (total_size min_probability)^-beta.
+/// largest such weight in any shard, (total_size min_probability)^-beta (or this
+/// shard's own smallest P now, if the actor's inserts have lowered it since).
 struct ShardedReplay {
   double batch_fraction = 1.0;   // this shard's share of the batch
   double total_size = 0.0;       // transitions in every shard together

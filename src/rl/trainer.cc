@@ -166,7 +166,9 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   if (parallel) CheckInStep(comm, WeightsChecksum(learner.online()), learner.updates());
 
   ReplayConfig rc;
-  rc.capacity = static_cast<std::size_t>(lc.buffer_capacity);
+  // a rank's share of the capacity: the job's replay holds the last buffer_capacity
+  // transitions, as one process's does
+  rc.capacity = static_cast<std::size_t>(std::max<std::int64_t>(1, dist::ShareOf(lc.buffer_capacity, comm.rank(), ranks)));
   rc.prioritized = config::UsesPer(algorithm);
   rc.alpha = lc.per_alpha;
   rc.epsilon = lc.per_epsilon;

@@ -112,8 +112,9 @@ TEST(DataParallelLearner, RanksStayIdenticalAndEqualTheOneProcessLearner) {
   std::vector<float> td;
   for (int k = 0; k < kUpdates; ++k) {
     const Batch whole = RandomBatch(Config().batch_size, 1000 + k);
-    parallel.Update(Share(whole), td);
-    one.Update(whole, td);
+    const double loss = parallel.Update(Share(whole), td).loss;
+    const double expected = one.Update(whole, td).loss;
+    ASSERT_NEAR(loss, expected, 1e-5 * (1 + std::abs(expected))) << "the whole batch's loss, update " << k;
     if (k % 10 == 9) parallel.SyncTarget(), one.SyncTarget();
   }
   EXPECT_NO_THROW(CheckInStep(World(), WeightsChecksum(parallel.online()), kUpdates));

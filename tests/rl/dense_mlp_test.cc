@@ -45,6 +45,7 @@ TEST(DenseMlp, ComputesAHandCheckedNetwork) {
 
 TEST(DenseMlp, VectorisedKernelsMatchThePortableOnesAtEveryBlockSize) {
   // odd widths exercise the tails of the eight-wide loop and the odd last row
+  if (!DenseMlp::Vectorised()) GTEST_SKIP() << "no AVX2 + FMA on this CPU: only the portable kernels run";
   const Weights w = RandomWeights(13, {37, 64, 21}, 15, 3);
   DenseMlp fast(w), portable(w, true);
   sim::Rng rng(5);
