@@ -14,6 +14,7 @@
 #include <ATen/Parallel.h>
 #include <torch/torch.h>
 
+#include "random_batch.h"
 #include "dist/mpi.h"
 #include "rl/learner.h"
 #include "sim/actions.h"
@@ -53,20 +54,7 @@ void BM_DataParallelUpdatePaper(benchmark::State& state) {
   Learner learner(config);
   learner.set_communicator(*g_world);
   const std::int64_t share = dist::ShareOf(config.batch_size, g_world->rank(), g_world->size());
-  Batch b;
-  sim::Rng rng(1 + g_world->rank());
-  for (std::int64_t i = 0; i < share; ++i) {
-    b.indices.push_back(i);
-    b.generations.push_back(i + 1);
-    for (int k = 0; k < sim::kObservationSize; ++k) {
-      b.obs.push_back(static_cast<float>(rng.Uniform(-1, 1)));
-      b.next_obs.push_back(static_cast<float>(rng.Uniform(-1, 1)));
-    }
-    b.actions.push_back(static_cast<std::int64_t>(rng.UniformInt(sim::kActionCount)));
-    b.rewards.push_back(static_cast<float>(rng.Uniform(-1, 1)));
-    b.terminals.push_back(0.0f);
-    b.weights.push_back(1.0f);
-  }
+  const Batch b = RandomBatch(static_cast<std::size_t>(share), 1 + static_cast<std::uint64_t>(g_world->rank()));
   std::vector<float> td;
   for (auto _ : state) benchmark::DoNotOptimize(learner.Update(b, td).loss);
   state.counters["ranks"] = g_world->size();

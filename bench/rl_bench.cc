@@ -9,6 +9,7 @@
 #include <ATen/Parallel.h>
 #include <torch/torch.h>
 
+#include "random_batch.h"
 #include "rl/dense_mlp.h"
 #include "rl/learner.h"
 #include "rl/replay.h"
@@ -23,24 +24,6 @@ config::LearnerConfig Paper(int threads) {
   config::LearnerConfig c;  // the defaults are the paper preset's network and batch
   c.threads = threads;
   return c;
-}
-
-Batch RandomBatch(std::size_t n) {
-  Batch b;
-  sim::Rng rng(1);
-  for (std::size_t i = 0; i < n; ++i) {
-    b.indices.push_back(i);
-    b.generations.push_back(i + 1);
-    for (int k = 0; k < sim::kObservationSize; ++k) {
-      b.obs.push_back(static_cast<float>(rng.Uniform(-1, 1)));
-      b.next_obs.push_back(static_cast<float>(rng.Uniform(-1, 1)));
-    }
-    b.actions.push_back(static_cast<std::int64_t>(rng.UniformInt(sim::kActionCount)));
-    b.rewards.push_back(static_cast<float>(rng.Uniform(-1, 1)));
-    b.terminals.push_back(0.0f);
-    b.weights.push_back(1.0f);
-  }
-  return b;
 }
 
 // FLOPs of one Double DQN update: forward passes on s (online), s' (online and
@@ -135,13 +118,7 @@ void BM_PolicyForward(benchmark::State& state) {
   const auto n = state.range(1);
   torch::manual_seed(1);
   QNetwork net(sim::kObservationSize, std::vector<std::int64_t>{512, 1024, 512}, sim::kActionCount);
-  Weights w;
-  w.info = ModelInfo{"pursuit", net->hidden(), net->inputs(), net->actions()};
-  for (const auto& p : net->parameters()) {
-    const torch::Tensor t = p.detach().contiguous();
-    w.tensors.emplace_back(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
-  }
-  DenseMlp mlp(w);
+  DenseMlp mlp(WeightsOf(net, "pursuit"));
   std::vector<float> obs(static_cast<std::size_t>(n) * sim::kObservationSize, 0.1f);
   std::vector<float> q(static_cast<std::size_t>(n) * sim::kActionCount);
   for (auto _ : state) {

@@ -54,7 +54,7 @@ std::vector<EpisodeRecord> GatherEpisodes(dist::Communicator& comm, std::vector<
 UpdateRound AgreeOnUpdate(dist::Communicator& comm, bool interrupted, const ReplayBuffer& replay,
                           double batch_fraction, std::vector<EpisodeRecord>& pending) {
   const double mine[] = {interrupted ? 1.0 : 0.0, static_cast<double>(replay.size()),
-                         batch_fraction * replay.MinProbability(), static_cast<double>(pending.size())};
+                         batch_fraction * replay.MinProbability(), static_cast<double>(pending.size())};  // size: empty shards have no P_min
   constexpr std::size_t kFields = std::size(mine);
   const std::vector<double> all = comm.Allgather(mine);
   UpdateRound round;
@@ -64,7 +64,6 @@ UpdateRound AgreeOnUpdate(dist::Communicator& comm, bool interrupted, const Repl
   for (std::size_t r = 0; r < all.size() / kFields; ++r) {
     const double* f = all.data() + r * kFields;
     round.stop = round.stop || f[0] != 0.0;
-    round.shards.total_size += f[1];
     if (f[1] > 0.0) round.shards.min_probability = std::min(round.shards.min_probability, f[2]);
     episodes += f[3];
   }

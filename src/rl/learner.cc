@@ -93,26 +93,40 @@ double Learner::Backward(const Batch& batch, std::vector<float>& td_errors) {
   return ReduceGradients(loss_value);
 }
 
-double Learner::ReduceGradients(double loss) {
-  if (comm_->size() == 1) return loss;
+namespace {
+
+// The parameters' gradients one after another into `flat` (resized to hold
+// them and `extra` more), and back.
+void FlattenGradients(const QNetwork& net, std::vector<float>& flat, std::size_t extra) {
   std::size_t total = 0;
-  for (const auto& p : online_->parameters()) total += static_cast<std::size_t>(p.numel());
-  gradient_.resize(total + 1);
-  gradient_[total] = static_cast<float>(loss);  // this rank's share of the whole batch's loss
+  for (const auto& p : net->parameters()) total += static_cast<std::size_t>(p.numel());
+  flat.resize(total + extra);
   std::size_t at = 0;
-  for (const auto& p : online_->parameters()) {
+  for (const auto& p : net->parameters()) {
     const torch::Tensor g = p.grad().contiguous();
-    std::copy(g.data_ptr<float>(), g.data_ptr<float>() + g.numel(), gradient_.begin() + at);
+    std::copy(g.data_ptr<float>(), g.data_ptr<float>() + g.numel(), flat.begin() + static_cast<std::ptrdiff_t>(at));
     at += static_cast<std::size_t>(g.numel());
   }
-  comm_->AllreduceSum(gradient_);
-  at = 0;
+}
+
+void UnflattenGradients(QNetwork& net, std::vector<float>& flat) {
   torch::NoGradGuard no_grad;
-  for (auto& p : online_->parameters()) {
-    p.mutable_grad().copy_(torch::from_blob(gradient_.data() + at, p.sizes(), torch::kFloat32));
+  std::size_t at = 0;
+  for (auto& p : net->parameters()) {
+    p.mutable_grad().copy_(torch::from_blob(flat.data() + at, p.sizes(), torch::kFloat32));
     at += static_cast<std::size_t>(p.numel());
   }
-  return gradient_[total];
+}
+
+}  // namespace
+
+double Learner::ReduceGradients(double loss) {
+  if (comm_->size() == 1) return loss;
+  FlattenGradients(online_, gradient_, 1);
+  gradient_.back() = static_cast<float>(loss);  // this rank's share of the whole batch's loss
+  comm_->AllreduceSum(gradient_);
+  UnflattenGradients(online_, gradient_);
+  return gradient_.back();
 }
 
 namespace {
@@ -207,13 +221,9 @@ UpdateResult Learner::Update(const Batch& batch, std::vector<float>& td_errors) 
 }
 
 std::vector<float> Learner::Gradient(const Batch& batch) {
-  std::vector<float> td;
+  std::vector<float> td, flat;
   Backward(batch, td);
-  std::vector<float> flat;
-  for (const auto& p : online_->parameters()) {
-    const torch::Tensor g = p.grad().contiguous();
-    flat.insert(flat.end(), g.data_ptr<float>(), g.data_ptr<float>() + g.numel());
-  }
+  FlattenGradients(online_, flat, 0);
   optimizer_->zero_grad();
   return flat;
 }
@@ -344,7 +354,7 @@ void Learner::InitFromModel(const fs::path& model_file) {
   SyncTarget();
 }
 
-void SaveModel(const QNetwork& network, const std::string& role, const fs::path& file) {
+Weights WeightsOf(const QNetwork& network, const std::string& role) {
   Weights w;
   w.info = ModelInfo{role, network->hidden(), network->inputs(), network->actions()};
   torch::NoGradGuard no_grad;
@@ -352,6 +362,11 @@ void SaveModel(const QNetwork& network, const std::string& role, const fs::path&
     const torch::Tensor t = p.detach().to(torch::kFloat32).contiguous();
     w.tensors.emplace_back(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
   }
+  return w;
+}
+
+void SaveModel(const QNetwork& network, const std::string& role, const fs::path& file) {
+  const Weights w = WeightsOf(network, role);
   if (file.has_parent_path()) fs::create_directories(file.parent_path());
   io::WriteFileAtomically(file, EncodeWeights(w));
 }

@@ -15,6 +15,7 @@
 #include "rl/model_file.h"
 #include "rl/q_network.h"
 #include "rl/replay.h"
+#include "rl/weights_file.h"
 
 namespace wingman::rl {
 
@@ -90,6 +91,8 @@ void FusedAdamStep(torch::optim::Adam& adam);
 /// data-parallel job whose ranks stayed in step.
 std::uint64_t WeightsChecksum(const QNetwork& network);
 
+/// The network's description and parameters as a weights file holds them.
+Weights WeightsOf(const QNetwork& network, const std::string& role);
 void SaveModel(const QNetwork& network, const std::string& role, const std::filesystem::path& file);
 /// Loads a model file; throws ModelError with one line naming the file and what
 /// was expected (missing, not a Wingman model, wrong observation/action size).

@@ -39,20 +39,19 @@ void ReplayBuffer::Sample(std::size_t batch_size, double beta, sim::Rng& rng, Ba
   if (config_.prioritized) {
     const double total = tree_.Total();
     const double segment = total / static_cast<double>(batch_size);
-    // the largest weight belongs to the smallest priority (of any shard)
-    const double n = shards != nullptr ? shards->total_size : static_cast<double>(size_);
+    // w_i = (N P_i)^-beta / (N P_min)^-beta: the largest weight belongs to the
+    // smallest priority. One buffer: N its size. Shards: N cancels, P_min is the
+    // job's, or this shard's own if its inserts lowered it since it was gathered.
     const double fraction = shards != nullptr ? shards->batch_fraction : 1.0;
-    // (a shard's own smallest P may have fallen below the job's since it was
-    // gathered, new transitions adding to its total: the smaller one keeps w <= 1)
-    const double max_weight =
-        shards != nullptr ? std::pow(n * std::min(shards->min_probability, fraction * tree_.Min() / total), -beta)
-                          : std::pow(n * tree_.Min() / total, -beta);
+    const double n = static_cast<double>(size_);
+    const double max_weight = std::pow(n * tree_.Min() / total, -beta);
+    const double p_min = shards != nullptr ? std::min(shards->min_probability, fraction * tree_.Min() / total) : 0.0;
+    auto weight = [&](double p) { return shards != nullptr ? std::pow(p / p_min, -beta) : std::pow(n * p, -beta) / max_weight; };
     for (std::size_t b = 0; b < batch_size; ++b) {
       const double mass = std::min((static_cast<double>(b) + rng.Uniform01()) * segment, std::nextafter(total, 0.0));
       const std::size_t i = tree_.Find(mass);
       out.indices[b] = i;
-      const double p = fraction * tree_.Get(i) / total;
-      out.weights[b] = static_cast<float>(std::pow(n * p, -beta) / max_weight);
+      out.weights[b] = static_cast<float>(weight(fraction * tree_.Get(i) / total));
     }
   } else {
     for (std::size_t b = 0; b < batch_size; ++b) out.indices[b] = rng.UniformInt(size_);

@@ -45,12 +45,12 @@ struct Batch {
 /// How one shard's samples weigh in a batch drawn from several shards (the
 /// replay of a data-parallel job: each rank samples its share from its own).
 /// A sample i of this shard was drawn with P(i) = batch_fraction p_i / (this
-/// shard's total priority); its weight is (total_size P(i))^-beta over the
-/// largest such weight in any shard, (total_size min_probability)^-beta (or this
-/// shard's own smallest P now, if the actor's inserts have lowered it since).
+/// shard's total priority); its weight (N P(i))^-beta over the largest in any
+/// shard, (N P_min)^-beta, is (P(i) / P_min)^-beta: the job's size N cancels.
+/// P_min is min_probability, or this shard's own smallest P now if the actor's
+/// inserts have lowered it since it was gathered.
 struct ShardedReplay {
   double batch_fraction = 1.0;   // this shard's share of the batch
-  double total_size = 0.0;       // transitions in every shard together
   double min_probability = 0.0;  // the smallest P(i) in any shard
 };
 

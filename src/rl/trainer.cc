@@ -8,6 +8,8 @@
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
+#include <utility>
 
 #include <ATen/Parallel.h>
 #include <fmt/format.h>
@@ -92,6 +94,18 @@ using Clock = std::chrono::steady_clock;
 /// the stage, and the frozen partner of a multi-UAV turn.
 std::string SettingsDigest(const config::Settings& settings, const StageSpec& stage, const StageOptions& options) {
   return Digest(config::ToToml(settings) + "\nstage = " + stage.name + "\npartner = " + options.partner_model.string() + "\n");
+}
+
+// The mean reward and the win rate of the recent (reward, won) episodes; 0 for none.
+std::pair<double, double> RecentMeans(const std::deque<std::pair<double, bool>>& recent) {
+  if (recent.empty()) return {0.0, 0.0};
+  double mean = 0.0, wins = 0.0;
+  for (const auto& [r, won] : recent) {
+    mean += r;
+    wins += won ? 1.0 : 0.0;
+  }
+  const double n = static_cast<double>(recent.size());
+  return {mean / n, wins / n};
 }
 
 // Rank 0's resume point on every rank, which then loads the checkpoint rank 0
@@ -306,16 +320,11 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
       const double dt = std::chrono::duration<double>(Clock::now() - last_log_time).count();
       const double steps_per_s = (steps - last_log_steps) / std::max(dt, 1e-9);
       const double updates_per_s = (learner.updates() - last_log_updates) / std::max(dt, 1e-9);
-      double mean = 0.0, wins = 0.0;
-      for (const auto& [r, w] : recent) {
-        mean += r;
-        wins += w ? 1.0 : 0.0;
-      }
-      const double n = std::max<std::size_t>(1, recent.size());
+      const auto [mean, wins] = RecentMeans(recent);
       const double eta = (stage.env_steps - steps) / std::max(steps_per_s, 1e-9);
       spdlog::info("{}: {}/{} steps, {} episodes, mean reward {:.2f}, win rate {:.0f}% (last {}), "
                    "{:.1f} updates/s, {:.0f} env steps/s, learner waited {:.0f}%, loss {:.4f}, ETA {:.0f} s",
-                   stage.name, steps, stage.env_steps, episodes, mean / n, 100.0 * wins / n, recent.size(),
+                   stage.name, steps, stage.env_steps, episodes, mean, 100.0 * wins, recent.size(),
                    updates_per_s, steps_per_s, 100.0 * waited_s / std::max(dt, 1e-9), last_loss, eta);
       waited_s = 0.0;
       last_log_time = Clock::now();
@@ -337,13 +346,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   result.episodes = episodes;
   result.wall_s = wall();
   result.completed = !interrupted;
-  double mean = 0.0, wins = 0.0;
-  for (const auto& [r, w] : recent) {
-    mean += r;
-    wins += w ? 1.0 : 0.0;
-  }
-  result.mean_reward_last100 = recent.empty() ? 0.0 : mean / recent.size();
-  result.win_rate_last100 = recent.empty() ? 0.0 : wins / recent.size();
+  std::tie(result.mean_reward_last100, result.win_rate_last100) = RecentMeans(recent);
   checkpoint_now(result.env_steps);
   // the other ranks return once rank 0 wrote the files (the next stage reads the model)
   struct AfterRoot {
@@ -354,10 +357,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
     }
   } after_root{comm, parallel};
   result.model = options.out / "model.pt";
-  if (!comm.root()) {
-    result.completed = !interrupted;
-    return result;
-  }
+  if (!comm.root()) return result;
   if (interrupted) {
     spdlog::info("{}: interrupted at {} env steps; checkpoint saved to {} (continue with --resume)", stage.name,
                  result.env_steps, checkpoint.string());
@@ -374,11 +374,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
       {"mean_reward_last100", result.mean_reward_last100}, {"win_rate_last100", result.win_rate_last100},
       {"init_model", options.init_model.string()}, {"partner_model", options.partner_model.string()},
       {"ranks", ranks}};
-  if (multi) {
-    std::vector<std::string> names;
-    for (const sim::Scenario& c : stage.scenarios) names.push_back(c.Name());
-    summary["scenarios"] = fmt::format("{}", fmt::join(names, ","));
-  }
+  if (multi) summary["scenarios"] = sim::ScenarioListName(stage.scenarios);
   io::WriteFileAtomically(options.out / "summary.json", summary.dump(2) + "\n");
   spdlog::info("{}: done, {} env steps, {} updates, {} episodes in {:.0f} s; model {}", stage.name, result.env_steps,
                result.updates, result.episodes, result.wall_s, result.model.string());

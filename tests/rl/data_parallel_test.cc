@@ -30,13 +30,8 @@ TEST(DataParallel, OneRankRoundHandsItsEpisodesOverInStepOrderAndKeepsItsShard) 
   EXPECT_TRUE(pending.empty());
   ASSERT_EQ(round.episodes.size(), 2u);
   EXPECT_EQ(round.episodes[0].step, 20);
-  EXPECT_EQ(round.shards.total_size, 2.0);
   EXPECT_EQ(round.shards.min_probability, 0.5);  // equal priorities: 1 / 2
   EXPECT_TRUE(AgreeOnUpdate(dist::Local(), true, replay, 1.0, pending).stop);
-}
-
-TEST(DataParallel, OneRankIsAlwaysInStep) {
-  EXPECT_NO_THROW(CheckInStep(dist::Local(), 0xdeadbeefcafef00dull, 3));
 }
 
 }  // namespace

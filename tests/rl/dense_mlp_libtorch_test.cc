@@ -37,16 +37,6 @@ void ExpectSameAsLibTorch(QNetwork net, const Weights& w, int rows) {
   EXPECT_EQ(same_argmax, rows);  // the greedy action too
 }
 
-Weights WeightsOf(const QNetwork& net, const std::string& role) {
-  Weights w;
-  w.info = ModelInfo{role, net->hidden(), net->inputs(), net->actions()};
-  for (const auto& p : net->parameters()) {
-    const torch::Tensor t = p.detach().contiguous();
-    w.tensors.emplace_back(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
-  }
-  return w;
-}
-
 TEST(DenseMlpLibTorch, ShippedPursuitModelGivesLibTorchsQValues) {
   const std::filesystem::path file = std::filesystem::path(WINGMAN_SOURCE_DIR) / "models" / "pursuit.pt";
   ModelInfo info;

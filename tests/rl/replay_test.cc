@@ -117,7 +117,7 @@ TEST(Replay, ShardedWeightsAreNormalisedOverEveryShard) {
   EXPECT_DOUBLE_EQ(a.MinProbability(), 1.0 / 3.0);
   EXPECT_DOUBLE_EQ(b.MinProbability(), 0.5);
   const double beta = 0.4, p_min = std::min(0.5 * a.MinProbability(), 0.5 * b.MinProbability());
-  const ShardedReplay view_a{0.5, 4.0, p_min}, view_b{0.5, 4.0, p_min};
+  const ShardedReplay view_a{0.5, p_min}, view_b{0.5, p_min};
   sim::Rng rng(4);
   Batch out;
   a.Sample(4, beta, rng, out, &view_a);
