@@ -154,6 +154,7 @@ if(WINGMAN_WITH_TORCH)
   add_library(wingman_rl
     src/rl/actor.cc
     src/rl/learner.cc
+    src/rl/mlp_pass.cc
     src/rl/network_policy.cc
     src/rl/q_network.cc
     src/rl/team_policy.cc

@@ -5,6 +5,8 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <chrono>
+#include <cmath>
 
 #include <ATen/Parallel.h>
 #include <torch/torch.h>
@@ -39,12 +41,51 @@ void BM_LearnerUpdatePaper(benchmark::State& state) {
   Learner learner(Paper(threads));
   const Batch batch = RandomBatch(1024);
   std::vector<float> td;
+  learner.Update(batch, td);  // the steady state: the pass's buffers and Adam's state exist
   for (auto _ : state) benchmark::DoNotOptimize(learner.Update(batch, td).loss);
   const double flops = UpdateFlops(learner.online(), 1024);
   state.counters["GFLOP_per_update"] = flops / 1e9;
   state.counters["GFLOPs"] = benchmark::Counter(flops * state.iterations() / 1e9, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_LearnerUpdatePaper)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The update's share of sgemm's throughput, measured in alternation: each
+// iteration runs one update and then as many sgemms (the largest layer's shape)
+// as make the same FLOPs, so both see the same moments of a noisy machine.
+// of_sgemm = update GFLOP/s ÷ sgemm GFLOP/s.
+void BM_LearnerUpdateOfSgemm(benchmark::State& state) {
+  using Clock = std::chrono::steady_clock;
+  const int threads = static_cast<int>(state.range(0));
+  at::init_num_threads();
+  torch::set_num_threads(threads);
+  Learner learner(Paper(threads));
+  const Batch batch = RandomBatch(1024);
+  std::vector<float> td;
+  learner.Update(batch, td);
+  torch::manual_seed(0);
+  const torch::Tensor a = torch::randn({1024, 512}), b = torch::randn({512, 1024});
+  torch::Tensor c = torch::empty({1024, 1024});
+  const double update_flops = UpdateFlops(learner.online(), 1024), gemm_flops = 2.0 * 1024 * 512 * 1024;
+  const int gemms = static_cast<int>(std::lround(update_flops / gemm_flops));
+  double update_s = 0, gemm_s = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    benchmark::DoNotOptimize(learner.Update(batch, td).loss);
+    const auto t1 = Clock::now();
+    for (int k = 0; k < gemms; ++k) torch::mm_out(c, a, b);
+    benchmark::DoNotOptimize(c.data_ptr<float>());
+    const auto t2 = Clock::now();
+    update_s += std::chrono::duration<double>(t1 - t0).count();
+    gemm_s += std::chrono::duration<double>(t2 - t1).count();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+  }
+  const double n = static_cast<double>(state.iterations());
+  const double update_rate = update_flops * n / update_s, gemm_rate = gemms * gemm_flops * n / gemm_s;
+  state.counters["update_GFLOPs"] = update_rate / 1e9;
+  state.counters["sgemm_GFLOPs"] = gemm_rate / 1e9;
+  state.counters["of_sgemm"] = update_rate / gemm_rate;
+}
+BENCHMARK(BM_LearnerUpdateOfSgemm)->Arg(1)->Arg(2)->Iterations(30)->Repetitions(3)->Unit(benchmark::kMillisecond)->UseManualTime();
 
 // The machine's sgemm at the network's largest layer shape (1024 x 512 by 512 x 1024).
 // The update at the batch a rank takes when batch 1024 is split over N ranks
@@ -57,6 +98,7 @@ void BM_LearnerUpdatePaperShare(benchmark::State& state) {
   Learner learner(Paper(threads));
   const Batch b = RandomBatch(batch);
   std::vector<float> td;
+  learner.Update(b, td);
   for (auto _ : state) benchmark::DoNotOptimize(learner.Update(b, td).loss);
   state.counters["batch"] = static_cast<double>(batch);
 }

@@ -118,6 +118,15 @@ LayerFn Kernel(int rows, bool vectorised) {
 
 }  // namespace
 
+void DenseLayer(const float* weight, const float* bias, std::size_t in, std::size_t out, const float* x,
+                std::size_t rows, float* y, bool relu) {
+  const bool vectorised = DenseMlp::Vectorised();
+  for (std::size_t first = 0; first < rows; first += 4) {
+    const int block = static_cast<int>(std::min<std::size_t>(4, rows - first));
+    Kernel(block, vectorised)(weight, bias, in, out, x + first * in, y + first * out, in, out, relu);
+  }
+}
+
 bool DenseMlp::Vectorised() {
   static const bool vectorised = DetectVectorised();
   return vectorised;

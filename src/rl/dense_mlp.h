@@ -42,4 +42,11 @@ class DenseMlp {
   std::size_t widest_ = 0;  // the widest layer's outputs
 };
 
+/// One layer of DenseMlp's kernels over `rows` inputs (row-major, rows x in):
+/// y = x Wᵀ + bias, then ReLU when `relu` (W row-major, out x in). The weights
+/// are read once per four rows, so it is quick where they stay in L1 (a narrow
+/// layer); the learner's passes use it for the 15-wide output layer.
+void DenseLayer(const float* weight, const float* bias, std::size_t in, std::size_t out, const float* x,
+                std::size_t rows, float* y, bool relu);
+
 }  // namespace wingman::rl

@@ -1,5 +1,6 @@
 #include "rl/learner.h"
 
+#include <algorithm>
 #include <cmath>
 
 #if defined(__x86_64__)
@@ -45,10 +46,10 @@ void Learner::SyncTarget() { CopyParameters(online_, target_); }
 torch::Tensor Learner::Targets(const torch::Tensor& rewards, const torch::Tensor& next_obs,
                                const torch::Tensor& terminals) {
   torch::NoGradGuard no_grad;
-  const torch::Tensor next_target = target_->forward(next_obs);
+  const torch::Tensor& next_target = pass_.Evaluate(*target_, next_obs, 0);
   torch::Tensor bootstrap;
   if (config::UsesDoubleQ(algorithm_)) {
-    const torch::Tensor best = online_->forward(next_obs).argmax(1, /*keepdim=*/true);
+    const torch::Tensor best = pass_.Evaluate(*online_, next_obs, 1).argmax(1, /*keepdim=*/true);
     bootstrap = next_target.gather(1, best).squeeze(1);
   } else {
     bootstrap = std::get<0>(next_target.max(1));
@@ -70,7 +71,9 @@ double Learner::Backward(const Batch& batch, std::vector<float>& td_errors) {
                                                  torch::TensorOptions().dtype(torch::kInt64));
 
   const torch::Tensor y = Targets(rewards, next_obs, terminals);
-  const torch::Tensor q = online_->forward(obs).gather(1, actions).squeeze(1);
+  // autograd only from the loss back to the Q-values; MlpPass takes it through the network
+  const torch::Tensor q_all = pass_.Forward(*online_, obs).detach().requires_grad_(true);
+  const torch::Tensor q = q_all.gather(1, actions).squeeze(1);
   namespace F = torch::nn::functional;
   const torch::Tensor per_sample =
       F::huber_loss(q, y, F::HuberLossFuncOptions().reduction(torch::kNone).delta(config_.huber_delta));
@@ -87,8 +90,8 @@ double Learner::Backward(const Batch& batch, std::vector<float>& td_errors) {
                                      "left as they were)", updates_ + 1, loss_value,
                                      (~torch::isfinite(td)).sum().item<std::int64_t>(), n));
   }
-  optimizer_->zero_grad();
   loss.backward();
+  pass_.Backward(*online_, q_all.grad());
   td_errors.assign(td.data_ptr<float>(), td.data_ptr<float>() + n);
   return ReduceGradients(loss_value);
 }
@@ -132,14 +135,16 @@ double Learner::ReduceGradients(double loss) {
 namespace {
 
 // m = b1 m + (1 - b1) g; v = b2 v + (1 - b2) g^2; p -= step (m / (sqrt(v) / sqrt_bc2 + eps))
+// (g scaled by grad_scale first: gradient clipping folded into the same pass)
 struct AdamScalars {
-  float b1, one_minus_b1, b2, one_minus_b2, sqrt_bc2, eps, step;
+  float b1, one_minus_b1, b2, one_minus_b2, sqrt_bc2, eps, step, grad_scale;
 };
 
 void AdamRangePortable(const AdamScalars& s, float* p, const float* g, float* m, float* v, std::int64_t n) {
   for (std::int64_t i = 0; i < n; ++i) {
-    m[i] = m[i] * s.b1 + g[i] * s.one_minus_b1;
-    v[i] = v[i] * s.b2 + s.one_minus_b2 * g[i] * g[i];
+    const float gi = g[i] * s.grad_scale;
+    m[i] = m[i] * s.b1 + gi * s.one_minus_b1;
+    v[i] = v[i] * s.b2 + s.one_minus_b2 * gi * gi;
     p[i] -= s.step * (m[i] / (std::sqrt(v[i]) / s.sqrt_bc2 + s.eps));
   }
 }
@@ -149,10 +154,10 @@ __attribute__((target("avx2,fma"))) void AdamRangeAvx2(const AdamScalars& s, flo
                                                        float* v, std::int64_t n) {
   const __m256 b1 = _mm256_set1_ps(s.b1), c1 = _mm256_set1_ps(s.one_minus_b1), b2 = _mm256_set1_ps(s.b2),
                c2 = _mm256_set1_ps(s.one_minus_b2), bc = _mm256_set1_ps(s.sqrt_bc2), eps = _mm256_set1_ps(s.eps),
-               step = _mm256_set1_ps(s.step);
+               step = _mm256_set1_ps(s.step), scale = _mm256_set1_ps(s.grad_scale);
   std::int64_t i = 0;
   for (; i + 8 <= n; i += 8) {
-    const __m256 gi = _mm256_loadu_ps(g + i);
+    const __m256 gi = _mm256_mul_ps(_mm256_loadu_ps(g + i), scale);
     const __m256 mi = _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(m + i), b1), _mm256_mul_ps(gi, c1));
     const __m256 vi = _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(v + i), b2), _mm256_mul_ps(_mm256_mul_ps(c2, gi), gi));
     const __m256 denom = _mm256_add_ps(_mm256_div_ps(_mm256_sqrt_ps(vi), bc), eps);
@@ -166,7 +171,7 @@ __attribute__((target("avx2,fma"))) void AdamRangeAvx2(const AdamScalars& s, flo
 
 }  // namespace
 
-void FusedAdamStep(torch::optim::Adam& adam) {
+void FusedAdamStep(torch::optim::Adam& adam, float grad_scale) {
 #if defined(__x86_64__)
   static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 #endif
@@ -193,7 +198,8 @@ void FusedAdamStep(torch::optim::Adam& adam) {
       const double bias_correction2 = 1 - std::pow(beta2, static_cast<double>(state.step()));
       const AdamScalars s{static_cast<float>(beta1), static_cast<float>(1 - beta1), static_cast<float>(beta2),
                           static_cast<float>(1 - beta2), static_cast<float>(std::sqrt(bias_correction2)),
-                          static_cast<float>(options.eps()), static_cast<float>(options.lr() / bias_correction1)};
+                          static_cast<float>(options.eps()), static_cast<float>(options.lr() / bias_correction1),
+                          grad_scale};
       TORCH_CHECK(p.is_contiguous() && p.scalar_type() == torch::kFloat32, "FusedAdamStep: a parameter that is not contiguous float32");
       const torch::Tensor grad = p.grad().contiguous();
       float* pd = p.data_ptr<float>();
@@ -210,12 +216,34 @@ void FusedAdamStep(torch::optim::Adam& adam) {
   }
 }
 
+double GradientNorm(const QNetwork& network) {
+  double total = 0.0;
+  for (const auto& p : network->parameters()) {
+    if (!p.grad().defined()) continue;
+    const torch::Tensor g = p.grad().contiguous();
+    const float* d = g.data_ptr<float>();
+    const std::int64_t n = g.numel();
+    for (std::int64_t begin = 0; begin < n; begin += 4096) {  // float partial sums, added in double
+      float part[8] = {};
+      const std::int64_t end = std::min(n, begin + 4096), vec = begin + (end - begin) / 8 * 8;
+      for (std::int64_t i = begin; i < vec; i += 8)
+        for (int j = 0; j < 8; ++j) part[j] += d[i + j] * d[i + j];
+      for (std::int64_t i = vec; i < end; ++i) part[0] += d[i] * d[i];
+      for (float x : part) total += x;
+    }
+  }
+  return std::sqrt(total);
+}
+
 UpdateResult Learner::Update(const Batch& batch, std::vector<float>& td_errors) {
   const double loss_value = Backward(batch, td_errors);
-  const double grad_norm = torch::nn::utils::clip_grad_norm_(online_->parameters(), config_.grad_clip_norm);
+  const double grad_norm = GradientNorm(online_);
   if (!std::isfinite(grad_norm))
     throw NumericalError(fmt::format("update {}: the gradient norm is {} (the weights are left as they were)", updates_ + 1, grad_norm));
-  FusedAdamStep(*optimizer_);
+  // clip_grad_norm_'s rule (scale by max / (norm + 1e-6) when that is below 1),
+  // applied inside Adam's pass instead of a pass of its own
+  const double clip = config_.grad_clip_norm / (grad_norm + 1e-6);
+  FusedAdamStep(*optimizer_, clip < 1.0 ? static_cast<float>(clip) : 1.0f);
   ++updates_;
   return {loss_value};
 }

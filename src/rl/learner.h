@@ -12,6 +12,7 @@
 
 #include "dist/communicator.h"
 #include "config/learner.h"
+#include "rl/mlp_pass.h"
 #include "rl/model_file.h"
 #include "rl/q_network.h"
 #include "rl/replay.h"
@@ -70,6 +71,7 @@ class Learner {
   QNetwork online_;
   QNetwork target_;
   std::unique_ptr<torch::optim::Adam> optimizer_;
+  MlpPass pass_;  // the update's forward and backward passes, buffers kept
   std::int64_t updates_ = 0;
   dist::Communicator* comm_ = &dist::Local();
   std::vector<float> gradient_;  // the flattened gradient and the loss, reduced across ranks
@@ -85,7 +87,12 @@ class Learner {
 /// One step of `adam` (no AMSGrad, no weight decay) with LibTorch's arithmetic and
 /// its state tensors (so checkpoints are unchanged), in one pass over each
 /// parameter instead of LibTorch's six: the same result to float rounding.
-void FusedAdamStep(torch::optim::Adam& adam);
+/// With `grad_scale`, every gradient is scaled by it first (gradient clipping in
+/// the same pass); the gradient tensors themselves are left as they are.
+void FusedAdamStep(torch::optim::Adam& adam, float grad_scale = 1.0f);
+
+/// The Euclidean norm of all the network's gradients together (as clip_grad_norm_ takes it).
+double GradientNorm(const QNetwork& network);
 
 /// A hash of the network's weights (bit-exact): equal on every rank of a
 /// data-parallel job whose ranks stayed in step.

@@ -19,6 +19,7 @@ class QNetworkImpl : public torch::nn::Module {
   const std::vector<std::int64_t>& hidden() const { return hidden_; }
   std::int64_t inputs() const { return inputs_; }
   std::int64_t actions() const { return actions_; }
+  const std::vector<torch::nn::Linear>& layers() const { return layers_; }
   /// Multiply-accumulates of one forward pass for one observation.
   std::int64_t MacsPerSample() const;
 

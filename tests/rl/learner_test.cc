@@ -108,6 +108,31 @@ TEST(Learner, FusedAdamStepIsLibTorchsAdamToFloatRounding) {
   EXPECT_LT(moved, 1e-4);
 }
 
+TEST(Learner, ClippingFoldedIntoAdamIsClipGradNormThenAdam) {
+  torch::manual_seed(5);
+  QNetwork a(sim::kObservationSize, std::vector<std::int64_t>{64, 32}, sim::kActionCount);
+  QNetwork b(sim::kObservationSize, std::vector<std::int64_t>{64, 32}, sim::kActionCount);
+  CopyParameters(a, b);
+  torch::optim::Adam libtorch(a->parameters(), torch::optim::AdamOptions(1e-2));
+  torch::optim::Adam fused(b->parameters(), torch::optim::AdamOptions(1e-2));
+  const double max_norm = 0.005;  // below the gradients' norm: every step clips, each by its own factor
+  for (int step = 0; step < 5; ++step) {
+    const torch::Tensor x = RandomObs(32, 70 + step);
+    for (auto* net : {&a, &b}) {
+      (*net)->zero_grad();
+      (*net)->forward(x).pow(2).mean().backward();
+    }
+    const double norm = GradientNorm(b);
+    const double expected_norm = torch::nn::utils::clip_grad_norm_(a->parameters(), max_norm);
+    EXPECT_NEAR(norm, expected_norm, 1e-5 * expected_norm);
+    ASSERT_GT(norm, max_norm);
+    libtorch.step();
+    FusedAdamStep(fused, static_cast<float>(max_norm / (norm + 1e-6)));
+  }
+  const auto pa = a->parameters(), pb = b->parameters();
+  for (std::size_t k = 0; k < pa.size(); ++k) EXPECT_TRUE(torch::allclose(pa[k], pb[k], 1e-5, 1e-6)) << "parameter " << k;
+}
+
 TEST(Learner, UpdatesReduceTheLossOnAFixedBatch) {
   Learner learner(Small("double_dqn"));
   Batch b;

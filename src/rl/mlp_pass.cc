@@ -1,0 +1,123 @@
+#include "rl/mlp_pass.h"
+
+#include <algorithm>
+
+#include <ATen/Parallel.h>
+
+#include "rl/dense_mlp.h"
+
+namespace wingman::rl {
+
+namespace {
+
+// `buffer` as a rows x cols float tensor, reallocated only when the shape changes.
+torch::Tensor& Shaped(torch::Tensor& buffer, std::int64_t rows, std::int64_t cols) {
+  if (!buffer.defined() || buffer.size(0) != rows || buffer.size(1) != cols) buffer = torch::empty({rows, cols});
+  return buffer;
+}
+
+// out += bias (per column), then ReLU when `relu`: one pass over the product
+// (addmm would first copy the broadcast bias into it, and ReLU make a second).
+void AddBias(torch::Tensor& out, const torch::Tensor& bias, bool relu) {
+  float* o = out.data_ptr<float>();
+  const float* b = bias.data_ptr<float>();
+  const std::int64_t cols = out.size(1);
+  at::parallel_for(0, out.size(0), std::max<std::int64_t>(1, (1 << 16) / cols), [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t r = begin; r < end; ++r) {
+      float* row = o + r * cols;
+      if (relu) {
+        for (std::int64_t c = 0; c < cols; ++c) row[c] = std::max(row[c] + b[c], 0.0f);
+      } else {
+        for (std::int64_t c = 0; c < cols; ++c) row[c] += b[c];
+      }
+    }
+  });
+}
+
+// A layer this narrow (the 15 action values) runs DenseMlp's kernel, which reads
+// its weights from L1 once per four rows; OpenBLAS packs the whole wide input for
+// it (285 against 335 us per forward pass at batch 1024, one thread). Products with
+// a narrow input or a narrow side in the backward pass were no quicker in our own
+// AVX2 kernels than in OpenBLAS (both near AVX2's FMA peak), so they stay BLAS.
+constexpr std::int64_t kNarrow = 32;
+
+// out = in Wᵀ + b, then ReLU when `relu`.
+void LayerForward(const torch::Tensor& weight, const torch::Tensor& bias, const torch::Tensor& in, torch::Tensor& out,
+                  bool relu) {
+  if (weight.size(0) > kNarrow) {
+    at::mm_out(out, in, weight.t());  // torch::nn::Linear's product, into the kept buffer
+    AddBias(out, bias, relu);
+    return;
+  }
+  const auto width = static_cast<std::size_t>(weight.size(0)), inputs = static_cast<std::size_t>(weight.size(1));
+  const float* x = in.data_ptr<float>();
+  float* y = out.data_ptr<float>();
+  at::parallel_for(0, in.size(0), 64, [&](std::int64_t begin, std::int64_t end) {
+    const auto first = static_cast<std::size_t>(begin);
+    DenseLayer(weight.data_ptr<float>(), bias.data_ptr<float>(), inputs, width, x + first * inputs,
+               static_cast<std::size_t>(end - begin), y + first * width, relu);
+  });
+}
+
+// ReLU's backward in place: the gradient is zero where the layer's output was
+// (the same rule as LibTorch's threshold_backward on the ReLU's result).
+void MaskWhereOff(torch::Tensor& delta, const torch::Tensor& activation) {
+  float* d = delta.data_ptr<float>();
+  const float* a = activation.data_ptr<float>();
+  at::parallel_for(0, delta.numel(), 1 << 16, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) d[i] = a[i] > 0.0f ? d[i] : 0.0f;
+  });
+}
+
+// The parameter's gradient tensor (a handle shares the parameter's), made on first use.
+torch::Tensor GradientOf(torch::Tensor parameter) {
+  if (!parameter.grad().defined()) parameter.mutable_grad() = torch::empty_like(parameter);
+  return parameter.grad();
+}
+
+}  // namespace
+
+void MlpPass::RunLayers(QNetworkImpl& net, const torch::Tensor& observations, std::vector<torch::Tensor>& outputs) {
+  torch::NoGradGuard no_grad;
+  const auto& layers = net.layers();
+  outputs.resize(layers.size());
+  const torch::Tensor* in = &observations;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const torch::Tensor& weight = layers[i]->weight;
+    torch::Tensor& out = Shaped(outputs[i], observations.size(0), weight.size(0));
+    LayerForward(weight, layers[i]->bias, *in, out, /*relu=*/i + 1 < layers.size());
+    in = &out;
+  }
+}
+
+const torch::Tensor& MlpPass::Evaluate(QNetworkImpl& net, const torch::Tensor& observations, int slot) {
+  RunLayers(net, observations, scratch_[slot]);
+  return scratch_[slot].back();
+}
+
+const torch::Tensor& MlpPass::Forward(QNetworkImpl& net, const torch::Tensor& observations) {
+  input_ = observations.contiguous();
+  RunLayers(net, observations, activations_);
+  return activations_.back();
+}
+
+void MlpPass::Backward(QNetworkImpl& net, const torch::Tensor& grad_q) {
+  torch::NoGradGuard no_grad;
+  const auto& layers = net.layers();
+  const std::int64_t rows = input_.size(0);
+  deltas_.resize(layers.size());
+  torch::Tensor delta = grad_q.contiguous();
+  for (std::size_t i = layers.size(); i-- > 0;) {
+    const torch::Tensor& in = i == 0 ? input_ : activations_[i - 1];
+    torch::Tensor weight_grad = GradientOf(layers[i]->weight), bias_grad = GradientOf(layers[i]->bias);
+    at::mm_out(weight_grad, delta.t(), in);
+    at::sum_out(bias_grad, delta, {0});
+    if (i == 0) break;
+    torch::Tensor& next = Shaped(deltas_[i], rows, in.size(1));
+    at::mm_out(next, delta, layers[i]->weight);
+    MaskWhereOff(next, in);
+    delta = next;
+  }
+}
+
+}  // namespace wingman::rl
