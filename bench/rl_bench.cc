@@ -177,6 +177,24 @@ void BM_PolicyForward(benchmark::State& state) {
 }
 BENCHMARK(BM_PolicyForward)->ArgsProduct({{0, 1}, {1, 3}})->Unit(benchmark::kMicrosecond);
 
+// The floor under a batch-1 forward pass: reading the paper network's 4.25 MB of
+// float32 weights once (an XOR over their bits, so it vectorises without fast
+// math), with the same cache state as BM_PolicyForward's repeated passes.
+void BM_StreamPaperWeights(benchmark::State& state) {
+  QNetwork net(sim::kObservationSize, std::vector<std::int64_t>{512, 1024, 512}, sim::kActionCount);
+  const std::size_t n = static_cast<std::size_t>(torch::nn::utils::parameters_to_vector(net->parameters()).numel());
+  std::vector<std::uint32_t> bits(n, 0x3f800000u);
+  for (auto _ : state) {
+    std::uint32_t x = 0;
+    for (std::uint32_t b : bits) x ^= b;
+    benchmark::DoNotOptimize(x);
+  }
+  const double bytes = static_cast<double>(n * sizeof(float));
+  state.counters["MB"] = bytes / 1e6;
+  state.counters["GB_per_s"] = benchmark::Counter(bytes * static_cast<double>(state.iterations()) / 1e9, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_StreamPaperWeights)->Unit(benchmark::kMicrosecond);
+
 void BM_ReplayInsert(benchmark::State& state) {
   ReplayBuffer buffer(ReplayConfig{});
   std::vector<Transition> chunk(8);
