@@ -1,5 +1,6 @@
 #include "cli/compare.h"
 
+#include <algorithm>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -7,15 +8,99 @@
 #include <spdlog/spdlog.h>
 
 #include "cli/errors.h"
+#include "cli/eval.h"
 #include "cli/simulate.h"
 #include "cli/train.h"
 #include "io/atomic_file.h"
 #include "io/plot.h"
+#include "rl/stage_files.h"
 #include "rl/trainer.h"
 
 namespace wingman::cli {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// The opponents a stage's greedy policy is judged against: the stage's own, or
+// for the mixed stage each of its three targets in turn.
+std::vector<std::string> GreedyOpponents(rl::Opponent opponent) {
+  if (opponent == rl::Opponent::kMixed) return {"straight", "circle", "random"};
+  return {rl::OpponentName(opponent)};
+}
+
+// Every snapshot of one run flown greedily: `episodes` 1v1 episodes from `seed`
+// at the stage's time limit, split over its opponents.
+std::vector<GreedyPoint> GreedyCurve(const config::Settings& settings, const rl::StageSpec& stage, const fs::path& run,
+                                     int episodes, std::uint64_t seed) {
+  std::vector<GreedyPoint> curve;
+  const std::vector<std::string> blues = GreedyOpponents(stage.opponent);
+  for (const rl::SnapshotRow& snap : rl::ReadSnapshots(run / "snapshots.csv")) {
+    GreedyPoint p{snap.env_steps, snap.wall_s};
+    for (std::size_t b = 0; b < blues.size(); ++b) {
+      EvalOptions e;
+      e.scenarios = {"1v1"};
+      e.red = fmt::format("{}:{}", rl::RoleName(stage.role), snap.file.string());
+      e.blue = blues[b];
+      e.time_limits_s = {settings.schedule.episode_time_limit_s};
+      e.episodes = episodes / static_cast<int>(blues.size()) + (b < episodes % blues.size() ? 1 : 0);
+      e.seed = seed;
+      if (e.episodes == 0) continue;
+      const EvalRow row = Evaluate(e, settings).front();
+      p.win += row.win;
+      p.standoff += row.standoff;
+      p.lose += row.lose;
+    }
+    curve.push_back(p);
+  }
+  return curve;
+}
+
+std::string GreedyCsv(const std::vector<GreedyPoint>& curve) {
+  std::string text = "env_steps,wall_s,win,standoff,lose\n";
+  for (const GreedyPoint& p : curve) text += fmt::format("{},{:.3f},{},{},{}\n", p.env_steps, p.wall_s, p.win, p.standoff, p.lose);
+  return text;
+}
+
+// One algorithm's runs (one per training seed), what the tables and plots read.
+struct AlgorithmRuns {
+  std::string name;
+  std::vector<rl::StageResult> results;
+  std::vector<std::vector<GreedyPoint>> greedy;  // per seed
+};
+
+rl::StageResult FinishedResult(const fs::path& summary_json) {
+  std::ifstream in(summary_json);
+  const auto j = nlohmann::json::parse(in);
+  rl::StageResult r;
+  r.completed = true;
+  r.env_steps = j["env_steps"];
+  r.updates = j["updates"];
+  r.wall_s = j["wall_s"];
+  r.mean_reward_last100 = j["mean_reward_last100"];
+  r.win_rate_last100 = j["win_rate_last100"];
+  return r;
+}
+
+// Mean win fraction over the seeds at each snapshot index, against steps or the
+// seeds' mean wall time; only indices every seed reached.
+std::vector<std::pair<double, double>> MeanGreedyCurve(const AlgorithmRuns& runs, bool by_wall, int episodes) {
+  std::size_t n = runs.greedy.front().size();
+  for (const auto& g : runs.greedy) n = std::min(n, g.size());
+  std::vector<std::pair<double, double>> curve;
+  for (std::size_t i = 0; i < n; ++i) {
+    double x = 0.0, wins = 0.0;
+    for (const auto& g : runs.greedy) {
+      x += by_wall ? g[i].wall_s : static_cast<double>(g[i].env_steps);
+      wins += g[i].win;
+    }
+    const double k = static_cast<double>(runs.greedy.size());
+    curve.emplace_back(by_wall ? x / k : static_cast<double>(runs.greedy.front()[i].env_steps), wins / k / episodes);
+  }
+  return curve;
+}
+
+}  // namespace
 
 int Compare(const CompareOptions& o) {
   config::Settings base = ResolveSettings(o.config, o.overrides);
@@ -28,64 +113,119 @@ int Compare(const CompareOptions& o) {
     throw UsageError(e.what());
   }
   if (o.steps < 0) throw UsageError(fmt::format("--steps {}: expected a positive number of env steps", o.steps));
+  if (o.seeds < 1 || o.seeds > 100) throw UsageError(fmt::format("--seeds {}: expected 1 to 100 training seeds", o.seeds));
+  if (o.eval_episodes < 0 || o.eval_episodes > kMaxEpisodes)
+    throw UsageError(fmt::format("--eval-episodes {}: expected 0 (no greedy curves) to {}", o.eval_episodes, kMaxEpisodes));
+  if (o.snapshots < 1 || o.snapshots > 1000) throw UsageError(fmt::format("--snapshots {}: expected 1 to 1000", o.snapshots));
+  const bool greedy = o.eval_episodes > 0;
+  if (greedy && !stage.scenarios.empty())
+    throw UsageError(fmt::format("--stage {}: greedy curves are for the 1v1 stages (expected --eval-episodes 0 for a "
+                                 "multi-UAV stage)", stage.name));
   if (o.steps > 0) stage.env_steps = o.steps;
   if (!o.init.empty() && !fs::exists(o.init)) throw UsageError("--init " + o.init.string() + ": model file not found");
   io::EnsureDirectory(o.out);
   InstallInterruptHandlers();
 
-  std::vector<std::string> names;
-  std::vector<std::vector<std::pair<double, double>>> by_steps, by_wall;
+  std::vector<AlgorithmRuns> all;
   nlohmann::ordered_json table = nlohmann::ordered_json::array();
-  std::string md = fmt::format("Task `{}`, {} env steps per algorithm, seed {}; reward = mean episode reward of the last 100 episodes\n\n",
-                               stage.name, stage.env_steps, base.learner.seed);
-  md += "| algorithm | environments | env steps | updates | wall time | env steps/s | final mean reward | final win rate |\n";
-  md += "|---|---|---|---|---|---|---|---|\n";
+  std::string md = fmt::format("Task `{}`, {} env steps per run, training seeds {}..{}; reward = mean episode reward of "
+                               "the last 100 training episodes\n\n",
+                               stage.name, stage.env_steps, base.learner.seed, base.learner.seed + o.seeds - 1);
+  md += "| algorithm | seed | environments | env steps | updates | wall time | env steps/s | final mean reward | final win rate |\n";
+  md += "|---|---|---|---|---|---|---|---|---|\n";
   for (const config::Algorithm a : algorithms) {
-    const std::string algorithm = config::AlgorithmName(a);
-    config::Settings s = base;
-    s.learner.algorithm = a;
-    rl::StageOptions so;
-    so.out = o.out / algorithm;
-    so.resume = o.resume;
-    so.init_model = o.init;
-    so.interrupt = &TrainInterrupt();
-    const bool done = o.resume && fs::exists(so.out / "summary.json");
-    rl::StageResult r;
-    if (done) {
-      std::ifstream in(so.out / "summary.json");
-      const auto j = nlohmann::json::parse(in);
-      r.completed = true;
-      r.env_steps = j["env_steps"];
-      r.updates = j["updates"];
-      r.wall_s = j["wall_s"];
-      r.mean_reward_last100 = j["mean_reward_last100"];
-      r.win_rate_last100 = j["win_rate_last100"];
-      spdlog::info("compare: {} already complete, reusing {}", algorithm, so.out.string());
-    } else {
-      spdlog::info("compare: training {} on {} for {} env steps", algorithm, stage.name, stage.env_steps);
-      r = rl::TrainStage(s, stage, so);
-      if (!r.completed) return 130;
+    AlgorithmRuns runs{config::AlgorithmName(a), {}, {}};
+    for (int k = 0; k < o.seeds; ++k) {
+      config::Settings s = base;
+      s.learner.algorithm = a;
+      s.learner.seed = base.learner.seed + static_cast<std::uint64_t>(k);
+      if (greedy) s.schedule.snapshot_every_steps = std::max<std::int64_t>(1, stage.env_steps / o.snapshots);
+      rl::StageOptions so;
+      so.out = o.seeds == 1 ? o.out / runs.name : o.out / runs.name / fmt::format("seed-{}", s.learner.seed);
+      so.resume = o.resume;
+      so.init_model = o.init;
+      so.interrupt = &TrainInterrupt();
+      rl::StageResult r;
+      if (o.resume && fs::exists(so.out / "summary.json")) {
+        r = FinishedResult(so.out / "summary.json");
+        spdlog::info("compare: {} (seed {}) already complete, reusing {}", runs.name, s.learner.seed, so.out.string());
+      } else {
+        spdlog::info("compare: training {} (seed {}) on {} for {} env steps", runs.name, s.learner.seed, stage.name,
+                     stage.env_steps);
+        r = rl::TrainStage(s, stage, so);
+        if (!r.completed) return 130;
+      }
+      const int envs = config::UsesManyEnvs(a) ? static_cast<int>(s.learner.environments) : 1;
+      nlohmann::ordered_json row = {{"algorithm", runs.name}, {"seed", s.learner.seed}, {"environments", envs},
+                                    {"env_steps", r.env_steps}, {"updates", r.updates}, {"wall_s", r.wall_s},
+                                    {"mean_reward_last100", r.mean_reward_last100}, {"win_rate_last100", r.win_rate_last100}};
+      if (greedy) {
+        spdlog::info("compare: flying {}'s snapshots greedily, {} episodes each from seed {}", runs.name, o.eval_episodes,
+                     o.eval_seed);
+        runs.greedy.push_back(GreedyCurve(s, stage, so.out, o.eval_episodes, o.eval_seed));
+        io::WriteFileAtomically(so.out / "greedy.csv", GreedyCsv(runs.greedy.back()));
+        nlohmann::ordered_json points = nlohmann::ordered_json::array();
+        for (const GreedyPoint& p : runs.greedy.back())
+          points.push_back({{"env_steps", p.env_steps}, {"wall_s", p.wall_s}, {"win", p.win}, {"standoff", p.standoff}, {"lose", p.lose}});
+        row["greedy"] = points;
+      }
+      md += fmt::format("| {} | {} | {} | {} | {} | {:.0f} s | {:.0f} | {:.2f} | {:.0f}% |\n", runs.name, s.learner.seed, envs,
+                        r.env_steps, r.updates, r.wall_s, r.env_steps / std::max(r.wall_s, 1e-9), r.mean_reward_last100,
+                        100.0 * r.win_rate_last100);
+      table.push_back(row);
+      runs.results.push_back(r);
     }
-    const auto points = rl::ReadMetrics(so.out / "metrics.csv");
-    names.push_back(algorithm);
+    all.push_back(std::move(runs));
+  }
+
+  std::vector<std::string> names;
+  std::vector<std::vector<std::pair<double, double>>> by_steps, by_wall, greedy_steps, greedy_wall;
+  for (const AlgorithmRuns& runs : all) {
+    names.push_back(runs.name);
+    // the training reward of the first seed's run (as before several seeds)
+    const fs::path first = o.seeds == 1 ? o.out / runs.name : o.out / runs.name / fmt::format("seed-{}", base.learner.seed);
+    const auto points = rl::ReadMetrics(first / "metrics.csv");
     by_steps.push_back(rl::MovingAverage(points, false, 100));
     by_wall.push_back(rl::MovingAverage(points, true, 100));
-    const int envs = config::UsesManyEnvs(a) ? static_cast<int>(s.learner.environments) : 1;
-    md += fmt::format("| {} | {} | {} | {} | {:.0f} s | {:.0f} | {:.2f} | {:.0f}% |\n", algorithm, envs, r.env_steps,
-                      r.updates, r.wall_s, r.env_steps / std::max(r.wall_s, 1e-9), r.mean_reward_last100,
-                      100.0 * r.win_rate_last100);
-    table.push_back({{"algorithm", algorithm}, {"environments", envs}, {"env_steps", r.env_steps},
-                     {"updates", r.updates}, {"wall_s", r.wall_s}, {"mean_reward_last100", r.mean_reward_last100},
-                     {"win_rate_last100", r.win_rate_last100}});
+    if (greedy) {
+      greedy_steps.push_back(MeanGreedyCurve(runs, false, o.eval_episodes));
+      greedy_wall.push_back(MeanGreedyCurve(runs, true, o.eval_episodes));
+    }
   }
   io::PlotSeries(o.out / "compare_steps.png", stage.name + ": mean episode reward (100 episodes)", "environment steps",
                  "episode reward", names, by_steps);
   io::PlotSeries(o.out / "compare_wall.png", stage.name + ": mean episode reward (100 episodes)", "wall-clock time (s)",
                  "episode reward", names, by_wall);
+  if (greedy) {
+    const std::string title = fmt::format("{}: greedy win rate, {} held-out episodes, mean of {} seed(s)", stage.name,
+                                          o.eval_episodes, o.seeds);
+    io::PlotSeries(o.out / "compare_greedy_steps.png", title, "environment steps", "win rate", names, greedy_steps);
+    io::PlotSeries(o.out / "compare_greedy_wall.png", title, "wall-clock time (s)", "win rate", names, greedy_wall);
+    const std::vector<std::string> blues = GreedyOpponents(stage.opponent);
+    md += fmt::format("\nGreedy policy at the end of each run, {} episodes against {} at {:.0f} s, seeds {}..{} (held out): "
+                      "red's win / standoff / lose per training seed, and the mean\n\n",
+                      o.eval_episodes, fmt::join(blues, ", "), base.schedule.episode_time_limit_s, o.eval_seed,
+                      o.eval_seed + static_cast<std::uint64_t>(o.eval_episodes) - 1);
+    md += "| algorithm | per seed | mean win | best win of the run's snapshots (mean over seeds) |\n|---|---|---|---|\n";
+    for (const AlgorithmRuns& runs : all) {
+      std::vector<std::string> cells;
+      double wins = 0.0, best = 0.0;
+      for (const auto& g : runs.greedy) {
+        if (g.empty()) continue;
+        cells.push_back(fmt::format("{}/{}/{}", g.back().win, g.back().standoff, g.back().lose));
+        wins += g.back().win;
+        int top = 0;
+        for (const GreedyPoint& p : g) top = std::max(top, p.win);
+        best += top;
+      }
+      const double k = static_cast<double>(runs.greedy.size()) * o.eval_episodes;
+      md += fmt::format("| {} | {} | {:.0f}% | {:.0f}% |\n", runs.name, fmt::join(cells, ", "), 100.0 * wins / k, 100.0 * best / k);
+    }
+  }
   io::WriteFileAtomically(o.out / "compare.json", nlohmann::ordered_json{{"stage", stage.name}, {"rows", table}}.dump(2) + "\n");
   io::WriteFileAtomically(o.out / "compare.md", md);
   std::fputs(md.c_str(), stdout);
-  spdlog::info("compare: wrote compare.md, compare.json, compare_steps.png, compare_wall.png to {}", o.out.string());
+  spdlog::info("compare: wrote compare.md, compare.json and the plots to {}", o.out.string());
   return 0;
 }
 

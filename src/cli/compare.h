@@ -1,7 +1,10 @@
 // `wingman compare`: DQN, Double DQN, Double DQN + PER and MEADDQN + PER trained
-// on the same task with the same seeds and budget (paper Fig. 9).
+// on the same task with the same seeds and budget (paper Fig. 9): the training
+// reward against steps and wall time, and the greedy policy's win rate on
+// held-out seeds at evenly spaced snapshots of each run.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -17,6 +20,17 @@ struct CompareOptions {
   std::filesystem::path init;            // start every algorithm from this model (default: random weights)
   std::filesystem::path out = "runs/compare";
   bool resume = false;
+  int seeds = 1;              // training seeds learner.seed, learner.seed + 1, ...
+  int eval_episodes = 100;    // greedy episodes per snapshot (0: no greedy curves)
+  std::uint64_t eval_seed = 40001;  // their seeds: eval_seed .. eval_seed + eval_episodes - 1
+  int snapshots = 10;         // greedy points per run (a model saved every steps / snapshots)
+};
+
+/// The greedy evaluation of one saved model: the stage's opponent, its time limit.
+struct GreedyPoint {
+  std::int64_t env_steps = 0;
+  double wall_s = 0.0;
+  int win = 0, standoff = 0, lose = 0;
 };
 
 int Compare(const CompareOptions& options);

@@ -101,6 +101,10 @@ int main(int argc, char** argv) {
   compare->add_option("--init", compare_options.init, "Start every algorithm from this model file");
   compare->add_option("--out", compare_options.out, "Output directory")->capture_default_str();
   compare->add_flag("--resume", compare_options.resume, "Reuse finished algorithms and resume an interrupted one");
+  compare->add_option("--seeds", compare_options.seeds, "Training seeds per algorithm (learner.seed, +1, ...)")->transform(DecimalInteger())->capture_default_str();
+  compare->add_option("--eval-episodes", compare_options.eval_episodes, "Greedy episodes per snapshot on held-out seeds (0: no greedy curves)")->transform(DecimalInteger())->capture_default_str();
+  compare->add_option("--eval-seed", compare_options.eval_seed, "The greedy episodes' first seed")->transform(DecimalInteger())->capture_default_str();
+  compare->add_option("--snapshots", compare_options.snapshots, "Greedy points per run")->transform(DecimalInteger())->capture_default_str();
 #endif
 
   std::string names;

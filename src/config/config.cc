@@ -171,6 +171,7 @@ std::vector<Field> BuildFields() {
   f.push_back(Number("schedule.episode_time_limit_s", "training episodes end in a standoff after this, s", WINGMAN_REF(schedule.episode_time_limit_s), 1.0, sim::kMaxTimeLimitS));
   f.push_back(Integer("schedule.checkpoint_every_updates", "a checkpoint every this many updates", WINGMAN_INT(schedule.checkpoint_every_updates), 1, 1e9));
   f.push_back(Integer("schedule.log_every_steps", "a progress line every this many env steps", WINGMAN_INT(schedule.log_every_steps), 1, 1e10));
+  f.push_back(Integer("schedule.snapshot_every_steps", "save the model every this many env steps into snapshots/ (0: never)", WINGMAN_INT(schedule.snapshot_every_steps), 0, 1e10));
   return f;
 }
 

@@ -76,6 +76,8 @@ struct ScheduleConfig {
   double episode_time_limit_s = 300.0;
   std::int64_t checkpoint_every_updates = 2000;
   std::int64_t log_every_steps = 20000;
+  // a model saved every this many env steps for learning curves (0: none)
+  std::int64_t snapshot_every_steps = 0;
 };
 
 }  // namespace wingman::config

@@ -130,6 +130,74 @@ std::vector<EpisodePoint> ReadMetrics(const fs::path& csv) {
   return points;
 }
 
+namespace {
+
+constexpr const char* kSnapshotsHeader = "env_steps,updates,wall_s,file";
+
+}  // namespace
+
+std::vector<SnapshotRow> ReadSnapshots(const fs::path& csv) {
+  std::ifstream in(csv);
+  if (!in) throw std::runtime_error(csv.string() + ": cannot read the snapshots");
+  std::string line;
+  if (!std::getline(in, line) || line != kSnapshotsHeader)
+    throw std::runtime_error(fmt::format("{}: not a snapshots file (expected the header {})", csv.string(), kSnapshotsHeader));
+  std::vector<SnapshotRow> rows;
+  for (std::size_t row = 2; std::getline(in, line); ++row) {
+    std::istringstream fields(line);
+    std::string steps, updates, wall, file, extra;
+    const bool whole = std::getline(fields, steps, ',') && std::getline(fields, updates, ',') &&
+                       std::getline(fields, wall, ',') && std::getline(fields, file, ',') && !std::getline(fields, extra);
+    try {
+      if (!whole || file.empty()) throw std::invalid_argument("fields");
+      std::size_t used = 0;
+      SnapshotRow r;
+      r.env_steps = std::stoll(steps, &used);
+      if (used != steps.size() || r.env_steps < 0) throw std::invalid_argument("steps");
+      r.updates = std::stoll(updates, &used);
+      if (used != updates.size() || r.updates < 0) throw std::invalid_argument("updates");
+      r.wall_s = std::stod(wall, &used);
+      if (used != wall.size() || !std::isfinite(r.wall_s) || r.wall_s < 0) throw std::invalid_argument("wall");
+      r.file = csv.parent_path() / file;
+      rows.push_back(r);
+    } catch (const std::exception&) {
+      throw std::runtime_error(fmt::format("{}:{}: expected {} (counts, seconds, a file), got '{}'", csv.string(), row,
+                                           kSnapshotsHeader, line));
+    }
+  }
+  return rows;
+}
+
+SnapshotLog::SnapshotLog(fs::path out, std::int64_t every_steps, std::int64_t start_steps, bool resumed)
+    : out_(std::move(out)), every_(every_steps), next_(every_steps > 0 ? (start_steps / every_steps + 1) * every_steps : 0) {
+  if (every_ <= 0) return;
+  const fs::path csv = out_ / "snapshots.csv";
+  if (resumed && fs::exists(csv)) {
+    for (const SnapshotRow& r : ReadSnapshots(csv))
+      if (r.env_steps <= start_steps) rows_.push_back(r);
+  }
+  if (!rows_.empty()) last_ = rows_.back().env_steps;
+  WriteCsv();
+}
+
+void SnapshotLog::Take(std::int64_t env_steps, std::int64_t updates, double wall_s,
+                       const std::function<void(const fs::path&)>& save) {
+  const fs::path relative = fs::path("snapshots") / fmt::format("model-{}.pt", env_steps);
+  io::EnsureDirectory(out_ / "snapshots");
+  save(out_ / relative);
+  rows_.push_back({env_steps, updates, wall_s, out_ / relative});
+  WriteCsv();
+  last_ = env_steps;
+  next_ = (env_steps / every_ + 1) * every_;
+}
+
+void SnapshotLog::WriteCsv() const {
+  std::string text = std::string(kSnapshotsHeader) + "\n";
+  for (const SnapshotRow& r : rows_)
+    text += fmt::format("{},{},{:.3f},{}\n", r.env_steps, r.updates, r.wall_s, r.file.lexically_relative(out_).string());
+  io::WriteFileAtomically(out_ / "snapshots.csv", text);
+}
+
 std::vector<std::pair<double, double>> MovingAverage(const std::vector<EpisodePoint>& points, bool by_wall, int window) {
   std::vector<std::pair<double, double>> curve;
   double sum = 0.0;

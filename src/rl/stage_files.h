@@ -50,6 +50,39 @@ std::vector<EpisodePoint> ReadMetrics(const std::filesystem::path& metrics_csv);
 /// Mean episode reward over the last `window` episodes, against steps or wall time.
 std::vector<std::pair<double, double>> MovingAverage(const std::vector<EpisodePoint>& points, bool by_wall, int window);
 
+/// One model a stage saved on its way (schedule.snapshot_every_steps).
+struct SnapshotRow {
+  std::int64_t env_steps = 0, updates = 0;
+  double wall_s = 0.0;
+  std::filesystem::path file;  // out/snapshots/model-<env steps>.pt
+};
+
+/// The models a stage saves on its way, for learning curves: the weights as
+/// out/snapshots/model-<env steps>.pt, each recorded in out/snapshots.csv
+/// (env_steps,updates,wall_s,file) once written. A resumed stage keeps the rows
+/// up to its checkpoint (later ones came after it and are taken again).
+class SnapshotLog {
+ public:
+  SnapshotLog(std::filesystem::path out, std::int64_t every_steps, std::int64_t start_steps, bool resumed);
+  bool Due(std::int64_t env_steps) const { return every_ > 0 && env_steps >= next_; }
+  /// Saves a model through `save(file)` and records it; the next is due a period on.
+  void Take(std::int64_t env_steps, std::int64_t updates, double wall_s,
+            const std::function<void(const std::filesystem::path&)>& save);
+  /// The last snapshot's env steps (-1: none yet).
+  std::int64_t last() const { return last_; }
+
+ private:
+  std::filesystem::path out_;
+  std::int64_t every_, next_, last_ = -1;
+  std::vector<SnapshotRow> rows_;
+
+  void WriteCsv() const;
+};
+
+/// The rows of a snapshots.csv; throws std::runtime_error for a file that cannot
+/// be read, has another header, or a row that is not one of its rows.
+std::vector<SnapshotRow> ReadSnapshots(const std::filesystem::path& csv);
+
 /// The 64-bit FNV-1a hash of `text`: stable across builds and platforms.
 std::uint64_t Fnv1a64(std::string_view text);
 

@@ -220,10 +220,18 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   };
   if (!start.resumed && comm.root()) write_checkpoint(state_json(0, 0, 0.0));
   std::optional<MetricsWriter> metrics;
-  if (comm.root()) metrics.emplace(options.out / "metrics.csv", start.resumed && fs::exists(options.out / "metrics.csv"));
+  std::optional<SnapshotLog> snapshots;
+  if (comm.root()) {
+    metrics.emplace(options.out / "metrics.csv", start.resumed && fs::exists(options.out / "metrics.csv"));
+    snapshots.emplace(options.out, sc.snapshot_every_steps, start_steps, start.resumed);
+  }
 
   const auto t0 = Clock::now();
   auto wall = [&] { return start_wall_s + std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto snapshot = [&](std::int64_t steps) {
+    snapshots->Take(steps, learner.updates(), wall(),
+                    [&](const fs::path& file) { SaveModel(learner.online(), RoleName(stage.role), file); });
+  };
   // rank r steps environments r n .. r n + n - 1 of the job's ranks x n
   const EnvSlice slice{comm.rank() * n_envs, n_envs, ranks * n_envs};
   std::thread actor_thread(RunActor, std::cref(settings), std::cref(stage), slice,
@@ -311,6 +319,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
       if (learner.updates() % lc.target_sync_updates == 0) learner.SyncTarget();
       if (learner.updates() % lc.publish_every_updates == 0) published.Publish(learner.online());
       if (learner.updates() % sc.checkpoint_every_updates == 0) checkpoint_now(steps);
+      if (comm.root() && snapshots->Due(steps) && steps < stage.env_steps) snapshot(steps);  // the last: the model
       limiter.Updated(learner.updates());
     } else if (limiter.Finished(learner.updates())) {
       break;
@@ -365,6 +374,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   }
   PlotRewardCurve(options.out / "metrics.csv", options.out / "reward_curve.png", stage.name);
   SaveModel(learner.online(), RoleName(stage.role), result.model);
+  if (sc.snapshot_every_steps > 0 && snapshots->last() < result.env_steps) snapshot(result.env_steps);  // the curve's last point
   io::WriteFileAtomically(options.out / "config.toml", config::ToToml(settings));
   nlohmann::ordered_json summary = {
       {"stage", stage.name}, {"role", RoleName(stage.role)}, {"opponent", OpponentName(stage.opponent)},

@@ -107,6 +107,64 @@ TEST(StageFiles, ReadMetricsRefusesAnotherFileOrABrokenRow) {
   EXPECT_THROW(ReadMetrics(dir / "missing.csv"), std::runtime_error);
 }
 
+TEST(StageFiles, SnapshotsFallDueEveryPeriodAndAreRecordedOnceWritten) {
+  const fs::path d = TempDir("snapshots");
+  SnapshotLog log(d, 1000, 0, false);
+  EXPECT_FALSE(log.Due(999));
+  EXPECT_TRUE(log.Due(1000));
+  std::vector<fs::path> saved;
+  auto save = [&](const fs::path& f) {
+    std::ofstream(f) << "weights";
+    saved.push_back(f);
+  };
+  log.Take(1003, 10, 1.5, save);
+  EXPECT_FALSE(log.Due(1999));  // the next period, not 1003 + 1000
+  EXPECT_TRUE(log.Due(2000));
+  log.Take(2001, 20, 3.25, save);
+  EXPECT_EQ(log.last(), 2001);
+  const std::vector<SnapshotRow> rows = ReadSnapshots(d / "snapshots.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].env_steps, 2001);
+  EXPECT_EQ(rows[1].updates, 20);
+  EXPECT_DOUBLE_EQ(rows[1].wall_s, 3.25);
+  EXPECT_EQ(rows[0].file, d / "snapshots" / "model-1003.pt");
+  EXPECT_EQ(saved, (std::vector<fs::path>{rows[0].file, rows[1].file}));
+  EXPECT_TRUE(fs::exists(rows[1].file));
+}
+
+TEST(StageFiles, AResumedStageKeepsTheSnapshotsUpToItsCheckpoint) {
+  const fs::path d = TempDir("snapshots_resume");
+  {
+    SnapshotLog log(d, 100, 0, false);
+    for (std::int64_t steps : {100, 200, 300}) log.Take(steps, steps / 10, 0.1 * steps, [](const fs::path& f) { std::ofstream(f) << "w"; });
+  }
+  SnapshotLog resumed(d, 100, 250, true);  // the checkpoint was at 250 steps
+  EXPECT_EQ(resumed.last(), 200);
+  EXPECT_FALSE(resumed.Due(299));
+  EXPECT_TRUE(resumed.Due(300));
+  EXPECT_EQ(ReadSnapshots(d / "snapshots.csv").size(), 2u);
+  SnapshotLog fresh(d, 100, 0, false);  // a fresh stage starts its list again
+  EXPECT_TRUE(ReadSnapshots(d / "snapshots.csv").empty());
+  SnapshotLog off(d, 0, 0, false);
+  EXPECT_FALSE(off.Due(1000000));
+}
+
+TEST(StageFiles, ReadSnapshotsRefusesAnotherFileOrABrokenRow) {
+  const fs::path d = TempDir("snapshots_bad");
+  EXPECT_THROW(ReadSnapshots(d / "missing.csv"), std::runtime_error);
+  std::ofstream(d / "other.csv") << "step,episode\n";
+  EXPECT_THROW(ReadSnapshots(d / "other.csv"), std::runtime_error);
+  for (const char* row : {"10,1,0.5", "10,1,0.5,f.pt,x", "-1,1,0.5,f.pt", "10,1,nan,f.pt", "10x,1,0.5,f.pt", "10,1,0.5,"}) {
+    std::ofstream(d / "bad.csv") << "env_steps,updates,wall_s,file\n" << row << "\n";
+    try {
+      ReadSnapshots(d / "bad.csv");
+      ADD_FAILURE() << "accepted " << row;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.csv:2"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(StageFiles, ResumeNamesAnotherStagesCheckpointAndLoadsAMatchingOne) {
   const fs::path out = TempDir("resume");
   WriteCheckpoint(out, [](const fs::path& dir) { Write(dir / "weights", "w"); },

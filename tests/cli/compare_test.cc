@@ -1,0 +1,74 @@
+// End-to-end checks of `wingman compare`: two training seeds, their snapshots
+// flown greedily on held-out seeds, the tables and plots, and its errors.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using wingman::testing::CountLines;
+using wingman::testing::Result;
+using wingman::testing::RunWingman;
+using wingman::testing::Slurp;
+using wingman::testing::TempDir;
+
+#ifdef WINGMAN_WITH_TORCH
+const std::string kQuick = std::string(WINGMAN_SOURCE_DIR) + "/configs/quick.toml";
+
+TEST(CompareCommand, GreedyCurvesOverTwoSeeds) {
+  const fs::path out = TempDir("compare_greedy");
+  const Result r = RunWingman("compare --config " + kQuick + " --stage pursuit-straight --steps 3000 --algorithms "
+                              "double_dqn --seeds 2 --eval-episodes 4 --eval-seed 40001 --snapshots 2 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* seed : {"seed-1", "seed-2"}) {
+    const fs::path run = out / "double_dqn" / seed;
+    // snapshots at 1500 steps and the final model at 3000, each flown 4 times
+    EXPECT_EQ(Slurp(run / "snapshots.csv").substr(0, 29), "env_steps,updates,wall_s,file");
+    const std::string greedy = Slurp(run / "greedy.csv");
+    EXPECT_EQ(CountLines(greedy), 3) << greedy;
+    EXPECT_NE(greedy.find("\n1500,"), std::string::npos) << greedy;
+    EXPECT_NE(greedy.find("\n3000,"), std::string::npos) << greedy;
+    EXPECT_TRUE(fs::exists(run / "snapshots" / "model-1500.pt"));
+  }
+  const auto json = nlohmann::json::parse(Slurp(out / "compare.json"));
+  ASSERT_EQ(json["rows"].size(), 2u);
+  EXPECT_EQ(json["rows"][1]["seed"], 2);
+  ASSERT_EQ(json["rows"][0]["greedy"].size(), 2u);
+  const auto& last = json["rows"][0]["greedy"][1];
+  EXPECT_EQ(last["win"].get<int>() + last["standoff"].get<int>() + last["lose"].get<int>(), 4);
+  const std::string md = Slurp(out / "compare.md");
+  EXPECT_NE(md.find("seeds 40001..40004 (held out)"), std::string::npos) << md;
+  for (const char* png : {"compare_steps.png", "compare_wall.png", "compare_greedy_steps.png", "compare_greedy_wall.png"})
+    EXPECT_GT(fs::file_size(out / png), 1000u) << png;
+  fs::remove_all(out);
+}
+
+TEST(CompareCommand, BadInputIsOneLine) {
+  const fs::path out = TempDir("compare_bad");
+  struct Case {
+    std::string args, expected;
+  };
+  const Case cases[] = {
+      {"--seeds 0", "--seeds 0: expected 1 to 100"},
+      {"--eval-episodes -1", "--eval-episodes -1: expected 0"},
+      {"--snapshots 0", "--snapshots 0: expected 1 to 1000"},
+      {"--stage multi-pursuit", "greedy curves are for the 1v1 stages"},
+  };
+  for (const Case& c : cases) {
+    const Result r = RunWingman("compare --config " + kQuick + " " + c.args + " --out " + out.string());
+    EXPECT_NE(r.code, 0) << c.args;
+    EXPECT_EQ(CountLines(r.output), 1) << c.args << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.args << ": " << r.output;
+  }
+  fs::remove_all(out);
+}
+#endif
+
+}  // namespace
