@@ -130,6 +130,96 @@ void ShareResumePoint(dist::Communicator& comm, const fs::path& out, ResumePoint
   learner.set_updates(updates);
 }
 
+// Where the stage starts: rank 0 resumes (repairing the checkpoint, cutting
+// metrics.csv back) and the others read the same checkpoint's weights; a fresh
+// stage starts from --init's model, or the config's seeded weights.
+ResumePoint StartLearner(dist::Communicator& comm, const config::Settings& settings, const StageSpec& stage,
+                         const StageOptions& options, const std::string& digest, Learner& learner) {
+  ResumePoint start;
+  if (options.resume && comm.root()) {
+    start = Resume(options.out, stage.name, stage.env_steps, digest, config::FormatHidden(settings.learner.hidden),
+                   [&](const fs::path& dir, std::int64_t updates) {
+                     learner.LoadCheckpoint(dir);
+                     learner.set_updates(updates);
+                   });
+  }
+  if (comm.size() > 1 && options.resume) ShareResumePoint(comm, options.out, start, learner);
+  if (!start.resumed && !options.init_model.empty()) {
+    learner.InitFromModel(options.init_model);
+    spdlog::info("{}: starting from {}", stage.name, options.init_model.string());
+  }
+  if (comm.size() > 1) CheckInStep(comm, WeightsChecksum(learner.online()), learner.updates());
+  return start;
+}
+
+// The other role's frozen policy of a multi-UAV stage (none for a 1v1 stage).
+QNetwork LoadPartner(const StageSpec& stage, const StageOptions& options) {
+  if (stage.scenarios.empty()) return QNetwork{nullptr};
+  const std::string expected = stage.role == Role::kPursuit ? "bait" : "pursuit";
+  if (options.partner_model.empty())
+    throw ModelError(fmt::format("{}: a multi-UAV stage needs the {} model the other role flies", stage.name, expected));
+  ModelInfo info;
+  QNetwork partner = LoadModel(options.partner_model, &info);
+  if (info.role != expected)
+    throw ModelError(fmt::format("{}: holds a {} policy, expected a {} one for {}", options.partner_model.string(),
+                                 info.role, expected, stage.name));
+  return partner;
+}
+
+// The progress line every schedule.log_every_steps env steps (rank 0).
+class ProgressLog {
+ public:
+  ProgressLog(const StageSpec& stage, std::int64_t every_steps, std::int64_t start_steps, std::int64_t start_updates)
+      : stage_(stage), every_(every_steps), next_(start_steps + every_steps), last_steps_(start_steps),
+        last_updates_(start_updates) {}
+
+  /// Time the learner waited for the actor (counted once learning has started).
+  void Waited(double seconds) { waited_s_ += seconds; }
+
+  void Maybe(std::int64_t steps, std::int64_t updates, std::int64_t episodes,
+             const std::deque<std::pair<double, bool>>& recent, double loss) {
+    if (steps < next_) return;
+    next_ += every_;
+    const double dt = std::max(std::chrono::duration<double>(Clock::now() - last_time_).count(), 1e-9);
+    const double steps_per_s = (steps - last_steps_) / dt, updates_per_s = (updates - last_updates_) / dt;
+    const auto [mean, wins] = RecentMeans(recent);
+    const double eta = (stage_.env_steps - steps) / std::max(steps_per_s, 1e-9);
+    spdlog::info("{}: {}/{} steps, {} episodes, mean reward {:.2f}, win rate {:.0f}% (last {}), "
+                 "{:.1f} updates/s, {:.0f} env steps/s, learner waited {:.0f}%, loss {:.4f}, ETA {:.0f} s",
+                 stage_.name, steps, stage_.env_steps, episodes, mean, 100.0 * wins, recent.size(), updates_per_s,
+                 steps_per_s, 100.0 * waited_s_ / dt, loss, eta);
+    waited_s_ = 0.0;
+    last_time_ = Clock::now();
+    last_steps_ = steps;
+    last_updates_ = updates;
+  }
+
+ private:
+  const StageSpec& stage_;
+  std::int64_t every_, next_, last_steps_, last_updates_;
+  Clock::time_point last_time_ = Clock::now();
+  double waited_s_ = 0.0;
+};
+
+// A finished stage's files (rank 0): the reward plot, model.pt, config.toml, summary.json.
+void WriteStageFiles(const config::Settings& settings, const StageSpec& stage, const StageOptions& options,
+                     const StageResult& result, const QNetwork& online, int ranks) {
+  const config::LearnerConfig& lc = settings.learner;
+  PlotRewardCurve(options.out / "metrics.csv", options.out / "reward_curve.png", stage.name);
+  SaveModel(online, RoleName(stage.role), result.model);
+  io::WriteFileAtomically(options.out / "config.toml", config::ToToml(settings));
+  nlohmann::ordered_json summary = {
+      {"stage", stage.name}, {"role", RoleName(stage.role)}, {"opponent", OpponentName(stage.opponent)},
+      {"algorithm", config::AlgorithmName(lc.algorithm)}, {"hidden", config::FormatHidden(lc.hidden)},
+      {"env_steps", result.env_steps},
+      {"updates", result.updates}, {"episodes", result.episodes}, {"wall_s", result.wall_s},
+      {"mean_reward_last100", result.mean_reward_last100}, {"win_rate_last100", result.win_rate_last100},
+      {"init_model", options.init_model.string()}, {"partner_model", options.partner_model.string()},
+      {"ranks", ranks}};
+  if (!stage.scenarios.empty()) summary["scenarios"] = sim::ScenarioListName(stage.scenarios);
+  io::WriteFileAtomically(options.out / "summary.json", summary.dump(2) + "\n");
+}
+
 }  // namespace
 
 void PlotRewardCurve(const fs::path& metrics_csv, const fs::path& png, const std::string& title) {
@@ -159,25 +249,10 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   Learner learner(lc);
   learner.set_communicator(comm);
   const std::string digest = SettingsDigest(settings, stage, options);
-  // rank 0 resumes (repairing the checkpoint, cutting metrics.csv back); the
-  // others then read the same checkpoint's weights
-  ResumePoint start;
-  if (options.resume && comm.root()) {
-    start = Resume(options.out, stage.name, stage.env_steps, digest, config::FormatHidden(lc.hidden),
-                   [&](const fs::path& dir, std::int64_t updates) {
-                     learner.LoadCheckpoint(dir);
-                     learner.set_updates(updates);
-                   });
-  }
-  if (parallel && options.resume) ShareResumePoint(comm, options.out, start, learner);
+  const ResumePoint start = StartLearner(comm, settings, stage, options, digest, learner);
   const std::int64_t start_steps = start.env_steps, start_episodes = start.episodes;
   const double start_wall_s = start.wall_s;
   const fs::path checkpoint = options.out / "checkpoint";
-  if (!start.resumed && !options.init_model.empty()) {
-    learner.InitFromModel(options.init_model);
-    spdlog::info("{}: starting from {}", stage.name, options.init_model.string());
-  }
-  if (parallel) CheckInStep(comm, WeightsChecksum(learner.online()), learner.updates());
 
   ReplayConfig rc;
   // a rank's share of the capacity: the job's replay holds the last buffer_capacity
@@ -192,19 +267,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   PublishedWeights published(learner.online());
 
   // the other role's frozen policy, for multi-UAV stages; only the actor uses it after this
-  const bool multi = !stage.scenarios.empty();
-  QNetwork partner{nullptr};
-  if (multi) {
-    if (options.partner_model.empty())
-      throw ModelError(fmt::format("{}: a multi-UAV stage needs the {} model the other role flies", stage.name,
-                                   stage.role == Role::kPursuit ? "bait" : "pursuit"));
-    ModelInfo info;
-    partner = LoadModel(options.partner_model, &info);
-    const std::string expected = stage.role == Role::kPursuit ? "bait" : "pursuit";
-    if (info.role != expected)
-      throw ModelError(fmt::format("{}: holds a {} policy, expected a {} one for {}", options.partner_model.string(),
-                                   info.role, expected, stage.name));
-  }
+  const QNetwork partner = LoadPartner(stage, options);
 
   // ---- the learner, on this thread ----
   // a fresh stage's first checkpoint comes before its metrics, so that a started
@@ -255,9 +318,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   double last_loss = 0.0;
   std::int64_t episodes = start_episodes;
   std::deque<std::pair<double, bool>> recent;  // (reward, won) of the last 100 episodes
-  std::int64_t next_log = start_steps + sc.log_every_steps;
-  auto last_log_time = Clock::now();
-  std::int64_t last_log_steps = start_steps, last_log_updates = learner.updates();
+  ProgressLog progress_log(stage, sc.log_every_steps, start_steps, learner.updates());
   bool interrupted = false;
 
   auto record_episodes = [&](const auto& records) {
@@ -282,7 +343,6 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
     write_checkpoint(state_json(steps, episodes, wall()));
   };
 
-  double waited_s = 0.0;  // the learner waiting for the actor, since the last progress line
   std::exception_ptr actor_error;
   while (true) {
     // data-parallel ranks learn of an interrupt together, at an update round
@@ -292,7 +352,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
       break;
     }
     const std::int64_t steps = progress.env_steps;
-    if (steps >= start_steps + lc.learning_starts) waited_s += progress.waited_s;
+    if (steps >= start_steps + lc.learning_starts) progress_log.Waited(progress.waited_s);
     take_episodes(progress.episodes);
     if (progress.interrupted) {
       interrupted = true;
@@ -324,22 +384,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
     } else if (limiter.Finished(learner.updates())) {
       break;
     }
-    if (steps >= next_log && comm.root()) {
-      next_log += sc.log_every_steps;
-      const double dt = std::chrono::duration<double>(Clock::now() - last_log_time).count();
-      const double steps_per_s = (steps - last_log_steps) / std::max(dt, 1e-9);
-      const double updates_per_s = (learner.updates() - last_log_updates) / std::max(dt, 1e-9);
-      const auto [mean, wins] = RecentMeans(recent);
-      const double eta = (stage.env_steps - steps) / std::max(steps_per_s, 1e-9);
-      spdlog::info("{}: {}/{} steps, {} episodes, mean reward {:.2f}, win rate {:.0f}% (last {}), "
-                   "{:.1f} updates/s, {:.0f} env steps/s, learner waited {:.0f}%, loss {:.4f}, ETA {:.0f} s",
-                   stage.name, steps, stage.env_steps, episodes, mean, 100.0 * wins, recent.size(),
-                   updates_per_s, steps_per_s, 100.0 * waited_s / std::max(dt, 1e-9), last_loss, eta);
-      waited_s = 0.0;
-      last_log_time = Clock::now();
-      last_log_steps = steps;
-      last_log_updates = learner.updates();
-    }
+    if (comm.root()) progress_log.Maybe(steps, learner.updates(), episodes, recent, last_loss);
   }
   limiter.Stop();
   actor_thread.join();
@@ -372,20 +417,8 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
                  result.env_steps, checkpoint.string());
     return result;
   }
-  PlotRewardCurve(options.out / "metrics.csv", options.out / "reward_curve.png", stage.name);
-  SaveModel(learner.online(), RoleName(stage.role), result.model);
+  WriteStageFiles(settings, stage, options, result, learner.online(), ranks);
   if (sc.snapshot_every_steps > 0 && snapshots->last() < result.env_steps) snapshot(result.env_steps);  // the curve's last point
-  io::WriteFileAtomically(options.out / "config.toml", config::ToToml(settings));
-  nlohmann::ordered_json summary = {
-      {"stage", stage.name}, {"role", RoleName(stage.role)}, {"opponent", OpponentName(stage.opponent)},
-      {"algorithm", config::AlgorithmName(lc.algorithm)}, {"hidden", config::FormatHidden(lc.hidden)},
-      {"env_steps", result.env_steps},
-      {"updates", result.updates}, {"episodes", result.episodes}, {"wall_s", result.wall_s},
-      {"mean_reward_last100", result.mean_reward_last100}, {"win_rate_last100", result.win_rate_last100},
-      {"init_model", options.init_model.string()}, {"partner_model", options.partner_model.string()},
-      {"ranks", ranks}};
-  if (multi) summary["scenarios"] = sim::ScenarioListName(stage.scenarios);
-  io::WriteFileAtomically(options.out / "summary.json", summary.dump(2) + "\n");
   spdlog::info("{}: done, {} env steps, {} updates, {} episodes in {:.0f} s; model {}", stage.name, result.env_steps,
                result.updates, result.episodes, result.wall_s, result.model.string());
   return result;
