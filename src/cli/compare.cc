@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -29,14 +30,21 @@ std::vector<std::string> GreedyOpponents(rl::Opponent opponent) {
   return {rl::OpponentName(opponent)};
 }
 
-// Every snapshot of one run flown greedily: `episodes` 1v1 episodes from `seed`
-// at the stage's time limit, split over its opponents.
+// Every snapshot of one run flown greedily: `episodes` 1v1 episodes seeded from
+// `seed` at the stage's time limit, split over its opponents (each its own seeds).
+// A run finished before snapshots existed has none: no curve, with a warning.
 std::vector<GreedyPoint> GreedyCurve(const config::Settings& settings, const rl::StageSpec& stage, const fs::path& run,
                                      int episodes, std::uint64_t seed) {
   std::vector<GreedyPoint> curve;
+  if (!fs::exists(run / "snapshots.csv")) {
+    spdlog::warn("compare: {} has no snapshots.csv (trained before snapshots, or without them): no greedy curve for it",
+                 run.string());
+    return curve;
+  }
   const std::vector<std::string> blues = GreedyOpponents(stage.opponent);
   for (const rl::SnapshotRow& snap : rl::ReadSnapshots(run / "snapshots.csv")) {
     GreedyPoint p{snap.env_steps, snap.wall_s};
+    std::uint64_t next_seed = seed;
     for (std::size_t b = 0; b < blues.size(); ++b) {
       EvalOptions e;
       e.scenarios = {"1v1"};
@@ -44,7 +52,8 @@ std::vector<GreedyPoint> GreedyCurve(const config::Settings& settings, const rl:
       e.blue = blues[b];
       e.time_limits_s = {settings.schedule.episode_time_limit_s};
       e.episodes = episodes / static_cast<int>(blues.size()) + (b < episodes % blues.size() ? 1 : 0);
-      e.seed = seed;
+      e.seed = next_seed;
+      next_seed += static_cast<std::uint64_t>(e.episodes);
       if (e.episodes == 0) continue;
       const EvalRow row = Evaluate(e, settings).front();
       p.win += row.win;
@@ -82,25 +91,31 @@ rl::StageResult FinishedResult(const fs::path& summary_json) {
   return r;
 }
 
-// Mean win fraction over the seeds at each snapshot index, against steps or the
-// seeds' mean wall time; only indices every seed reached.
-std::vector<std::pair<double, double>> MeanGreedyCurve(const AlgorithmRuns& runs, bool by_wall, int episodes) {
-  std::size_t n = runs.greedy.front().size();
-  for (const auto& g : runs.greedy) n = std::min(n, g.size());
+}  // namespace
+
+std::vector<std::pair<double, double>> MeanGreedyCurve(const std::vector<std::vector<GreedyPoint>>& curves, bool by_wall,
+                                                       int episodes, std::int64_t every) {
+  std::map<std::int64_t, std::vector<const GreedyPoint*>> periods;
+  std::size_t seeds = 0;
+  for (const auto& g : curves) {
+    if (g.empty()) continue;
+    ++seeds;
+    for (const GreedyPoint& p : g) periods[p.env_steps / every].push_back(&p);  // the last one of a period counts
+  }
   std::vector<std::pair<double, double>> curve;
-  for (std::size_t i = 0; i < n; ++i) {
-    double x = 0.0, wins = 0.0;
-    for (const auto& g : runs.greedy) {
-      x += by_wall ? g[i].wall_s : static_cast<double>(g[i].env_steps);
-      wins += g[i].win;
+  for (const auto& [period, points] : periods) {
+    if (points.size() < seeds) continue;
+    double wall = 0.0, wins = 0.0;
+    for (const GreedyPoint* p : points) {
+      wall += p->wall_s;
+      wins += p->win;
     }
-    const double k = static_cast<double>(runs.greedy.size());
-    curve.emplace_back(by_wall ? x / k : static_cast<double>(runs.greedy.front()[i].env_steps), wins / k / episodes);
+    const double k = static_cast<double>(points.size());
+    curve.emplace_back(by_wall ? wall / k : static_cast<double>(period * every), wins / k / episodes);
   }
   return curve;
 }
 
-}  // namespace
 
 int Compare(const CompareOptions& o) {
   config::Settings base = ResolveSettings(o.config, o.overrides);
@@ -118,6 +133,8 @@ int Compare(const CompareOptions& o) {
     throw UsageError(fmt::format("--eval-episodes {}: expected 0 (no greedy curves) to {}", o.eval_episodes, kMaxEpisodes));
   if (o.snapshots < 1 || o.snapshots > 1000) throw UsageError(fmt::format("--snapshots {}: expected 1 to 1000", o.snapshots));
   const bool greedy = o.eval_episodes > 0;
+  const std::int64_t steps = o.steps > 0 ? o.steps : stage.env_steps;
+  const std::int64_t every = std::max<std::int64_t>(1, steps / o.snapshots);
   if (greedy && !stage.scenarios.empty())
     throw UsageError(fmt::format("--stage {}: greedy curves are for the 1v1 stages (expected --eval-episodes 0 for a "
                                  "multi-UAV stage)", stage.name));
@@ -139,7 +156,7 @@ int Compare(const CompareOptions& o) {
       config::Settings s = base;
       s.learner.algorithm = a;
       s.learner.seed = base.learner.seed + static_cast<std::uint64_t>(k);
-      if (greedy) s.schedule.snapshot_every_steps = std::max<std::int64_t>(1, stage.env_steps / o.snapshots);
+      if (greedy) s.schedule.snapshot_every_steps = every;
       rl::StageOptions so;
       so.out = o.seeds == 1 ? o.out / runs.name : o.out / runs.name / fmt::format("seed-{}", s.learner.seed);
       so.resume = o.resume;
@@ -188,8 +205,8 @@ int Compare(const CompareOptions& o) {
     by_steps.push_back(rl::MovingAverage(points, false, 100));
     by_wall.push_back(rl::MovingAverage(points, true, 100));
     if (greedy) {
-      greedy_steps.push_back(MeanGreedyCurve(runs, false, o.eval_episodes));
-      greedy_wall.push_back(MeanGreedyCurve(runs, true, o.eval_episodes));
+      greedy_steps.push_back(MeanGreedyCurve(runs.greedy, false, o.eval_episodes, every));
+      greedy_wall.push_back(MeanGreedyCurve(runs.greedy, true, o.eval_episodes, every));
     }
   }
   io::PlotSeries(o.out / "compare_steps.png", stage.name + ": mean episode reward (100 episodes)", "environment steps",
@@ -206,20 +223,17 @@ int Compare(const CompareOptions& o) {
                       "red's win / standoff / lose per training seed, and the mean\n\n",
                       o.eval_episodes, fmt::join(blues, ", "), base.schedule.episode_time_limit_s, o.eval_seed,
                       o.eval_seed + static_cast<std::uint64_t>(o.eval_episodes) - 1);
-    md += "| algorithm | per seed | mean win | best win of the run's snapshots (mean over seeds) |\n|---|---|---|---|\n";
+    md += "| algorithm | per seed | mean win |\n|---|---|---|\n";
     for (const AlgorithmRuns& runs : all) {
       std::vector<std::string> cells;
-      double wins = 0.0, best = 0.0;
+      double wins = 0.0;
       for (const auto& g : runs.greedy) {
-        if (g.empty()) continue;
+        if (g.empty()) continue;  // (no snapshots: warned above)
         cells.push_back(fmt::format("{}/{}/{}", g.back().win, g.back().standoff, g.back().lose));
         wins += g.back().win;
-        int top = 0;
-        for (const GreedyPoint& p : g) top = std::max(top, p.win);
-        best += top;
       }
-      const double k = static_cast<double>(runs.greedy.size()) * o.eval_episodes;
-      md += fmt::format("| {} | {} | {:.0f}% | {:.0f}% |\n", runs.name, fmt::join(cells, ", "), 100.0 * wins / k, 100.0 * best / k);
+      const std::string mean = cells.empty() ? "–" : fmt::format("{:.0f}%", 100.0 * wins / (static_cast<double>(cells.size()) * o.eval_episodes));
+      md += fmt::format("| {} | {} | {} |\n", runs.name, fmt::join(cells, ", "), mean);
     }
   }
   io::WriteFileAtomically(o.out / "compare.json", nlohmann::ordered_json{{"stage", stage.name}, {"rows", table}}.dump(2) + "\n");

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace wingman::cli {
@@ -32,6 +33,13 @@ struct GreedyPoint {
   double wall_s = 0.0;
   int win = 0, standoff = 0, lose = 0;
 };
+
+/// The mean win fraction (of `episodes`) over the seeds' curves at each snapshot
+/// period (env steps / `every`: a snapshot taken a few steps late, or after a
+/// resume, stays in its period), against the period's steps or the seeds' mean
+/// wall time; only periods that every non-empty curve reached.
+std::vector<std::pair<double, double>> MeanGreedyCurve(const std::vector<std::vector<GreedyPoint>>& curves, bool by_wall,
+                                                       int episodes, std::int64_t every);
 
 int Compare(const CompareOptions& options);
 

@@ -49,6 +49,7 @@ void LayerForward(const torch::Tensor& weight, const torch::Tensor& bias, const 
     AddBias(out, bias, relu);
     return;
   }
+  TORCH_CHECK(weight.is_contiguous() && in.is_contiguous(), "MlpPass: the narrow layer's kernel needs contiguous rows");
   const auto width = static_cast<std::size_t>(weight.size(0)), inputs = static_cast<std::size_t>(weight.size(1));
   const float* x = in.data_ptr<float>();
   float* y = out.data_ptr<float>();
@@ -91,13 +92,14 @@ void MlpPass::RunLayers(QNetworkImpl& net, const torch::Tensor& observations, st
 }
 
 const torch::Tensor& MlpPass::Evaluate(QNetworkImpl& net, const torch::Tensor& observations, int slot) {
-  RunLayers(net, observations, scratch_[slot]);
+  TORCH_CHECK(slot == 0 || slot == 1, "MlpPass::Evaluate: slot ", slot, " (expected 0 or 1)");
+  RunLayers(net, observations.contiguous(), scratch_[slot]);
   return scratch_[slot].back();
 }
 
 const torch::Tensor& MlpPass::Forward(QNetworkImpl& net, const torch::Tensor& observations) {
-  input_ = observations.contiguous();
-  RunLayers(net, observations, activations_);
+  input_ = observations.contiguous();  // the kernels read raw rows
+  RunLayers(net, input_, activations_);
   return activations_.back();
 }
 

@@ -169,14 +169,19 @@ std::vector<SnapshotRow> ReadSnapshots(const fs::path& csv) {
 }
 
 SnapshotLog::SnapshotLog(fs::path out, std::int64_t every_steps, std::int64_t start_steps, bool resumed)
-    : out_(std::move(out)), every_(every_steps), next_(every_steps > 0 ? (start_steps / every_steps + 1) * every_steps : 0) {
+    : out_(std::move(out)), every_(every_steps), next_(every_steps) {
   if (every_ <= 0) return;
   const fs::path csv = out_ / "snapshots.csv";
   if (resumed && fs::exists(csv)) {
     for (const SnapshotRow& r : ReadSnapshots(csv))
       if (r.env_steps <= start_steps) rows_.push_back(r);
   }
-  if (!rows_.empty()) last_ = rows_.back().env_steps;
+  // due from the last one kept: a period missed by a kill between a checkpoint and
+  // its snapshot is taken at once on resuming
+  if (!rows_.empty()) {
+    last_ = rows_.back().env_steps;
+    next_ = (last_ / every_ + 1) * every_;
+  }
   WriteCsv();
 }
 

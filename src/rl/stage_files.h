@@ -60,7 +60,8 @@ struct SnapshotRow {
 /// The models a stage saves on its way, for learning curves: the weights as
 /// out/snapshots/model-<env steps>.pt, each recorded in out/snapshots.csv
 /// (env_steps,updates,wall_s,file) once written. A resumed stage keeps the rows
-/// up to its checkpoint (later ones came after it and are taken again).
+/// up to its checkpoint (later ones came after it and are taken again); the next
+/// falls due a period after the last one kept.
 class SnapshotLog {
  public:
   SnapshotLog(std::filesystem::path out, std::int64_t every_steps, std::int64_t start_steps, bool resumed);

@@ -90,9 +90,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// What a checkpoint must have been written under to be resumed: every setting,
-/// the stage, and the frozen partner of a multi-UAV turn.
-std::string SettingsDigest(const config::Settings& settings, const StageSpec& stage, const StageOptions& options) {
+/// What a checkpoint must have been written under to be resumed: every setting
+/// but the snapshots' period (they do not touch learning, and checkpoints from
+/// before the key resume), the stage, and the frozen partner of a multi-UAV turn.
+std::string SettingsDigest(config::Settings settings, const StageSpec& stage, const StageOptions& options) {
+  settings.schedule.snapshot_every_steps = 0;
   return Digest(config::ToToml(settings) + "\nstage = " + stage.name + "\npartner = " + options.partner_model.string() + "\n");
 }
 
@@ -291,8 +293,8 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
 
   const auto t0 = Clock::now();
   auto wall = [&] { return start_wall_s + std::chrono::duration<double>(Clock::now() - t0).count(); };
-  auto snapshot = [&](std::int64_t steps) {
-    snapshots->Take(steps, learner.updates(), wall(),
+  auto snapshot = [&](std::int64_t steps, double wall_s) {
+    snapshots->Take(steps, learner.updates(), wall_s,
                     [&](const fs::path& file) { SaveModel(learner.online(), RoleName(stage.role), file); });
   };
   // rank r steps environments r n .. r n + n - 1 of the job's ranks x n
@@ -354,6 +356,8 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
     const std::int64_t steps = progress.env_steps;
     if (steps >= start_steps + lc.learning_starts) progress_log.Waited(progress.waited_s);
     take_episodes(progress.episodes);
+    // checked on every round, so that a resumed stage's warm-up (no updates) keeps its periods
+    if (comm.root() && snapshots->Due(steps) && steps < stage.env_steps) snapshot(steps, wall());  // the last: the model
     if (progress.interrupted) {
       interrupted = true;
       break;
@@ -379,7 +383,6 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
       if (learner.updates() % lc.target_sync_updates == 0) learner.SyncTarget();
       if (learner.updates() % lc.publish_every_updates == 0) published.Publish(learner.online());
       if (learner.updates() % sc.checkpoint_every_updates == 0) checkpoint_now(steps);
-      if (comm.root() && snapshots->Due(steps) && steps < stage.env_steps) snapshot(steps);  // the last: the model
       limiter.Updated(learner.updates());
     } else if (limiter.Finished(learner.updates())) {
       break;
@@ -418,7 +421,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
     return result;
   }
   WriteStageFiles(settings, stage, options, result, learner.online(), ranks);
-  if (sc.snapshot_every_steps > 0 && snapshots->last() < result.env_steps) snapshot(result.env_steps);  // the curve's last point
+  if (sc.snapshot_every_steps > 0 && snapshots->last() < result.env_steps) snapshot(result.env_steps, result.wall_s);
   spdlog::info("{}: done, {} env steps, {} updates, {} episodes in {:.0f} s; model {}", stage.name, result.env_steps,
                result.updates, result.episodes, result.wall_s, result.model.string());
   return result;

@@ -133,6 +133,94 @@ TEST(Learner, ClippingFoldedIntoAdamIsClipGradNormThenAdam) {
   for (std::size_t k = 0; k < pa.size(); ++k) EXPECT_TRUE(torch::allclose(pa[k], pb[k], 1e-5, 1e-6)) << "parameter " << k;
 }
 
+// A random batch of n transitions (importance weights in (0.5, 1]).
+Batch RandomBatchOf(std::int64_t n, std::uint64_t seed) {
+  Batch b;
+  const torch::Tensor obs = RandomObs(n, seed), next = RandomObs(n, seed + 1);
+  b.obs.assign(obs.data_ptr<float>(), obs.data_ptr<float>() + obs.numel());
+  b.next_obs.assign(next.data_ptr<float>(), next.data_ptr<float>() + next.numel());
+  for (std::int64_t i = 0; i < n; ++i) {
+    b.indices.push_back(static_cast<std::size_t>(i));
+    b.generations.push_back(0);
+    b.actions.push_back(i % sim::kActionCount);
+    b.rewards.push_back(static_cast<float>((i % 5) - 2) * 3.0f);
+    b.terminals.push_back(i % 7 == 0 ? 1.0f : 0.0f);
+    b.weights.push_back(0.5f + 0.5f * static_cast<float>(i % 4 + 1) / 4.0f);
+  }
+  return b;
+}
+
+// The learner's updates written with autograd on copies of its networks,
+// LibTorch's clip_grad_norm_ and torch::optim::Adam: the weights it should reach.
+// Several steps, since one Adam step from a fresh state hardly sees a gradient's
+// scale (m / sqrt(v)), and clipping is a scale.
+class AutogradLearner {
+ public:
+  AutogradLearner(Learner& learner, const config::LearnerConfig& c)
+      : c_(c), online_(sim::kObservationSize, c.hidden, sim::kActionCount), target_(sim::kObservationSize, c.hidden, sim::kActionCount) {
+    CopyParameters(learner.online(), online_);
+    CopyParameters(learner.target(), target_);
+    adam_ = std::make_unique<torch::optim::Adam>(online_->parameters(), torch::optim::AdamOptions(c.learning_rate));
+  }
+
+  void Update(const Batch& b) {
+    const auto n = static_cast<std::int64_t>(b.size());
+    auto f = [](const std::vector<float>& v, std::int64_t rows, std::int64_t cols) {
+      return torch::from_blob(const_cast<float*>(v.data()), {rows, cols}).clone();
+    };
+    const torch::Tensor obs = f(b.obs, n, sim::kObservationSize), next = f(b.next_obs, n, sim::kObservationSize);
+    const torch::Tensor r = f(b.rewards, n, 1).squeeze(1), done = f(b.terminals, n, 1).squeeze(1), w = f(b.weights, n, 1).squeeze(1);
+    const torch::Tensor a = torch::tensor(b.actions, torch::kInt64).unsqueeze(1);
+    torch::Tensor y;
+    {
+      torch::NoGradGuard no_grad;
+      const torch::Tensor best = online_->forward(next).argmax(1, true);
+      y = r + static_cast<float>(c_.gamma) * (1.0f - done) * target_->forward(next).gather(1, best).squeeze(1);
+    }
+    adam_->zero_grad();
+    const torch::Tensor q = online_->forward(obs).gather(1, a).squeeze(1);
+    namespace F = torch::nn::functional;
+    (w * F::huber_loss(q, y, F::HuberLossFuncOptions().reduction(torch::kNone).delta(c_.huber_delta))).mean().backward();
+    clip_norms_.push_back(torch::nn::utils::clip_grad_norm_(online_->parameters(), c_.grad_clip_norm));
+    adam_->step();
+  }
+
+  std::vector<torch::Tensor> weights() { return online_->parameters(); }
+  const std::vector<double>& norms() const { return clip_norms_; }
+
+ private:
+  config::LearnerConfig c_;
+  QNetwork online_, target_;
+  std::unique_ptr<torch::optim::Adam> adam_;
+  std::vector<double> clip_norms_;
+};
+
+TEST(Learner, UpdatesAreAutogradsClippedAdamStepsWithAndWithoutClipping) {
+  for (const double clip : {1e6, 1e-2}) {  // never clips; always clips, each step by its own factor
+    config::LearnerConfig c = Small("double_dqn");
+    c.hidden = {64, 48};  // the wide layers' BLAS path and the narrow output layer
+    c.grad_clip_norm = clip;
+    Learner learner(c);
+    {
+      torch::NoGradGuard no_grad;  // a target that differs from the online network
+      for (auto& p : learner.target()->parameters()) p.mul_(0.5);
+    }
+    AutogradLearner reference(learner, c);
+    std::vector<float> td;
+    for (int step = 0; step < 4; ++step) {
+      const Batch b = RandomBatchOf(40, 31 + 10 * step);
+      reference.Update(b);
+      learner.Update(b, td);
+    }
+    for (double norm : reference.norms()) {
+      if (clip < 1.0) EXPECT_GT(norm, clip);
+    }
+    const auto got = learner.online()->parameters(), expected = reference.weights();
+    for (std::size_t k = 0; k < got.size(); ++k)
+      EXPECT_TRUE(torch::allclose(got[k], expected[k], 1e-4, 1e-6)) << "clip " << clip << ", parameter " << k;
+  }
+}
+
 TEST(Learner, UpdatesReduceTheLossOnAFixedBatch) {
   Learner learner(Small("double_dqn"));
   Batch b;

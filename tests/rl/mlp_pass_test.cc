@@ -44,11 +44,36 @@ void ExpectPassMatchesAutograd(const std::vector<std::int64_t>& hidden, std::int
     }
   }
   EXPECT_TRUE(torch::allclose(pass.Evaluate(*net, x, 1), q, 1e-5, 1e-6));
+  // another batch size: the buffers are made again, the gradients still autograd's
+  const torch::Tensor x2 = torch::randn({rows + 3, sim::kObservationSize});
+  const torch::Tensor g2 = torch::randn({rows + 3, sim::kActionCount});
+  const std::vector<torch::Tensor> expected2 = AutogradGradients(net, x2, g2);
+  pass.Forward(*net, x2);
+  pass.Backward(*net, g2);
+  const auto params = net->parameters();
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const double scale = expected2[i].abs().max().item<double>();
+    EXPECT_LE((params[i].grad() - expected2[i]).abs().max().item<double>(), 1e-5 * scale + 1e-7) << "resized, parameter " << i;
+  }
 }
 
 TEST(MlpPass, GradientsAreAutogradsSmallNetwork) { ExpectPassMatchesAutograd({16, 32, 16}, 9); }
 
 TEST(MlpPass, GradientsAreAutogradsOneHiddenLayer) { ExpectPassMatchesAutograd({24}, 5); }
+
+TEST(MlpPass, GradientsAreAutogradsWideLayers) { ExpectPassMatchesAutograd({48, 80}, 11); }
+
+TEST(MlpPass, ANonContiguousBatchIsReadAsItsRows) {
+  torch::manual_seed(9);
+  QNetwork net(sim::kObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount);
+  const torch::Tensor wide = torch::randn({6, 2 * sim::kObservationSize});
+  const torch::Tensor x = wide.narrow(1, 0, sim::kObservationSize);  // every other stride
+  ASSERT_FALSE(x.is_contiguous());
+  torch::NoGradGuard no_grad;
+  MlpPass pass;
+  EXPECT_TRUE(torch::allclose(pass.Evaluate(*net, x, 0), net->forward(x.contiguous()), 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(pass.Forward(*net, x), net->forward(x.contiguous()), 1e-5, 1e-6));
+}
 
 TEST(MlpPass, GradientsAreAutogradsPaperNetworkAtABatch) { ExpectPassMatchesAutograd({512, 1024, 512}, 64); }
 
