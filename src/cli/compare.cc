@@ -53,6 +53,7 @@ std::vector<GreedyPoint> GreedyCurve(const config::Settings& settings, const rl:
       e.time_limits_s = {settings.schedule.episode_time_limit_s};
       e.episodes = episodes / static_cast<int>(blues.size()) + (b < episodes % blues.size() ? 1 : 0);
       e.seed = next_seed;
+      e.progress = false;
       next_seed += static_cast<std::uint64_t>(e.episodes);
       if (e.episodes == 0) continue;
       const EvalRow row = Evaluate(e, settings).front();

@@ -225,7 +225,7 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
           break;
         }
         const std::size_t done = ++finished;
-        if (done % std::max<std::size_t>(1, count / 10) == 0)
+        if (o.progress && done % std::max<std::size_t>(1, count / 10) == 0)
           spdlog::info("eval: {}{}/{} episodes", dist::RankPrefix(comm), done, count);
       }
     } catch (const std::exception& ex) {

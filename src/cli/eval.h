@@ -34,6 +34,8 @@ struct EvalOptions {
   /// k = r, r + N, ... (in its --jobs threads), rank 0 gathers them and writes
   /// every file, the same bytes as one process writes.
   dist::Communicator* comm = nullptr;
+  /// A progress line every tenth of the episodes (compare's many small evals: none).
+  bool progress = true;
 };
 
 /// One UAV removed during an episode.
