@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include <ATen/Parallel.h>
 #include <torch/torch.h>
@@ -28,6 +29,17 @@ config::LearnerConfig Paper(int threads) {
   return c;
 }
 
+// The paper learner at `threads` BLAS threads after one update on `batch`: the
+// steady state, where the pass's buffers and Adam's state exist.
+std::unique_ptr<Learner> WarmPaperLearner(int threads, const Batch& batch) {
+  at::init_num_threads();
+  torch::set_num_threads(threads);
+  auto learner = std::make_unique<Learner>(Paper(threads));
+  std::vector<float> td;
+  learner->Update(batch, td);
+  return learner;
+}
+
 // FLOPs of one Double DQN update: forward passes on s (online), s' (online and
 // target), and a backward pass costing about two forwards.
 double UpdateFlops(const QNetwork& net, std::int64_t batch) {
@@ -35,15 +47,11 @@ double UpdateFlops(const QNetwork& net, std::int64_t batch) {
 }
 
 void BM_LearnerUpdatePaper(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
-  at::init_num_threads();
-  torch::set_num_threads(threads);
-  Learner learner(Paper(threads));
   const Batch batch = RandomBatch(1024);
+  const auto learner = WarmPaperLearner(static_cast<int>(state.range(0)), batch);
   std::vector<float> td;
-  learner.Update(batch, td);  // the steady state: the pass's buffers and Adam's state exist
-  for (auto _ : state) benchmark::DoNotOptimize(learner.Update(batch, td).loss);
-  const double flops = UpdateFlops(learner.online(), 1024);
+  for (auto _ : state) benchmark::DoNotOptimize(learner->Update(batch, td).loss);
+  const double flops = UpdateFlops(learner->online(), 1024);
   state.counters["GFLOP_per_update"] = flops / 1e9;
   state.counters["GFLOPs"] = benchmark::Counter(flops * state.iterations() / 1e9, benchmark::Counter::kIsRate);
 }
@@ -55,22 +63,18 @@ BENCHMARK(BM_LearnerUpdatePaper)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)-
 // of_sgemm = update GFLOP/s ÷ sgemm GFLOP/s.
 void BM_LearnerUpdateOfSgemm(benchmark::State& state) {
   using Clock = std::chrono::steady_clock;
-  const int threads = static_cast<int>(state.range(0));
-  at::init_num_threads();
-  torch::set_num_threads(threads);
-  Learner learner(Paper(threads));
   const Batch batch = RandomBatch(1024);
+  const auto learner = WarmPaperLearner(static_cast<int>(state.range(0)), batch);
   std::vector<float> td;
-  learner.Update(batch, td);
   torch::manual_seed(0);
   const torch::Tensor a = torch::randn({1024, 512}), b = torch::randn({512, 1024});
   torch::Tensor c = torch::empty({1024, 1024});
-  const double update_flops = UpdateFlops(learner.online(), 1024), gemm_flops = 2.0 * 1024 * 512 * 1024;
+  const double update_flops = UpdateFlops(learner->online(), 1024), gemm_flops = 2.0 * 1024 * 512 * 1024;
   const int gemms = static_cast<int>(std::lround(update_flops / gemm_flops));
   double update_s = 0, gemm_s = 0;
   for (auto _ : state) {
     const auto t0 = Clock::now();
-    benchmark::DoNotOptimize(learner.Update(batch, td).loss);
+    benchmark::DoNotOptimize(learner->Update(batch, td).loss);
     const auto t1 = Clock::now();
     for (int k = 0; k < gemms; ++k) torch::mm_out(c, a, b);
     benchmark::DoNotOptimize(c.data_ptr<float>());
@@ -92,14 +96,10 @@ BENCHMARK(BM_LearnerUpdateOfSgemm)->Arg(1)->Arg(2)->Iterations(30)->Repetitions(
 // (1024 / N): what data-parallel scaling can gain per rank (README's estimate).
 void BM_LearnerUpdatePaperShare(benchmark::State& state) {
   const auto batch = static_cast<std::size_t>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
-  at::init_num_threads();
-  torch::set_num_threads(threads);
-  Learner learner(Paper(threads));
   const Batch b = RandomBatch(batch);
+  const auto learner = WarmPaperLearner(static_cast<int>(state.range(1)), b);
   std::vector<float> td;
-  learner.Update(b, td);
-  for (auto _ : state) benchmark::DoNotOptimize(learner.Update(b, td).loss);
+  for (auto _ : state) benchmark::DoNotOptimize(learner->Update(b, td).loss);
   state.counters["batch"] = static_cast<double>(batch);
 }
 BENCHMARK(BM_LearnerUpdatePaperShare)->ArgsProduct({{8, 32, 128, 512, 1024}, {2}})->Unit(benchmark::kMillisecond)->UseRealTime();

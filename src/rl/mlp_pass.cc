@@ -35,10 +35,10 @@ void AddBias(torch::Tensor& out, const torch::Tensor& bias, bool relu) {
 }
 
 // A layer this narrow (the 15 action values) runs DenseMlp's kernel, which reads
-// its weights from L1 once per four rows; OpenBLAS packs the whole wide input for
-// it (285 against 335 us per forward pass at batch 1024, one thread). Products with
-// a narrow input or a narrow side in the backward pass were no quicker in our own
-// AVX2 kernels than in OpenBLAS (both near AVX2's FMA peak), so they stay BLAS.
+// its weights from L1 once per four rows, where OpenBLAS packs the whole wide
+// input for it. The other narrow products (the 13-wide input layer, the backward
+// pass's) stay BLAS: our own AVX2 kernels for them were no quicker in a trial
+// outside the repository.
 constexpr std::int64_t kNarrow = 32;
 
 // out = in Wᵀ + b, then ReLU when `relu`.

@@ -105,28 +105,42 @@ void MetricsWriter::Flush() {
   if (!out_) throw std::runtime_error(path_.string() + ": cannot write");
 }
 
-std::vector<EpisodePoint> ReadMetrics(const fs::path& csv) {
+namespace {
+
+// Every row of `csv` after its header (which must be `header`) split at commas,
+// to `row(fields)`; a row it throws on becomes one error naming the file, the
+// line, what a row holds (`expected`) and the row itself.
+void ForEachCsvRow(const fs::path& csv, std::string_view header, const char* what, const std::string& expected,
+                   const std::function<void(const std::vector<std::string>&)>& row) {
   std::ifstream in(csv);
-  if (!in) throw std::runtime_error(csv.string() + ": cannot read the metrics");
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot read the {}", csv.string(), what));
   std::string line;
-  if (!std::getline(in, line) || line != kMetricsHeader)
-    throw std::runtime_error(fmt::format("{}: not a metrics file (expected the header {})", csv.string(), kMetricsHeader));
-  std::vector<EpisodePoint> points;
-  for (std::size_t row = 2; std::getline(in, line); ++row) {
-    // step,episode,env,episode_reward,outcome,epsilon,loss,wall_s
+  if (!std::getline(in, line) || line != header)
+    throw std::runtime_error(fmt::format("{}: not a {} file (expected the header {})", csv.string(), what, header));
+  for (std::size_t number = 2; std::getline(in, line); ++number) {
     std::vector<std::string> f;
     std::size_t start = 0;
     for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
       f.push_back(line.substr(start, comma - start));
     f.push_back(line.substr(start));
     try {
-      if (f.size() != 8) throw std::invalid_argument("fields");
-      points.push_back({std::stod(f[0]), std::stod(f[3]), std::stod(f[7]), f[4] == "win", std::stod(f[5])});
+      row(f);
     } catch (const std::exception&) {
-      throw std::runtime_error(fmt::format("{}:{}: expected 8 fields ({}), got '{}'", csv.string(), row,
-                                           kMetricsHeader, line));
+      throw std::runtime_error(fmt::format("{}:{}: expected {}, got '{}'", csv.string(), number, expected, line));
     }
   }
+}
+
+}  // namespace
+
+std::vector<EpisodePoint> ReadMetrics(const fs::path& csv) {
+  std::vector<EpisodePoint> points;
+  // step,episode,env,episode_reward,outcome,epsilon,loss,wall_s
+  ForEachCsvRow(csv, kMetricsHeader, "metrics", fmt::format("8 fields ({})", kMetricsHeader),
+                [&](const std::vector<std::string>& f) {
+                  if (f.size() != 8) throw std::invalid_argument("fields");
+                  points.push_back({std::stod(f[0]), std::stod(f[3]), std::stod(f[7]), f[4] == "win", std::stod(f[5])});
+                });
   return points;
 }
 
@@ -137,34 +151,21 @@ constexpr const char* kSnapshotsHeader = "env_steps,updates,wall_s,file";
 }  // namespace
 
 std::vector<SnapshotRow> ReadSnapshots(const fs::path& csv) {
-  std::ifstream in(csv);
-  if (!in) throw std::runtime_error(csv.string() + ": cannot read the snapshots");
-  std::string line;
-  if (!std::getline(in, line) || line != kSnapshotsHeader)
-    throw std::runtime_error(fmt::format("{}: not a snapshots file (expected the header {})", csv.string(), kSnapshotsHeader));
   std::vector<SnapshotRow> rows;
-  for (std::size_t row = 2; std::getline(in, line); ++row) {
-    std::istringstream fields(line);
-    std::string steps, updates, wall, file, extra;
-    const bool whole = std::getline(fields, steps, ',') && std::getline(fields, updates, ',') &&
-                       std::getline(fields, wall, ',') && std::getline(fields, file, ',') && !std::getline(fields, extra);
-    try {
-      if (!whole || file.empty()) throw std::invalid_argument("fields");
-      std::size_t used = 0;
-      SnapshotRow r;
-      r.env_steps = std::stoll(steps, &used);
-      if (used != steps.size() || r.env_steps < 0) throw std::invalid_argument("steps");
-      r.updates = std::stoll(updates, &used);
-      if (used != updates.size() || r.updates < 0) throw std::invalid_argument("updates");
-      r.wall_s = std::stod(wall, &used);
-      if (used != wall.size() || !std::isfinite(r.wall_s) || r.wall_s < 0) throw std::invalid_argument("wall");
-      r.file = csv.parent_path() / file;
-      rows.push_back(r);
-    } catch (const std::exception&) {
-      throw std::runtime_error(fmt::format("{}:{}: expected {} (counts, seconds, a file), got '{}'", csv.string(), row,
-                                           kSnapshotsHeader, line));
-    }
-  }
+  ForEachCsvRow(csv, kSnapshotsHeader, "snapshots", fmt::format("{} (counts, seconds, a file)", kSnapshotsHeader),
+                [&](const std::vector<std::string>& f) {
+                  if (f.size() != 4 || f[3].empty()) throw std::invalid_argument("fields");
+                  std::size_t used = 0;
+                  SnapshotRow r;
+                  r.env_steps = std::stoll(f[0], &used);
+                  if (used != f[0].size() || r.env_steps < 0) throw std::invalid_argument("steps");
+                  r.updates = std::stoll(f[1], &used);
+                  if (used != f[1].size() || r.updates < 0) throw std::invalid_argument("updates");
+                  r.wall_s = std::stod(f[2], &used);
+                  if (used != f[2].size() || !std::isfinite(r.wall_s) || r.wall_s < 0) throw std::invalid_argument("wall");
+                  r.file = csv.parent_path() / f[3];
+                  rows.push_back(r);
+                });
   return rows;
 }
 

@@ -75,25 +75,6 @@ TEST(CompareCommand, GreedyCurvesOverTwoSeeds) {
   fs::remove_all(out);
 }
 
-TEST(CompareCommand, BadInputIsOneLine) {
-  const fs::path out = TempDir("compare_bad");
-  struct Case {
-    std::string args, expected;
-  };
-  const Case cases[] = {
-      {"--seeds 0", "--seeds 0: expected 1 to 100"},
-      {"--eval-episodes -1", "--eval-episodes -1: expected 0"},
-      {"--snapshots 0", "--snapshots 0: expected 1 to 1000"},
-      {"--stage multi-pursuit", "greedy curves are for the 1v1 stages"},
-  };
-  for (const Case& c : cases) {
-    const Result r = RunWingman("compare --config " + kQuick + " " + c.args + " --out " + out.string());
-    EXPECT_NE(r.code, 0) << c.args;
-    EXPECT_EQ(CountLines(r.output), 1) << c.args << ": " << r.output;
-    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.args << ": " << r.output;
-  }
-  fs::remove_all(out);
-}
 #endif
 
 }  // namespace

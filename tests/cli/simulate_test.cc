@@ -140,6 +140,10 @@ TEST(TrainCommand, BadInputIsOneLine) {
       {"train --config " + quick + " --set learner.algorithm=ppo", "expected one of dqn, double_dqn"},
       {"simulate --red pursuit:/nonexistent.pt", "/nonexistent.pt: model file not found"},
       {"compare --config " + quick + " --algorithms dqn,a3c", "unknown algorithm 'a3c'"},
+      {"compare --config " + quick + " --seeds 0", "--seeds 0: expected 1 to 100"},
+      {"compare --config " + quick + " --eval-episodes -1", "--eval-episodes -1: expected 0"},
+      {"compare --config " + quick + " --snapshots 0", "--snapshots 0: expected 1 to 1000"},
+      {"compare --config " + quick + " --stage multi-pursuit", "greedy curves are for the 1v1 stages"},
       {"train --config " + quick + " --stage pursuit-straight --resume", "--resume: nothing to resume in"},
   };
   for (const Case& c : cases) {
