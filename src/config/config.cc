@@ -134,6 +134,10 @@ std::vector<Field> BuildFields() {
   f.push_back(Text("learner.hidden", "hidden layer widths of the Q-network, comma-separated",
                    {[](const Settings& s) { return FormatHidden(s.learner.hidden); },
                     [](Settings& s, const std::string& v) { s.learner.hidden = ParseHidden(v); }}));
+  f.push_back(Text("learner.observation", "what the trained network observes: paper (13 numbers) or extended (33: also the most threatening other opponent and the nearest teammate)",
+                   {[](const Settings& s) { return std::string(sim::ObservationPresetName(s.learner.observation)); },
+                    [](Settings& s, const std::string& v) { s.learner.observation = sim::ParseObservationPreset(v); }},
+                   {"paper", "extended"}));
   f.push_back(Number("learner.gamma", "discount factor", WINGMAN_REF(learner.gamma), 0.0, 1.0));
   f.push_back(Number("learner.learning_rate", "Adam learning rate", WINGMAN_REF(learner.learning_rate), 1e-8, 1.0));
   f.push_back(Integer("learner.batch_size", "minibatch size", WINGMAN_INT(learner.batch_size), 1, 1 << 20));

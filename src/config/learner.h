@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/observation.h"
 #include "sim/scenario.h"
 
 namespace wingman::config {
@@ -29,6 +30,7 @@ std::string FormatHidden(const std::vector<std::int64_t>& widths);
 struct LearnerConfig {
   Algorithm algorithm = Algorithm::kMeaddqnPer;
   std::vector<std::int64_t> hidden = {512, 1024, 512};  // hidden layer widths of the Q-network MLP
+  sim::ObservationPreset observation = sim::ObservationPreset::kPaper;  // the network's inputs
   double gamma = 0.95;
   double learning_rate = 1e-4;
   std::int64_t batch_size = 1024;

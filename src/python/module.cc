@@ -342,7 +342,7 @@ class Policy {
       py::gil_scoped_release release;
       q = net_.QValues(x);
     }
-    py::array_t<float> out({static_cast<py::ssize_t>(x.size() / sim::kObservationSize),
+    py::array_t<float> out({static_cast<py::ssize_t>(x.size() / net_.info().inputs),
                             static_cast<py::ssize_t>(sim::kActionCount)});
     std::copy(q.begin(), q.end(), out.mutable_data());
     return out;
@@ -351,9 +351,10 @@ class Policy {
   std::vector<std::int64_t> Hidden() const { return net_.info().hidden; }
 
  private:
-  static std::vector<float> Rows(const FloatArray& obs) {
-    if (obs.ndim() != 2 || obs.shape(1) != sim::kObservationSize)
-      throw std::invalid_argument(fmt::format("observations: expected an array of shape (n, {})", sim::kObservationSize));
+  std::vector<float> Rows(const FloatArray& obs) const {
+    const std::int64_t width = net_.info().inputs;  // 13 for the paper preset, 33 extended
+    if (obs.ndim() != 2 || obs.shape(1) != width)
+      throw std::invalid_argument(fmt::format("observations: expected an array of shape (n, {})", width));
     const float* p = obs.data();
     std::vector<float> x(p, p + obs.size());
     for (float v : x)

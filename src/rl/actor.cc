@@ -17,11 +17,11 @@ namespace {
 
 // Greedy actions of `network` for the rows of `obs`.
 void Greedy(QNetwork& network, std::vector<float>& obs, std::vector<int>& actions) {
-  const std::int64_t rows = static_cast<std::int64_t>(obs.size()) / sim::kObservationSize;
+  const std::int64_t width = network->inputs();
+  const std::int64_t rows = static_cast<std::int64_t>(obs.size()) / width;
   actions.assign(rows, 0);
   if (rows == 0) return;
-  const torch::Tensor best =
-      network->forward(torch::from_blob(obs.data(), {rows, sim::kObservationSize})).argmax(1).contiguous();
+  const torch::Tensor best = network->forward(torch::from_blob(obs.data(), {rows, width})).argmax(1).contiguous();
   const std::int64_t* a = best.data_ptr<std::int64_t>();
   for (std::int64_t k = 0; k < rows; ++k) actions[k] = static_cast<int>(a[k]);
 }
@@ -52,21 +52,27 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
     : config_(&settings.learner),
       stage_steps_(stage.env_steps),
       slice_(slice),
-      net_(sim::kObservationSize, settings.learner.hidden, sim::kActionCount),
+      net_(sim::ObservationSize(settings.learner.observation), settings.learner.hidden, sim::kActionCount),
       partner_(std::move(partner)),
       // each slice explores with its own stream; the first slice's is the one-process actor's
       rng_(slice.first == 0 ? sim::DeriveSeed(seed, 99) : sim::DeriveSeed(sim::DeriveSeed(seed, 99), slice.first)),
       learner_end_(slice.count),
       partner_end_(slice.count) {
   const config::ScheduleConfig& sc = settings.schedule;
+  // each role observes what its network was made for: the learner the config's
+  // preset, the frozen partner the one its model file's width says
+  team::RolePresets presets;
+  presets[static_cast<int>(stage.role)] = settings.learner.observation;
+  presets[1 - static_cast<int>(stage.role)] =
+      partner_.is_empty() ? sim::ObservationPreset::kPaper : sim::PresetOfSize(partner_->inputs()).value();
   for (int i = slice.first; i < slice.first + slice.count; ++i) {
     const std::uint64_t env_seed = sim::DeriveSeed(seed, 100 + i);
     if (!stage.scenarios.empty())
       envs_.push_back(std::make_unique<TeamEnv>(settings.model, stage.role, stage.scenarios, sc.episode_time_limit_s,
-                                                env_seed, sc.multi_reallocate_roles));
+                                                env_seed, sc.multi_reallocate_roles, presets));
     else
       envs_.push_back(std::make_unique<DuelEnv>(settings.model, stage.role, stage.opponent, sc.episode_time_limit_s,
-                                                env_seed, sc.matrix_scripted_share));
+                                                env_seed, sc.matrix_scripted_share, settings.learner.observation));
     ladder_.push_back(EnvironmentEpsilon(*config_, i, slice.total));
   }
 }
@@ -88,8 +94,8 @@ void Actor::Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRe
   partner_obs_.clear();
   for (int i = 0; i < n; ++i) {
     envs_[i]->Observe(learner_obs_, partner_obs_);
-    learner_end_[i] = learner_obs_.size() / sim::kObservationSize;
-    partner_end_[i] = partner_obs_.size() / sim::kObservationSize;
+    learner_end_[i] = learner_obs_.size() / net_->inputs();
+    partner_end_[i] = partner_.is_empty() ? 0 : partner_obs_.size() / partner_->inputs();
   }
   Greedy(net_, learner_obs_, learner_actions_);
   if (!partner_.is_empty()) Greedy(partner_, partner_obs_, partner_actions_);

@@ -45,14 +45,15 @@ float StepReward(Role role, const sim::Engagement& e, int uav, int target) {
 }
 
 DuelEnv::DuelEnv(const sim::Model& model, Role role, Opponent opponent, double time_limit_s, std::uint64_t seed,
-                 double scripted_share)
+                 double scripted_share, sim::ObservationPreset preset)
     : model_(&model),
       role_(role),
       opponent_(opponent),
       current_(opponent),
       time_limit_s_(time_limit_s),
       seed_(seed),
-      scripted_share_(scripted_share) {
+      scripted_share_(scripted_share),
+      preset_(preset) {
   blue_[0] = std::make_unique<sim::StraightPolicy>();
   blue_[1] = std::make_unique<sim::CirclePolicy>();
   blue_[2] = std::make_unique<sim::RandomPolicy>();
@@ -96,14 +97,17 @@ DuelEnv::StepResult DuelEnv::Act(int action, sim::Observation& next_observation)
 
 void DuelEnv::Observe(std::vector<float>& learners, std::vector<float>&) const {
   learners.insert(learners.end(), observation_.begin(), observation_.end());
+  learners.resize(learners.size() + sim::ObservationSize(preset_) - sim::kObservationSize, 0.0f);
 }
 
 EpisodeStep DuelEnv::Step(std::span<const int> learner_actions, std::span<const int>,
                           std::vector<Transition>& transitions) {
   Transition& t = transitions.emplace_back();
-  t.obs = observation_;
+  t.obs = ToRow(observation_);  // an extended row's blocks stay zero: no other UAV in a duel
   t.action = learner_actions[0];
-  const StepResult r = Act(t.action, t.next_obs);
+  sim::Observation next;
+  const StepResult r = Act(t.action, next);
+  t.next_obs = ToRow(next);
   t.reward = r.reward;
   t.terminal = r.terminal;
   return {r.done, r.outcome, r.episode_reward};

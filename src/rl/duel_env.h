@@ -32,8 +32,10 @@ class DuelEnv final : public TrainingEnv {
  public:
   /// Episode k is initialised from DeriveSeed(seed, k). Against the matrix game,
   /// `scripted_share` of the episodes are flown against a scripted target instead.
+  /// `preset`: what the TrainingEnv side observes (extended: the paper's 13 and
+  /// two empty blocks, a duel having no other opponent and no teammate).
   DuelEnv(const sim::Model& model, Role role, Opponent opponent, double time_limit_s, std::uint64_t seed,
-          double scripted_share = 0.0);
+          double scripted_share = 0.0, sim::ObservationPreset preset = sim::ObservationPreset::kPaper);
 
   struct StepResult {
     float reward = 0.0f;
@@ -69,6 +71,7 @@ class DuelEnv final : public TrainingEnv {
   double time_limit_s_;
   std::uint64_t seed_;
   double scripted_share_;
+  sim::ObservationPreset preset_;
   std::int64_t episode_ = 0;
   double episode_reward_ = 0.0;
   std::unique_ptr<sim::Engagement> engagement_;

@@ -27,7 +27,7 @@ namespace {
 // The initial weights come from the config's seed, so a run is repeatable.
 QNetwork SeededNetwork(const config::LearnerConfig& config) {
   torch::manual_seed(config.seed);
-  return QNetwork(sim::kObservationSize, config.hidden, sim::kActionCount);
+  return QNetwork(sim::ObservationSize(config.observation), config.hidden, sim::kActionCount);
 }
 
 }  // namespace
@@ -59,7 +59,7 @@ torch::Tensor Learner::Targets(const torch::Tensor& rewards, const torch::Tensor
 
 double Learner::Backward(const Batch& batch, std::vector<float>& td_errors) {
   const auto n = static_cast<std::int64_t>(batch.size());
-  constexpr std::int64_t kObs = sim::kObservationSize;
+  const std::int64_t kObs = online_->inputs();
   // the batch outlives the update, so the tensors can borrow its memory
   auto f32 = torch::TensorOptions().dtype(torch::kFloat32);
   const torch::Tensor obs = torch::from_blob(const_cast<float*>(batch.obs.data()), {n, kObs}, f32);
@@ -378,6 +378,14 @@ void Learner::InitFromModel(const fs::path& model_file) {
   ModelInfo info;
   QNetwork loaded = LoadModel(model_file, &info);
   CheckArchitecture(loaded, config_.hidden, model_file);
+  if (loaded->inputs() != online_->inputs()) {
+    if (loaded->inputs() != sim::kObservationSize || config_.observation != sim::ObservationPreset::kExtended) {
+      throw ModelError(fmt::format("{}: the model observes {} numbers but learner.observation = {} observes {}",
+                                   model_file.string(), loaded->inputs(),
+                                   sim::ObservationPresetName(config_.observation), online_->inputs()));
+    }
+    loaded = WidenInputs(loaded, online_->inputs());
+  }
   CopyParameters(loaded, online_);
   SyncTarget();
 }
@@ -400,7 +408,7 @@ void SaveModel(const QNetwork& network, const std::string& role, const fs::path&
 }
 
 QNetwork LoadModel(const fs::path& file, ModelInfo* info_out) {
-  const Weights w = LoadWeights(file, sim::kObservationSize, sim::kActionCount);
+  const Weights w = LoadWeights(file, kAnyObservationPreset, sim::kActionCount);
   QNetwork net(w.info.inputs, w.info.hidden, w.info.actions);
   {
     torch::NoGradGuard no_grad;
@@ -421,6 +429,24 @@ ModelInfo InspectModel(const fs::path& file) {
   ModelInfo info;
   LoadModel(file, &info);
   return info;
+}
+
+QNetwork WidenInputs(const QNetwork& network, std::int64_t inputs) {
+  if (inputs < network->inputs()) throw std::invalid_argument("WidenInputs: fewer inputs than the network has");
+  QNetwork wide(inputs, network->hidden(), network->actions());
+  torch::NoGradGuard no_grad;
+  auto from = network->parameters();
+  auto to = wide->parameters();
+  for (std::size_t k = 0; k < from.size(); ++k) {
+    if (k == 0) {  // the first layer's weight, hidden x inputs: new columns zero
+      to[k].zero_();
+      to[k].narrow(1, 0, network->inputs()).copy_(from[k]);
+    } else {
+      to[k].copy_(from[k]);
+    }
+  }
+  wide->eval();
+  return wide;
 }
 
 void CheckArchitecture(const QNetwork& network, const std::vector<std::int64_t>& hidden, const fs::path& origin) {

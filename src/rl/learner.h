@@ -62,7 +62,9 @@ class Learner {
   void SaveCheckpoint(const std::filesystem::path& dir) const;
   /// Reads them back; throws ModelError naming the file on any mismatch.
   void LoadCheckpoint(const std::filesystem::path& dir);
-  /// Starts from the weights of a model file (online and target).
+  /// Starts from the weights of a model file (online and target). A paper-preset
+  /// model starts an extended learner through WidenInputs (it flies as before
+  /// until it learns to use the added inputs); any other mismatch throws ModelError.
   void InitFromModel(const std::filesystem::path& model_file);
 
  private:
@@ -104,6 +106,10 @@ void SaveModel(const QNetwork& network, const std::string& role, const std::file
 /// Loads a model file; throws ModelError with one line naming the file and what
 /// was expected (missing, not a Wingman model, wrong observation/action size).
 QNetwork LoadModel(const std::filesystem::path& file, ModelInfo* info = nullptr);
+/// `network` with `inputs` >= its own inputs: the first layer's weights for the
+/// added inputs are zero, so it computes the same Q-values whatever they hold
+/// (how a paper-preset model starts an extended-preset learner).
+QNetwork WidenInputs(const QNetwork& network, std::int64_t inputs);
 /// Throws ModelError unless `network` has the widths `hidden` (from the config).
 void CheckArchitecture(const QNetwork& network, const std::vector<std::int64_t>& hidden,
                        const std::filesystem::path& origin);

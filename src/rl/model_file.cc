@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "sim/observation.h"
 
 namespace wingman::rl {
 
@@ -38,7 +39,13 @@ std::string ReadModelFile(const fs::path& file, const char* what) {
 void CheckModelInfo(const ModelInfo& info, std::int64_t inputs, std::int64_t actions, const fs::path& origin) {
   if (info.role != "pursuit" && info.role != "bait")
     throw ModelError(fmt::format("{}: declares the role '{}' (expected pursuit or bait)", origin.string(), info.role));
-  if (info.inputs != inputs || info.actions != actions) {
+  if (inputs == kAnyObservationPreset) {
+    if (!sim::PresetOfSize(info.inputs).has_value() || info.actions != actions) {
+      throw ModelError(fmt::format("{}: the model maps {} observations to {} actions; expected {} (paper) or {} (extended) to {}",
+                                   origin.string(), info.inputs, info.actions, sim::kObservationSize,
+                                   sim::kExtendedObservationSize, actions));
+    }
+  } else if (info.inputs != inputs || info.actions != actions) {
     throw ModelError(fmt::format("{}: the model maps {} observations to {} actions; expected {} to {}", origin.string(),
                                  info.inputs, info.actions, inputs, actions));
   }

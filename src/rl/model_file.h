@@ -40,8 +40,13 @@ void CheckModelFile(const std::filesystem::path& file, const char* what = "model
 /// what is loaded).
 std::string ReadModelFile(const std::filesystem::path& file, const char* what = "model file");
 
+/// `inputs` of CheckModelInfo and LoadWeights: any observation preset's width
+/// (13 paper, 33 extended); the model's width then says which it observes.
+inline constexpr std::int64_t kAnyObservationPreset = -1;
+
 /// Throws ModelError unless the declared role is pursuit or bait, the inputs and
-/// outputs are `inputs` and `actions`, and the hidden layers are within the limits.
+/// outputs are `inputs` (or kAnyObservationPreset) and `actions`, and the hidden
+/// layers are within the limits.
 void CheckModelInfo(const ModelInfo& info, std::int64_t inputs, std::int64_t actions, const std::filesystem::path& origin);
 
 }  // namespace wingman::rl

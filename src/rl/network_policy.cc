@@ -16,7 +16,7 @@ struct NetworkPolicy::Network {
 namespace {
 
 DenseMlp LoadNetwork(const std::filesystem::path& file, ModelInfo& info) {
-  const Weights w = LoadWeights(file, sim::kObservationSize, sim::kActionCount);
+  const Weights w = LoadWeights(file, kAnyObservationPreset, sim::kActionCount);
   info = w.info;
   return DenseMlp(w);
 }
@@ -26,6 +26,7 @@ DenseMlp LoadNetwork(const std::filesystem::path& file, ModelInfo& info) {
 NetworkPolicy::NetworkPolicy(const std::filesystem::path& model_file, std::string spec, bool shield)
     : spec_(std::move(spec)),
       net_(std::make_unique<Network>(Network{LoadNetwork(model_file, info_)})),
+      preset_(sim::PresetOfSize(info_.inputs).value()),
       shield_(shield ? std::make_unique<sim::SafetyShield>() : nullptr) {}
 
 NetworkPolicy::~NetworkPolicy() = default;
@@ -41,7 +42,7 @@ std::vector<int> NetworkPolicy::Act(const std::vector<float>& observations) {
 }
 
 std::vector<float> NetworkPolicy::QValues(const std::vector<float>& observations) {
-  const std::size_t n = observations.size() / sim::kObservationSize;
+  const std::size_t n = observations.size() / static_cast<std::size_t>(info_.inputs);
   std::vector<float> q(n * sim::kActionCount);
   net_->q.Forward(observations, n, q);
   return q;
@@ -68,8 +69,9 @@ void NetworkPolicy::Decide(const sim::Engagement& e, sim::Team team, std::span<s
     if (e.uav(id).team != team || !e.uav(id).alive) continue;
     const int target = sim::NearestOpponent(e, id);
     if (target < 0) continue;
-    const sim::Observation o = sim::Observe(e.uav(id).state, e.uav(target).state, e.model());
-    obs_.insert(obs_.end(), o.begin(), o.end());
+    const std::size_t at = obs_.size();
+    obs_.resize(at + sim::ObservationSize(preset_));
+    sim::ObserveInto(e, id, target, preset_, std::span<float>(obs_).subspan(at));
     ids.push_back(id);
   }
   if (ids.empty()) return;

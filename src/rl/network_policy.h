@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rl/model_file.h"
+#include "sim/observation.h"
 #include "sim/policy.h"
 #include "sim/shield.h"
 
@@ -22,7 +23,7 @@ class NetworkPolicy final : public sim::Policy {
   ~NetworkPolicy() override;
   std::string Name() const override { return spec_; }
   void Decide(const sim::Engagement& engagement, sim::Team team, std::span<sim::Controls> controls) override;
-  /// Greedy actions for a batch of observations (row-major, n x 13).
+  /// Greedy actions for a batch of observations (row-major, n x the preset's width).
   std::vector<int> Act(const std::vector<float>& observations);
   /// Q-values for a batch of observations (row-major, n x 15).
   std::vector<float> QValues(const std::vector<float>& observations);
@@ -33,12 +34,15 @@ class NetworkPolicy final : public sim::Policy {
                           const std::vector<float>& observations, sim::SafetyShield* shield,
                           std::span<int> chosen);
   const ModelInfo& info() const { return info_; }
+  /// What the network observes (its model file's input width says).
+  sim::ObservationPreset preset() const { return preset_; }
 
  private:
   struct Network;
   std::string spec_;
   ModelInfo info_;
   std::unique_ptr<Network> net_;
+  sim::ObservationPreset preset_;
   std::unique_ptr<sim::SafetyShield> shield_;  // null: pure policy
   std::vector<float> obs_;
   std::vector<int> chosen_;

@@ -9,7 +9,11 @@
 namespace wingman::rl {
 
 ReplayBuffer::ReplayBuffer(const ReplayConfig& config)
-    : config_(config), storage_(config.capacity), generation_(config.capacity, 0), tree_(config.capacity) {}
+    : config_(config), storage_(config.capacity), generation_(config.capacity, 0), tree_(config.capacity) {
+  if (config.observation_size < 1 || config.observation_size > sim::kMaxObservationSize)
+    throw std::invalid_argument("replay: observations of " + std::to_string(config.observation_size) +
+                                " numbers (expected 1 to " + std::to_string(sim::kMaxObservationSize) + ")");
+}
 
 void ReplayBuffer::Add(std::span<const Transition> transitions) {
   const std::lock_guard lock(mutex_);
@@ -24,7 +28,7 @@ void ReplayBuffer::Add(std::span<const Transition> transitions) {
 
 void ReplayBuffer::Sample(std::size_t batch_size, double beta, sim::Rng& rng, Batch& out,
                           const ShardedReplay* shards) const {
-  constexpr int kObs = sim::kObservationSize;
+  const std::size_t kObs = static_cast<std::size_t>(config_.observation_size);
   out.indices.resize(batch_size);
   out.generations.resize(batch_size);
   out.obs.resize(batch_size * kObs);
@@ -60,8 +64,8 @@ void ReplayBuffer::Sample(std::size_t batch_size, double beta, sim::Rng& rng, Ba
     const std::size_t i = out.indices[b];
     const Transition& t = storage_[i];
     out.generations[b] = generation_[i];
-    std::copy(t.obs.begin(), t.obs.end(), out.obs.begin() + b * kObs);
-    std::copy(t.next_obs.begin(), t.next_obs.end(), out.next_obs.begin() + b * kObs);
+    std::copy_n(t.obs.begin(), kObs, out.obs.begin() + b * kObs);
+    std::copy_n(t.next_obs.begin(), kObs, out.next_obs.begin() + b * kObs);
     out.actions[b] = t.action;
     out.rewards[b] = t.reward;
     out.terminals[b] = t.terminal ? 1.0f : 0.0f;

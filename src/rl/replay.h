@@ -2,6 +2,8 @@
 // shared by many writers (the actors) and one reader (the learner).
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <mutex>
@@ -14,11 +16,21 @@
 
 namespace wingman::rl {
 
+/// An observation as the replay keeps it: the first ReplayConfig::observation_size
+/// numbers are the observation's (13 for the paper preset), the rest zero.
+using ObservationRow = std::array<float, sim::kMaxObservationSize>;
+/// The paper's 13 numbers as a row.
+inline ObservationRow ToRow(const sim::Observation& o) {
+  ObservationRow row{};
+  std::copy(o.begin(), o.end(), row.begin());
+  return row;
+}
+
 struct Transition {
-  sim::Observation obs{};
+  ObservationRow obs{};
   std::int32_t action = 0;
   float reward = 0.0f;
-  sim::Observation next_obs{};
+  ObservationRow next_obs{};
   bool terminal = false;  // no bootstrap from next_obs
 };
 
@@ -27,9 +39,10 @@ struct ReplayConfig {
   bool prioritized = true;
   double alpha = 0.6;     // priority exponent
   double epsilon = 1e-6;  // added to |TD error| before ^alpha
+  int observation_size = sim::kObservationSize;  // numbers per observation in a Batch
 };
 
-/// A sampled minibatch, laid out for the learner (row-major, batch x 13).
+/// A sampled minibatch, laid out for the learner (row-major, batch x observation_size).
 struct Batch {
   std::vector<std::size_t> indices;
   std::vector<std::uint64_t> generations;  // to drop priority updates of overwritten slots

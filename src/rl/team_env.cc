@@ -10,12 +10,13 @@
 namespace wingman::rl {
 
 TeamEnv::TeamEnv(const sim::Model& model, Role trained, std::vector<sim::Scenario> scenarios, double time_limit_s,
-                 std::uint64_t seed, bool reallocate_roles)
+                 std::uint64_t seed, bool reallocate_roles, const team::RolePresets& presets)
     : model_(&model),
       trained_(trained),
       scenarios_(std::move(scenarios)),
       time_limit_s_(time_limit_s),
       seed_(seed),
+      presets_(presets),
       blue_(std::make_unique<sim::MatrixGamePolicy>()),
       allocator_(10, reallocate_roles ? team::AllocationMode::kTableI : team::AllocationMode::kRolesFixedAtStart) {
   if (scenarios_.empty()) throw std::invalid_argument("the multi-UAV environment needs at least one scenario");
@@ -38,7 +39,7 @@ void TeamEnv::Reset() {
 
 void TeamEnv::Allocate() {
   assignment_ = allocator_.Update(*engagement_, sim::Team::kRed);
-  team::ObserveAssignedTargets(*engagement_, sim::Team::kRed, assignment_, observed_);
+  team::ObserveAssignedTargets(*engagement_, sim::Team::kRed, assignment_, observed_, presets_);
 }
 
 void TeamEnv::Observe(std::vector<float>& learners, std::vector<float>& partners) const {
@@ -63,15 +64,16 @@ EpisodeStep TeamEnv::Step(std::span<const int> learner_actions, std::span<const 
   const bool eliminated = e.done() && (e.AliveCount(sim::Team::kRed) == 0 || e.AliveCount(sim::Team::kBlue) == 0);
   double step_reward = 0.0;
   const std::vector<float>& learner_obs = observed_.obs[static_cast<int>(trained_)];
+  const sim::ObservationPreset preset = presets_[static_cast<int>(trained_)];
+  const std::size_t width = sim::ObservationSize(preset);
   for (std::size_t k = 0; k < learner_ids.size(); ++k) {
     const int id = learner_ids[k];
     const int target = assignment_.target[id];
     Transition& t = transitions.emplace_back();
-    std::copy_n(learner_obs.begin() + static_cast<std::ptrdiff_t>(k * sim::kObservationSize), sim::kObservationSize,
-                t.obs.begin());
+    std::copy_n(learner_obs.begin() + static_cast<std::ptrdiff_t>(k * width), width, t.obs.begin());
     t.action = learner_actions[k];
     t.reward = StepReward(trained_, e, id, target);
-    t.next_obs = sim::Observe(e.uav(id).state, e.uav(target).state, *model_);
+    sim::ObserveInto(e, id, target, preset, t.next_obs);
     t.terminal = eliminated || !e.uav(id).alive || !e.uav(target).alive;
     step_reward += t.reward;
   }

@@ -24,8 +24,9 @@ class TeamEnv final : public TrainingEnv {
   /// DeriveSeed(seed, k). Throws std::invalid_argument if `scenarios` is empty.
   /// `reallocate_roles`: Table I's roles every 10 decisions and after each removal,
   /// as evaluation does, instead of roles fixed at the first allocation.
+  /// `presets`: what each role's network observes (by role index).
   TeamEnv(const sim::Model& model, Role trained, std::vector<sim::Scenario> scenarios, double time_limit_s,
-          std::uint64_t seed, bool reallocate_roles = false);
+          std::uint64_t seed, bool reallocate_roles = false, const team::RolePresets& presets = team::kPaperPresets);
 
   void Observe(std::vector<float>& learners, std::vector<float>& partners) const override;
   /// A learner's transition is terminal when it or the target it observed is
@@ -49,6 +50,7 @@ class TeamEnv final : public TrainingEnv {
   std::vector<sim::Scenario> scenarios_;
   double time_limit_s_;
   std::uint64_t seed_;
+  team::RolePresets presets_;
   std::int64_t episode_ = 0;
   double episode_reward_ = 0.0;
   int learners_at_start_ = 0;

@@ -26,7 +26,9 @@ void TeamPolicy::Reset(const sim::Engagement&, sim::Team, std::uint64_t) {
 
 void TeamPolicy::Decide(const sim::Engagement& e, sim::Team team, std::span<sim::Controls> controls) {
   assignment_ = allocator_.Update(e, team);
-  team::ObserveAssignedTargets(e, team, assignment_, observed_);  // without roles every UAV is a pursuer
+  // without roles every UAV is a pursuer
+  const team::RolePresets presets = {pursuit_.preset(), bait_ ? bait_->preset() : sim::ObservationPreset::kPaper};
+  team::ObserveAssignedTargets(e, team, assignment_, observed_, presets);
   if (shield_) shield_->Prepare(e);
   chosen_.assign(e.uav_count(), -1);
   for (int r = 0; r < 2; ++r) {  // pursuers decide first, so the shield's baits give way to them

@@ -263,6 +263,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   rc.prioritized = config::UsesPer(algorithm);
   rc.alpha = lc.per_alpha;
   rc.epsilon = lc.per_epsilon;
+  rc.observation_size = sim::ObservationSize(lc.observation);
   ReplayBuffer replay(rc);
   // a resumed run refills its buffer: the warm-up counts from where it resumed
   RateLimiter limiter(lc.updates_per_env_step, lc.learning_starts, start_steps, learner.updates());

@@ -1,7 +1,10 @@
 #include "sim/observation.h"
 
 #include <algorithm>
+#include <cassert>
+#include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "sim/geometry.h"
 
@@ -21,23 +24,99 @@ std::array<float, 4> ObserveOwnState(const UavState& u, const Model& model) {
           static_cast<float>(u.gamma_rad / (std::numbers::pi / 2.0)), static_cast<float>(u.psi_rad / std::numbers::pi)};
 }
 
-Observation Observe(const UavState& u, const UavState& t, const Model& model) {
+namespace {
+
+// The other UAV's own state, then `u` looking at it: the paper's last 9 numbers.
+void ObserveOther(const UavState& u, const UavState& t, const Model& model, float* out) {
   constexpr double kHalfPi = std::numbers::pi / 2.0;
   constexpr double kPi = std::numbers::pi;
   const RelativeGeometry g = Relate(u, t);
-  const std::array<float, 4> own = ObserveOwnState(u, model), other = ObserveOwnState(t, model);
-  const double relative[kObservationSize - 8] = {
+  const std::array<float, 4> other = ObserveOwnState(t, model);
+  std::copy(other.begin(), other.end(), out);
+  const double relative[5] = {
       g.antenna_train_rad / kHalfPi - 1.0,
       g.aspect_rad / kHalfPi - 1.0,
       std::min(g.distance_m / kDistanceScale_m - 1.0, kDistanceClip),
       g.los_pitch_rad / kHalfPi,
       g.los_yaw_rad / kPi,
   };
+  for (int i = 0; i < 5; ++i) out[4 + i] = static_cast<float>(relative[i]);
+}
+
+// One extended block: presence, then ObserveOther; zeros without a UAV.
+void ObserveBlock(const Engagement& e, int id, int other, float* out) {
+  std::fill_n(out, kObservationBlockSize, 0.0f);
+  if (other < 0) return;
+  out[0] = 1.0f;
+  ObserveOther(e.uav(id).state, e.uav(other).state, e.model(), out + 1);
+}
+
+}  // namespace
+
+Observation Observe(const UavState& u, const UavState& t, const Model& model) {
   Observation obs;
+  const std::array<float, 4> own = ObserveOwnState(u, model);
   std::copy(own.begin(), own.end(), obs.begin());
-  std::copy(other.begin(), other.end(), obs.begin() + 4);
-  for (int i = 0; i < kObservationSize - 8; ++i) obs[8 + i] = static_cast<float>(relative[i]);
+  ObserveOther(u, t, model, obs.data() + 4);
   return obs;
+}
+
+int ObservationSize(ObservationPreset preset) {
+  return preset == ObservationPreset::kPaper ? kObservationSize : kExtendedObservationSize;
+}
+
+const char* ObservationPresetName(ObservationPreset preset) {
+  return preset == ObservationPreset::kPaper ? "paper" : "extended";
+}
+
+ObservationPreset ParseObservationPreset(const std::string& name) {
+  if (name == "paper") return ObservationPreset::kPaper;
+  if (name == "extended") return ObservationPreset::kExtended;
+  throw std::invalid_argument("unknown observation preset '" + name + "' (expected paper or extended)");
+}
+
+std::optional<ObservationPreset> PresetOfSize(std::int64_t inputs) {
+  for (ObservationPreset p : {ObservationPreset::kPaper, ObservationPreset::kExtended})
+    if (inputs == ObservationSize(p)) return p;
+  return std::nullopt;
+}
+
+int MostThreateningOther(const Engagement& e, int id, int target) {
+  int best = -1;
+  double best_score = 0.0;
+  for (int k = 0; k < e.uav_count(); ++k) {
+    if (k == target || !e.uav(k).alive || e.uav(k).team == e.uav(id).team) continue;
+    const RelativeGeometry g = Relate(e.uav(k).state, e.uav(id).state);
+    const double score = g.distance_m * (2.0 - std::cos(g.antenna_train_rad));
+    if (best < 0 || score < best_score) {
+      best_score = score;
+      best = k;
+    }
+  }
+  return best;
+}
+
+int NearestTeammate(const Engagement& e, int id) {
+  int best = -1;
+  double best_d = 0.0;
+  for (int k = 0; k < e.uav_count(); ++k) {
+    if (k == id || !e.uav(k).alive || e.uav(k).team != e.uav(id).team) continue;
+    const double d = Relate(e.uav(id).state, e.uav(k).state).distance_m;
+    if (best < 0 || d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  return best;
+}
+
+void ObserveInto(const Engagement& e, int id, int target, ObservationPreset preset, std::span<float> out) {
+  assert(static_cast<int>(out.size()) >= ObservationSize(preset));
+  const Observation paper = Observe(e.uav(id).state, e.uav(target).state, e.model());
+  std::copy(paper.begin(), paper.end(), out.begin());
+  if (preset == ObservationPreset::kPaper) return;
+  ObserveBlock(e, id, MostThreateningOther(e, id, target), out.data() + kObservationSize);
+  ObserveBlock(e, id, NearestTeammate(e, id), out.data() + kObservationSize + kObservationBlockSize);
 }
 
 }  // namespace wingman::sim

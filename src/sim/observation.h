@@ -1,9 +1,15 @@
-// The 13-number observation of a (UAV, target) pair (paper eq. 10), normalised.
+// The 13-number observation of a (UAV, target) pair (paper eq. 10), normalised,
+// and the `extended` preset that adds the most threatening other opponent and
+// the nearest teammate (beyond the paper; docs/MODEL.md §21).
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <optional>
 #include <span>
+#include <string>
 
+#include "sim/engagement.h"
 #include "sim/model.h"
 #include "sim/types.h"
 
@@ -24,5 +30,34 @@ Observation Observe(const UavState& uav, const UavState& target, const Model& mo
 
 /// One UAV's own part of the observation (z, v, gamma, psi scaled as above).
 std::array<float, 4> ObserveOwnState(const UavState& uav, const Model& model);
+
+/// What a network observes. kPaper: the 13 numbers above. kExtended: those 13,
+/// then a block of 10 for the most threatening live opponent other than the
+/// target, then one for the nearest live teammate; a block is (1, the other's
+/// z, v, gamma, psi, then alpha_U, alpha_T, d, gamma_P, psi_P of this UAV looking
+/// at it, scaled as above), all zeros when there is no such UAV. A model file's
+/// input width says which preset it was trained on.
+enum class ObservationPreset { kPaper, kExtended };
+inline constexpr int kObservationBlockSize = 10;
+inline constexpr int kExtendedObservationSize = kObservationSize + 2 * kObservationBlockSize;
+inline constexpr int kMaxObservationSize = kExtendedObservationSize;
+
+int ObservationSize(ObservationPreset preset);
+const char* ObservationPresetName(ObservationPreset preset);
+/// "paper" or "extended"; throws std::invalid_argument.
+ObservationPreset ParseObservationPreset(const std::string& name);
+/// The preset `inputs` numbers wide, if any.
+std::optional<ObservationPreset> PresetOfSize(std::int64_t inputs);
+
+/// The opponent the extended preset watches besides `target`: of the other live
+/// opponents of `id`, the one with the smallest d (2 - cos alpha), alpha its
+/// antenna train angle on `id` (a nose-on opponent counts at half its distance,
+/// a tail-on one at 1.5 times it); -1 when there is none.
+int MostThreateningOther(const Engagement& engagement, int id, int target);
+/// The nearest live teammate of `id`, or -1.
+int NearestTeammate(const Engagement& engagement, int id);
+
+/// Writes ObservationSize(preset) numbers: UAV `id` observing `target` (live).
+void ObserveInto(const Engagement& engagement, int id, int target, ObservationPreset preset, std::span<float> out);
 
 }  // namespace wingman::sim

@@ -127,7 +127,8 @@ Assignment AllocateTargets(const sim::Engagement& e, sim::Team team, const std::
   return a;
 }
 
-void ObserveAssignedTargets(const sim::Engagement& e, sim::Team team, const Assignment& a, ObservationsByRole& out) {
+void ObserveAssignedTargets(const sim::Engagement& e, sim::Team team, const Assignment& a, ObservationsByRole& out,
+                            const RolePresets& presets) {
   for (int r = 0; r < 2; ++r) {
     out.ids[r].clear();
     out.obs[r].clear();
@@ -136,9 +137,10 @@ void ObserveAssignedTargets(const sim::Engagement& e, sim::Team team, const Assi
     const int target = a.target[id];
     if (!e.uav(id).alive || target < 0 || !e.uav(target).alive) continue;
     const int r = static_cast<int>(a.role[id]);
-    const sim::Observation o = sim::Observe(e.uav(id).state, e.uav(target).state, e.model());
+    const std::size_t at = out.obs[r].size();
+    out.obs[r].resize(at + sim::ObservationSize(presets[r]));
+    sim::ObserveInto(e, id, target, presets[r], std::span<float>(out.obs[r]).subspan(at));
     out.ids[r].push_back(id);
-    out.obs[r].insert(out.obs[r].end(), o.begin(), o.end());
   }
 }
 

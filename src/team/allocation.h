@@ -13,6 +13,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <vector>
 
 #include "sim/engagement.h"
@@ -48,12 +49,15 @@ Assignment NearestPursuit(const sim::Engagement& engagement, sim::Team team);
 /// (index static_cast<int>(Role)), with each one's observation of that target.
 struct ObservationsByRole {
   std::vector<int> ids[2];
-  std::vector<float> obs[2];  // sim::kObservationSize floats per id, in ids' order
+  std::vector<float> obs[2];  // sim::ObservationSize(presets[role]) floats per id, in ids' order
 };
+/// Which preset each role's network observes, by role index.
+using RolePresets = std::array<sim::ObservationPreset, 2>;
+inline constexpr RolePresets kPaperPresets = {sim::ObservationPreset::kPaper, sim::ObservationPreset::kPaper};
 /// Fills `out` from `assignment` (what a team policy and the multi-UAV training
 /// environment both feed their networks).
 void ObserveAssignedTargets(const sim::Engagement& engagement, sim::Team team, const Assignment& assignment,
-                            ObservationsByRole& out);
+                            ObservationsByRole& out, const RolePresets& presets = kPaperPresets);
 
 enum class AllocationMode {
   kTableI,             // roles and targets re-allocated (evaluation, paper Table I)

@@ -120,16 +120,18 @@ TEST(Config, MultiScenariosAreValidatedAsTheyAreRead) {
 
 TEST(Config, TypedSettingsAreParsedOnceAndWrittenBackAsRead) {
   Settings s;
-  ApplyToml(s, "[learner]\nalgorithm = \"double_dqn\"\nhidden = \"64,32\"\n[schedule]\nmulti_scenarios = \"3v1,2v2\"\n",
+  ApplyToml(s, "[learner]\nalgorithm = \"double_dqn\"\nhidden = \"64,32\"\nobservation = \"extended\"\n[schedule]\nmulti_scenarios = \"3v1,2v2\"\n",
             "t.toml");
   EXPECT_EQ(s.learner.algorithm, Algorithm::kDoubleDqn);
   EXPECT_EQ(s.learner.hidden, (std::vector<std::int64_t>{64, 32}));
+  EXPECT_EQ(s.learner.observation, sim::ObservationPreset::kExtended);
   ASSERT_EQ(s.schedule.multi_scenarios.size(), 2u);
   EXPECT_EQ(s.schedule.multi_scenarios[0].red_count, 3);
   EXPECT_EQ(s.schedule.multi_scenarios[1].blue_count, 2);
   const std::string toml = ToToml(s);
   EXPECT_TRUE(Contains(toml, "algorithm = \"double_dqn\"")) << toml;
   EXPECT_TRUE(Contains(toml, "hidden = \"64,32\"")) << toml;
+  EXPECT_TRUE(Contains(toml, "observation = \"extended\"")) << toml;
   EXPECT_TRUE(Contains(toml, "multi_scenarios = \"3v1,2v2\"")) << toml;
   Settings back;
   ApplyToml(back, toml, "written");
@@ -137,6 +139,9 @@ TEST(Config, TypedSettingsAreParsedOnceAndWrittenBackAsRead) {
   const std::string e = ErrorOf([&] { ApplyOverride(s, "learner.hidden=64,0"); });
   EXPECT_TRUE(Contains(e, "--set learner.hidden=64,0: key 'learner.hidden': hidden layer widths '64,0'")) << e;
   EXPECT_EQ(s.learner.hidden, (std::vector<std::int64_t>{64, 32}));  // a refused value changes nothing
+  const std::string o = ErrorOf([&] { ApplyOverride(s, "learner.observation=full"); });
+  EXPECT_TRUE(Contains(o, "learner.observation")) << o;
+  EXPECT_TRUE(Contains(o, "paper")) << o;
 }
 
 TEST(Config, MissingFileIsClear) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "sim/actions.h"
@@ -20,6 +21,20 @@ TEST(DuelEnv, RewardIsThePursuitShapingWhileFlying) {
   EXPECT_NEAR(r.reward, sim::PursuitShaping(e.uav(0).state, e.uav(1).state, m.pursuit, 300.0), 1e-6);
   EXPECT_EQ(next, sim::Observe(e.uav(0).state, e.uav(1).state, m));
   EXPECT_EQ(env.observation(), next);
+}
+
+TEST(DuelEnv, AnExtendedLearnerSeesThePapersNumbersAndEmptyBlocks) {
+  const sim::Model m;
+  DuelEnv env(m, Role::kPursuit, Opponent::kStraight, 300.0, 3, 0.0, sim::ObservationPreset::kExtended);
+  std::vector<float> lo, po;
+  env.Observe(lo, po);
+  ASSERT_EQ(lo.size(), static_cast<std::size_t>(sim::kExtendedObservationSize));
+  EXPECT_TRUE(std::equal(env.observation().begin(), env.observation().end(), lo.begin()));
+  EXPECT_TRUE(std::all_of(lo.begin() + sim::kObservationSize, lo.end(), [](float x) { return x == 0.0f; }));
+  std::vector<Transition> t;
+  env.Step(std::vector<int>{0}, {}, t);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_TRUE(std::equal(lo.begin(), lo.end(), t[0].obs.begin()));
 }
 
 TEST(DuelEnv, BaitRewardForTheBaitRole) {

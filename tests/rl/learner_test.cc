@@ -300,6 +300,41 @@ TEST(Learner, ModelFileRoundTripAndItsErrors) {
   fs::remove_all(dir);
 }
 
+TEST(Learner, APaperModelStartsAnExtendedLearnerFlyingAsBefore) {
+  const fs::path dir = TempDir("widen");
+  Learner paper(Small("meaddqn_per"));
+  SaveModel(paper.online(), "pursuit", dir / "paper.pt");
+  config::LearnerConfig ext_config = Small("meaddqn_per");
+  ext_config.observation = sim::ObservationPreset::kExtended;
+  Learner extended(ext_config);
+  EXPECT_EQ(extended.online()->inputs(), sim::kExtendedObservationSize);
+  extended.InitFromModel(dir / "paper.pt");
+  // the paper's 13 numbers, then anything in the 20 added ones: the same Q-values
+  const torch::Tensor obs = RandomObs(6, 21);
+  torch::manual_seed(22);
+  const torch::Tensor wide = torch::cat({obs, torch::rand({6, 20}) * 4 - 2}, 1);
+  torch::NoGradGuard g;
+  EXPECT_TRUE(torch::allclose(paper.online()->forward(obs), extended.online()->forward(wide), 1e-6, 1e-6));
+  EXPECT_TRUE(torch::allclose(paper.online()->forward(obs), extended.target()->forward(wide), 1e-6, 1e-6));
+  // and it learns to use them: the added columns are ordinary weights
+  EXPECT_TRUE(extended.online()->parameters()[0].requires_grad());
+
+  // an extended model cannot start a paper learner
+  SaveModel(extended.online(), "pursuit", dir / "extended.pt");
+  Learner other(Small("meaddqn_per"));
+  try {
+    other.InitFromModel(dir / "extended.pt");
+    FAIL();
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("observes 33 numbers but learner.observation = paper observes 13"),
+              std::string::npos) << e.what();
+  }
+  ModelInfo info;
+  EXPECT_EQ(LoadModel(dir / "extended.pt", &info)->inputs(), 33);
+  EXPECT_EQ(info.inputs, 33);
+  fs::remove_all(dir);
+}
+
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});

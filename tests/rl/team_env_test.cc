@@ -48,6 +48,34 @@ TEST(TeamEnv, LearnersAreTheTrainedRoleObservingTheirTargets) {
   }
 }
 
+TEST(TeamEnv, EachRoleObservesItsPresetAndTransitionsKeepTheLearnersRows) {
+  const sim::Model m;
+  // an extended pursuer learning beside a paper-preset bait, 3v2: two learners, one partner
+  const team::RolePresets presets = {sim::ObservationPreset::kExtended, sim::ObservationPreset::kPaper};
+  TeamEnv env(m, Role::kPursuit, {sim::Scenario{3, 2}}, 300.0, 5, false, presets);
+  std::vector<float> lo, po;
+  env.Observe(lo, po);
+  const std::size_t wide = sim::kExtendedObservationSize;
+  ASSERT_EQ(lo.size(), 2 * wide);
+  ASSERT_EQ(po.size(), 1u * sim::kObservationSize);
+  const std::vector<int> learners = env.learners();
+  const team::Assignment before = env.assignment();
+  std::vector<float> expected(wide);
+  for (std::size_t k = 0; k < learners.size(); ++k) {
+    sim::ObserveInto(env.engagement(), learners[k], before.target[learners[k]], presets[0], expected);
+    EXPECT_TRUE(std::equal(expected.begin(), expected.end(), lo.begin() + static_cast<std::ptrdiff_t>(k * wide)));
+    EXPECT_EQ(lo[k * wide + 23], 1.0f);  // 3v2: every red has a teammate
+  }
+  std::vector<Transition> t;
+  env.Step(std::vector<int>(2, 0), std::vector<int>(1, 0), t);
+  ASSERT_EQ(t.size(), 2u);
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    EXPECT_TRUE(std::equal(t[k].obs.begin(), t[k].obs.begin() + wide, lo.begin() + static_cast<std::ptrdiff_t>(k * wide)));
+    sim::ObserveInto(env.engagement(), learners[k], before.target[learners[k]], presets[0], expected);
+    EXPECT_TRUE(std::equal(expected.begin(), expected.end(), t[k].next_obs.begin()));
+  }
+}
+
 TEST(TeamEnv, OneTransitionPerLearnerWithItsRoleReward) {
   const sim::Model m;
   TeamEnv env(m, Role::kPursuit, {{3, 2}}, 300.0, 8);
@@ -66,11 +94,11 @@ TEST(TeamEnv, OneTransitionPerLearnerWithItsRoleReward) {
   double sum = 0.0;
   for (std::size_t k = 0; k < t.size(); ++k) {
     const int id = learners[k], target = assignment.target[id];
-    EXPECT_EQ(t[k].obs, before[k]);
+    EXPECT_EQ(t[k].obs, ToRow(before[k]));
     EXPECT_EQ(t[k].action, la[k]);
     EXPECT_FALSE(t[k].terminal);
     EXPECT_NEAR(t[k].reward, StepReward(Role::kPursuit, e, id, target), 1e-6);
-    EXPECT_EQ(t[k].next_obs, sim::Observe(e.uav(id).state, e.uav(target).state, m));
+    EXPECT_EQ(t[k].next_obs, ToRow(sim::Observe(e.uav(id).state, e.uav(target).state, m)));
     sum += t[k].reward;
   }
   EXPECT_NEAR(r.episode_reward, sum / static_cast<double>(t.size()), 1e-6);  // per learner UAV

@@ -70,6 +70,32 @@ TEST(TeamPolicy, EachUavFliesItsRolesNetworkAgainstItsAssignedTarget) {
   EXPECT_EQ(controls[1].nx, c1.nx);
 }
 
+TEST(TeamPolicy, EachNetworkObservesItsOwnPreset) {
+  const Models models;
+  torch::manual_seed(3);
+  const fs::path extended = models.dir / "extended.pt";
+  SaveModel(QNetwork(sim::kExtendedObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount), "pursuit",
+            extended);
+  const sim::Model m;
+  sim::Engagement e(m, sim::Scenario{2, 2}, 300.0,
+                    std::vector<sim::UavState>{Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
+                                               Level(0, 15000, 7000, 3.14159), Level(5000, 1000, 7000, 0)});
+  TeamPolicy team(extended, models.bait, true, "team");  // an extended pursuer beside a paper bait
+  team.Reset(e, sim::Team::kRed, 1);
+  std::vector<sim::Controls> controls(4);
+  team.Decide(e, sim::Team::kRed, controls);
+  const team::Assignment& a = team.assignment();
+  ASSERT_EQ(a.role[1], sim::Role::kPursuit);
+  NetworkPolicy pursuit(extended, "p");
+  EXPECT_EQ(pursuit.preset(), sim::ObservationPreset::kExtended);
+  std::vector<float> o(sim::kExtendedObservationSize);
+  sim::ObserveInto(e, 1, a.target[1], sim::ObservationPreset::kExtended, o);
+  const sim::Controls c1 = sim::ActionControls(pursuit.Act(o)[0]);
+  EXPECT_EQ(controls[1].nz, c1.nz);
+  EXPECT_EQ(controls[1].phi_rad, c1.phi_rad);
+  EXPECT_EQ(controls[1].nx, c1.nx);
+}
+
 TEST(TeamPolicy, WrongRoleFilesAreClearErrors) {
   const Models models;
   EXPECT_THROW(TeamPolicy(models.bait, models.bait, true, "team"), ModelError);

@@ -1,5 +1,8 @@
 #include "sim/observation.h"
 
+#include <algorithm>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "sim/rng.h"
@@ -61,6 +64,77 @@ TEST(Observation, DistanceIsClippedFarAway) {
   const Model model;
   const Observation o = Observe(Level(0, 0, 7000, 0), Level(0, 90000, 7000, 0), model);
   EXPECT_FLOAT_EQ(o[10], 3.0f);
+}
+
+// 2v2 from given starts: red0 at the origin heading north, red1 3 km east of it,
+// blue0 (id 2) 8 km north, blue1 (id 3) 5 km west heading east (its nose on red0).
+Engagement TwoOnTwo(const Model& model) {
+  std::vector<UavState> starts = {Level(0, 0, 7000, 0.0), Level(3000, 0, 7000, 0.0),
+                                  Level(0, 8000, 7000, kPi), Level(-5000, 0, 7000, kPi / 2)};
+  return Engagement(model, Scenario{2, 2}, 300.0, std::move(starts));
+}
+
+std::vector<float> Observed(const Engagement& e, int id, int target, ObservationPreset preset) {
+  std::vector<float> out(ObservationSize(preset), -9.0f);
+  ObserveInto(e, id, target, preset, out);
+  return out;
+}
+
+TEST(Observation, PresetsByNameAndWidth) {
+  EXPECT_EQ(ObservationSize(ObservationPreset::kPaper), 13);
+  EXPECT_EQ(ObservationSize(ObservationPreset::kExtended), 33);
+  EXPECT_EQ(ParseObservationPreset("extended"), ObservationPreset::kExtended);
+  EXPECT_STREQ(ObservationPresetName(ParseObservationPreset("paper")), "paper");
+  EXPECT_THROW(ParseObservationPreset("full"), std::invalid_argument);
+  EXPECT_EQ(PresetOfSize(33), ObservationPreset::kExtended);
+  EXPECT_EQ(PresetOfSize(13), ObservationPreset::kPaper);
+  EXPECT_FALSE(PresetOfSize(14).has_value());
+}
+
+TEST(Observation, ThePaperPresetIsObserveUnchanged) {
+  const Model model;
+  const Engagement e = TwoOnTwo(model);
+  const Observation paper = Observe(e.uav(0).state, e.uav(2).state, model);
+  EXPECT_EQ(Observed(e, 0, 2, ObservationPreset::kPaper), std::vector<float>(paper.begin(), paper.end()));
+}
+
+TEST(Observation, ExtendedAddsTheOtherOpponentAndTheNearestTeammate) {
+  const Model model;
+  const Engagement e = TwoOnTwo(model);
+  const std::vector<float> o = Observed(e, 0, 2, ObservationPreset::kExtended);
+  const Observation to_target = Observe(e.uav(0).state, e.uav(2).state, model);
+  const Observation to_threat = Observe(e.uav(0).state, e.uav(3).state, model);
+  const Observation to_mate = Observe(e.uav(0).state, e.uav(1).state, model);
+  EXPECT_TRUE(std::equal(to_target.begin(), to_target.end(), o.begin()));
+  // each block: present, then the paper's last nine numbers for that UAV
+  EXPECT_EQ(o[13], 1.0f);
+  EXPECT_TRUE(std::equal(to_threat.begin() + 4, to_threat.end(), o.begin() + 14));
+  EXPECT_EQ(o[23], 1.0f);
+  EXPECT_TRUE(std::equal(to_mate.begin() + 4, to_mate.end(), o.begin() + 24));
+}
+
+TEST(Observation, ExtendedBlocksAreZeroWithoutSuchAUav) {
+  const Model model;
+  const Engagement duel(model, Scenario{1, 1}, 300.0, std::vector<UavState>{Level(0, 0, 7000, 0.0), Level(0, 8000, 7000, kPi)});
+  const std::vector<float> o = Observed(duel, 0, 1, ObservationPreset::kExtended);
+  const Observation paper = Observe(duel.uav(0).state, duel.uav(1).state, model);
+  EXPECT_TRUE(std::equal(paper.begin(), paper.end(), o.begin()));
+  EXPECT_TRUE(std::all_of(o.begin() + 13, o.end(), [](float x) { return x == 0.0f; }));
+}
+
+TEST(Observation, TheThreatIsTheOpponentWhoseNoseIsOnThisUav) {
+  const Model model;
+  // 3v3, red0 at the origin: besides its target (blue 3, 9 km north, nose on), blue 4
+  // is nearer (4 km) but flies away from red0; blue 5 is 6 km off with its nose on it
+  std::vector<UavState> starts = {Level(0, 0, 7000, 0.0), Level(0, -9000, 7000, 0.0), Level(20000, 0, 7000, 0.0),
+                                  Level(0, 9000, 7000, kPi), Level(4000, 0, 7000, kPi / 2),
+                                  Level(-6000, 0, 7000, kPi / 2)};
+  const Engagement e(model, Scenario{3, 3}, 300.0, std::move(starts));
+  EXPECT_EQ(MostThreateningOther(e, 0, 3), 5);  // 6 km x 1 against 4 km x 3
+  // the target is never the threat: with 5 the target, blue 3 (9 km, nose on) beats blue 4
+  EXPECT_EQ(MostThreateningOther(e, 0, 5), 3);
+  EXPECT_EQ(NearestTeammate(e, 0), 1);
+  EXPECT_EQ(NearestTeammate(e, 2), 0);
 }
 
 }  // namespace
