@@ -78,7 +78,8 @@ if(WINGMAN_WITH_MPI)
   target_compile_definitions(wingman_dist PRIVATE WINGMAN_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
 
-# --- wingman::rl_core: replay, training environments, stage files. No LibTorch.
+# --- wingman::rl_core: replay, training environments, the trained policies'
+# inference, stage files. No LibTorch.
 add_library(wingman_rl_core
   src/rl/agent_env.cc
   src/rl/data_parallel.cc
@@ -86,11 +87,13 @@ add_library(wingman_rl_core
   src/rl/duel_env.cc
   src/rl/model_archive.cc
   src/rl/model_file.cc
+  src/rl/network_policy.cc
   src/rl/rate_limiter.cc
   src/rl/replay.cc
   src/rl/stage_files.cc
   src/rl/sum_tree.cc
   src/rl/team_env.cc
+  src/rl/team_policy.cc
   src/rl/weights_file.cc
 )
 add_library(wingman::rl_core ALIAS wingman_rl_core)
@@ -155,9 +158,7 @@ if(WINGMAN_WITH_TORCH)
     src/rl/actor.cc
     src/rl/learner.cc
     src/rl/mlp_pass.cc
-    src/rl/network_policy.cc
     src/rl/q_network.cc
-    src/rl/team_policy.cc
     src/rl/trainer.cc
   )
   add_library(wingman::rl ALIAS wingman_rl)

@@ -49,6 +49,31 @@ Field Boolean(std::string key, std::string doc, std::function<bool&(Settings&)> 
   return MakeField(std::move(key), std::move(doc), std::move(ref), 0.0, 0.0, 1.0, {});
 }
 
+// A comma-separated list of file names; "" is the empty list.
+constexpr std::size_t kMaxListEntries = 16;
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  if (text.empty()) return out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    const auto first = item.find_first_not_of(' '), last = item.find_last_not_of(' ');
+    if (first == std::string::npos)
+      throw std::invalid_argument(fmt::format("an empty entry in '{}' (expected comma-separated file names)", text));
+    out.push_back(item.substr(first, last - first + 1));
+  }
+  if (text.back() == ',')
+    throw std::invalid_argument(fmt::format("an empty entry in '{}' (expected comma-separated file names)", text));
+  if (out.size() > kMaxListEntries)
+    throw std::invalid_argument(fmt::format("{} entries in '{}' (expected at most {})", out.size(), text, kMaxListEntries));
+  return out;
+}
+
+std::string JoinList(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : ",") + item;
+  return out;
+}
+
 #define WINGMAN_BOOL(expr) [](Settings& s) -> bool& { return s.expr; }
 #define WINGMAN_INT(expr) [](Settings& s) -> std::int64_t& { return s.expr; }
 #define WINGMAN_REF(expr) [](Settings& s) -> double& { return s.expr; }
@@ -165,6 +190,10 @@ std::vector<Field> BuildFields() {
   f.push_back(Integer("schedule.basic_random_steps", "basic training vs the random target, env steps", WINGMAN_INT(schedule.basic_random_steps), 1, 1e10));
   f.push_back(Integer("schedule.basic_mixed_steps", "basic training vs all three mixed, env steps", WINGMAN_INT(schedule.basic_mixed_steps), 1, 1e10));
   f.push_back(Integer("schedule.matrix_steps", "training vs the matrix-game blue, env steps", WINGMAN_INT(schedule.matrix_steps), 1, 1e10));
+  f.push_back(Text("schedule.self_play_models", "self-play pool: comma-separated model files flown as blue in the matrix stage (self_play_share of its episodes not scripted); empty: none",
+                   {[](const Settings& s) { return JoinList(s.schedule.self_play_models); },
+                    [](Settings& s, const std::string& v) { s.schedule.self_play_models = SplitList(v); }}));
+  f.push_back(Number("schedule.self_play_share", "self-play pool: share of the matrix stage's episodes not scripted that fly against a pool model", WINGMAN_REF(schedule.self_play_share), 0.0, 1.0));
   f.push_back(Number("schedule.matrix_scripted_share", "share of the matrix stage's episodes flown against a scripted target", WINGMAN_REF(schedule.matrix_scripted_share), 0.0, 1.0));
   f.push_back(Integer("schedule.multi_steps", "multi-UAV training: env steps per turn", WINGMAN_INT(schedule.multi_steps), 1, 1e10));
   f.push_back(Integer("schedule.multi_rounds", "multi-UAV training: rounds of a pursuit turn then a bait turn", WINGMAN_INT(schedule.multi_rounds), 1, 1000));

@@ -67,6 +67,11 @@ struct ScheduleConfig {
   // like the mixed stage): against the matrix game alone the policy forgets how
   // to catch them (docs/MODEL.md).
   double matrix_scripted_share = 0.25;
+  // The self-play pool (beyond the paper): of the matrix stage's episodes not
+  // flown against a scripted target, this share is flown against one of these
+  // trained red models flying blue, drawn uniformly
+  std::vector<std::string> self_play_models;
+  double self_play_share = 0.0;
   // multi-UAV training (paper V-C): turns of one role learning while the other is frozen
   std::int64_t multi_steps = 200000;            // env steps per turn
   std::int64_t multi_rounds = 1;                // each round: a pursuit turn, then a bait turn

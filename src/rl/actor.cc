@@ -65,14 +65,19 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
   presets[static_cast<int>(stage.role)] = settings.learner.observation;
   presets[1 - static_cast<int>(stage.role)] =
       partner_.is_empty() ? sim::ObservationPreset::kPaper : sim::PresetOfSize(partner_->inputs()).value();
+  DuelOptions duel;
+  duel.scripted_share = sc.matrix_scripted_share;
+  duel.self_play_share = sc.self_play_share;
+  duel.self_play_models.assign(sc.self_play_models.begin(), sc.self_play_models.end());
+  duel.preset = settings.learner.observation;
   for (int i = slice.first; i < slice.first + slice.count; ++i) {
     const std::uint64_t env_seed = sim::DeriveSeed(seed, 100 + i);
     if (!stage.scenarios.empty())
       envs_.push_back(std::make_unique<TeamEnv>(settings.model, stage.role, stage.scenarios, sc.episode_time_limit_s,
                                                 env_seed, sc.multi_reallocate_roles, presets));
     else
-      envs_.push_back(std::make_unique<DuelEnv>(settings.model, stage.role, stage.opponent, sc.episode_time_limit_s,
-                                                env_seed, sc.matrix_scripted_share, settings.learner.observation));
+      envs_.push_back(
+          std::make_unique<DuelEnv>(settings.model, stage.role, stage.opponent, sc.episode_time_limit_s, env_seed, duel));
     ladder_.push_back(EnvironmentEpsilon(*config_, i, slice.total));
   }
 }

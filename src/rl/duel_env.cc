@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "rl/network_policy.h"
 #include "sim/actions.h"
 #include "sim/matrix_game.h"
 #include "sim/reward.h"
@@ -45,22 +46,25 @@ float StepReward(Role role, const sim::Engagement& e, int uav, int target) {
 }
 
 DuelEnv::DuelEnv(const sim::Model& model, Role role, Opponent opponent, double time_limit_s, std::uint64_t seed,
-                 double scripted_share, sim::ObservationPreset preset)
+                 const DuelOptions& options)
     : model_(&model),
       role_(role),
       opponent_(opponent),
       current_(opponent),
       time_limit_s_(time_limit_s),
       seed_(seed),
-      scripted_share_(scripted_share),
-      preset_(preset) {
+      options_(options) {
   blue_[0] = std::make_unique<sim::StraightPolicy>();
   blue_[1] = std::make_unique<sim::CirclePolicy>();
   blue_[2] = std::make_unique<sim::RandomPolicy>();
   blue_[3] = std::make_unique<sim::MatrixGamePolicy>();
+  for (const std::filesystem::path& file : options_.self_play_models)
+    self_play_.push_back(std::make_unique<NetworkPolicy>(file, "self-play:" + file.string()));
   controls_.resize(2);
   Reset();
 }
+
+DuelEnv::~DuelEnv() = default;
 
 void DuelEnv::Reset() {
   const std::uint64_t episode_seed = sim::DeriveSeed(seed_, static_cast<std::uint64_t>(episode_));
@@ -68,10 +72,17 @@ void DuelEnv::Reset() {
   episode_reward_ = 0.0;
   current_ = opponent_;
   sim::Rng pick(sim::DeriveSeed(episode_seed, 7));
+  const double scripted_share = options_.scripted_share;
   const bool scripted = opponent_ == Opponent::kMixed ||
-                        (opponent_ == Opponent::kMatrix && scripted_share_ > 0.0 && pick.Uniform01() < scripted_share_);
+                        (opponent_ == Opponent::kMatrix && scripted_share > 0.0 && pick.Uniform01() < scripted_share);
   if (scripted) current_ = static_cast<Opponent>(pick.UniformInt(3));
   blue_now_ = blue_[current_ == Opponent::kMatrix ? 3 : static_cast<int>(current_)].get();
+  // drawn only with a pool, so that runs without one keep their episodes
+  self_play_now_ = -1;
+  if (current_ == Opponent::kMatrix && !self_play_.empty() && pick.Uniform01() < options_.self_play_share) {
+    self_play_now_ = static_cast<int>(pick.UniformInt(self_play_.size()));
+    blue_now_ = self_play_[self_play_now_].get();
+  }
   engagement_ = std::make_unique<sim::Engagement>(*model_, sim::Scenario{1, 1}, time_limit_s_, episode_seed);
   blue_now_->Reset(*engagement_, sim::Team::kBlue, sim::DeriveSeed(episode_seed, 2));
   observation_ = sim::Observe(engagement_->uav(0).state, engagement_->uav(1).state, *model_);
@@ -97,7 +108,7 @@ DuelEnv::StepResult DuelEnv::Act(int action, sim::Observation& next_observation)
 
 void DuelEnv::Observe(std::vector<float>& learners, std::vector<float>&) const {
   learners.insert(learners.end(), observation_.begin(), observation_.end());
-  learners.resize(learners.size() + sim::ObservationSize(preset_) - sim::kObservationSize, 0.0f);
+  learners.resize(learners.size() + sim::ObservationSize(options_.preset) - sim::kObservationSize, 0.0f);
 }
 
 EpisodeStep DuelEnv::Step(std::span<const int> learner_actions, std::span<const int>,

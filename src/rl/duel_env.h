@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,14 +29,28 @@ Opponent ParseOpponent(const std::string& name);  // throws std::invalid_argumen
 /// The learner's reward for one decision period.
 float StepReward(Role role, const sim::Engagement& engagement, int uav, int target);
 
+/// How a duel draws its opponent and what its learner observes.
+struct DuelOptions {
+  /// Against the matrix game: this share of the episodes is flown against a
+  /// scripted target instead (drawn as the mixed stage draws).
+  double scripted_share = 0.0;
+  /// Against the matrix game: of the episodes not scripted, this share is flown
+  /// against one of `self_play_models` (trained red policies flying blue, drawn
+  /// uniformly): the self-play opponent pool.
+  double self_play_share = 0.0;
+  std::vector<std::filesystem::path> self_play_models;
+  /// What the TrainingEnv side observes (extended: the paper's 13 and two empty
+  /// blocks, a duel having no other opponent and no teammate).
+  sim::ObservationPreset preset = sim::ObservationPreset::kPaper;
+};
+
 class DuelEnv final : public TrainingEnv {
  public:
-  /// Episode k is initialised from DeriveSeed(seed, k). Against the matrix game,
-  /// `scripted_share` of the episodes are flown against a scripted target instead.
-  /// `preset`: what the TrainingEnv side observes (extended: the paper's 13 and
-  /// two empty blocks, a duel having no other opponent and no teammate).
+  /// Episode k is initialised from DeriveSeed(seed, k). Throws ModelError for a
+  /// self-play model that cannot be loaded.
   DuelEnv(const sim::Model& model, Role role, Opponent opponent, double time_limit_s, std::uint64_t seed,
-          double scripted_share = 0.0, sim::ObservationPreset preset = sim::ObservationPreset::kPaper);
+          const DuelOptions& options = {});
+  ~DuelEnv() override;
 
   struct StepResult {
     float reward = 0.0f;
@@ -60,6 +75,8 @@ class DuelEnv final : public TrainingEnv {
   const sim::Engagement& engagement() const { return *engagement_; }
   std::int64_t episodes_started() const { return episode_; }
   Opponent current_opponent() const { return current_; }
+  /// Which self-play model flies blue this episode, -1 when none does.
+  int self_play_now() const { return self_play_now_; }
 
  private:
   void Reset();
@@ -70,12 +87,13 @@ class DuelEnv final : public TrainingEnv {
   Opponent current_;
   double time_limit_s_;
   std::uint64_t seed_;
-  double scripted_share_;
-  sim::ObservationPreset preset_;
+  DuelOptions options_;
+  int self_play_now_ = -1;
   std::int64_t episode_ = 0;
   double episode_reward_ = 0.0;
   std::unique_ptr<sim::Engagement> engagement_;
   std::unique_ptr<sim::Policy> blue_[4];  // straight, circle, random, matrix
+  std::vector<std::unique_ptr<sim::Policy>> self_play_;  // options_.self_play_models, loaded
   sim::Policy* blue_now_ = nullptr;
   std::vector<sim::Controls> controls_;
   sim::Observation observation_{};

@@ -139,6 +139,11 @@ TEST(Config, TypedSettingsAreParsedOnceAndWrittenBackAsRead) {
   const std::string e = ErrorOf([&] { ApplyOverride(s, "learner.hidden=64,0"); });
   EXPECT_TRUE(Contains(e, "--set learner.hidden=64,0: key 'learner.hidden': hidden layer widths '64,0'")) << e;
   EXPECT_EQ(s.learner.hidden, (std::vector<std::int64_t>{64, 32}));  // a refused value changes nothing
+  ApplyOverride(s, "schedule.self_play_models=models/a.pt, models/b.pt");
+  EXPECT_EQ(s.schedule.self_play_models, (std::vector<std::string>{"models/a.pt", "models/b.pt"}));
+  EXPECT_TRUE(Contains(ToToml(s), "self_play_models = \"models/a.pt,models/b.pt\"")) << ToToml(s);
+  const std::string l = ErrorOf([&] { ApplyOverride(s, "schedule.self_play_models=a.pt,,b.pt"); });
+  EXPECT_TRUE(Contains(l, "key 'schedule.self_play_models': an empty entry in 'a.pt,,b.pt'")) << l;
   const std::string o = ErrorOf([&] { ApplyOverride(s, "learner.observation=full"); });
   EXPECT_TRUE(Contains(o, "learner.observation")) << o;
   EXPECT_TRUE(Contains(o, "paper")) << o;

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <set>
 
+#include "rl/network_policy.h"
 #include "sim/actions.h"
 #include "sim/reward.h"
 
@@ -25,7 +27,9 @@ TEST(DuelEnv, RewardIsThePursuitShapingWhileFlying) {
 
 TEST(DuelEnv, AnExtendedLearnerSeesThePapersNumbersAndEmptyBlocks) {
   const sim::Model m;
-  DuelEnv env(m, Role::kPursuit, Opponent::kStraight, 300.0, 3, 0.0, sim::ObservationPreset::kExtended);
+  DuelOptions extended;
+  extended.preset = sim::ObservationPreset::kExtended;
+  DuelEnv env(m, Role::kPursuit, Opponent::kStraight, 300.0, 3, extended);
   std::vector<float> lo, po;
   env.Observe(lo, po);
   ASSERT_EQ(lo.size(), static_cast<std::size_t>(sim::kExtendedObservationSize));
@@ -88,6 +92,32 @@ TEST(DuelEnv, MixedDrawsEveryScriptedTarget) {
     env.Act(1, next);
   }
   EXPECT_EQ(seen, (std::set<Opponent>{Opponent::kStraight, Opponent::kCircle, Opponent::kRandom}));
+}
+
+TEST(DuelEnv, TheSelfPlayPoolFliesATrainedRedPolicyAsBlue) {
+  const sim::Model m;
+  const std::filesystem::path pursuer = std::filesystem::path(WINGMAN_SOURCE_DIR) / "models/pursuit.pt";
+  DuelOptions pool;
+  pool.self_play_share = 1.0;
+  pool.self_play_models = {pursuer};
+  DuelEnv env(m, Role::kPursuit, Opponent::kMatrix, 300.0, 4, pool);
+  DuelEnv plain(m, Role::kPursuit, Opponent::kMatrix, 300.0, 4);
+  ASSERT_EQ(env.self_play_now(), 0);
+  EXPECT_EQ(plain.self_play_now(), -1);
+  EXPECT_EQ(env.observation(), plain.observation());  // the same starts: a pool changes only who flies blue
+  // blue flies the model as a NetworkPolicy would, looking at red
+  NetworkPolicy reference(pursuer, "reference");
+  std::vector<sim::Controls> controls(2);
+  reference.Decide(env.engagement(), sim::Team::kBlue, controls);
+  sim::Engagement expected = env.engagement();
+  controls[0] = sim::ActionControls(3);
+  expected.Step(controls);
+  sim::Observation next{};
+  env.Act(3, next);
+  EXPECT_EQ(next, sim::Observe(expected.uav(0).state, expected.uav(1).state, m));
+  // a missing model is one clear error
+  pool.self_play_models = {"nothere.pt"};
+  EXPECT_THROW(DuelEnv(m, Role::kPursuit, Opponent::kMatrix, 300.0, 4, pool), ModelError);
 }
 
 TEST(DuelEnv, SameSeedSameEpisodes) {
