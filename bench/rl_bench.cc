@@ -217,7 +217,7 @@ void BM_TeamEnvStep(benchmark::State& state) {
     learner_actions.assign(env.learners().size(), straight);
     partner_actions.assign(env.partners().size(), straight);
     transitions.clear();
-    benchmark::DoNotOptimize(env.Step(learner_actions, partner_actions, transitions));
+    benchmark::DoNotOptimize(env.Step(learner_actions, partner_actions, {}, transitions));
   }
   state.SetLabel(scenario.Name());
 }

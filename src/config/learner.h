@@ -80,6 +80,10 @@ struct ScheduleConfig {
   // false: roles fixed at the first allocation, targets re-allocated (the paper's
   // training); true: roles re-allocated by Table I as in evaluation
   bool multi_reallocate_roles = false;
+  // true: the paper's literal "only one agent in training status": in each episode
+  // only the trained role's lowest-id UAV learns; its fellows of that role fly the
+  // turn's starting network frozen
+  bool multi_single_learner = false;
   double episode_time_limit_s = 300.0;
   std::int64_t checkpoint_every_updates = 2000;
   std::int64_t log_every_steps = 20000;

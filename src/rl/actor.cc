@@ -48,23 +48,26 @@ bool PublishedWeights::CopyIfNewer(std::int64_t& version, QNetwork& into) {
 }
 
 Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice slice, std::uint64_t seed,
-             QNetwork partner)
+             FrozenNetworks frozen)
     : config_(&settings.learner),
       stage_steps_(stage.env_steps),
       slice_(slice),
       net_(sim::ObservationSize(settings.learner.observation), settings.learner.hidden, sim::kActionCount),
-      partner_(std::move(partner)),
+      frozen_(std::move(frozen)),
       // each slice explores with its own stream; the first slice's is the one-process actor's
       rng_(slice.first == 0 ? sim::DeriveSeed(seed, 99) : sim::DeriveSeed(sim::DeriveSeed(seed, 99), slice.first)),
       learner_end_(slice.count),
-      partner_end_(slice.count) {
+      partner_end_(slice.count),
+      fellow_end_(slice.count) {
   const config::ScheduleConfig& sc = settings.schedule;
   // each role observes what its network was made for: the learner the config's
   // preset, the frozen partner the one its model file's width says
-  team::RolePresets presets;
-  presets[static_cast<int>(stage.role)] = settings.learner.observation;
-  presets[1 - static_cast<int>(stage.role)] =
-      partner_.is_empty() ? sim::ObservationPreset::kPaper : sim::PresetOfSize(partner_->inputs()).value();
+  TeamEnvOptions team;
+  team.reallocate_roles = sc.multi_reallocate_roles;
+  team.single_learner = !frozen_.fellow.is_empty();
+  team.presets[static_cast<int>(stage.role)] = settings.learner.observation;
+  team.presets[1 - static_cast<int>(stage.role)] =
+      frozen_.partner.is_empty() ? sim::ObservationPreset::kPaper : sim::PresetOfSize(frozen_.partner->inputs()).value();
   DuelOptions duel;
   duel.scripted_share = sc.matrix_scripted_share;
   duel.self_play_share = sc.self_play_share;
@@ -74,7 +77,7 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
     const std::uint64_t env_seed = sim::DeriveSeed(seed, 100 + i);
     if (!stage.scenarios.empty())
       envs_.push_back(std::make_unique<TeamEnv>(settings.model, stage.role, stage.scenarios, sc.episode_time_limit_s,
-                                                env_seed, sc.multi_reallocate_roles, presets));
+                                                env_seed, team));
     else
       envs_.push_back(
           std::make_unique<DuelEnv>(settings.model, stage.role, stage.opponent, sc.episode_time_limit_s, env_seed, duel));
@@ -97,24 +100,29 @@ void Actor::Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRe
   const int n = environments();
   learner_obs_.clear();
   partner_obs_.clear();
+  fellow_obs_.clear();
   for (int i = 0; i < n; ++i) {
-    envs_[i]->Observe(learner_obs_, partner_obs_);
+    envs_[i]->Observe(learner_obs_, partner_obs_, fellow_obs_);
     learner_end_[i] = learner_obs_.size() / net_->inputs();
-    partner_end_[i] = partner_.is_empty() ? 0 : partner_obs_.size() / partner_->inputs();
+    partner_end_[i] = frozen_.partner.is_empty() ? 0 : partner_obs_.size() / frozen_.partner->inputs();
+    fellow_end_[i] = frozen_.fellow.is_empty() ? 0 : fellow_obs_.size() / frozen_.fellow->inputs();
   }
   Greedy(net_, learner_obs_, learner_actions_);
-  if (!partner_.is_empty()) Greedy(partner_, partner_obs_, partner_actions_);
+  if (!frozen_.partner.is_empty()) Greedy(frozen_.partner, partner_obs_, partner_actions_);
+  if (!frozen_.fellow.is_empty()) Greedy(frozen_.fellow, fellow_obs_, fellow_actions_);
   transitions_.clear();
-  std::size_t l0 = 0, p0 = 0;
+  std::size_t l0 = 0, p0 = 0, f0 = 0;
   for (int i = 0; i < n; ++i) {
     const double e = Epsilon(i, steps);
     for (std::size_t k = l0; k < learner_end_[i]; ++k)
       if (rng_.Uniform01() < e) learner_actions_[k] = static_cast<int>(rng_.UniformInt(sim::kActionCount));
     const EpisodeStep r = envs_[i]->Step(std::span<const int>(learner_actions_).subspan(l0, learner_end_[i] - l0),
                                          std::span<const int>(partner_actions_).subspan(p0, partner_end_[i] - p0),
+                                         std::span<const int>(fellow_actions_).subspan(f0, fellow_end_[i] - f0),
                                          transitions_);
     l0 = learner_end_[i];
     p0 = partner_end_[i];
+    f0 = fellow_end_[i];
     const int global = slice_.first + i;
     if (r.done) finished.push_back({steps + global + 1, global, r.episode_reward, r.outcome, e});
   }
@@ -122,13 +130,13 @@ void Actor::Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRe
 }
 
 void RunActor(const config::Settings& settings, const StageSpec& stage, EnvSlice slice, std::uint64_t seed,
-              QNetwork partner, std::int64_t start_steps, RateLimiter& limiter, TransitionSink& sink,
+              FrozenNetworks frozen, std::int64_t start_steps, RateLimiter& limiter, TransitionSink& sink,
               WeightSource& weights) {
   try {
     at::init_num_threads();
     torch::set_num_threads(1);
     torch::NoGradGuard no_grad;
-    Actor actor(settings, stage, slice, seed, std::move(partner));
+    Actor actor(settings, stage, slice, seed, std::move(frozen));
     std::vector<EpisodeRecord> finished;
     for (std::int64_t steps = start_steps; steps < stage.env_steps;) {
       if (!limiter.WaitToAct()) break;

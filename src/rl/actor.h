@@ -50,13 +50,21 @@ struct EnvSlice {
   static EnvSlice All(int n) { return {0, n, n}; }
 };
 
+/// The frozen networks of a multi-UAV stage (null in a 1v1 stage): the other
+/// role's, and, with schedule.multi_single_learner, the trained role's starting
+/// network that its fellows fly.
+struct FrozenNetworks {
+  QNetwork partner{nullptr};
+  QNetwork fellow{nullptr};
+};
+
 class Actor {
  public:
   /// The stage's environments of `slice` (TeamEnv for multi-UAV stages, DuelEnv
-  /// otherwise), seeded from `seed` and their global index; `partner` flies the
-  /// other role of a multi-UAV stage.
+  /// otherwise), seeded from `seed` and their global index; `frozen` flies the
+  /// UAVs that do not learn.
   Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice slice, std::uint64_t seed,
-        QNetwork partner);
+        FrozenNetworks frozen);
   /// One decision of every environment, `steps` environment steps (of the whole
   /// job: every slice steps in parallel) into the stage:
   /// exploration, then the environments' transitions into `sink` and the episodes
@@ -73,14 +81,14 @@ class Actor {
   std::int64_t stage_steps_;
   EnvSlice slice_;
   QNetwork net_;
-  QNetwork partner_;  // null outside multi-UAV stages
+  FrozenNetworks frozen_;
   std::int64_t version_ = -1;
   std::vector<std::unique_ptr<TrainingEnv>> envs_;
   std::vector<double> ladder_;  // per-environment epsilon (several environments)
   sim::Rng rng_;
-  std::vector<float> learner_obs_, partner_obs_;
-  std::vector<std::size_t> learner_end_, partner_end_;  // per env, in rows
-  std::vector<int> learner_actions_, partner_actions_;
+  std::vector<float> learner_obs_, partner_obs_, fellow_obs_;
+  std::vector<std::size_t> learner_end_, partner_end_, fellow_end_;  // per env, in rows
+  std::vector<int> learner_actions_, partner_actions_, fellow_actions_;
   std::vector<Transition> transitions_;
 };
 
@@ -89,7 +97,7 @@ class Actor {
 /// slice.total steps per decision, at the pace `limiter` allows; any exception
 /// ends it and goes to the limiter.
 void RunActor(const config::Settings& settings, const StageSpec& stage, EnvSlice slice, std::uint64_t seed,
-              QNetwork partner, std::int64_t start_steps, RateLimiter& limiter, TransitionSink& sink,
+              FrozenNetworks frozen, std::int64_t start_steps, RateLimiter& limiter, TransitionSink& sink,
               WeightSource& weights);
 
 }  // namespace wingman::rl

@@ -106,12 +106,12 @@ DuelEnv::StepResult DuelEnv::Act(int action, sim::Observation& next_observation)
   return r;
 }
 
-void DuelEnv::Observe(std::vector<float>& learners, std::vector<float>&) const {
+void DuelEnv::Observe(std::vector<float>& learners, std::vector<float>&, std::vector<float>&) const {
   learners.insert(learners.end(), observation_.begin(), observation_.end());
   learners.resize(learners.size() + sim::ObservationSize(options_.preset) - sim::kObservationSize, 0.0f);
 }
 
-EpisodeStep DuelEnv::Step(std::span<const int> learner_actions, std::span<const int>,
+EpisodeStep DuelEnv::Step(std::span<const int> learner_actions, std::span<const int>, std::span<const int>,
                           std::vector<Transition>& transitions) {
   Transition& t = transitions.emplace_back();
   t.obs = ToRow(observation_);  // an extended row's blocks stay zero: no other UAV in a duel

@@ -67,10 +67,10 @@ class DuelEnv final : public TrainingEnv {
   /// `next_observation` receives the observation after the step, before any reset.
   StepResult Act(int action, sim::Observation& next_observation);
 
-  /// TrainingEnv: the one learner, no partners.
-  void Observe(std::vector<float>& learners, std::vector<float>& partners) const override;
+  /// TrainingEnv: the one learner, no partners and no fellows.
+  void Observe(std::vector<float>& learners, std::vector<float>& partners, std::vector<float>& fellows) const override;
   EpisodeStep Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
-                   std::vector<Transition>& transitions) override;
+                   std::span<const int> fellow_actions, std::vector<Transition>& transitions) override;
 
   const sim::Engagement& engagement() const { return *engagement_; }
   std::int64_t episodes_started() const { return episode_; }

@@ -10,15 +10,15 @@
 namespace wingman::rl {
 
 TeamEnv::TeamEnv(const sim::Model& model, Role trained, std::vector<sim::Scenario> scenarios, double time_limit_s,
-                 std::uint64_t seed, bool reallocate_roles, const team::RolePresets& presets)
+                 std::uint64_t seed, const TeamEnvOptions& options)
     : model_(&model),
       trained_(trained),
       scenarios_(std::move(scenarios)),
       time_limit_s_(time_limit_s),
       seed_(seed),
-      presets_(presets),
+      options_(options),
       blue_(std::make_unique<sim::MatrixGamePolicy>()),
-      allocator_(10, reallocate_roles ? team::AllocationMode::kTableI : team::AllocationMode::kRolesFixedAtStart) {
+      allocator_(10, options.reallocate_roles ? team::AllocationMode::kTableI : team::AllocationMode::kRolesFixedAtStart) {
   if (scenarios_.empty()) throw std::invalid_argument("the multi-UAV environment needs at least one scenario");
   Reset();
 }
@@ -33,38 +33,58 @@ void TeamEnv::Reset() {
   blue_->Reset(*engagement_, sim::Team::kBlue, sim::DeriveSeed(episode_seed, 2));
   allocator_.Reset();
   controls_.assign(engagement_->uav_count(), sim::Controls{});
+  designated_ = -1;
   Allocate();
   learners_at_start_ = static_cast<int>(learners().size());
 }
 
 void TeamEnv::Allocate() {
   assignment_ = allocator_.Update(*engagement_, sim::Team::kRed);
-  team::ObserveAssignedTargets(*engagement_, sim::Team::kRed, assignment_, observed_, presets_);
+  team::ObserveAssignedTargets(*engagement_, sim::Team::kRed, assignment_, observed_, options_.presets);
+  // the trained role's UAVs: all learners, or the designated one and its fellows
+  const int l = static_cast<int>(trained_);
+  const std::vector<int>& ids = observed_.ids[l];
+  if (options_.single_learner && designated_ < 0 && !ids.empty()) designated_ = ids.front();
+  const auto width = static_cast<std::ptrdiff_t>(sim::ObservationSize(options_.presets[l]));
+  learner_ids_.clear();
+  fellow_ids_.clear();
+  learner_obs_.clear();
+  fellow_obs_.clear();
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const bool fellow = options_.single_learner && ids[k] != designated_;
+    (fellow ? fellow_ids_ : learner_ids_).push_back(ids[k]);
+    const auto row = observed_.obs[l].begin() + static_cast<std::ptrdiff_t>(k) * width;
+    std::vector<float>& into = fellow ? fellow_obs_ : learner_obs_;
+    into.insert(into.end(), row, row + width);
+  }
 }
 
-void TeamEnv::Observe(std::vector<float>& learners, std::vector<float>& partners) const {
+void TeamEnv::Observe(std::vector<float>& learners, std::vector<float>& partners, std::vector<float>& fellows) const {
   const int l = static_cast<int>(trained_);
-  learners.insert(learners.end(), observed_.obs[l].begin(), observed_.obs[l].end());
+  learners.insert(learners.end(), learner_obs_.begin(), learner_obs_.end());
   partners.insert(partners.end(), observed_.obs[1 - l].begin(), observed_.obs[1 - l].end());
+  fellows.insert(fellows.end(), fellow_obs_.begin(), fellow_obs_.end());
 }
 
 EpisodeStep TeamEnv::Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
-                          std::vector<Transition>& transitions) {
+                          std::span<const int> fellow_actions, std::vector<Transition>& transitions) {
   sim::Engagement& e = *engagement_;
   const std::vector<int>& learner_ids = learners();
   const std::vector<int>& partner_ids = partners();
-  if (learner_actions.size() != learner_ids.size() || partner_actions.size() != partner_ids.size())
-    throw std::invalid_argument("TeamEnv::Step: one action per learner and per partner expected");
+  if (learner_actions.size() != learner_ids.size() || partner_actions.size() != partner_ids.size() ||
+      fellow_actions.size() != fellow_ids_.size())
+    throw std::invalid_argument("TeamEnv::Step: one action per learner, per partner and per fellow expected");
   std::fill(controls_.begin(), controls_.end(), sim::Controls{});
   for (std::size_t k = 0; k < learner_ids.size(); ++k) controls_[learner_ids[k]] = sim::ActionControls(learner_actions[k]);
   for (std::size_t k = 0; k < partner_ids.size(); ++k) controls_[partner_ids[k]] = sim::ActionControls(partner_actions[k]);
+  for (std::size_t k = 0; k < fellow_ids_.size(); ++k) controls_[fellow_ids_[k]] = sim::ActionControls(fellow_actions[k]);
   blue_->Decide(e, sim::Team::kBlue, controls_);
   e.Step(controls_);
 
   const bool eliminated = e.done() && (e.AliveCount(sim::Team::kRed) == 0 || e.AliveCount(sim::Team::kBlue) == 0);
   double step_reward = 0.0;
-  const std::vector<float>& learner_obs = observed_.obs[static_cast<int>(trained_)];
-  const sim::ObservationPreset preset = presets_[static_cast<int>(trained_)];
+  const std::vector<float>& learner_obs = learner_obs_;
+  const sim::ObservationPreset preset = options_.presets[static_cast<int>(trained_)];
   const std::size_t width = sim::ObservationSize(preset);
   for (std::size_t k = 0; k < learner_ids.size(); ++k) {
     const int id = learner_ids[k];

@@ -1,7 +1,8 @@
 // The multi-UAV training environment (paper V-C): an N v M engagement against
 // the matrix-game blue team. Red roles are fixed at initialisation by the
 // allocator and targets re-allocated as in evaluation; the red UAVs of the
-// trained role are the learners, the others fly the frozen partner policy.
+// trained role are the learners (or only one of them, the paper's literal "one
+// agent in training status"), the others fly the frozen partner policy.
 // No LibTorch here.
 #pragma once
 
@@ -18,27 +19,36 @@
 
 namespace wingman::rl {
 
+struct TeamEnvOptions {
+  /// Table I's roles every 10 decisions and after each removal, as evaluation
+  /// does, instead of roles fixed at the first allocation.
+  bool reallocate_roles = false;
+  /// Only the lowest-id UAV of the trained role at the episode's first
+  /// allocation learns; the trained role's others are fellows (frozen).
+  bool single_learner = false;
+  /// What each role's network observes (by role index).
+  team::RolePresets presets = team::kPaperPresets;
+};
+
 class TeamEnv final : public TrainingEnv {
  public:
   /// Episode k draws its scenario from `scenarios` and is initialised from
   /// DeriveSeed(seed, k). Throws std::invalid_argument if `scenarios` is empty.
-  /// `reallocate_roles`: Table I's roles every 10 decisions and after each removal,
-  /// as evaluation does, instead of roles fixed at the first allocation.
-  /// `presets`: what each role's network observes (by role index).
   TeamEnv(const sim::Model& model, Role trained, std::vector<sim::Scenario> scenarios, double time_limit_s,
-          std::uint64_t seed, bool reallocate_roles = false, const team::RolePresets& presets = team::kPaperPresets);
+          std::uint64_t seed, const TeamEnvOptions& options = {});
 
-  void Observe(std::vector<float>& learners, std::vector<float>& partners) const override;
+  void Observe(std::vector<float>& learners, std::vector<float>& partners, std::vector<float>& fellows) const override;
   /// A learner's transition is terminal when it or the target it observed is
   /// removed (its 1v1 game against that target is over, as in the duel). The
   /// episode ends with the engagement, or early once no learner is left.
   EpisodeStep Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
-                   std::vector<Transition>& transitions) override;
+                   std::span<const int> fellow_actions, std::vector<Transition>& transitions) override;
 
   const sim::Engagement& engagement() const { return *engagement_; }
-  /// UAV ids of the learners and partners, in Observe's order, with their targets.
-  const std::vector<int>& learners() const { return observed_.ids[static_cast<int>(trained_)]; }
+  /// UAV ids of the learners, partners and fellows, in Observe's order.
+  const std::vector<int>& learners() const { return learner_ids_; }
   const std::vector<int>& partners() const { return observed_.ids[1 - static_cast<int>(trained_)]; }
+  const std::vector<int>& fellows() const { return fellow_ids_; }
   const team::Assignment& assignment() const { return assignment_; }
 
  private:
@@ -50,7 +60,8 @@ class TeamEnv final : public TrainingEnv {
   std::vector<sim::Scenario> scenarios_;
   double time_limit_s_;
   std::uint64_t seed_;
-  team::RolePresets presets_;
+  TeamEnvOptions options_;
+  int designated_ = -1;  // single_learner: this episode's learner
   std::int64_t episode_ = 0;
   double episode_reward_ = 0.0;
   int learners_at_start_ = 0;
@@ -59,6 +70,8 @@ class TeamEnv final : public TrainingEnv {
   team::Allocator allocator_;
   team::Assignment assignment_;
   team::ObservationsByRole observed_;
+  std::vector<int> learner_ids_, fellow_ids_;  // the trained role's, split
+  std::vector<float> learner_obs_, fellow_obs_;
   std::vector<sim::Controls> controls_;
 };
 

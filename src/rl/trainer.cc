@@ -154,18 +154,28 @@ ResumePoint StartLearner(dist::Communicator& comm, const config::Settings& setti
   return start;
 }
 
-// The other role's frozen policy of a multi-UAV stage (none for a 1v1 stage).
-QNetwork LoadPartner(const StageSpec& stage, const StageOptions& options) {
-  if (stage.scenarios.empty()) return QNetwork{nullptr};
+// The frozen networks of a multi-UAV stage (none for a 1v1 stage): the other
+// role's, and with a single learner the trained role's starting network, which
+// the learner's fellows fly (widened like the learner if it observes less).
+FrozenNetworks LoadFrozen(const config::Settings& settings, const StageSpec& stage, const StageOptions& options) {
+  FrozenNetworks frozen;
+  if (stage.scenarios.empty()) return frozen;
   const std::string expected = stage.role == Role::kPursuit ? "bait" : "pursuit";
   if (options.partner_model.empty())
     throw ModelError(fmt::format("{}: a multi-UAV stage needs the {} model the other role flies", stage.name, expected));
   ModelInfo info;
-  QNetwork partner = LoadModel(options.partner_model, &info);
+  frozen.partner = LoadModel(options.partner_model, &info);
   if (info.role != expected)
     throw ModelError(fmt::format("{}: holds a {} policy, expected a {} one for {}", options.partner_model.string(),
                                  info.role, expected, stage.name));
-  return partner;
+  if (settings.schedule.multi_single_learner) {
+    if (options.init_model.empty())
+      throw ModelError(fmt::format("{}: schedule.multi_single_learner needs the model the stage starts from", stage.name));
+    frozen.fellow = LoadModel(options.init_model);
+    const std::int64_t inputs = sim::ObservationSize(settings.learner.observation);
+    if (frozen.fellow->inputs() < inputs) frozen.fellow = WidenInputs(frozen.fellow, inputs);
+  }
+  return frozen;
 }
 
 // The progress line every schedule.log_every_steps env steps (rank 0).
@@ -269,8 +279,8 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   RateLimiter limiter(lc.updates_per_env_step, lc.learning_starts, start_steps, learner.updates());
   PublishedWeights published(learner.online());
 
-  // the other role's frozen policy, for multi-UAV stages; only the actor uses it after this
-  const QNetwork partner = LoadPartner(stage, options);
+  // the frozen networks of multi-UAV stages; only the actor uses them after this
+  const FrozenNetworks frozen = LoadFrozen(settings, stage, options);
 
   // ---- the learner, on this thread ----
   // a fresh stage's first checkpoint comes before its metrics, so that a started
@@ -301,7 +311,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   // rank r steps environments r n .. r n + n - 1 of the job's ranks x n
   const EnvSlice slice{comm.rank() * n_envs, n_envs, ranks * n_envs};
   std::thread actor_thread(RunActor, std::cref(settings), std::cref(stage), slice,
-                           lc.seed + static_cast<std::uint64_t>(start_steps), partner, start_steps, std::ref(limiter),
+                           lc.seed + static_cast<std::uint64_t>(start_steps), frozen, start_steps, std::ref(limiter),
                            std::ref(replay), std::ref(published));
   // whatever ends this thread (an error included) stops the actor and joins it first
   struct StopActor {

@@ -21,13 +21,17 @@ struct EpisodeStep {
 class TrainingEnv {
  public:
   virtual ~TrainingEnv() = default;
-  /// Appends the observation of every learner (kObservationSize floats each),
-  /// then of every partner, in a fixed order that Step's actions follow.
-  virtual void Observe(std::vector<float>& learners, std::vector<float>& partners) const = 0;
+  /// Appends the observations (each as wide as its network's preset) of every
+  /// learner, of every partner (the other role's frozen network) and of every
+  /// fellow (the trained role's UAVs that do not learn, flying the stage's
+  /// starting network frozen: schedule.multi_single_learner), in a fixed order
+  /// that Step's actions follow.
+  virtual void Observe(std::vector<float>& learners, std::vector<float>& partners,
+                       std::vector<float>& fellows) const = 0;
   /// Flies one decision period; appends one transition per learner; when the
   /// episode ends the environment starts the next one itself.
   virtual EpisodeStep Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
-                           std::vector<Transition>& transitions) = 0;
+                           std::span<const int> fellow_actions, std::vector<Transition>& transitions) = 0;
 };
 
 }  // namespace wingman::rl

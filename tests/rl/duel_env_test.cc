@@ -30,13 +30,13 @@ TEST(DuelEnv, AnExtendedLearnerSeesThePapersNumbersAndEmptyBlocks) {
   DuelOptions extended;
   extended.preset = sim::ObservationPreset::kExtended;
   DuelEnv env(m, Role::kPursuit, Opponent::kStraight, 300.0, 3, extended);
-  std::vector<float> lo, po;
-  env.Observe(lo, po);
+  std::vector<float> lo, po, fellows;
+  env.Observe(lo, po, fellows);
   ASSERT_EQ(lo.size(), static_cast<std::size_t>(sim::kExtendedObservationSize));
   EXPECT_TRUE(std::equal(env.observation().begin(), env.observation().end(), lo.begin()));
   EXPECT_TRUE(std::all_of(lo.begin() + sim::kObservationSize, lo.end(), [](float x) { return x == 0.0f; }));
   std::vector<Transition> t;
-  env.Step(std::vector<int>{0}, {}, t);
+  env.Step(std::vector<int>{0}, {}, {}, t);
   ASSERT_EQ(t.size(), 1u);
   EXPECT_TRUE(std::equal(lo.begin(), lo.end(), t[0].obs.begin()));
 }

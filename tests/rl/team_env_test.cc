@@ -34,8 +34,8 @@ TEST(TeamEnv, LearnersAreTheTrainedRoleObservingTheirTargets) {
     SCOPED_TRACE(c.scenario.Name());
     ASSERT_EQ(env.learners().size(), c.learners);
     ASSERT_EQ(env.partners().size(), c.partners);
-    std::vector<float> lo, po;
-    env.Observe(lo, po);
+    std::vector<float> lo, po, fellows;
+    env.Observe(lo, po, fellows);
     const std::vector<sim::Observation> rows = Rows(lo);
     ASSERT_EQ(rows.size(), c.learners);
     ASSERT_EQ(po.size(), c.partners * sim::kObservationSize);
@@ -52,9 +52,11 @@ TEST(TeamEnv, EachRoleObservesItsPresetAndTransitionsKeepTheLearnersRows) {
   const sim::Model m;
   // an extended pursuer learning beside a paper-preset bait, 3v2: two learners, one partner
   const team::RolePresets presets = {sim::ObservationPreset::kExtended, sim::ObservationPreset::kPaper};
-  TeamEnv env(m, Role::kPursuit, {sim::Scenario{3, 2}}, 300.0, 5, false, presets);
-  std::vector<float> lo, po;
-  env.Observe(lo, po);
+  TeamEnvOptions options;
+  options.presets = presets;
+  TeamEnv env(m, Role::kPursuit, {sim::Scenario{3, 2}}, 300.0, 5, options);
+  std::vector<float> lo, po, fellows;
+  env.Observe(lo, po, fellows);
   const std::size_t wide = sim::kExtendedObservationSize;
   ASSERT_EQ(lo.size(), 2 * wide);
   ASSERT_EQ(po.size(), 1u * sim::kObservationSize);
@@ -67,7 +69,7 @@ TEST(TeamEnv, EachRoleObservesItsPresetAndTransitionsKeepTheLearnersRows) {
     EXPECT_EQ(lo[k * wide + 23], 1.0f);  // 3v2: every red has a teammate
   }
   std::vector<Transition> t;
-  env.Step(std::vector<int>(2, 0), std::vector<int>(1, 0), t);
+  env.Step(std::vector<int>(2, 0), std::vector<int>(1, 0), {}, t);
   ASSERT_EQ(t.size(), 2u);
   for (std::size_t k = 0; k < t.size(); ++k) {
     EXPECT_TRUE(std::equal(t[k].obs.begin(), t[k].obs.begin() + wide, lo.begin() + static_cast<std::ptrdiff_t>(k * wide)));
@@ -79,15 +81,15 @@ TEST(TeamEnv, EachRoleObservesItsPresetAndTransitionsKeepTheLearnersRows) {
 TEST(TeamEnv, OneTransitionPerLearnerWithItsRoleReward) {
   const sim::Model m;
   TeamEnv env(m, Role::kPursuit, {{3, 2}}, 300.0, 8);
-  std::vector<float> lo, po;
-  env.Observe(lo, po);
+  std::vector<float> lo, po, fellows;
+  env.Observe(lo, po, fellows);
   const std::vector<sim::Observation> before = Rows(lo);
   const std::vector<int> learners = env.learners();
   const team::Assignment assignment = env.assignment();
   const std::vector<int> la(learners.size(), sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold));
   const std::vector<int> pa(env.partners().size(), 0);
   std::vector<Transition> t;
-  const EpisodeStep r = env.Step(la, pa, t);
+  const EpisodeStep r = env.Step(la, pa, {}, t);
   ASSERT_FALSE(r.done);
   ASSERT_EQ(t.size(), learners.size());
   const sim::Engagement& e = env.engagement();
@@ -119,7 +121,7 @@ TEST(TeamEnv, EpisodesEndAndRestartWithTerminalsOnlyAtRemovals) {
     for (int& a : la) a = static_cast<int>(rng.UniformInt(sim::kActionCount));
     std::vector<Transition> t;
     const int decisions = env.engagement().decisions();
-    const EpisodeStep r = env.Step(la, pa, t);
+    const EpisodeStep r = env.Step(la, pa, {}, t);
     ASSERT_EQ(t.size(), learners);
     for (const Transition& x : t) terminals += x.terminal ? 1 : 0;
     if (r.done) {
@@ -145,7 +147,9 @@ TEST(TeamEnv, RolesAreFixedOrReallocatedAsEvaluationDoes) {
   const sim::Model m;
   for (const bool reallocate : {false, true}) {
     SCOPED_TRACE(reallocate);
-    TeamEnv env(m, Role::kPursuit, {{2, 2}, {3, 2}}, 300.0, 17, reallocate);
+    TeamEnvOptions options;
+    options.reallocate_roles = reallocate;
+    TeamEnv env(m, Role::kPursuit, {{2, 2}, {3, 2}}, 300.0, 17, options);
     sim::Rng rng(5);
     int checked = 0, switched = 0;
     std::vector<sim::Role> start = env.assignment().role;
@@ -155,7 +159,7 @@ TEST(TeamEnv, RolesAreFixedOrReallocatedAsEvaluationDoes) {
       for (int& a : la) a = static_cast<int>(rng.UniformInt(sim::kActionCount));
       for (int& a : pa) a = static_cast<int>(rng.UniformInt(sim::kActionCount));
       std::vector<Transition> t;
-      const EpisodeStep r = env.Step(la, pa, t);
+      const EpisodeStep r = env.Step(la, pa, {}, t);
       if (r.done) {
         start = env.assignment().role;
         continue;
@@ -178,13 +182,40 @@ TEST(TeamEnv, RolesAreFixedOrReallocatedAsEvaluationDoes) {
   }
 }
 
+// The paper's literal "one agent in training status": in 3v2 and 2v1 one of the
+// two pursuers learns, the other is a fellow; only the learner makes transitions.
+TEST(TeamEnv, ASingleLearnerLeavesItsFellowsOutOfTheTransitions) {
+  const sim::Model m;
+  TeamEnvOptions single;
+  single.single_learner = true;
+  TeamEnv env(m, Role::kPursuit, {{3, 2}}, 300.0, 8, single), all(m, Role::kPursuit, {{3, 2}}, 300.0, 8);
+  ASSERT_EQ(all.learners().size(), 2u);
+  ASSERT_EQ(env.learners(), std::vector<int>{all.learners()[0]});  // the lowest id
+  ASSERT_EQ(env.fellows(), std::vector<int>{all.learners()[1]});
+  std::vector<float> lo, po, fo, all_lo, all_po, all_fo;
+  env.Observe(lo, po, fo);
+  all.Observe(all_lo, all_po, all_fo);
+  EXPECT_TRUE(all_fo.empty());
+  // the same rows, split: the fellow's is the second pursuer's
+  EXPECT_EQ(lo, std::vector<float>(all_lo.begin(), all_lo.begin() + sim::kObservationSize));
+  EXPECT_EQ(fo, std::vector<float>(all_lo.begin() + sim::kObservationSize, all_lo.end()));
+  EXPECT_EQ(po, all_po);
+  std::vector<Transition> t, all_t;
+  const int straight = sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold);
+  env.Step(std::vector<int>{straight}, std::vector<int>(1, straight), std::vector<int>{straight}, t);
+  all.Step(std::vector<int>(2, straight), std::vector<int>(1, straight), {}, all_t);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].next_obs, all_t[0].next_obs);  // the same flight: only who learns differs
+  EXPECT_THROW(env.Step(std::vector<int>{straight}, std::vector<int>(1, straight), {}, t), std::invalid_argument);
+}
+
 TEST(TeamEnv, SameSeedSameEpisodes) {
   const sim::Model m;
   TeamEnv a(m, Role::kBait, {{2, 2}, {3, 2}}, 300.0, 21), b(m, Role::kBait, {{2, 2}, {3, 2}}, 300.0, 21);
   for (int step = 0; step < 200; ++step) {
     std::vector<int> la(a.learners().size(), step % sim::kActionCount), pa(a.partners().size(), 3);
     std::vector<Transition> ta, tb;
-    const EpisodeStep ra = a.Step(la, pa, ta), rb = b.Step(la, pa, tb);
+    const EpisodeStep ra = a.Step(la, pa, {}, ta), rb = b.Step(la, pa, {}, tb);
     ASSERT_EQ(ta.size(), tb.size());
     for (std::size_t k = 0; k < ta.size(); ++k) ASSERT_EQ(ta[k].next_obs, tb[k].next_obs);
     ASSERT_EQ(ra.episode_reward, rb.episode_reward);
@@ -196,7 +227,7 @@ TEST(TeamEnv, RejectsNoScenarioAndWrongActionCounts) {
   EXPECT_THROW(TeamEnv(m, Role::kPursuit, {}, 300.0, 1), std::invalid_argument);
   TeamEnv env(m, Role::kPursuit, {{2, 2}}, 300.0, 1);
   std::vector<Transition> t;
-  EXPECT_THROW(env.Step(std::vector<int>{}, std::vector<int>{0}, t), std::invalid_argument);
+  EXPECT_THROW(env.Step(std::vector<int>{}, std::vector<int>{0}, {}, t), std::invalid_argument);
 }
 
 }  // namespace

@@ -200,6 +200,26 @@ TEST(Trainer, MultiUavTurnTrainsOneRoleBesideTheFrozenOther) {
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("expected a bait one"), std::string::npos) << e.what();
   }
+
+  // an extended learner with a single learner: its fellows fly the (widened)
+  // paper model it starts from, beside the paper-preset partner
+  config::Settings ext = s;
+  ext.learner.observation = sim::ObservationPreset::kExtended;
+  ext.schedule.multi_single_learner = true;
+  SaveModel(QNetwork(sim::kObservationSize, ext.learner.hidden, sim::kActionCount), "pursuit", dir / "start.pt");
+  StageOptions single = o;
+  single.out = dir / "single";
+  try {
+    TrainStage(ext, stage, single);
+    FAIL() << "a single learner without a starting model was accepted";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs the model the stage starts from"), std::string::npos) << e.what();
+  }
+  single.init_model = dir / "start.pt";
+  const StageResult rs = TrainStage(ext, stage, single);
+  ASSERT_TRUE(rs.completed);
+  EXPECT_EQ(rs.updates, 500);
+  EXPECT_EQ(LoadModel(rs.model)->inputs(), sim::kExtendedObservationSize);
 }
 
 TEST(Trainer, ScheduleAndStages) {
