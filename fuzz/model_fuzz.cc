@@ -17,8 +17,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const wingman::rl::ModelError&) {
   }
   try {
-    const wingman::rl::Weights w = wingman::rl::DecodeWeights(bytes, 13, 15, "fuzz.pt");  // model files
+    // model files, as every load reads them: either observation preset's width
+    const wingman::rl::Weights w = wingman::rl::DecodeWeights(bytes, wingman::rl::kAnyObservationPreset, 15, "fuzz.pt");
     if (w.info.hidden.empty() || w.info.hidden.size() > wingman::rl::kMaxHiddenLayers) __builtin_trap();
+    if (w.info.inputs != 13 && w.info.inputs != 33) __builtin_trap();
   } catch (const wingman::rl::ModelError&) {
   }
   return 0;
