@@ -70,8 +70,10 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
       frozen_.partner.is_empty() ? sim::ObservationPreset::kPaper : sim::PresetOfSize(frozen_.partner->inputs()).value();
   DuelOptions duel;
   duel.scripted_share = sc.matrix_scripted_share;
-  duel.self_play_share = sc.self_play_share;
-  duel.self_play_models.assign(sc.self_play_models.begin(), sc.self_play_models.end());
+  if (stage.opponent == Opponent::kMatrix) {  // the pool flies only in the matrix stages
+    duel.self_play_share = sc.self_play_share;
+    duel.self_play_models.assign(sc.self_play_models.begin(), sc.self_play_models.end());
+  }
   duel.preset = settings.learner.observation;
   for (int i = slice.first; i < slice.first + slice.count; ++i) {
     const std::uint64_t env_seed = sim::DeriveSeed(seed, 100 + i);

@@ -95,7 +95,11 @@ using Clock = std::chrono::steady_clock;
 /// before the key resume), the stage, and the frozen partner of a multi-UAV turn.
 std::string SettingsDigest(config::Settings settings, const StageSpec& stage, const StageOptions& options) {
   settings.schedule.snapshot_every_steps = 0;
-  return Digest(config::ToToml(settings) + "\nstage = " + stage.name + "\npartner = " + options.partner_model.string() + "\n");
+  // with a single learner the starting model flies the fellows: as frozen as the partner
+  const std::string fellows =
+      settings.schedule.multi_single_learner ? "fellows = " + options.init_model.string() + "\n" : std::string();
+  return Digest(config::ToToml(settings) + "\nstage = " + stage.name + "\npartner = " + options.partner_model.string() +
+                "\n" + fellows);
 }
 
 // The mean reward and the win rate of the recent (reward, won) episodes; 0 for none.
@@ -154,6 +158,28 @@ ResumePoint StartLearner(dist::Communicator& comm, const config::Settings& setti
   return start;
 }
 
+// The levers' settings that only make sense together, and the self-play pool's
+// files, checked before anything is written (the actor's threads load them again).
+void CheckLevers(const config::Settings& settings, const StageSpec& stage) {
+  const config::ScheduleConfig& sc = settings.schedule;
+  if (sc.self_play_models.empty() != (sc.self_play_share == 0.0)) {
+    throw std::invalid_argument(fmt::format(
+        "schedule.self_play_models and schedule.self_play_share: expected both set (a pool and a share above 0) or "
+        "neither, got {} models and a share of {}", sc.self_play_models.size(), sc.self_play_share));
+  }
+  if (sc.multi_single_learner && sc.multi_reallocate_roles) {
+    throw std::invalid_argument(
+        "schedule.multi_single_learner and schedule.multi_reallocate_roles: expected at most one (a re-allocated role "
+        "would take the single learner out of its role)");
+  }
+  if (stage.opponent != Opponent::kMatrix || !stage.scenarios.empty()) return;
+  for (const std::string& file : sc.self_play_models) {
+    const Weights w = LoadWeights(file, kAnyObservationPreset, sim::kActionCount);
+    if (w.info.role != "pursuit")
+      throw ModelError(fmt::format("schedule.self_play_models: {} holds a {} policy, expected a pursuit one", file, w.info.role));
+  }
+}
+
 // The frozen networks of a multi-UAV stage (none for a 1v1 stage): the other
 // role's, and with a single learner the trained role's starting network, which
 // the learner's fellows fly (widened like the learner if it observes less).
@@ -173,6 +199,11 @@ FrozenNetworks LoadFrozen(const config::Settings& settings, const StageSpec& sta
       throw ModelError(fmt::format("{}: schedule.multi_single_learner needs the model the stage starts from", stage.name));
     frozen.fellow = LoadModel(options.init_model);
     const std::int64_t inputs = sim::ObservationSize(settings.learner.observation);
+    if (frozen.fellow->inputs() > inputs) {
+      throw ModelError(fmt::format("{}: the model observes {} numbers but learner.observation = {} observes {}",
+                                   options.init_model.string(), frozen.fellow->inputs(),
+                                   sim::ObservationPresetName(settings.learner.observation), inputs));
+    }
     if (frozen.fellow->inputs() < inputs) frozen.fellow = WidenInputs(frozen.fellow, inputs);
   }
   return frozen;
@@ -254,6 +285,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
     throw std::invalid_argument(fmt::format("learner.batch_size {} does not split over {} ranks (expected at least one "
                                             "sample per rank)", lc.batch_size, ranks));
   const std::int64_t batch_share = dist::ShareOf(lc.batch_size, comm.rank(), ranks);
+  CheckLevers(settings, stage);
   if (comm.root()) io::EnsureDirectory(options.out);
   at::init_num_threads();
   torch::set_num_threads(static_cast<int>(lc.threads));

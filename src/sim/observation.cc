@@ -1,10 +1,10 @@
 #include "sim/observation.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "sim/geometry.h"
 
@@ -111,7 +111,9 @@ int NearestTeammate(const Engagement& e, int id) {
 }
 
 void ObserveInto(const Engagement& e, int id, int target, ObservationPreset preset, std::span<float> out) {
-  assert(static_cast<int>(out.size()) >= ObservationSize(preset));
+  if (static_cast<int>(out.size()) < ObservationSize(preset))
+    throw std::invalid_argument("ObserveInto: room for " + std::to_string(out.size()) + " numbers, expected " +
+                                std::to_string(ObservationSize(preset)));
   const Observation paper = Observe(e.uav(id).state, e.uav(target).state, e.model());
   std::copy(paper.begin(), paper.end(), out.begin());
   if (preset == ObservationPreset::kPaper) return;

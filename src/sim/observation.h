@@ -1,6 +1,6 @@
 // The 13-number observation of a (UAV, target) pair (paper eq. 10), normalised,
 // and the `extended` preset that adds the most threatening other opponent and
-// the nearest teammate (beyond the paper; docs/MODEL.md §21).
+// the nearest teammate (beyond the paper; docs/MODEL.md §20).
 #pragma once
 
 #include <array>
@@ -51,13 +51,15 @@ std::optional<ObservationPreset> PresetOfSize(std::int64_t inputs);
 
 /// The opponent the extended preset watches besides `target`: of the other live
 /// opponents of `id`, the one with the smallest d (2 - cos alpha), alpha its
-/// antenna train angle on `id` (a nose-on opponent counts at half its distance,
-/// a tail-on one at 1.5 times it); -1 when there is none.
+/// antenna train angle on `id` (a nose-on opponent counts at its distance, a
+/// tail-on one at three times it); -1 when there is none.
 int MostThreateningOther(const Engagement& engagement, int id, int target);
 /// The nearest live teammate of `id`, or -1.
 int NearestTeammate(const Engagement& engagement, int id);
 
-/// Writes ObservationSize(preset) numbers: UAV `id` observing `target` (live).
+/// Writes ObservationSize(preset) numbers into `out`: UAV `id` observing
+/// `target` (whose last state is used if it was just removed). Throws
+/// std::invalid_argument if `out` is shorter.
 void ObserveInto(const Engagement& engagement, int id, int target, ObservationPreset preset, std::span<float> out);
 
 }  // namespace wingman::sim

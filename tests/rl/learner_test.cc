@@ -316,8 +316,28 @@ TEST(Learner, APaperModelStartsAnExtendedLearnerFlyingAsBefore) {
   torch::NoGradGuard g;
   EXPECT_TRUE(torch::allclose(paper.online()->forward(obs), extended.online()->forward(wide), 1e-6, 1e-6));
   EXPECT_TRUE(torch::allclose(paper.online()->forward(obs), extended.target()->forward(wide), 1e-6, 1e-6));
-  // and it learns to use them: the added columns are ordinary weights
-  EXPECT_TRUE(extended.online()->parameters()[0].requires_grad());
+  // and it learns to use them: one update moves the added columns
+  const torch::Tensor added_before = extended.online()->parameters()[0].narrow(1, 13, 20).clone();
+  EXPECT_EQ(added_before.abs().max().item<float>(), 0.0f);
+  Batch b;
+  for (int i = 0; i < 8; ++i) {
+    b.indices.push_back(i);
+    b.generations.push_back(i + 1);
+    for (int k = 0; k < sim::kExtendedObservationSize; ++k) {
+      b.obs.push_back(wide[i % 6][k].item<float>());
+      b.next_obs.push_back(wide[(i + 1) % 6][k].item<float>());
+    }
+    b.actions.push_back(i % sim::kActionCount);
+    b.rewards.push_back(1.0f);
+    b.terminals.push_back(0.0f);
+    b.weights.push_back(1.0f);
+  }
+  std::vector<float> td;
+  {
+    torch::AutoGradMode enable(true);
+    extended.Update(b, td);
+  }
+  EXPECT_GT(extended.online()->parameters()[0].narrow(1, 13, 20).abs().max().item<float>(), 0.0f);
 
   // an extended model cannot start a paper learner
   SaveModel(extended.online(), "pursuit", dir / "extended.pt");

@@ -222,6 +222,46 @@ TEST(Trainer, MultiUavTurnTrainsOneRoleBesideTheFrozenOther) {
   EXPECT_EQ(LoadModel(rs.model)->inputs(), sim::kExtendedObservationSize);
 }
 
+TEST(Trainer, TheSelfPlayPoolIsCheckedBeforeTheStageStarts) {
+  config::Settings s = Quick();
+  const fs::path dir = TempDir("selfplay");
+  fs::create_directories(dir);
+  SaveModel(QNetwork(sim::kObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount), "pursuit", dir / "p.pt");
+  SaveModel(QNetwork(sim::kObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount), "bait", dir / "b.pt");
+  StageSpec stage = FindStage("pursuit-matrix", s.schedule);
+  stage.env_steps = 2000;
+  StageOptions o;
+  o.out = dir / "run";
+  s.schedule.self_play_models = {(dir / "p.pt").string()};
+  s.schedule.self_play_share = 0.5;
+  ASSERT_TRUE(TrainStage(s, stage, o).completed);  // a pool of one small pursuer
+  auto error_of = [&](const config::Settings& bad) {
+    StageOptions fresh = o;
+    fresh.out = dir / "bad";
+    try {
+      TrainStage(bad, stage, fresh);
+    } catch (const std::exception& e) {
+      EXPECT_FALSE(fs::exists(fresh.out / "checkpoint")) << "written before the check";
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  config::Settings bait = s;
+  bait.schedule.self_play_models = {(dir / "b.pt").string()};
+  EXPECT_NE(error_of(bait).find("b.pt holds a bait policy, expected a pursuit one"), std::string::npos) << error_of(bait);
+  config::Settings missing = s;
+  missing.schedule.self_play_models = {(dir / "absent.pt").string()};
+  EXPECT_NE(error_of(missing).find("absent.pt: model file not found"), std::string::npos) << error_of(missing);
+  config::Settings no_share = s;
+  no_share.schedule.self_play_share = 0.0;
+  EXPECT_NE(error_of(no_share).find("expected both set"), std::string::npos) << error_of(no_share);
+  config::Settings both = Quick();
+  both.schedule.multi_single_learner = true;
+  both.schedule.multi_reallocate_roles = true;
+  EXPECT_NE(error_of(both).find("expected at most one"), std::string::npos) << error_of(both);
+  fs::remove_all(dir);
+}
+
 TEST(Trainer, ScheduleAndStages) {
   const config::ScheduleConfig sc;
   const auto stages = OneVsOneSchedule(sc);

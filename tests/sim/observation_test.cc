@@ -111,6 +111,8 @@ TEST(Observation, ExtendedAddsTheOtherOpponentAndTheNearestTeammate) {
   EXPECT_TRUE(std::equal(to_threat.begin() + 4, to_threat.end(), o.begin() + 14));
   EXPECT_EQ(o[23], 1.0f);
   EXPECT_TRUE(std::equal(to_mate.begin() + 4, to_mate.end(), o.begin() + 24));
+  std::vector<float> short_row(13);
+  EXPECT_THROW(ObserveInto(e, 0, 2, ObservationPreset::kExtended, short_row), std::invalid_argument);
 }
 
 TEST(Observation, ExtendedBlocksAreZeroWithoutSuchAUav) {
