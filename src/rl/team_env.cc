@@ -83,14 +83,13 @@ EpisodeStep TeamEnv::Step(std::span<const int> learner_actions, std::span<const 
 
   const bool eliminated = e.done() && (e.AliveCount(sim::Team::kRed) == 0 || e.AliveCount(sim::Team::kBlue) == 0);
   double step_reward = 0.0;
-  const std::vector<float>& learner_obs = learner_obs_;
   const sim::ObservationPreset preset = options_.presets[static_cast<int>(trained_)];
   const std::size_t width = sim::ObservationSize(preset);
   for (std::size_t k = 0; k < learner_ids.size(); ++k) {
     const int id = learner_ids[k];
     const int target = assignment_.target[id];
     Transition& t = transitions.emplace_back();
-    std::copy_n(learner_obs.begin() + static_cast<std::ptrdiff_t>(k * width), width, t.obs.begin());
+    std::copy_n(learner_obs_.begin() + static_cast<std::ptrdiff_t>(k * width), width, t.obs.begin());
     t.action = learner_actions[k];
     t.reward = StepReward(trained_, e, id, target);
     sim::ObserveInto(e, id, target, preset, t.next_obs);

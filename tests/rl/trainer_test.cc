@@ -43,6 +43,16 @@ config::Settings Quick() {
   return s;
 }
 
+// What TrainStage throws for these inputs ("accepted" when it throws nothing).
+std::string StageErrorOf(const config::Settings& s, const StageSpec& stage, const StageOptions& o) {
+  try {
+    TrainStage(s, stage, o);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
 nlohmann::json ReadJson(const fs::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);
@@ -194,12 +204,9 @@ TEST(Trainer, MultiUavTurnTrainsOneRoleBesideTheFrozenOther) {
   StageOptions wrong = o;
   SaveModel(QNetwork(sim::kObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount), "pursuit", dir / "p.pt");
   wrong.partner_model = dir / "p.pt";
-  try {
-    TrainStage(s, stage, wrong);
-    FAIL() << "a pursuit partner for a pursuit turn was accepted";
-  } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("expected a bait one"), std::string::npos) << e.what();
-  }
+  const std::string wrong_role = StageErrorOf(s, stage, wrong);
+  EXPECT_NE(wrong_role.find("expected a bait one"), std::string::npos) << wrong_role;
+  EXPECT_THROW(TrainStage(s, stage, wrong), ModelError);
 
   // an extended learner with a single learner: its fellows fly the (widened)
   // paper model it starts from, beside the paper-preset partner
@@ -209,12 +216,8 @@ TEST(Trainer, MultiUavTurnTrainsOneRoleBesideTheFrozenOther) {
   SaveModel(QNetwork(sim::kObservationSize, ext.learner.hidden, sim::kActionCount), "pursuit", dir / "start.pt");
   StageOptions single = o;
   single.out = dir / "single";
-  try {
-    TrainStage(ext, stage, single);
-    FAIL() << "a single learner without a starting model was accepted";
-  } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("needs the model the stage starts from"), std::string::npos) << e.what();
-  }
+  const std::string no_start = StageErrorOf(ext, stage, single);
+  EXPECT_NE(no_start.find("needs the model the stage starts from"), std::string::npos) << no_start;
   single.init_model = dir / "start.pt";
   const StageResult rs = TrainStage(ext, stage, single);
   ASSERT_TRUE(rs.completed);
@@ -238,13 +241,9 @@ TEST(Trainer, TheSelfPlayPoolIsCheckedBeforeTheStageStarts) {
   auto error_of = [&](const config::Settings& bad) {
     StageOptions fresh = o;
     fresh.out = dir / "bad";
-    try {
-      TrainStage(bad, stage, fresh);
-    } catch (const std::exception& e) {
-      EXPECT_FALSE(fs::exists(fresh.out / "checkpoint")) << "written before the check";
-      return std::string(e.what());
-    }
-    return std::string("accepted");
+    const std::string e = StageErrorOf(bad, stage, fresh);
+    EXPECT_FALSE(fs::exists(fresh.out / "checkpoint")) << "written before the check";
+    return e;
   };
   config::Settings bait = s;
   bait.schedule.self_play_models = {(dir / "b.pt").string()};
