@@ -15,7 +15,6 @@
 #include "random_batch.h"
 #include "rl/dense_mlp.h"
 #include "rl/learner.h"
-#include "rl/mlp_pass.h"
 #include "rl/replay.h"
 #include "rl/team_env.h"
 #include "sim/actions.h"
@@ -91,51 +90,6 @@ void BM_LearnerUpdateOfSgemm(benchmark::State& state) {
   state.counters["of_sgemm"] = update_rate / gemm_rate;
 }
 BENCHMARK(BM_LearnerUpdateOfSgemm)->Arg(1)->Arg(2)->Iterations(30)->Repetitions(3)->Unit(benchmark::kMillisecond)->UseManualTime();
-
-// The learner's passes alone (the update's three forwards and one backward, no
-// loss, no Adam) with the batch cut into a row block per thread (arg 1 = 1) or
-// as one block whose GEMMs OpenBLAS threads itself (arg 1 = 0), alternated with
-// sgemm as above: what the row blocks change, in one run.
-void BM_MlpPassRowBlocks(benchmark::State& state) {
-  using Clock = std::chrono::steady_clock;
-  const int threads = static_cast<int>(state.range(0));
-  const bool blocks = state.range(1) == 1;
-  at::init_num_threads();
-  torch::set_num_threads(threads);
-  torch::manual_seed(5);
-  QNetwork online(sim::kObservationSize, std::vector<std::int64_t>{512, 1024, 512}, sim::kActionCount);
-  QNetwork target(sim::kObservationSize, std::vector<std::int64_t>{512, 1024, 512}, sim::kActionCount);
-  const torch::Tensor obs = torch::randn({1024, sim::kObservationSize}), next = torch::randn({1024, sim::kObservationSize});
-  const torch::Tensor grad_q = torch::randn({1024, sim::kActionCount}) * 1e-3;
-  MlpPass pass(blocks ? MlpPass::kMinBlockRows : std::int64_t{1} << 40);
-  const auto run = [&] {
-    pass.Evaluate(*target, next, 0);
-    pass.Evaluate(*online, next, 1);
-    pass.Forward(*online, obs);
-    pass.Backward(*online, grad_q);
-  };
-  run();  // the buffers
-  const torch::Tensor a = torch::randn({1024, 512}), b = torch::randn({512, 1024});
-  torch::Tensor c = torch::empty({1024, 1024});
-  const double pass_flops = UpdateFlops(online, 1024), gemm_flops = 2.0 * 1024 * 512 * 1024;
-  const int gemms = static_cast<int>(std::lround(pass_flops / gemm_flops));
-  double pass_s = 0, gemm_s = 0;
-  for (auto _ : state) {
-    const auto t0 = Clock::now();
-    run();
-    const auto t1 = Clock::now();
-    for (int k = 0; k < gemms; ++k) torch::mm_out(c, a, b);
-    benchmark::DoNotOptimize(c.data_ptr<float>());
-    const auto t2 = Clock::now();
-    pass_s += std::chrono::duration<double>(t1 - t0).count();
-    gemm_s += std::chrono::duration<double>(t2 - t1).count();
-    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
-  }
-  const double n = static_cast<double>(state.iterations());
-  state.counters["of_sgemm"] = (pass_flops * n / pass_s) / (gemms * gemm_flops * n / gemm_s);
-  state.counters["blocks"] = pass.BlocksFor(1024);
-}
-BENCHMARK(BM_MlpPassRowBlocks)->ArgsProduct({{1, 2}, {0, 1}})->Iterations(30)->Repetitions(3)->Unit(benchmark::kMillisecond)->UseManualTime();
 
 // The machine's sgemm at the network's largest layer shape (1024 x 512 by 512 x 1024).
 // The update at the batch a rank takes when batch 1024 is split over N ranks

@@ -18,7 +18,7 @@ torch::Tensor& Shaped(torch::Tensor& buffer, std::int64_t rows, std::int64_t col
 
 // out += bias (per column), then ReLU when `relu`: one pass over the product
 // (addmm would first copy the broadcast bias into it, and ReLU make a second).
-void AddBias(const torch::Tensor& out, const torch::Tensor& bias, bool relu) {
+void AddBias(torch::Tensor& out, const torch::Tensor& bias, bool relu) {
   float* o = out.data_ptr<float>();
   const float* b = bias.data_ptr<float>();
   const std::int64_t cols = out.size(1);
@@ -42,7 +42,7 @@ void AddBias(const torch::Tensor& out, const torch::Tensor& bias, bool relu) {
 constexpr std::int64_t kNarrow = 32;
 
 // out = in Wᵀ + b, then ReLU when `relu`.
-void LayerForward(const torch::Tensor& weight, const torch::Tensor& bias, const torch::Tensor& in, torch::Tensor out,
+void LayerForward(const torch::Tensor& weight, const torch::Tensor& bias, const torch::Tensor& in, torch::Tensor& out,
                   bool relu) {
   if (weight.size(0) > kNarrow) {
     at::mm_out(out, in, weight.t());  // torch::nn::Linear's product, into the kept buffer
@@ -62,7 +62,7 @@ void LayerForward(const torch::Tensor& weight, const torch::Tensor& bias, const 
 
 // ReLU's backward in place: the gradient is zero where the layer's output was
 // (the same rule as LibTorch's threshold_backward on the ReLU's result).
-void MaskWhereOff(const torch::Tensor& delta, const torch::Tensor& activation) {
+void MaskWhereOff(torch::Tensor& delta, const torch::Tensor& activation) {
   float* d = delta.data_ptr<float>();
   const float* a = activation.data_ptr<float>();
   at::parallel_for(0, delta.numel(), 1 << 16, [&](std::int64_t begin, std::int64_t end) {
@@ -76,55 +76,19 @@ torch::Tensor GradientOf(torch::Tensor parameter) {
   return parameter.grad();
 }
 
-// Block b of `blocks` over `rows` rows: [first, first + count).
-struct RowBlock {
-  std::int64_t first, count;
-};
-RowBlock BlockOf(std::int64_t rows, int blocks, std::int64_t b) {
-  const std::int64_t first = rows * b / blocks, end = rows * (b + 1) / blocks;
-  return {first, end - first};
-}
-
-// body(b) for every block, one thread each; nested parallel_for calls inside
-// (the kernels', LibTorch's) then run serially, and OpenBLAS sees that it is
-// inside an OpenMP region and takes one thread.
-template <class Body>
-void ForEachBlock(int blocks, const Body& body) {
-  if (blocks == 1) {
-    body(0);
-    return;
-  }
-  at::parallel_for(0, blocks, 1, [&](std::int64_t begin, std::int64_t end) {
-    torch::NoGradGuard no_grad;  // grad mode is per thread
-    for (std::int64_t b = begin; b < end; ++b) body(b);
-  });
-}
-
-torch::Tensor Rows(const torch::Tensor& t, RowBlock block) { return t.narrow(0, block.first, block.count); }
-
 }  // namespace
-
-int MlpPass::BlocksFor(std::int64_t rows) const {
-  if (at::in_parallel_region()) return 1;
-  const std::int64_t by_size = rows / std::max<std::int64_t>(1, min_block_rows_);
-  return static_cast<int>(std::clamp<std::int64_t>(by_size, 1, at::get_num_threads()));
-}
 
 void MlpPass::RunLayers(QNetworkImpl& net, const torch::Tensor& observations, std::vector<torch::Tensor>& outputs) {
   torch::NoGradGuard no_grad;
   const auto& layers = net.layers();
-  const std::int64_t rows = observations.size(0);
   outputs.resize(layers.size());
-  for (std::size_t i = 0; i < layers.size(); ++i) Shaped(outputs[i], rows, layers[i]->weight.size(0));
-  const int blocks = BlocksFor(rows);
-  ForEachBlock(blocks, [&](std::int64_t b) {
-    const RowBlock block = BlockOf(rows, blocks, b);
-    for (std::size_t i = 0; i < layers.size(); ++i) {
-      const torch::Tensor& in = i == 0 ? observations : outputs[i - 1];
-      LayerForward(layers[i]->weight, layers[i]->bias, Rows(in, block), Rows(outputs[i], block),
-                   /*relu=*/i + 1 < layers.size());
-    }
-  });
+  const torch::Tensor* in = &observations;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const torch::Tensor& weight = layers[i]->weight;
+    torch::Tensor& out = Shaped(outputs[i], observations.size(0), weight.size(0));
+    LayerForward(weight, layers[i]->bias, *in, out, /*relu=*/i + 1 < layers.size());
+    in = &out;
+  }
 }
 
 const torch::Tensor& MlpPass::Evaluate(QNetworkImpl& net, const torch::Tensor& observations, int slot) {
@@ -143,41 +107,19 @@ void MlpPass::Backward(QNetworkImpl& net, const torch::Tensor& grad_q) {
   torch::NoGradGuard no_grad;
   const auto& layers = net.layers();
   const std::int64_t rows = input_.size(0);
-  const int blocks = BlocksFor(rows);
-  // every buffer made here, before the threads: block 0 writes the parameters'
-  // own gradients, the others their own, summed into them at the end
   deltas_.resize(layers.size());
-  for (std::size_t i = 1; i < layers.size(); ++i) Shaped(deltas_[i], rows, layers[i]->weight.size(1));
-  std::vector<torch::Tensor> gradients;
-  for (const auto& layer : layers) {
-    gradients.push_back(GradientOf(layer->weight));
-    gradients.push_back(GradientOf(layer->bias));
+  torch::Tensor delta = grad_q.contiguous();
+  for (std::size_t i = layers.size(); i-- > 0;) {
+    const torch::Tensor& in = i == 0 ? input_ : activations_[i - 1];
+    torch::Tensor weight_grad = GradientOf(layers[i]->weight), bias_grad = GradientOf(layers[i]->bias);
+    at::mm_out(weight_grad, delta.t(), in);
+    at::sum_out(bias_grad, delta, {0});
+    if (i == 0) break;
+    torch::Tensor& next = Shaped(deltas_[i], rows, in.size(1));
+    at::mm_out(next, delta, layers[i]->weight);
+    MaskWhereOff(next, in);
+    delta = next;
   }
-  block_gradients_.resize(static_cast<std::size_t>(blocks - 1));
-  for (auto& own : block_gradients_) {
-    own.resize(gradients.size());
-    for (std::size_t g = 0; g < gradients.size(); ++g)
-      if (!own[g].defined() || !own[g].sizes().equals(gradients[g].sizes())) own[g] = torch::empty_like(gradients[g]);
-  }
-  const torch::Tensor dq = grad_q.contiguous();
-  ForEachBlock(blocks, [&](std::int64_t b) {
-    const RowBlock block = BlockOf(rows, blocks, b);
-    const std::vector<torch::Tensor>& out = b == 0 ? gradients : block_gradients_[static_cast<std::size_t>(b - 1)];
-    torch::Tensor delta = Rows(dq, block);
-    for (std::size_t i = layers.size(); i-- > 0;) {
-      const torch::Tensor in = Rows(i == 0 ? input_ : activations_[i - 1], block);
-      torch::Tensor weight_grad = out[2 * i], bias_grad = out[2 * i + 1];
-      at::mm_out(weight_grad, delta.t(), in);
-      at::sum_out(bias_grad, delta, {0});
-      if (i == 0) break;
-      torch::Tensor next = Rows(deltas_[i], block);
-      at::mm_out(next, delta, layers[i]->weight);
-      MaskWhereOff(next, in);
-      delta = next;
-    }
-  });
-  for (const auto& own : block_gradients_)
-    for (std::size_t g = 0; g < gradients.size(); ++g) gradients[g].add_(own[g]);
 }
 
 }  // namespace wingman::rl

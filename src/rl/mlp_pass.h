@@ -5,12 +5,6 @@
 // activation and gradient afresh, copy them for out-of-place ReLUs and record a
 // graph for the two no-gradient passes over s'; at the paper's batch that was a
 // quarter of an update beside the GEMMs themselves (docs/MODEL.md §15).
-//
-// With several intra-op threads a large batch is cut into row blocks, one per
-// thread, each flown through every layer by single-threaded GEMMs, and the
-// blocks' weight gradients are summed at the end: the threads then meet once
-// per pass instead of inside every GEMM (OpenBLAS's threads synchronise with
-// sched_yield, about a tenth of a 2-thread update; README "Speed").
 #pragma once
 
 #include <cstdint>
@@ -24,15 +18,6 @@ namespace wingman::rl {
 
 class MlpPass {
  public:
-  /// Each row block holds at least `min_block_rows` rows; fewer rows run as one block.
-  explicit MlpPass(std::int64_t min_block_rows = kMinBlockRows) : min_block_rows_(min_block_rows) {}
-
-  static constexpr std::int64_t kMinBlockRows = 128;
-
-  /// How many row blocks a pass over `rows` rows is cut into: one per intra-op
-  /// thread, each at least min_block_rows; one inside a parallel region.
-  int BlocksFor(std::int64_t rows) const;
-
   /// The Q-values of `observations` (rows x inputs) through `net`, no gradient.
   /// The result lives in buffer `slot` (0 or 1) until the next call with that slot.
   const torch::Tensor& Evaluate(QNetworkImpl& net, const torch::Tensor& observations, int slot);
@@ -49,8 +34,6 @@ class MlpPass {
   std::vector<torch::Tensor> activations_;   // each layer's output, ReLU applied (not on the last)
   std::vector<torch::Tensor> scratch_[2];    // Evaluate's, per slot
   std::vector<torch::Tensor> deltas_;        // dL/d(layer i's input), per layer
-  std::vector<std::vector<torch::Tensor>> block_gradients_;  // blocks 1.. : their share of each parameter's gradient
-  std::int64_t min_block_rows_;
 
   void RunLayers(QNetworkImpl& net, const torch::Tensor& observations, std::vector<torch::Tensor>& outputs);
 };

@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <ATen/Parallel.h>
-
 #include "sim/actions.h"
 #include "sim/observation.h"
 
@@ -19,15 +17,14 @@ std::vector<torch::Tensor> AutogradGradients(QNetwork& net, const torch::Tensor&
   return grads;
 }
 
-void ExpectPassMatchesAutograd(const std::vector<std::int64_t>& hidden, std::int64_t rows,
-                               std::int64_t min_block_rows = MlpPass::kMinBlockRows) {
+void ExpectPassMatchesAutograd(const std::vector<std::int64_t>& hidden, std::int64_t rows) {
   torch::manual_seed(7);
   QNetwork net(sim::kObservationSize, hidden, sim::kActionCount);
   const torch::Tensor x = torch::randn({rows, sim::kObservationSize});
   const torch::Tensor grad_q = torch::randn({rows, sim::kActionCount});
   const std::vector<torch::Tensor> expected = AutogradGradients(net, x, grad_q);
 
-  MlpPass pass(min_block_rows);
+  MlpPass pass;
   torch::Tensor q;
   {
     torch::NoGradGuard no_grad;
@@ -65,33 +62,6 @@ TEST(MlpPass, GradientsAreAutogradsSmallNetwork) { ExpectPassMatchesAutograd({16
 TEST(MlpPass, GradientsAreAutogradsOneHiddenLayer) { ExpectPassMatchesAutograd({24}, 5); }
 
 TEST(MlpPass, GradientsAreAutogradsWideLayers) { ExpectPassMatchesAutograd({48, 80}, 11); }
-
-// Restores the intra-op thread count when the test ends.
-class Threads {
- public:
-  explicit Threads(int n) : before_(at::get_num_threads()) { at::set_num_threads(n); }
-  ~Threads() { at::set_num_threads(before_); }
-
- private:
-  int before_;
-};
-
-TEST(MlpPass, RowBlocksOnTwoThreadsGiveAutogradsGradients) {
-  const Threads two(2);
-  ASSERT_EQ(MlpPass(2).BlocksFor(9), 2);  // uneven blocks: 4 and 5 rows
-  ExpectPassMatchesAutograd({16, 32, 16}, 9, 2);
-  ASSERT_EQ(MlpPass(16).BlocksFor(64), 2);
-  ExpectPassMatchesAutograd({512, 1024, 512}, 64, 16);
-}
-
-TEST(MlpPass, BlocksFollowThreadsAndRows) {
-  const Threads three(3);
-  EXPECT_EQ(MlpPass(128).BlocksFor(1024), 3);
-  EXPECT_EQ(MlpPass(128).BlocksFor(300), 2);
-  EXPECT_EQ(MlpPass(128).BlocksFor(100), 1);
-  const Threads one(1);
-  EXPECT_EQ(MlpPass(128).BlocksFor(1024), 1);
-}
 
 TEST(MlpPass, ANonContiguousBatchIsReadAsItsRows) {
   torch::manual_seed(9);
