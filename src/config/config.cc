@@ -144,6 +144,7 @@ std::vector<Field> BuildFields() {
   // [shield]
   f.push_back(Integer("shield.depth", "safety shield (+shield specs): 1 or 2 decision periods of worst-case look-ahead", WINGMAN_INT(model.shield.depth), 1, 2));
   f.push_back(Boolean("shield.teammates", "safety shield: also avoid collisions with teammates that decided earlier", WINGMAN_BOOL(model.shield.teammates)));
+  f.push_back(Boolean("shield.matrix_game_when_unsafe", "safety shield: when no action is safe, rank the least threatened ones by the matrix game's scores instead of the policy's preference", WINGMAN_BOOL(model.shield.matrix_game_when_unsafe)));
   f.push_back(Number("shield.margin_range_m", "safety shield: ending the look-ahead within this range of an opponent that points at it (margin_antenna_train_deg) is a threat; 0 disables, m", WINGMAN_REF(model.shield.margin_range_m), 0.0, 100000.0));
   f.push_back(Number("shield.margin_antenna_train_deg", "safety shield: the margin zone's antenna train angle, degrees", WINGMAN_REF(model.shield.margin_antenna_train_rad), 0.0, 180.0, kDegToRad));
   f.push_back(Number("shield.airspace_margin_m", "safety shield: an action from whose end the UAV cannot level off (pull-up at the climb load, push-over at the dive load) this far inside the floor and ceiling counts as leaving the airspace; 0 disables, m", WINGMAN_REF(model.shield.airspace_margin_m), 0.0, 5000.0));

@@ -56,7 +56,7 @@ std::vector<int> NetworkPolicy::ActFor(const sim::Engagement& e, std::span<const
   std::vector<int> actions(ids.size());
   for (std::size_t k = 0; k < ids.size(); ++k) {
     const std::span<const float> row(q.data() + k * sim::kActionCount, sim::kActionCount);
-    actions[k] = sim::SafetyShield::Choose(row, shield->Threats(e, ids[k], chosen));
+    actions[k] = shield->Decide(e, ids[k], row, chosen);
     chosen[ids[k]] = actions[k];
   }
   return actions;

@@ -122,6 +122,10 @@ struct ShieldParams {
   // threat too; 0 disables it
   double margin_range_m = 1500.0;                  // chosen on validation seeds (docs/MODEL.md §18)
   double margin_antenna_train_rad = 30.0 * kDegToRad;
+  // when no action is safe: true ranks the least threatened actions by the matrix
+  // game's scores against every live opponent (the blue team's own minimax), false
+  // by the policy's preference
+  bool matrix_game_when_unsafe = false;  // measured, not the default (docs/MODEL.md §18)
   // the airspace's own margin: an action whose end state cannot level off (pulling up at
   // the climb load, pushing over at the dive load, both from the action table) at least
   // this far inside the floor and the ceiling counts as leaving the airspace; 0 disables it

@@ -124,13 +124,32 @@ ThreatCounts SafetyShield::Threats(const Engagement& e, int id, std::span<const 
   return threats;
 }
 
-int SafetyShield::Choose(std::span<const float> preference, const ThreatCounts& threats) {
-  assert(preference.size() == static_cast<std::size_t>(kActionCount));
+namespace {
+
+template <class Preference>
+int FewestThreatsThenPreferred(const Preference& preference, const ThreatCounts& threats) {
   int best = 0;
   for (int i = 1; i < kActionCount; ++i) {
     if (threats[i] < threats[best] || (threats[i] == threats[best] && preference[i] > preference[best])) best = i;
   }
   return best;
+}
+
+}  // namespace
+
+int SafetyShield::Choose(std::span<const float> preference, const ThreatCounts& threats) {
+  assert(preference.size() == static_cast<std::size_t>(kActionCount));
+  return FewestThreatsThenPreferred(preference, threats);
+}
+
+int SafetyShield::Decide(const Engagement& e, int id, std::span<const float> preference, std::span<const int> chosen) {
+  const ThreatCounts threats = Threats(e, id, chosen);
+  const bool any_safe = *std::min_element(threats.begin(), threats.end()) == 0;
+  if (any_safe || !model_.shield.matrix_game_when_unsafe) return Choose(preference, threats);
+  opponents_.clear();
+  for (int k = 0; k < e.uav_count(); ++k)
+    if (e.uav(k).alive && e.uav(k).team != e.uav(id).team) opponents_.push_back(&rollouts_[k]);
+  return FewestThreatsThenPreferred(game_->Score(rollouts_[id], opponents_), threats);
 }
 
 }  // namespace wingman::sim

@@ -34,6 +34,10 @@ class SafetyShield {
   /// The action to fly: among the actions with the fewest threats (none, when any
   /// is safe), the one `preference` ranks highest (the lowest index on ties).
   static int Choose(std::span<const float> preference, const ThreatCounts& threats);
+  /// The action UAV `id` flies: Choose over its threats and `preference`, except
+  /// that with ShieldParams::matrix_game_when_unsafe, when no action is safe, the
+  /// matrix game's scores against every live opponent rank the least threatened.
+  int Decide(const Engagement& engagement, int id, std::span<const float> preference, std::span<const int> chosen = {});
 
  private:
   // whether own action i against opponent k's action j leads to a state from
@@ -54,6 +58,7 @@ class SafetyShield {
   // depth 2: the next period's rollouts from each own action's end (by action) and
   // each opponent's (by id * 15 + action), computed when first needed
   std::vector<ActionRollouts> own_next_, opp_next_;
+  std::vector<const ActionRollouts*> opponents_;  // Decide's, for the matrix game's scores
   std::vector<std::uint8_t> own_ready_, opp_ready_;
 };
 

@@ -51,6 +51,49 @@ TEST(SafetyShield, ABlueOnTheTailThreatensFlyingStraightOn) {
   EXPECT_EQ(t[chosen], *std::min_element(t.begin(), t.end()));
 }
 
+TEST(SafetyShield, WithNoSafeActionTheMatrixGameRanksTheLeastThreatened) {
+  Model m;
+  m.shield.depth = 1;
+  m.shield.margin_range_m = 0.0;
+  m.shield.matrix_game_when_unsafe = true;
+  // the blue 600 m behind the red, as above: no action is safe
+  const Engagement e = Make(m, {1, 1}, {Level(0, 600, 7000, 0.0, 200.0), Level(0, 0, 7000, 0.0, 250.0)});
+  SafetyShield shield;
+  shield.Prepare(e);
+  const ThreatCounts t = shield.Threats(e, 0);
+  const int fewest = *std::min_element(t.begin(), t.end());
+  ASSERT_GT(fewest, 0);
+  ActionRollouts own, opp;
+  own.Compute(e.uav(0).state, m);
+  opp.Compute(e.uav(1).state, m);
+  const ActionRollouts* opponents[] = {&opp};
+  const Scores scores = MatrixGame(m).Score(own, opponents);
+  int expected = -1;
+  for (int i = 0; i < kActionCount; ++i)
+    if (t[i] == fewest && (expected < 0 || scores[i] > scores[expected])) expected = i;
+  std::vector<float> preference(kActionCount, 0.0f);
+  for (int i = 0; i < kActionCount; ++i) preference[i] = i == expected ? -1.0f : 1.0f;  // against it
+  EXPECT_EQ(shield.Decide(e, 0, preference), expected);
+  // without the option the preference ranks them
+  m.shield.matrix_game_when_unsafe = false;
+  const Engagement plain = Make(m, {1, 1}, {e.uav(0).state, e.uav(1).state});
+  SafetyShield by_preference;
+  by_preference.Prepare(plain);
+  EXPECT_EQ(by_preference.Decide(plain, 0, preference), SafetyShield::Choose(preference, t));
+  if (std::count(t.begin(), t.end(), fewest) > 1) EXPECT_NE(by_preference.Decide(plain, 0, preference), expected);
+}
+
+TEST(SafetyShield, WhenSomeActionIsSafeThePreferenceDecidesEvenWithTheMatrixGameOption) {
+  Model m;
+  m.shield.matrix_game_when_unsafe = true;
+  const Engagement e = Make(m, {1, 1}, {Level(0, 0, 7000, 0.0), Level(0, 20000, 7000, kPi)});
+  SafetyShield shield;
+  shield.Prepare(e);
+  std::vector<float> preference(kActionCount, 0.0f);
+  preference[11] = 1.0f;
+  EXPECT_EQ(shield.Decide(e, 0, preference), 11);
+}
+
 TEST(SafetyShield, TheAirspaceMarginFlagsAClimbThatCanNoLongerPushOverBelowTheCeiling) {
   // climbing at 0.4 rad and 300 m/s, 600 m below the ceiling, no opponent near: pushing
   // over at -2 g takes about 240 m of climb, so every action that keeps climbing for
