@@ -58,8 +58,8 @@ class SafetyShield {
   // depth 2: the next period's rollouts from each own action's end (by action) and
   // each opponent's (by id * 15 + action), computed when first needed
   std::vector<ActionRollouts> own_next_, opp_next_;
-  std::vector<const ActionRollouts*> opponents_;  // Decide's, for the matrix game's scores
   std::vector<std::uint8_t> own_ready_, opp_ready_;
+  std::vector<const ActionRollouts*> opponents_;  // Decide's, for the matrix game's scores
 };
 
 }  // namespace wingman::sim
