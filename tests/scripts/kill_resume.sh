@@ -21,11 +21,19 @@ for ((k = 1; k <= kills; ++k)); do
   # as a user would: --resume once the stage has a checkpoint (a kill during start-up leaves none)
   resume=()
   if [ -e "$run/checkpoint/state.json" ] || [ -e "$run/checkpoint.old/state.json" ]; then resume=(--resume); fi
+  touch "$work/launched"
   "$wingman" "${args[@]}" "${resume[@]}" >>"$work/log" 2>&1 &
   pid=$!
-  # 0.8 to 3.0 s: past the start-up (LibTorch loads in about a second) into training
-  sleep "$(printf '%d.%02d' $((RANDOM % 3)) $((RANDOM % 100)))"
-  sleep 0.8
+  # past the start-up into training: wait for this run's first metrics row (start-up
+  # takes about a second alone, several on a loaded machine: a fixed delay then lands
+  # every kill in the start-up), then 0.3 to 2.3 s more
+  for ((w = 0; w < 600; ++w)); do
+    [ -n "$(find "$run" -maxdepth 1 -name metrics.csv -newer "$work/launched" 2>/dev/null)" ] && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  sleep "$(printf '%d.%02d' $((RANDOM % 2)) $((RANDOM % 100)))"
+  sleep 0.3
   if ! kill -0 "$pid" 2>/dev/null; then
     wait "$pid" || { echo "kill_resume: run $k failed on its own:" >&2; tail -5 "$work/log" >&2; exit 1; }
     echo "kill_resume: the stage finished before kill $k" >&2
