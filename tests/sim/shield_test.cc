@@ -80,7 +80,8 @@ TEST(SafetyShield, WithNoSafeActionTheMatrixGameRanksTheLeastThreatened) {
   SafetyShield by_preference;
   by_preference.Prepare(plain);
   EXPECT_EQ(by_preference.Decide(plain, 0, preference), SafetyShield::Choose(preference, t));
-  if (std::count(t.begin(), t.end(), fewest) > 1) EXPECT_NE(by_preference.Decide(plain, 0, preference), expected);
+  ASSERT_GT(std::count(t.begin(), t.end(), fewest), 1);  // so the two rankings can differ
+  EXPECT_NE(by_preference.Decide(plain, 0, preference), expected);
 }
 
 TEST(SafetyShield, WhenSomeActionIsSafeThePreferenceDecidesEvenWithTheMatrixGameOption) {
