@@ -33,11 +33,20 @@ std::unique_ptr<sim::Policy> MakeModelPolicy(const PolicySpec& spec, std::string
 }
 
 std::unique_ptr<sim::Policy> MakeTeam(const PolicySpec& s, std::string_view) {
-  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, s.bait_model, true, s.text, s.shield);
+  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, s.bait_model, team::AllocationMode::kTableI, s.text, s.shield);
+}
+
+std::unique_ptr<sim::Policy> MakeTeamLure(const PolicySpec& s, std::string_view) {
+  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, s.bait_model, team::AllocationMode::kLure, s.text, s.shield);
+}
+
+std::unique_ptr<sim::Policy> MakeTeamFocus(const PolicySpec& s, std::string_view) {
+  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, "", team::AllocationMode::kFocus, s.text, s.shield);
 }
 
 std::unique_ptr<sim::Policy> MakeTeamNoRoles(const PolicySpec& s, std::string_view) {
-  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, "", false, s.text, s.shield);
+  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, "", team::AllocationMode::kNearestPursuit, s.text,
+                                          s.shield);
 }
 #else
 constexpr bool kWithTorch = false;
@@ -49,6 +58,8 @@ std::unique_ptr<sim::Policy> WithoutTorch(const PolicySpec& spec, std::string_vi
 }
 constexpr auto MakeModelPolicy = WithoutTorch;
 constexpr auto MakeTeam = WithoutTorch;
+constexpr auto MakeTeamLure = WithoutTorch;
+constexpr auto MakeTeamFocus = WithoutTorch;
 constexpr auto MakeTeamNoRoles = WithoutTorch;
 #endif
 
@@ -86,6 +97,12 @@ const PolicyEntry kRegistry[] = {
     {"team", PolicyKind::kTeam, "team[:PURSUIT,BAIT]",
      "allocator + models, default models/team-pursuit.pt,models/team-bait.pt", PolicyArgument::kOptional, true,
      TeamModels, MakeTeam},
+    {"team-lure", PolicyKind::kTeamLure, "team-lure[:PURSUIT,BAIT]",
+     "Table I's roles, the bait luring the pursuer's own target; models as team's", PolicyArgument::kOptional, true,
+     TeamModels, MakeTeamLure},
+    {"team-focus", PolicyKind::kTeamFocus, "team-focus[:PURSUIT]",
+     "every red on the blue where Table I's pursuit score sums highest; default models/team-pursuit.pt",
+     PolicyArgument::kOptional, true, NoRolesModel, MakeTeamFocus},
     {"team-no-roles", PolicyKind::kTeamNoRoles, "team-no-roles[:PURSUIT]", "default models/team-pursuit.pt",
      PolicyArgument::kOptional, true, NoRolesModel, MakeTeamNoRoles},
 };
@@ -149,7 +166,7 @@ PolicySpec ParsePolicySpec(std::string_view spec, std::string_view option) {
     }
     return p;
   }
-  if (p.shield) throw unknown("+shield needs a model-flown spec (pursuit:PATH, bait:PATH, team, team-no-roles)");
+  if (p.shield) throw unknown("+shield needs a model-flown spec (pursuit:PATH, bait:PATH, team, team-lure, team-focus, team-no-roles)");
   throw unknown(std::string("expected ") + PolicySpecHelp());
 }
 

@@ -11,12 +11,13 @@
 
 namespace wingman::cli {
 
-enum class PolicyKind { kMatrix, kStraight, kCircle, kRandom, kPursuitModel, kBaitModel, kTeam, kTeamNoRoles };
+enum class PolicyKind { kMatrix, kStraight, kCircle, kRandom, kPursuitModel, kBaitModel, kTeam, kTeamLure, kTeamFocus,
+                        kTeamNoRoles };
 
 struct PolicySpec {
   PolicyKind kind = PolicyKind::kMatrix;
-  std::string pursuit_model;  // kPursuitModel, kTeam, kTeamNoRoles
-  std::string bait_model;     // kBaitModel, kTeam
+  std::string pursuit_model;  // kPursuitModel, kTeam, kTeamLure, kTeamFocus, kTeamNoRoles
+  std::string bait_model;     // kBaitModel, kTeam, kTeamLure
   bool shield = false;        // "+shield": the safety shield over a model-flown spec
   std::string text;           // the spec as written
 };

@@ -4,15 +4,15 @@
 
 namespace wingman::rl {
 
-TeamPolicy::TeamPolicy(const std::filesystem::path& pursuit_model, const std::filesystem::path& bait_model, bool roles,
-                       std::string spec, bool shield)
+TeamPolicy::TeamPolicy(const std::filesystem::path& pursuit_model, const std::filesystem::path& bait_model,
+                       team::AllocationMode mode, std::string spec, bool shield)
     : spec_(std::move(spec)),
       pursuit_(pursuit_model, "pursuit"),
-      allocator_(10, roles ? team::AllocationMode::kTableI : team::AllocationMode::kNearestPursuit),
+      allocator_(10, mode),
       shield_(shield ? std::make_unique<sim::SafetyShield>() : nullptr) {
   if (pursuit_.info().role != "pursuit")
     throw ModelError(pursuit_model.string() + ": holds a " + pursuit_.info().role + " policy, expected a pursuit one");
-  if (roles) {
+  if (mode != team::AllocationMode::kNearestPursuit && mode != team::AllocationMode::kFocus) {
     bait_ = std::make_unique<NetworkPolicy>(bait_model, "bait");
     if (bait_->info().role != "bait")
       throw ModelError(bait_model.string() + ": holds a " + bait_->info().role + " policy, expected a bait one");

@@ -15,10 +15,11 @@ namespace wingman::rl {
 
 class TeamPolicy final : public sim::Policy {
  public:
-  /// `roles` false: every UAV pursues its nearest opponent (the ablation).
-  /// `shield`: every UAV flies the best action the safety shield allows.
-  TeamPolicy(const std::filesystem::path& pursuit_model, const std::filesystem::path& bait_model, bool roles,
-             std::string spec, bool shield = false);
+  /// `mode`: how roles and targets are allocated (kNearestPursuit and kFocus have no
+  /// baits, and `bait_model` is not read). `shield`: every UAV flies the best
+  /// action the safety shield allows.
+  TeamPolicy(const std::filesystem::path& pursuit_model, const std::filesystem::path& bait_model,
+             team::AllocationMode mode, std::string spec, bool shield = false);
   std::string Name() const override { return spec_; }
   void Reset(const sim::Engagement& engagement, sim::Team team, std::uint64_t seed) override;
   void Decide(const sim::Engagement& engagement, sim::Team team, std::span<sim::Controls> controls) override;

@@ -120,12 +120,12 @@ struct ShieldParams {
   // a margin past the look-ahead: ending its last period inside an opponent's widened
   // interception zone (this range, this antenna train angle, the same aspect) is a
   // threat too; 0 disables it
-  double margin_range_m = 1500.0;                  // chosen on validation seeds (docs/MODEL.md §18)
-  double margin_antenna_train_rad = 30.0 * kDegToRad;
+  double margin_range_m = 2000.0;  // chosen on validation seeds (docs/MODEL.md §18)
+  double margin_antenna_train_rad = 45.0 * kDegToRad;
   // when no action is safe: true ranks the least threatened actions by the matrix
   // game's scores against every live opponent (the blue team's own minimax), false
   // by the policy's preference
-  bool matrix_game_when_unsafe = false;  // measured, not the default (docs/MODEL.md §18)
+  bool matrix_game_when_unsafe = true;  // chosen on validation seeds with the margin (docs/MODEL.md §18)
   // the airspace's own margin: an action whose end state cannot level off (pulling up at
   // the climb load, pushing over at the dive load, both from the action table) at least
   // this far inside the floor and the ceiling counts as leaving the airspace; 0 disables it

@@ -102,6 +102,17 @@ Assignment Allocate(const sim::Engagement& e, sim::Team team) {
   return a;
 }
 
+Assignment AllocateLure(const sim::Engagement& e, sim::Team team) {
+  Assignment a = Allocate(e, team);
+  for (int r : LiveIds(e, team))
+    if (a.role[r] == sim::Role::kBait) a.target[r] = a.pursuit_target;
+  return a;
+}
+
+Assignment AllocateFocus(const sim::Engagement& e, sim::Team team) {
+  return AllocateTargets(e, team, std::vector<sim::Role>(e.uav_count(), sim::Role::kPursuit));
+}
+
 Assignment AllocateTargets(const sim::Engagement& e, sim::Team team, const std::vector<sim::Role>& roles) {
   Assignment a = Empty(e);
   const std::vector<int> blues = LiveIds(e, sim::Opponent(team));
@@ -160,6 +171,8 @@ const Assignment& Allocator::Update(const sim::Engagement& e, sim::Team team) {
     switch (mode_) {
       case AllocationMode::kTableI: current_ = Allocate(e, team); break;
       case AllocationMode::kNearestPursuit: current_ = NearestPursuit(e, team); break;
+      case AllocationMode::kLure: current_ = AllocateLure(e, team); break;
+      case AllocationMode::kFocus: current_ = AllocateFocus(e, team); break;
       case AllocationMode::kRolesFixedAtStart:
         if (fixed_roles_.empty()) fixed_roles_ = Allocate(e, team).role;
         current_ = AllocateTargets(e, team, fixed_roles_);

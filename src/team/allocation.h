@@ -42,6 +42,15 @@ Assignment Allocate(const sim::Engagement& engagement, sim::Team team);
 /// are left.
 Assignment AllocateTargets(const sim::Engagement& engagement, sim::Team team, const std::vector<sim::Role>& roles);
 
+/// Table I's roles with every bait luring the pursuit group's own blue ("drag and
+/// bag": the bait draws that blue's attention while the group closes on it),
+/// instead of a distinct other blue (beyond the paper; docs/MODEL.md §16).
+Assignment AllocateLure(const sim::Engagement& engagement, sim::Team team);
+
+/// Every live red one pursuit group on one blue, the blue where the group's summed
+/// pursuit score is highest (Table I's group rule with no baits; beyond the paper).
+Assignment AllocateFocus(const sim::Engagement& engagement, sim::Team team);
+
 /// Every red UAV a pursuer of its nearest live opponent (the ablation without roles).
 Assignment NearestPursuit(const sim::Engagement& engagement, sim::Team team);
 
@@ -62,6 +71,8 @@ void ObserveAssignedTargets(const sim::Engagement& engagement, sim::Team team, c
 enum class AllocationMode {
   kTableI,             // roles and targets re-allocated (evaluation, paper Table I)
   kNearestPursuit,     // no roles: the ablation
+  kLure,               // Table I's roles, the baits on the pursuit group's blue (AllocateLure)
+  kFocus,              // no baits: every red in Table I's pursuit group (AllocateFocus)
   kRolesFixedAtStart,  // roles from the first allocation, then targets only (training)
 };
 

@@ -23,8 +23,11 @@ TEST(PolicySpec, ParsingReadsNoFiles) {
   EXPECT_EQ(bait.bait_model, "/nonexistent.pt");
   EXPECT_FALSE(bait.shield);
   EXPECT_EQ(ParsePolicySpec("team-no-roles:/q.pt", "--red").pursuit_model, "/q.pt");
+  const PolicySpec lure = ParsePolicySpec("team-lure:/p.pt,/b.pt", "--red");
+  EXPECT_EQ(lure.kind, PolicyKind::kTeamLure);
+  EXPECT_EQ(lure.bait_model, "/b.pt");
   EXPECT_EQ(ParsePolicySpec("random", "--blue").kind, PolicyKind::kRandom);
-  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,", "team-no-roles:", "Matrix"})
+  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,", "team-no-roles:", "team-lure:a", "Matrix"})
     EXPECT_THROW(ParsePolicySpec(bad, "--red"), UsageError) << "'" << bad << "'";
 }
 
@@ -47,6 +50,8 @@ TEST(PolicySpec, TeamSpecsLoadTheShippedModelsByDefault) {
   std::filesystem::current_path(WINGMAN_SOURCE_DIR);  // the defaults are relative to the repository root
   EXPECT_EQ(MakePolicy("team", "--red")->Name(), "team");
   EXPECT_EQ(MakePolicy("team-no-roles", "--red")->Name(), "team-no-roles");
+  EXPECT_EQ(MakePolicy("team-lure", "--red")->Name(), "team-lure");
+  EXPECT_EQ(MakePolicy("team-focus+shield", "--red")->Name(), "team-focus+shield");
   EXPECT_EQ(MakePolicy("team:models/pursuit.pt,models/bait.pt", "--red")->Name(), "team:models/pursuit.pt,models/bait.pt");
   EXPECT_EQ(MakePolicy("pursuit:models/pursuit.pt", "--red")->Name(), "pursuit:models/pursuit.pt");
   std::filesystem::current_path(cwd);

@@ -46,7 +46,7 @@ TEST(TeamPolicy, EachUavFliesItsRolesNetworkAgainstItsAssignedTarget) {
   sim::Engagement e(m, sim::Scenario{2, 2}, 300.0,
                     std::vector<sim::UavState>{Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
                                                Level(0, 15000, 7000, 3.14159), Level(5000, 1000, 7000, 0)});
-  TeamPolicy team(models.pursuit, models.bait, true, "team");
+  TeamPolicy team(models.pursuit, models.bait, team::AllocationMode::kTableI, "team");
   team.Reset(e, sim::Team::kRed, 1);
   std::vector<sim::Controls> controls(4);
   team.Decide(e, sim::Team::kRed, controls);
@@ -80,7 +80,7 @@ TEST(TeamPolicy, EachNetworkObservesItsOwnPreset) {
   sim::Engagement e(m, sim::Scenario{2, 2}, 300.0,
                     std::vector<sim::UavState>{Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
                                                Level(0, 15000, 7000, 3.14159), Level(5000, 1000, 7000, 0)});
-  TeamPolicy team(extended, models.bait, true, "team");  // an extended pursuer beside a paper bait
+  TeamPolicy team(extended, models.bait, team::AllocationMode::kTableI, "team");  // an extended pursuer beside a paper bait
   team.Reset(e, sim::Team::kRed, 1);
   std::vector<sim::Controls> controls(4);
   team.Decide(e, sim::Team::kRed, controls);
@@ -98,10 +98,10 @@ TEST(TeamPolicy, EachNetworkObservesItsOwnPreset) {
 
 TEST(TeamPolicy, WrongRoleFilesAreClearErrors) {
   const Models models;
-  EXPECT_THROW(TeamPolicy(models.bait, models.bait, true, "team"), ModelError);
-  EXPECT_THROW(TeamPolicy(models.pursuit, models.pursuit, true, "team"), ModelError);
-  EXPECT_THROW(TeamPolicy(models.dir / "missing.pt", models.bait, true, "team"), ModelError);
-  EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", false, "team-no-roles"));
+  EXPECT_THROW(TeamPolicy(models.bait, models.bait, team::AllocationMode::kTableI, "team"), ModelError);
+  EXPECT_THROW(TeamPolicy(models.pursuit, models.pursuit, team::AllocationMode::kTableI, "team"), ModelError);
+  EXPECT_THROW(TeamPolicy(models.dir / "missing.pt", models.bait, team::AllocationMode::kTableI, "team"), ModelError);
+  EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kNearestPursuit, "team-no-roles"));
 }
 
 }  // namespace

@@ -46,6 +46,35 @@ TEST(Allocation, TwoVersusTwoThePairWithTheBestPursuitScorePursues) {
   EXPECT_EQ(a.target[0], 2);  // the bait takes the other blue
 }
 
+TEST(Allocation, LureSendsTheBaitToThePursuersTarget) {
+  const sim::Model m;
+  // as above: red1 pursues blue1 (id 3); Table I would send the bait red0 to blue0
+  auto e = Make(m, {2, 2}, {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
+                            Level(0, 15000, 7000, kPi), Level(5000, 1000, 7000, 0)});
+  const Assignment table = Allocate(e, sim::Team::kRed);
+  const Assignment lure = AllocateLure(e, sim::Team::kRed);
+  EXPECT_EQ(lure.role, table.role);
+  EXPECT_EQ(lure.pursuit_target, 3);
+  EXPECT_EQ(lure.target[1], 3);
+  EXPECT_EQ(lure.target[0], 3);  // the bait lures the pursuer's own blue
+  EXPECT_EQ(lure.target[2], -1);
+}
+
+TEST(Allocation, FocusPutsEveryRedInTheBestGroup) {
+  const sim::Model m;
+  // blue3 is right ahead of red0 and red1, blue4 near red2: Table I would make red2 bait blue4
+  auto e = Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(20000, 0, 7000, kPi),
+                            Level(500, 3000, 7000, 0), Level(20000, -8000, 7000, kPi)});
+  const Assignment a = AllocateFocus(e, sim::Team::kRed);
+  EXPECT_EQ(a.pursuers, 3);
+  EXPECT_EQ(a.baits, 0);
+  EXPECT_EQ(a.pursuit_target, 3);
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_EQ(a.role[r], Role::kPursuit);
+    EXPECT_EQ(a.target[r], 3);
+  }
+}
+
 TEST(Allocation, ThreeVersusTwoTheBestTwoOnOneGroupPursues) {
   const sim::Model m;
   // blue3 is right ahead of red0 and red1; red2 is far off to the east near blue4
