@@ -9,10 +9,10 @@
 # each scenario's first episode in the browser replay viewer, winrates.json/.md,
 # episodes.csv, per scenario replay.html and a Tacview replay). Then the same table
 # for the paper's roles behind the same shield (`team+shield`, Table I's allocation
-# flying models/team-bait.pt as well) into out/report-roles/, and for the paper's
-# roles as the pure policy (no shield) into out/report-pure/ and the shipped one
-# without its shield into out/report-no-roles-pure/. Extra arguments go to
-# every eval.
+# flying models/team-bait.pt as well) into out/report-roles/, for the shipped team
+# without its shield into out/report-no-roles-pure/, and for the paper's roles as
+# the pure policy (no shield) into out/report-pure/. Extra arguments go to every
+# eval.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh

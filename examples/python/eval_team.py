@@ -1,4 +1,4 @@
-"""The shipped red team (allocation from the environment, models/team-pursuit.pt
+"""The Table I red team on the shipped models (allocation from the environment, models/team-pursuit.pt
 and models/team-bait.pt from load_policy) against the matrix game, evaluated from
 Python on the report seeds; the same episodes as
 `wingman eval --red team --blue matrix --seed 9001`.

@@ -12,7 +12,7 @@ TeamPolicy::TeamPolicy(const std::filesystem::path& pursuit_model, const std::fi
       shield_(shield ? std::make_unique<sim::SafetyShield>() : nullptr) {
   if (pursuit_.info().role != "pursuit")
     throw ModelError(pursuit_model.string() + ": holds a " + pursuit_.info().role + " policy, expected a pursuit one");
-  if (mode != team::AllocationMode::kNearestPursuit && mode != team::AllocationMode::kFocus) {
+  if (team::HasBaits(mode)) {
     bait_ = std::make_unique<NetworkPolicy>(bait_model, "bait");
     if (bait_->info().role != "bait")
       throw ModelError(bait_model.string() + ": holds a " + bait_->info().role + " policy, expected a bait one");

@@ -15,8 +15,8 @@ namespace wingman::rl {
 
 class TeamPolicy final : public sim::Policy {
  public:
-  /// `mode`: how roles and targets are allocated (kNearestPursuit and kFocus have no
-  /// baits, and `bait_model` is not read). `shield`: every UAV flies the best
+  /// `mode`: how roles and targets are allocated (`bait_model` is read only when
+  /// team::HasBaits(mode)). `shield`: every UAV flies the best
   /// action the safety shield allows.
   TeamPolicy(const std::filesystem::path& pursuit_model, const std::filesystem::path& bait_model,
              team::AllocationMode mode, std::string spec, bool shield = false);

@@ -76,6 +76,11 @@ enum class AllocationMode {
   kRolesFixedAtStart,  // roles from the first allocation, then targets only (training)
 };
 
+/// Whether allocations in `mode` can make a UAV a bait (so a team flying it needs a bait model).
+inline bool HasBaits(AllocationMode mode) {
+  return mode != AllocationMode::kNearestPursuit && mode != AllocationMode::kFocus;
+}
+
 /// Re-runs the allocation every `period` decisions and after every removal
 /// (paper V-C: every 10 decision steps or after a UAV is intercepted).
 class Allocator {

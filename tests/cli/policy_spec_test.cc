@@ -2,11 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <optional>
 #include <set>
+#include <vector>
 
 #include <filesystem>
 
 #include "cli/errors.h"
+#include "sim/engagement.h"
+#include "test_support.h"
 
 namespace wingman::cli {
 namespace {
@@ -25,9 +30,15 @@ TEST(PolicySpec, ParsingReadsNoFiles) {
   EXPECT_EQ(ParsePolicySpec("team-no-roles:/q.pt", "--red").pursuit_model, "/q.pt");
   const PolicySpec lure = ParsePolicySpec("team-lure:/p.pt,/b.pt", "--red");
   EXPECT_EQ(lure.kind, PolicyKind::kTeamLure);
+  EXPECT_EQ(lure.pursuit_model, "/p.pt");
   EXPECT_EQ(lure.bait_model, "/b.pt");
+  const PolicySpec focus = ParsePolicySpec("team-focus+shield", "--red");
+  EXPECT_EQ(focus.kind, PolicyKind::kTeamFocus);
+  EXPECT_EQ(focus.pursuit_model, "models/team-pursuit.pt");
+  EXPECT_TRUE(focus.bait_model.empty());
+  EXPECT_TRUE(focus.shield);
   EXPECT_EQ(ParsePolicySpec("random", "--blue").kind, PolicyKind::kRandom);
-  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,", "team-no-roles:", "team-lure:a", "Matrix"})
+  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,", "team-no-roles:", "team-lure:a", "team-focus:", "Matrix"})
     EXPECT_THROW(ParsePolicySpec(bad, "--red"), UsageError) << "'" << bad << "'";
 }
 
@@ -55,6 +66,38 @@ TEST(PolicySpec, TeamSpecsLoadTheShippedModelsByDefault) {
   EXPECT_EQ(MakePolicy("team:models/pursuit.pt,models/bait.pt", "--red")->Name(), "team:models/pursuit.pt,models/bait.pt");
   EXPECT_EQ(MakePolicy("pursuit:models/pursuit.pt", "--red")->Name(), "pursuit:models/pursuit.pt");
   std::filesystem::current_path(cwd);
+}
+
+TEST(PolicySpec, EachTeamSpecFliesItsOwnAllocation) {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(WINGMAN_SOURCE_DIR);
+  const sim::Model m;
+  // 3v2: red0 and red1 close behind blue3; red2 far east, nearest to blue4
+  const sim::Engagement e(m, sim::Scenario{3, 2}, 300.0,
+                          {testing::Level(0, 0, 7000, 0), testing::Level(1000, 0, 7000, 0),
+                           testing::Level(20000, 0, 7000, testing::kPi), testing::Level(500, 3000, 7000, 0),
+                           testing::Level(20000, -8000, 7000, testing::kPi)});
+  struct Red2 {
+    int target;
+    std::optional<sim::Role> role;
+  };
+  auto red2 = [&](const char* spec) {
+    const std::unique_ptr<sim::Policy> p = MakePolicy(spec, "--red");
+    p->Reset(e, sim::Team::kRed, 1);
+    std::vector<sim::Controls> controls(5);
+    p->Decide(e, sim::Team::kRed, controls);
+    return Red2{p->AssignedTarget(2), p->AssignedRole(2)};
+  };
+  const Red2 table = red2("team"), lure = red2("team-lure"), focus = red2("team-focus"), nearest = red2("team-no-roles");
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(table.target, 4);
+  EXPECT_EQ(table.role, sim::Role::kBait);
+  EXPECT_EQ(lure.target, 3);
+  EXPECT_EQ(lure.role, sim::Role::kBait);
+  EXPECT_EQ(focus.target, 3);
+  EXPECT_EQ(focus.role, sim::Role::kPursuit);
+  EXPECT_EQ(nearest.target, 4);
+  EXPECT_EQ(nearest.role, sim::Role::kPursuit);
 }
 
 TEST(PolicySpec, ModelFlownSpecsTakeTheShield) {

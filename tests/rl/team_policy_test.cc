@@ -96,12 +96,41 @@ TEST(TeamPolicy, EachNetworkObservesItsOwnPreset) {
   EXPECT_EQ(controls[1].nx, c1.nx);
 }
 
+TEST(TeamPolicy, EachAllocationModeAssignsItsOwnTargets) {
+  const Models models;
+  const sim::Model m;
+  // as above: red1 pursues blue3, and Table I sends the bait red0 to blue2
+  sim::Engagement e(m, sim::Scenario{2, 2}, 300.0,
+                    std::vector<sim::UavState>{Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
+                                               Level(0, 15000, 7000, 3.14159), Level(5000, 1000, 7000, 0)});
+  auto assign = [&](team::AllocationMode mode, const fs::path& bait) {
+    TeamPolicy team(models.pursuit, bait, mode, "team");
+    team.Reset(e, sim::Team::kRed, 1);
+    std::vector<sim::Controls> controls(4);
+    team.Decide(e, sim::Team::kRed, controls);
+    return team.assignment();
+  };
+  const team::Assignment table = assign(team::AllocationMode::kTableI, models.bait);
+  EXPECT_EQ(table.role[0], sim::Role::kBait);
+  EXPECT_EQ(table.target[0], 2);
+  const team::Assignment lure = assign(team::AllocationMode::kLure, models.bait);
+  EXPECT_EQ(lure.role[0], sim::Role::kBait);
+  EXPECT_EQ(lure.target[0], 3);  // the bait on the pursuer's blue
+  const team::Assignment focus = assign(team::AllocationMode::kFocus, "");
+  EXPECT_EQ(focus.baits, 0);
+  EXPECT_EQ(focus.role[0], sim::Role::kPursuit);
+  EXPECT_EQ(focus.target[0], 3);
+  EXPECT_EQ(focus.target[1], 3);
+}
+
 TEST(TeamPolicy, WrongRoleFilesAreClearErrors) {
   const Models models;
   EXPECT_THROW(TeamPolicy(models.bait, models.bait, team::AllocationMode::kTableI, "team"), ModelError);
   EXPECT_THROW(TeamPolicy(models.pursuit, models.pursuit, team::AllocationMode::kTableI, "team"), ModelError);
   EXPECT_THROW(TeamPolicy(models.dir / "missing.pt", models.bait, team::AllocationMode::kTableI, "team"), ModelError);
   EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kNearestPursuit, "team-no-roles"));
+  EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kFocus, "team-focus"));
+  EXPECT_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kLure, "team-lure"), ModelError);
 }
 
 }  // namespace
