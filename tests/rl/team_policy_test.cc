@@ -23,6 +23,13 @@ sim::UavState Level(double x, double y, double z, double psi) {
   return s;
 }
 
+// 2v2: red1 sits behind blue3 (Table I makes it pursue); red0 faces blue2 far off (the bait)
+sim::Engagement TwoVersusTwo(const sim::Model& m) {
+  return sim::Engagement(m, sim::Scenario{2, 2}, 300.0,
+                         std::vector<sim::UavState>{Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
+                                                    Level(0, 15000, 7000, 3.14159), Level(5000, 1000, 7000, 0)});
+}
+
 // Two small random networks saved as a pursuit and a bait model.
 struct Models {
   fs::path dir, pursuit, bait;
@@ -43,9 +50,7 @@ TEST(TeamPolicy, EachUavFliesItsRolesNetworkAgainstItsAssignedTarget) {
   const Models models;
   const sim::Model m;
   // 2v2: red1 sits behind blue3 (pursues it); red0 baits blue2
-  sim::Engagement e(m, sim::Scenario{2, 2}, 300.0,
-                    std::vector<sim::UavState>{Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
-                                               Level(0, 15000, 7000, 3.14159), Level(5000, 1000, 7000, 0)});
+  const sim::Engagement e = TwoVersusTwo(m);
   TeamPolicy team(models.pursuit, models.bait, team::AllocationMode::kTableI, "team");
   team.Reset(e, sim::Team::kRed, 1);
   std::vector<sim::Controls> controls(4);
@@ -77,9 +82,7 @@ TEST(TeamPolicy, EachNetworkObservesItsOwnPreset) {
   SaveModel(QNetwork(sim::kExtendedObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount), "pursuit",
             extended);
   const sim::Model m;
-  sim::Engagement e(m, sim::Scenario{2, 2}, 300.0,
-                    std::vector<sim::UavState>{Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
-                                               Level(0, 15000, 7000, 3.14159), Level(5000, 1000, 7000, 0)});
+  const sim::Engagement e = TwoVersusTwo(m);
   TeamPolicy team(extended, models.bait, team::AllocationMode::kTableI, "team");  // an extended pursuer beside a paper bait
   team.Reset(e, sim::Team::kRed, 1);
   std::vector<sim::Controls> controls(4);
@@ -100,9 +103,7 @@ TEST(TeamPolicy, EachAllocationModeAssignsItsOwnTargets) {
   const Models models;
   const sim::Model m;
   // as above: red1 pursues blue3, and Table I sends the bait red0 to blue2
-  sim::Engagement e(m, sim::Scenario{2, 2}, 300.0,
-                    std::vector<sim::UavState>{Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
-                                               Level(0, 15000, 7000, 3.14159), Level(5000, 1000, 7000, 0)});
+  const sim::Engagement e = TwoVersusTwo(m);
   auto assign = [&](team::AllocationMode mode, const fs::path& bait) {
     TeamPolicy team(models.pursuit, bait, mode, "team");
     team.Reset(e, sim::Team::kRed, 1);
