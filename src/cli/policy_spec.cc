@@ -6,6 +6,7 @@
 #include "cli/errors.h"
 #include "sim/matrix_game.h"
 #include "sim/scripted.h"
+#include "team/allocation.h"
 #ifdef WINGMAN_WITH_TORCH
 #include "rl/network_policy.h"
 #include "rl/team_policy.h"
@@ -32,21 +33,11 @@ std::unique_ptr<sim::Policy> MakeModelPolicy(const PolicySpec& spec, std::string
   return policy;
 }
 
+// A team of the shipped models (or the spec's) under allocation `kMode`; the bait model
+// is read only when the mode has baits (team::HasBaits).
+template <team::AllocationMode kMode>
 std::unique_ptr<sim::Policy> MakeTeam(const PolicySpec& s, std::string_view) {
-  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, s.bait_model, team::AllocationMode::kTableI, s.text, s.shield);
-}
-
-std::unique_ptr<sim::Policy> MakeTeamLure(const PolicySpec& s, std::string_view) {
-  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, s.bait_model, team::AllocationMode::kLure, s.text, s.shield);
-}
-
-std::unique_ptr<sim::Policy> MakeTeamFocus(const PolicySpec& s, std::string_view) {
-  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, "", team::AllocationMode::kFocus, s.text, s.shield);
-}
-
-std::unique_ptr<sim::Policy> MakeTeamNoRoles(const PolicySpec& s, std::string_view) {
-  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, "", team::AllocationMode::kNearestPursuit, s.text,
-                                          s.shield);
+  return std::make_unique<rl::TeamPolicy>(s.pursuit_model, s.bait_model, kMode, s.text, s.shield);
 }
 #else
 constexpr bool kWithTorch = false;
@@ -57,10 +48,8 @@ std::unique_ptr<sim::Policy> WithoutTorch(const PolicySpec& spec, std::string_vi
                    " (this wingman was built without LibTorch, so without model-flown policies)");
 }
 constexpr auto MakeModelPolicy = WithoutTorch;
+template <team::AllocationMode>
 constexpr auto MakeTeam = WithoutTorch;
-constexpr auto MakeTeamLure = WithoutTorch;
-constexpr auto MakeTeamFocus = WithoutTorch;
-constexpr auto MakeTeamNoRoles = WithoutTorch;
 #endif
 
 template <typename P>
@@ -96,15 +85,16 @@ const PolicyEntry kRegistry[] = {
      MakeModelPolicy},
     {"team", PolicyKind::kTeam, "team[:PURSUIT,BAIT]",
      "allocator + models, default models/team-pursuit.pt,models/team-bait.pt", PolicyArgument::kOptional, true,
-     TeamModels, MakeTeam},
+     TeamModels, MakeTeam<team::AllocationMode::kTableI>},
     {"team-lure", PolicyKind::kTeamLure, "team-lure[:PURSUIT,BAIT]",
      "Table I's roles, the bait luring the pursuer's own target; models as team's", PolicyArgument::kOptional, true,
-     TeamModels, MakeTeamLure},
+     TeamModels, MakeTeam<team::AllocationMode::kLure>},
     {"team-focus", PolicyKind::kTeamFocus, "team-focus[:PURSUIT]",
      "every red on the blue where Table I's pursuit score sums highest; default models/team-pursuit.pt",
-     PolicyArgument::kOptional, true, NoRolesModel, MakeTeamFocus},
+     PolicyArgument::kOptional, true, NoRolesModel, MakeTeam<team::AllocationMode::kFocus>},
     {"team-no-roles", PolicyKind::kTeamNoRoles, "team-no-roles[:PURSUIT]", "default models/team-pursuit.pt",
-     PolicyArgument::kOptional, true, NoRolesModel, MakeTeamNoRoles},
+     PolicyArgument::kOptional, true, NoRolesModel,
+     MakeTeam<team::AllocationMode::kNearestPursuit>},
 };
 
 // What this build can fly: the help lists only these.
@@ -166,7 +156,12 @@ PolicySpec ParsePolicySpec(std::string_view spec, std::string_view option) {
     }
     return p;
   }
-  if (p.shield) throw unknown("+shield needs a model-flown spec (pursuit:PATH, bait:PATH, team, team-lure, team-focus, team-no-roles)");
+  if (p.shield) {
+    std::string flown;
+    for (const PolicyEntry& entry : PolicyRegistry())
+      if (entry.model_flown) flown += (flown.empty() ? "" : ", ") + std::string(entry.usage);
+    throw unknown("+shield needs a model-flown spec (" + flown + ")");
+  }
   throw unknown(std::string("expected ") + PolicySpecHelp());
 }
 

@@ -178,10 +178,15 @@ void MatrixGamePolicy::ComputeRollouts(const Engagement& e) {
     if (e.uav(id).alive) rollouts_[id].Compute(e.uav(id).state, e.model());
 }
 
-int MatrixGamePolicy::ChooseWithRollouts(const Engagement& e, int id) {
-  opponents_.clear();
+void LiveOpponentRollouts(const Engagement& e, int id, std::span<const ActionRollouts> rollouts,
+                          std::vector<const ActionRollouts*>& out) {
+  out.clear();
   for (int k = 0; k < e.uav_count(); ++k)
-    if (e.uav(k).alive && e.uav(k).team != e.uav(id).team) opponents_.push_back(&rollouts_[k]);
+    if (e.uav(k).alive && e.uav(k).team != e.uav(id).team) out.push_back(&rollouts[k]);
+}
+
+int MatrixGamePolicy::ChooseWithRollouts(const Engagement& e, int id) {
+  LiveOpponentRollouts(e, id, rollouts_, opponents_);
   if (opponents_.empty()) {
     last_scores_ = {};
     return ActionIndex(Direction::kStraight, Throttle::kHold);

@@ -95,6 +95,11 @@ class MatrixGame {
 /// argmax over i, lowest index on ties.
 int BestAction(const Scores& scores);
 
+/// Fills `out` with the rollouts (`rollouts`, by UAV id) of every live opponent of UAV
+/// `id`: what MatrixGame::Score takes for that UAV's decision.
+void LiveOpponentRollouts(const Engagement& engagement, int id, std::span<const ActionRollouts> rollouts,
+                          std::vector<const ActionRollouts*>& out);
+
 /// A team flown by the matrix game (usually blue; red can fly it too).
 class MatrixGamePolicy final : public Policy {
  public:

@@ -146,9 +146,7 @@ int SafetyShield::Decide(const Engagement& e, int id, std::span<const float> pre
   const ThreatCounts threats = Threats(e, id, chosen);
   const bool any_safe = *std::min_element(threats.begin(), threats.end()) == 0;
   if (any_safe || !model_.shield.matrix_game_when_unsafe) return Choose(preference, threats);
-  opponents_.clear();
-  for (int k = 0; k < e.uav_count(); ++k)
-    if (e.uav(k).alive && e.uav(k).team != e.uav(id).team) opponents_.push_back(&rollouts_[k]);
+  LiveOpponentRollouts(e, id, rollouts_, opponents_);
   return FewestThreatsThenPreferred(game_->Score(rollouts_[id], opponents_), threats);
 }
 
