@@ -19,6 +19,18 @@ sim::Engagement Make(const sim::Model& m, sim::Scenario s, std::vector<sim::UavS
   return sim::Engagement(m, s, 300.0, std::move(starts));
 }
 
+// red1 sits 1 km behind blue1 (id 3, a tail chase); red0 faces blue0 (id 2) head-on far away
+sim::Engagement TwoVersusTwo(const sim::Model& m) {
+  return Make(m, {2, 2}, {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0), Level(0, 15000, 7000, kPi),
+                          Level(5000, 1000, 7000, 0)});
+}
+
+// blue3 is right ahead of red0 and red1; red2 is far off to the east near blue4
+sim::Engagement ThreeVersusTwo(const sim::Model& m) {
+  return Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(20000, 0, 7000, kPi),
+                          Level(500, 3000, 7000, 0), Level(20000, -8000, 7000, kPi)});
+}
+
 TEST(Allocation, TwoVersusOneIsAllPursuit) {
   const sim::Model m;
   auto e = Make(m, {2, 1}, {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(500, 6000, 7000, 0)});
@@ -33,9 +45,7 @@ TEST(Allocation, TwoVersusOneIsAllPursuit) {
 
 TEST(Allocation, TwoVersusTwoThePairWithTheBestPursuitScorePursues) {
   const sim::Model m;
-  // red1 sits 1 km behind blue1 (a tail chase); red0 faces blue0 head-on far away
-  auto e = Make(m, {2, 2}, {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
-                            Level(0, 15000, 7000, kPi), Level(5000, 1000, 7000, 0)});
+  auto e = TwoVersusTwo(m);
   const Assignment a = Allocate(e, sim::Team::kRed);
   EXPECT_EQ(a.pursuers, 1);
   EXPECT_EQ(a.baits, 1);
@@ -49,11 +59,10 @@ TEST(Allocation, TwoVersusTwoThePairWithTheBestPursuitScorePursues) {
 TEST(Allocation, LureSendsTheBaitToThePursuersTarget) {
   const sim::Model m;
   // as above: red1 pursues blue1 (id 3); Table I would send the bait red0 to blue0
-  auto e = Make(m, {2, 2}, {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
-                            Level(0, 15000, 7000, kPi), Level(5000, 1000, 7000, 0)});
-  const Assignment table = Allocate(e, sim::Team::kRed);
+  auto e = TwoVersusTwo(m);
   const Assignment lure = AllocateLure(e, sim::Team::kRed);
-  EXPECT_EQ(lure.role, table.role);
+  EXPECT_EQ(lure.role[0], Role::kBait);  // Table I's roles kept
+  EXPECT_EQ(lure.role[1], Role::kPursuit);
   EXPECT_EQ(lure.pursuit_target, 3);
   EXPECT_EQ(lure.target[1], 3);
   EXPECT_EQ(lure.target[0], 3);  // the bait lures the pursuer's own blue
@@ -63,8 +72,7 @@ TEST(Allocation, LureSendsTheBaitToThePursuersTarget) {
 TEST(Allocation, FocusPutsEveryRedInTheBestGroup) {
   const sim::Model m;
   // blue3 is right ahead of red0 and red1, blue4 near red2: Table I would make red2 bait blue4
-  auto e = Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(20000, 0, 7000, kPi),
-                            Level(500, 3000, 7000, 0), Level(20000, -8000, 7000, kPi)});
+  auto e = ThreeVersusTwo(m);
   const Assignment a = AllocateFocus(e, sim::Team::kRed);
   EXPECT_EQ(a.pursuers, 3);
   EXPECT_EQ(a.baits, 0);
@@ -77,9 +85,7 @@ TEST(Allocation, FocusPutsEveryRedInTheBestGroup) {
 
 TEST(Allocation, ThreeVersusTwoTheBestTwoOnOneGroupPursues) {
   const sim::Model m;
-  // blue3 is right ahead of red0 and red1; red2 is far off to the east near blue4
-  auto e = Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(20000, 0, 7000, kPi),
-                            Level(500, 3000, 7000, 0), Level(20000, -8000, 7000, kPi)});
+  auto e = ThreeVersusTwo(m);
   const Assignment a = Allocate(e, sim::Team::kRed);
   EXPECT_EQ(a.pursuers, 2);
   EXPECT_EQ(a.baits, 1);
@@ -216,8 +222,7 @@ TEST(Allocation, SixteenVersusSixteenGivesEveryBaitItsOwnBlue) {
 
 TEST(Allocation, NearestPursuitIgnoresRoles) {
   const sim::Model m;
-  auto e = Make(m, {2, 2}, {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
-                            Level(0, 15000, 7000, kPi), Level(5000, 1000, 7000, 0)});
+  auto e = TwoVersusTwo(m);
   const Assignment a = NearestPursuit(e, sim::Team::kRed);
   EXPECT_EQ(a.baits, 0);
   EXPECT_EQ(a.target[0], 3);  // blue3 is nearer to red0 too (5.1 km vs 15 km)
