@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""Where a red team's UAVs are lost, read from an eval's episodes.csv (docs/MODEL.md §18).
+
+    scripts/red_losses.py OUT_DIR                       # per cell: episodes with every red alive,
+                                                        # mean time of the first blue's removal
+    scripts/red_losses.py OUT_DIR --replay SPEC --cell 2v2@300
+        # also flies again (build/wingman simulate) every episode of that cell that lost a
+        # red, with SPEC as the red team against the matrix game, and counts the first red to
+        # fall by its role and target at the last decision before its removal (from the
+        # replay's decision labels), and by whether a blue had fallen before it
+
+OUT_DIR is a `wingman eval --out` directory; --replay must name the red spec (and --set
+options, after --) that eval flew. Needs a build.
+"""
+import argparse
+import collections
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+
+def read_cells(out_dir):
+    cells = collections.defaultdict(lambda: {"seeds": set(), "red_lost": set(), "first_blue": {}})
+    with open(os.path.join(out_dir, "episodes.csv")) as f:
+        for row in csv.DictReader(f):
+            cell = cells[(row["scenario"], float(row["time_limit_s"]))]
+            seed = int(row["seed"])
+            cell["seeds"].add(seed)
+            if row["victim"].startswith("red"):
+                cell["red_lost"].add(seed)
+            elif row["victim"].startswith("blue"):
+                t = float(row["removal_t_s"])
+                cell["first_blue"][seed] = min(t, cell["first_blue"].get(seed, t))
+    return cells
+
+
+def decisions_of(replay_html):
+    """The replay's decision labels: {"t": [...], "target": [[...]], "role": [[...]]}."""
+    page = open(replay_html).read()
+    at = page.rfind('{"t":[', 0, page.find('"target":['))
+    return json.JSONDecoder().raw_decode(page[at:])[0]
+
+
+def first_red_to_fall(episode_dir):
+    summary = json.load(open(os.path.join(episode_dir, "summary.json")))
+    with open(os.path.join(episode_dir, "trajectory.csv")) as f:
+        names = list(dict.fromkeys(row["uav"] for row in csv.DictReader(f)))
+    labels = decisions_of(os.path.join(episode_dir, "replay.html"))
+    removal = next(e for e in summary["events"] if e["target"].startswith("red"))
+    t, victim = removal["t_s"], removal["target"]
+    k = names.index(victim)
+    last = max(n for n, td in enumerate(labels["t"]) if td < t - 1e-6)  # the decision before, not at, the removal
+    role = labels["role"][last][k] or "none"
+    target = labels["target"][last][k]
+    by_target = target is not None and target >= 0 and names[target] == removal["by"]
+    blue_fell_before = any(e["target"].startswith("blue") and e["t_s"] < t for e in summary["events"])
+    return (
+        "after a blue fell" if blue_fell_before else "while both blues fly",
+        role,
+        "by its own target" if by_target else "by another blue",
+        removal["kind"],
+    )
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out_dir")
+    ap.add_argument("--replay", metavar="SPEC", help="the red spec the eval flew")
+    ap.add_argument("--cell", default="2v2@300", help="SCENARIO@TIME_LIMIT to replay (default 2v2@300)")
+    ap.add_argument("--wingman", default="build/wingman")
+    ap.add_argument("sets", nargs="*", help="extra options for simulate (e.g. --set k=v), after --")
+    args = ap.parse_args()
+
+    cells = read_cells(args.out_dir)
+    print("| cell | episodes | every red alive | mean time of the first blue's removal |")
+    print("|---|---|---|---|")
+    for (scenario, limit), c in sorted(cells.items()):
+        fb = c["first_blue"].values()
+        mean = f"{sum(fb) / len(fb):.1f} s over {len(fb)}" if fb else "–"
+        print(f"| {scenario} at {limit:g} s | {len(c['seeds'])} | {len(c['seeds']) - len(c['red_lost'])} | {mean} |")
+    if not args.replay:
+        return
+    scenario, limit = args.cell.split("@")
+    cell = cells.get((scenario, float(limit)))
+    if cell is None:
+        sys.exit(f"red_losses: error: no cell {args.cell} in {args.out_dir}/episodes.csv")
+    counts = collections.Counter()
+    with tempfile.TemporaryDirectory() as tmp:
+        for seed in sorted(cell["red_lost"]):
+            out = os.path.join(tmp, str(seed))
+            run = subprocess.run([args.wingman, "simulate", "--scenario", scenario, "--red", args.replay, "--blue",
+                                  "matrix", "--seed", str(seed), "--time-limit", limit, "--out", out, *args.sets],
+                                 capture_output=True, text=True)
+            if run.returncode != 0:
+                sys.exit(f"red_losses: error: simulate of seed {seed} failed: {run.stderr.strip()}")
+            counts[first_red_to_fall(out)] += 1
+    print(f"\nfirst red to fall in the {len(cell['red_lost'])} episodes of {args.cell} that lost one ({args.replay}):\n")
+    print("| phase | role | interceptor | kind | episodes |")
+    print("|---|---|---|---|---|")
+    for key, n in sorted(counts.items()):
+        print("| " + " | ".join(key) + f" | {n} |")
+
+
+if __name__ == "__main__":
+    main()
