@@ -88,6 +88,7 @@ add_library(wingman_rl_core
   src/rl/model_archive.cc
   src/rl/model_file.cc
   src/rl/network_policy.cc
+  src/rl/panel_kernels.cc
   src/rl/rate_limiter.cc
   src/rl/replay.cc
   src/rl/stage_files.cc

@@ -4,10 +4,17 @@
 // Run: build/bench/wingman_rl_bench (set OMP_WAIT_POLICY=PASSIVE as train does).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <memory>
+#include <string>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include <ATen/Parallel.h>
 #include <torch/torch.h>
@@ -134,33 +141,45 @@ void BM_Sgemm(benchmark::State& state) {
 }
 BENCHMARK(BM_Sgemm)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// One batched greedy decision of the actor for N environments (paper network, one thread).
+// One batched greedy decision of the actor for N environments (paper network, one
+// thread, rl::DenseMlp as rl::Actor flies it, then the argmax per row).
 void BM_ActorDecision(benchmark::State& state) {
-  at::init_num_threads();
-  torch::set_num_threads(1);
-  torch::NoGradGuard no_grad;
-  const auto n = state.range(0);
+  const auto n = static_cast<std::size_t>(state.range(0));
+  torch::manual_seed(1);
   QNetwork net(sim::kObservationSize, config::ParseHidden("512,1024,512"), sim::kActionCount);
-  std::vector<float> obs(static_cast<std::size_t>(n) * sim::kObservationSize, 0.1f);
+  const DenseMlp dense(WeightsOf(net, "pursuit"));
+  std::vector<float> obs(n * sim::kObservationSize, 0.1f), q(n * sim::kActionCount);
+  std::vector<int> actions(n);
   for (auto _ : state) {
-    const torch::Tensor q = net->forward(torch::from_blob(obs.data(), {n, sim::kObservationSize}));
-    benchmark::DoNotOptimize(q.argmax(1).contiguous().data_ptr<std::int64_t>());
+    dense.Forward(obs, n, q);
+    for (std::size_t k = 0; k < n; ++k) {
+      const float* row = q.data() + k * sim::kActionCount;
+      actions[k] = static_cast<int>(std::max_element(row, row + sim::kActionCount) - row);
+    }
+    benchmark::DoNotOptimize(actions.data());
   }
   state.counters["decisions_per_s"] = benchmark::Counter(static_cast<double>(n * state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ActorDecision)->Arg(1)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
 
 // The policies' forward pass: the paper network on N observations (one thread),
-// LibTorch's (arg 0) against rl::DenseMlp's (arg 1), in one run.
+// LibTorch's (arg 0) against rl::DenseMlp's portable (1), AVX2 (2) and AVX-512
+// (3) kernels, in one run.
 void BM_PolicyForward(benchmark::State& state) {
   at::init_num_threads();
   torch::set_num_threads(1);
   torch::NoGradGuard no_grad;
-  const bool dense = state.range(0) == 1;
   const auto n = state.range(1);
+  constexpr std::array kKernels = {MlpKernel::kBest, MlpKernel::kPortable, MlpKernel::kAvx2, MlpKernel::kAvx512};
+  const bool dense = state.range(0) > 0;
+  const MlpKernel kernel = kKernels[static_cast<std::size_t>(state.range(0))];
+  if (dense && !KernelSupported(kernel)) {
+    state.SkipWithError("this CPU does not run the kernel");
+    return;
+  }
   torch::manual_seed(1);
   QNetwork net(sim::kObservationSize, std::vector<std::int64_t>{512, 1024, 512}, sim::kActionCount);
-  DenseMlp mlp(WeightsOf(net, "pursuit"));
+  DenseMlp mlp(WeightsOf(net, "pursuit"), dense ? kernel : MlpKernel::kBest);
   std::vector<float> obs(static_cast<std::size_t>(n) * sim::kObservationSize, 0.1f);
   std::vector<float> q(static_cast<std::size_t>(n) * sim::kActionCount);
   for (auto _ : state) {
@@ -173,27 +192,60 @@ void BM_PolicyForward(benchmark::State& state) {
   }
   state.counters["MFLOP_per_s"] = benchmark::Counter(2.0 * static_cast<double>(net->MacsPerSample() * n) * 1e-6 *
                                                      static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.SetLabel(dense ? "DenseMlp" : "LibTorch");
+  state.SetLabel(dense ? std::string("DenseMlp ") + std::string(KernelName(kernel)) : std::string("LibTorch"));
 }
-BENCHMARK(BM_PolicyForward)->ArgsProduct({{0, 1}, {1, 3}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PolicyForward)->ArgsProduct({{0, 1, 2, 3}, {1, 3}})->Unit(benchmark::kMicrosecond);
 
 // The floor under a batch-1 forward pass: reading the paper network's 4.25 MB of
-// float32 weights once (an XOR over their bits, so it vectorises without fast
-// math), with the same cache state as BM_PolicyForward's repeated passes.
+// float32 weights once, with the same cache state as BM_PolicyForward's repeated
+// passes, in the widest loads this CPU has (arg 1: AVX-512, 64 bytes; arg 0: AVX2,
+// 32 bytes), four independent XOR chains so that only the reading limits it.
+#if defined(__x86_64__)
+__attribute__((target("avx2"))) std::uint32_t XorAvx2(const std::uint32_t* p, std::size_t n) {
+  __m256i a = _mm256_setzero_si256(), b = a, c = a, d = a;
+  for (std::size_t i = 0; i + 32 <= n; i += 32) {
+    a = _mm256_xor_si256(a, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + i)));
+    b = _mm256_xor_si256(b, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + i + 8)));
+    c = _mm256_xor_si256(c, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + i + 16)));
+    d = _mm256_xor_si256(d, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + i + 24)));
+  }
+  const __m256i x = _mm256_xor_si256(_mm256_xor_si256(a, b), _mm256_xor_si256(c, d));
+  return static_cast<std::uint32_t>(_mm256_extract_epi32(x, 0) ^ _mm256_extract_epi32(x, 7));
+}
+__attribute__((target("avx512f"))) std::uint32_t XorAvx512(const std::uint32_t* p, std::size_t n) {
+  __m512i a = _mm512_setzero_si512(), b = a, c = a, d = a;
+  for (std::size_t i = 0; i + 64 <= n; i += 64) {
+    a = _mm512_xor_si512(a, _mm512_loadu_si512(p + i));
+    b = _mm512_xor_si512(b, _mm512_loadu_si512(p + i + 16));
+    c = _mm512_xor_si512(c, _mm512_loadu_si512(p + i + 32));
+    d = _mm512_xor_si512(d, _mm512_loadu_si512(p + i + 48));
+  }
+  alignas(64) std::uint32_t lanes[16];
+  _mm512_store_si512(lanes, _mm512_xor_si512(_mm512_xor_si512(a, b), _mm512_xor_si512(c, d)));
+  return lanes[0] ^ lanes[15];
+}
+#endif
 void BM_StreamPaperWeights(benchmark::State& state) {
+#if defined(__x86_64__)
+  const bool wide = state.range(0) == 1;
+  if (!KernelSupported(wide ? MlpKernel::kAvx512 : MlpKernel::kAvx2)) {
+    state.SkipWithError("this CPU has no such loads");
+    return;
+  }
   QNetwork net(sim::kObservationSize, std::vector<std::int64_t>{512, 1024, 512}, sim::kActionCount);
   const std::size_t n = static_cast<std::size_t>(torch::nn::utils::parameters_to_vector(net->parameters()).numel());
-  std::vector<std::uint32_t> bits(n, 0x3f800000u);
-  for (auto _ : state) {
-    std::uint32_t x = 0;
-    for (std::uint32_t b : bits) x ^= b;
-    benchmark::DoNotOptimize(x);
-  }
+  AlignedFloats storage(n);  // the weights' bits, aligned as DenseMlp's panels are
+  const auto* bits = reinterpret_cast<const std::uint32_t*>(storage.data());
+  for (auto _ : state) benchmark::DoNotOptimize(wide ? XorAvx512(bits, n) : XorAvx2(bits, n));
   const double bytes = static_cast<double>(n * sizeof(float));
   state.counters["MB"] = bytes / 1e6;
   state.counters["GB_per_s"] = benchmark::Counter(bytes * static_cast<double>(state.iterations()) / 1e9, benchmark::Counter::kIsRate);
+  state.SetLabel(wide ? "AVX-512 loads" : "AVX2 loads");
+#else
+  state.SkipWithError("x86 only");
+#endif
 }
-BENCHMARK(BM_StreamPaperWeights)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StreamPaperWeights)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_ReplayInsert(benchmark::State& state) {
   ReplayBuffer buffer(ReplayConfig{});

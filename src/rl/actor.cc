@@ -1,11 +1,14 @@
 #include "rl/actor.h"
 
 #include <algorithm>
+#include <optional>
 
 #include <ATen/Parallel.h>
 #include <torch/torch.h>
 
+#include "rl/dense_mlp.h"
 #include "rl/duel_env.h"
+#include "rl/learner.h"
 #include "config/learner.h"
 #include "rl/team_env.h"
 #include "sim/actions.h"
@@ -15,15 +18,22 @@ namespace wingman::rl {
 
 namespace {
 
-// Greedy actions of `network` for the rows of `obs`.
-void Greedy(QNetwork& network, std::vector<float>& obs, std::vector<int>& actions) {
-  const std::int64_t width = network->inputs();
-  const std::int64_t rows = static_cast<std::int64_t>(obs.size()) / width;
+// Greedy actions of `network` for the rows of `obs` (the first of equal values).
+void Greedy(const DenseMlp& network, const std::vector<float>& obs, std::vector<float>& q, std::vector<int>& actions) {
+  const std::size_t rows = obs.size() / network.inputs(), width = network.outputs();
   actions.assign(rows, 0);
   if (rows == 0) return;
-  const torch::Tensor best = network->forward(torch::from_blob(obs.data(), {rows, width})).argmax(1).contiguous();
-  const std::int64_t* a = best.data_ptr<std::int64_t>();
-  for (std::int64_t k = 0; k < rows; ++k) actions[k] = static_cast<int>(a[k]);
+  q.resize(rows * width);
+  network.Forward(obs, rows, q);
+  for (std::size_t k = 0; k < rows; ++k) {
+    const float* row = q.data() + k * width;
+    actions[k] = static_cast<int>(std::max_element(row, row + width) - row);
+  }
+}
+
+std::optional<DenseMlp> DenseOf(const QNetwork& network) {
+  if (network.is_empty()) return std::nullopt;
+  return DenseMlp(WeightsOf(network, "actor"));
 }
 
 }  // namespace
@@ -58,7 +68,9 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
       rng_(slice.first == 0 ? sim::DeriveSeed(seed, 99) : sim::DeriveSeed(sim::DeriveSeed(seed, 99), slice.first)),
       learner_end_(slice.count),
       partner_end_(slice.count),
-      fellow_end_(slice.count) {
+      fellow_end_(slice.count),
+      partner_dense_(DenseOf(frozen_.partner)),
+      fellow_dense_(DenseOf(frozen_.fellow)) {
   const config::ScheduleConfig& sc = settings.schedule;
   // each role observes what its network was made for: the learner the config's
   // preset, the frozen partner the one its model file's width says
@@ -109,9 +121,10 @@ void Actor::Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRe
     partner_end_[i] = frozen_.partner.is_empty() ? 0 : partner_obs_.size() / frozen_.partner->inputs();
     fellow_end_[i] = frozen_.fellow.is_empty() ? 0 : fellow_obs_.size() / frozen_.fellow->inputs();
   }
-  Greedy(net_, learner_obs_, learner_actions_);
-  if (!frozen_.partner.is_empty()) Greedy(frozen_.partner, partner_obs_, partner_actions_);
-  if (!frozen_.fellow.is_empty()) Greedy(frozen_.fellow, fellow_obs_, fellow_actions_);
+  if (!dense_) dense_ = DenseOf(net_);
+  Greedy(*dense_, learner_obs_, q_, learner_actions_);
+  if (partner_dense_) Greedy(*partner_dense_, partner_obs_, q_, partner_actions_);
+  if (fellow_dense_) Greedy(*fellow_dense_, fellow_obs_, q_, fellow_actions_);
   transitions_.clear();
   std::size_t l0 = 0, p0 = 0, f0 = 0;
   for (int i = 0; i < n; ++i) {

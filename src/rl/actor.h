@@ -1,5 +1,6 @@
 // The MEADDQN actor: N training environments stepped together, one batched greedy
-// forward pass per network per step, Ape-X's per-environment exploration ladder.
+// forward pass per network per step (rl::DenseMlp), Ape-X's per-environment
+// exploration ladder.
 // It reads weights from a WeightSource and writes transitions to a TransitionSink,
 // so an in-process buffer, another rank or a service can stand on either side.
 #pragma once
@@ -7,10 +8,12 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "config/config.h"
+#include "rl/dense_mlp.h"
 #include "rl/q_network.h"
 #include "rl/rate_limiter.h"
 #include "rl/trainer.h"
@@ -71,7 +74,9 @@ class Actor {
   /// that finished into `finished`.
   void Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRecord>& finished);
   /// Takes the newest weights from `source` if there are newer ones.
-  void Refresh(WeightSource& source) { source.CopyIfNewer(version_, net_); }
+  void Refresh(WeightSource& source) {
+    if (source.CopyIfNewer(version_, net_)) dense_.reset();  // repacked at the next step
+  }
   int environments() const { return static_cast<int>(envs_.size()); }
 
  private:
@@ -90,6 +95,10 @@ class Actor {
   std::vector<std::size_t> learner_end_, partner_end_, fellow_end_;  // per env, in rows
   std::vector<int> learner_actions_, partner_actions_, fellow_actions_;
   std::vector<Transition> transitions_;
+  // the networks as the greedy choice flies them (rl::DenseMlp, several times
+  // LibTorch's speed at a few rows): the learner's repacked after each refresh
+  std::optional<DenseMlp> dense_, partner_dense_, fellow_dense_;
+  std::vector<float> q_;
 };
 
 /// The actor's thread: builds the actor there (its LibTorch thread settings are

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cassert>
+#include <stdexcept>
+#include <string>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -132,38 +134,35 @@ bool DenseMlp::Vectorised() {
   return vectorised;
 }
 
-DenseMlp::DenseMlp(const Weights& weights, bool portable) : vectorised_(!portable && Vectorised()) {
+DenseMlp::DenseMlp(const Weights& weights, MlpKernel kernel) : kernel_(ResolveKernel(kernel)) {
+  if (!KernelSupported(kernel_))
+    throw std::invalid_argument("DenseMlp: this CPU does not run the " + std::string(KernelName(kernel_)) + " kernel");
   std::size_t in = static_cast<std::size_t>(weights.info.inputs);
   const std::size_t n = weights.info.hidden.size() + 1;
   assert(weights.tensors.size() == 2 * n);
   for (std::size_t k = 0; k < n; ++k) {
-    Layer layer;
-    layer.in = in;
-    layer.out = static_cast<std::size_t>(k + 1 < n ? weights.info.hidden[k] : weights.info.actions);
-    layer.weight = weights.tensors[2 * k];
-    layer.bias = weights.tensors[2 * k + 1];
-    assert(layer.weight.size() == layer.in * layer.out && layer.bias.size() == layer.out);
-    in = layer.out;
-    widest_ = std::max(widest_, layer.out);
-    layers_.push_back(std::move(layer));
+    const std::size_t out = static_cast<std::size_t>(k + 1 < n ? weights.info.hidden[k] : weights.info.actions);
+    layers_.push_back(PackPanels(weights.tensors[2 * k], weights.tensors[2 * k + 1], in, out));
+    widest_ = std::max(widest_, out);
+    in = out;
   }
 }
 
 void DenseMlp::Forward(std::span<const float> in, std::size_t rows, std::span<float> out) const {
   assert(in.size() >= rows * inputs() && out.size() >= rows * outputs());
   const std::size_t widest = widest_;
-  std::vector<float> a(4 * widest), b(4 * widest);  // activations between layers, four rows at a time
+  thread_local std::vector<float> scratch;  // activations between layers, four rows at a time, two buffers
+  if (scratch.size() < 8 * widest) scratch.resize(8 * widest);
+  float* buffers[2] = {scratch.data(), scratch.data() + 4 * widest};
   for (std::size_t first = 0; first < rows; first += 4) {
-    const int block = static_cast<int>(std::min<std::size_t>(4, rows - first));
-    const LayerFn layer_fn = Kernel(block, vectorised_);
+    const std::size_t block = std::min<std::size_t>(4, rows - first);
     const float* x = in.data() + first * inputs();
     std::size_t x_stride = inputs();
     for (std::size_t k = 0; k < layers_.size(); ++k) {
-      const Layer& l = layers_[k];
       const bool last = k + 1 == layers_.size();
-      float* y = last ? out.data() + first * outputs() : (k % 2 == 0 ? a.data() : b.data());
+      float* y = last ? out.data() + first * outputs() : buffers[k % 2];
       const std::size_t y_stride = last ? outputs() : widest;
-      layer_fn(l.weight.data(), l.bias.data(), l.in, l.out, x, y, x_stride, y_stride, !last);
+      ForwardPanels(kernel_, layers_[k], x, x_stride, block, y, y_stride, !last);
       x = y;
       x_stride = y_stride;
     }

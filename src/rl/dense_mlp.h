@@ -1,51 +1,51 @@
 // The Q-network's forward pass without LibTorch, for the small batches policies
 // decide with (one UAV to a team's few): a float32 ReLU MLP over a weights file's
-// tensors, each layer one pass over its weights for up to four inputs at a time
-// (AVX2 + FMA when the CPU has them, checked at run time; portable C++ otherwise).
-// At batch 1 LibTorch pays for a general matrix product; this is bound by reading
-// the weights once. Matches LibTorch's output to float rounding (tested).
+// tensors packed as output panels, each layer one pass over its weights for up to
+// four inputs at a time (rl/panel_kernels.h: AVX-512 or AVX2 + FMA when the CPU
+// has them, checked at run time; portable C++ otherwise). At batch 1 LibTorch pays
+// for a general matrix product; this is bound by reading the weights once.
+// Matches LibTorch's output to float rounding (tested).
 #pragma once
 
 #include <cstddef>
 #include <span>
 #include <vector>
 
+#include "rl/panel_kernels.h"
 #include "rl/weights_file.h"
 
 namespace wingman::rl {
 
 class DenseMlp {
  public:
-  /// The network `weights` describes (DecodeWeights checked its sizes). With
-  /// `portable`, the portable kernels even where AVX2 runs (for comparisons).
-  explicit DenseMlp(const Weights& weights, bool portable = false);
+  /// The network `weights` describes (DecodeWeights checked its sizes), flown
+  /// with `kernel` (a named one for comparisons; std::invalid_argument when this
+  /// CPU does not run it).
+  explicit DenseMlp(const Weights& weights, MlpKernel kernel = MlpKernel::kBest);
 
   std::size_t inputs() const { return layers_.front().in; }
   std::size_t outputs() const { return layers_.back().out; }
+  MlpKernel kernel() const { return kernel_; }
 
   /// The outputs of `rows` inputs (row-major, rows x inputs()) into `out`
-  /// (rows x outputs()). Thread-safe: the activations live on the call's own
-  /// scratch (a few pages, against ~200 us of reading weights).
+  /// (rows x outputs()). Thread-safe: the activations live on the calling
+  /// thread's own scratch.
   void Forward(std::span<const float> in, std::size_t rows, std::span<float> out) const;
 
-  /// Whether this CPU runs the AVX2 + FMA kernels.
+  /// Whether this CPU runs the AVX2 + FMA kernels (DenseLayer's).
   static bool Vectorised();
 
  private:
-  struct Layer {
-    std::size_t in = 0, out = 0;
-    std::vector<float> weight;  // out x in, row-major (as LibTorch's Linear)
-    std::vector<float> bias;    // out
-  };
-  std::vector<Layer> layers_;
-  bool vectorised_;
+  std::vector<PanelLayer> layers_;
+  MlpKernel kernel_;
   std::size_t widest_ = 0;  // the widest layer's outputs
 };
 
-/// One layer of DenseMlp's kernels over `rows` inputs (row-major, rows x in):
-/// y = x Wᵀ + bias, then ReLU when `relu` (W row-major, out x in). The weights
-/// are read once per four rows, so it is quick where they stay in L1 (a narrow
-/// layer); the learner's passes use it for the 15-wide output layer.
+/// One layer over `rows` inputs (row-major, rows x in) with the weights as
+/// LibTorch holds them: y = x Wᵀ + bias, then ReLU when `relu` (W row-major,
+/// out x in). The weights are read once per four rows, so it is quick where they
+/// stay in L1 (a narrow layer); the learner's passes use it for the 15-wide
+/// output layer. AVX2 + FMA when the CPU has them.
 void DenseLayer(const float* weight, const float* bias, std::size_t in, std::size_t out, const float* x,
                 std::size_t rows, float* y, bool relu);
 

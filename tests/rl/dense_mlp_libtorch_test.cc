@@ -15,9 +15,10 @@
 namespace wingman::rl {
 namespace {
 
-void ExpectSameAsLibTorch(QNetwork net, const Weights& w, int rows) {
+void ExpectSameAsLibTorch(QNetwork net, const Weights& w, int rows, MlpKernel kernel) {
+  SCOPED_TRACE(std::string(KernelName(kernel)));
   torch::NoGradGuard no_grad;
-  DenseMlp dense(w);
+  DenseMlp dense(w, kernel);
   sim::Rng rng(17);
   std::vector<float> x(static_cast<std::size_t>(rows) * sim::kObservationSize);
   for (float& v : x) v = static_cast<float>(rng.Uniform(-1.2, 1.2));
@@ -41,13 +42,18 @@ TEST(DenseMlpLibTorch, ShippedPursuitModelGivesLibTorchsQValues) {
   const std::filesystem::path file = std::filesystem::path(WINGMAN_SOURCE_DIR) / "models" / "pursuit.pt";
   ModelInfo info;
   const QNetwork net = LoadModel(file, &info);
-  ExpectSameAsLibTorch(net, LoadWeights(file, sim::kObservationSize, sim::kActionCount), 500);
+  const Weights w = LoadWeights(file, sim::kObservationSize, sim::kActionCount);
+  for (MlpKernel kernel : {MlpKernel::kPortable, MlpKernel::kAvx2, MlpKernel::kAvx512})
+    if (KernelSupported(kernel)) ExpectSameAsLibTorch(net, w, 500, kernel);
 }
 
 TEST(DenseMlpLibTorch, RandomPaperNetworkGivesLibTorchsQValues) {
   torch::manual_seed(9);
   const QNetwork net(sim::kObservationSize, std::vector<std::int64_t>{512, 1024, 512}, sim::kActionCount);
-  for (int rows : {1, 3, 8}) ExpectSameAsLibTorch(net, WeightsOf(net, "bait"), rows);
+  const Weights w = WeightsOf(net, "bait");
+  for (MlpKernel kernel : {MlpKernel::kPortable, MlpKernel::kAvx2, MlpKernel::kAvx512})
+    if (KernelSupported(kernel))
+      for (int rows : {1, 3, 8}) ExpectSameAsLibTorch(net, w, rows, kernel);
 }
 
 }  // namespace

@@ -3,11 +3,20 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 #include "sim/rng.h"
 
 namespace wingman::rl {
 namespace {
+
+std::vector<MlpKernel> SupportedKernels() {
+  std::vector<MlpKernel> kernels;
+  for (MlpKernel k : {MlpKernel::kPortable, MlpKernel::kAvx2, MlpKernel::kAvx512})
+    if (KernelSupported(k)) kernels.push_back(k);
+  return kernels;
+}
 
 // A random network inputs -> hidden... -> actions, as a weights file holds it.
 Weights RandomWeights(std::int64_t inputs, std::vector<std::int64_t> hidden, std::int64_t actions, std::uint64_t seed) {
@@ -32,35 +41,76 @@ TEST(DenseMlp, ComputesAHandCheckedNetwork) {
   Weights w;
   w.info = ModelInfo{"pursuit", {2}, 2, 1};
   w.tensors = {{1.0f, -1.0f, 2.0f, 0.5f}, {0.0f, -1.0f}, {3.0f, -2.0f}, {0.5f}};
-  for (bool portable : {false, true}) {
-    DenseMlp net(w, portable);
+  for (MlpKernel kernel : SupportedKernels()) {
+    DenseMlp net(w, kernel);
     const std::vector<float> x = {2.0f, 1.0f, -1.0f, 1.0f};  // two rows
     std::vector<float> y(2);
     net.Forward(x, 2, y);
     // row 1: h = relu(1, 3.5) -> y = 3 - 7 + 0.5; row 2: h = relu(-2, -2.5) = 0 -> y = 0.5
-    EXPECT_FLOAT_EQ(y[0], -3.5f);
-    EXPECT_FLOAT_EQ(y[1], 0.5f);
+    EXPECT_FLOAT_EQ(y[0], -3.5f) << KernelName(kernel);
+    EXPECT_FLOAT_EQ(y[1], 0.5f) << KernelName(kernel);
   }
 }
 
 TEST(DenseMlp, VectorisedKernelsMatchThePortableOnesAtEveryBlockSize) {
-  // odd widths exercise the tails of the eight-wide loop and the odd last row
-  if (!DenseMlp::Vectorised()) GTEST_SKIP() << "no AVX2 + FMA on this CPU: only the portable kernels run";
-  const Weights w = RandomWeights(13, {37, 64, 21}, 15, 3);
-  DenseMlp fast(w), portable(w, true);
+  // widths off the 64-output panel and the 8- and 16-wide vectors exercise the
+  // masked tails; 70 outputs make a second, nearly empty panel
+  const Weights w = RandomWeights(13, {37, 70, 21}, 15, 3);
+  const DenseMlp portable(w, MlpKernel::kPortable);
   sim::Rng rng(5);
-  for (std::size_t rows : {1u, 2u, 3u, 4u, 5u, 9u}) {
+  for (MlpKernel kernel : SupportedKernels()) {
+    const DenseMlp fast(w, kernel);
+    for (std::size_t rows : {1u, 2u, 3u, 4u, 5u, 9u}) {
+      std::vector<float> x(rows * 13);
+      for (float& v : x) v = static_cast<float>(rng.Uniform(-1, 1));
+      std::vector<float> a(rows * 15), b(rows * 15);
+      fast.Forward(x, rows, a);
+      portable.Forward(x, rows, b);
+      for (std::size_t k = 0; k < a.size(); ++k)
+        EXPECT_NEAR(a[k], b[k], 1e-5 * (1 + std::abs(b[k]))) << KernelName(kernel) << " " << rows << " " << k;
+      // each row's result does not depend on the rows beside it
+      for (std::size_t r = 0; r < rows; ++r) {
+        std::vector<float> one(15);
+        fast.Forward(std::span<const float>(x).subspan(r * 13, 13), 1, one);
+        for (int k = 0; k < 15; ++k) EXPECT_EQ(one[k], a[r * 15 + k]) << KernelName(kernel) << " " << rows;
+      }
+    }
+  }
+}
+
+TEST(DenseMlp, Avx2AndAvx512GiveTheSameBits) {
+  // both sum each output's products input after input with fused multiply-adds,
+  // so a model flies the same on every x86 CPU with AVX2 + FMA
+  if (!KernelSupported(MlpKernel::kAvx2) || !KernelSupported(MlpKernel::kAvx512))
+    GTEST_SKIP() << "this CPU does not run both vector kernels";
+  const Weights w = RandomWeights(13, {512, 1024, 512}, 15, 11);
+  const DenseMlp avx2(w, MlpKernel::kAvx2), avx512(w, MlpKernel::kAvx512);
+  sim::Rng rng(4);
+  for (std::size_t rows : {1u, 2u, 3u, 4u, 7u}) {
     std::vector<float> x(rows * 13);
-    for (float& v : x) v = static_cast<float>(rng.Uniform(-1, 1));
+    for (float& v : x) v = static_cast<float>(rng.Uniform(-1.5, 1.5));
     std::vector<float> a(rows * 15), b(rows * 15);
-    fast.Forward(x, rows, a);
-    portable.Forward(x, rows, b);
-    for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], b[k], 1e-5 * (1 + std::abs(b[k]))) << rows << " " << k;
-    // each row's result does not depend on the rows beside it
-    for (std::size_t r = 0; r < rows; ++r) {
-      std::vector<float> one(15);
-      fast.Forward(std::span<const float>(x).subspan(r * 13, 13), 1, one);
-      for (int k = 0; k < 15; ++k) EXPECT_NEAR(one[k], a[r * 15 + k], 1e-6 * (1 + std::abs(one[k])));
+    avx2.Forward(x, rows, a);
+    avx512.Forward(x, rows, b);
+    for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k], b[k]) << rows << " " << k;
+  }
+}
+
+TEST(DenseMlp, BestIsTheFastestKernelThisCpuRuns) {
+  const Weights w = RandomWeights(3, {4}, 2, 1);
+  const MlpKernel best = DenseMlp(w).kernel();
+  EXPECT_NE(best, MlpKernel::kBest);
+  EXPECT_TRUE(KernelSupported(best));
+  const MlpKernel fastest = KernelSupported(MlpKernel::kAvx512) ? MlpKernel::kAvx512
+                            : KernelSupported(MlpKernel::kAvx2)  ? MlpKernel::kAvx2
+                                                                 : MlpKernel::kPortable;
+  EXPECT_EQ(best, fastest);
+}
+
+TEST(DenseMlp, RefusesAKernelThisCpuDoesNotRun) {
+  for (MlpKernel kernel : {MlpKernel::kAvx2, MlpKernel::kAvx512}) {
+    if (!KernelSupported(kernel)) {
+      EXPECT_THROW(DenseMlp(RandomWeights(3, {4}, 2, 1), kernel), std::invalid_argument);
     }
   }
 }

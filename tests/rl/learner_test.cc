@@ -213,7 +213,9 @@ TEST(Learner, UpdatesAreAutogradsClippedAdamStepsWithAndWithoutClipping) {
       learner.Update(b, td);
     }
     for (double norm : reference.norms()) {
-      if (clip < 1.0) EXPECT_GT(norm, clip);
+      if (clip < 1.0) {
+        EXPECT_GT(norm, clip);
+      }
     }
     const auto got = learner.online()->parameters(), expected = reference.weights();
     for (std::size_t k = 0; k < got.size(); ++k)
