@@ -34,7 +34,7 @@ void AddBias(torch::Tensor& out, const torch::Tensor& bias, bool relu) {
   });
 }
 
-// A layer this narrow (the 15 action values) runs DenseMlp's kernel, which reads
+// A layer this narrow (the 15 action values) runs rl::DenseLayer, which reads
 // its weights from L1 once per four rows, where OpenBLAS packs the whole wide
 // input for it. The other narrow products (the 13-wide input layer, the backward
 // pass's) stay BLAS: our own AVX2 kernels for them were no quicker in a trial
