@@ -83,6 +83,7 @@ endif()
 add_library(wingman_rl_core
   src/rl/agent_env.cc
   src/rl/data_parallel.cc
+  src/rl/dense_layer.cc
   src/rl/dense_mlp.cc
   src/rl/duel_env.cc
   src/rl/model_archive.cc

@@ -32,21 +32,10 @@ class DenseMlp {
   /// thread's own scratch.
   void Forward(std::span<const float> in, std::size_t rows, std::span<float> out) const;
 
-  /// Whether this CPU runs the AVX2 + FMA kernels (DenseLayer's).
-  static bool Vectorised();
-
  private:
   std::vector<PanelLayer> layers_;
   MlpKernel kernel_;
   std::size_t widest_ = 0;  // the widest layer's outputs
 };
-
-/// One layer over `rows` inputs (row-major, rows x in) with the weights as
-/// LibTorch holds them: y = x Wᵀ + bias, then ReLU when `relu` (W row-major,
-/// out x in). The weights are read once per four rows, so it is quick where they
-/// stay in L1 (a narrow layer); the learner's passes use it for the 15-wide
-/// output layer. AVX2 + FMA when the CPU has them.
-void DenseLayer(const float* weight, const float* bias, std::size_t in, std::size_t out, const float* x,
-                std::size_t rows, float* y, bool relu);
 
 }  // namespace wingman::rl

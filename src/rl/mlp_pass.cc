@@ -4,7 +4,7 @@
 
 #include <ATen/Parallel.h>
 
-#include "rl/dense_mlp.h"
+#include "rl/dense_layer.h"
 
 namespace wingman::rl {
 

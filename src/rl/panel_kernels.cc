@@ -4,6 +4,7 @@
 #include <array>
 #include <cassert>
 #include <stdexcept>
+#include <string>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -119,7 +120,9 @@ __attribute__((target("avx512f"))) void PanelsAvx512(const PanelLayer& l, const 
           const std::size_t first = 16 * static_cast<std::size_t>(v);
           if (first >= count) break;
           __m512 out = _mm512_add_ps(acc[q][r][v], _mm512_load_ps(bias + first));
-          if (relu) out = _mm512_maskz_max_ps(static_cast<__mmask16>(0xffff), out, zero);  // (max_ps trips GCC 12's uninitialised warning)
+          // max(0, v) returns v when v is NaN, as std::max(v, 0.0f) and LibTorch's ReLU
+          // do (maskz_: max_ps trips GCC 12's uninitialised warning)
+          if (relu) out = _mm512_maskz_max_ps(static_cast<__mmask16>(0xffff), zero, out);
           const auto n = static_cast<unsigned>(std::min<std::size_t>(16, count - first));
           _mm512_mask_storeu_ps(yr + first, static_cast<__mmask16>((1u << n) - 1u), out);
         }
@@ -191,7 +194,10 @@ PanelLayer PackPanels(std::span<const float> weight, std::span<const float> bias
 
 void ForwardPanels(MlpKernel kernel, const PanelLayer& layer, const float* x, std::size_t x_stride, std::size_t rows,
                    float* y, std::size_t y_stride, bool relu) {
-  assert(rows >= 1 && rows <= 4 && KernelSupported(kernel));
+  if (rows < 1 || rows > 4) throw std::invalid_argument("ForwardPanels: 1 to 4 rows at a time");
+  if (!KernelSupported(kernel))
+    throw std::invalid_argument("ForwardPanels: this CPU does not run the " + std::string(KernelName(kernel)) + " kernel");
+  assert(layer.panels.size() == layer.panel_count() * layer.in * kW && layer.bias.size() == layer.panel_count() * kW);
   Table(ResolveKernel(kernel))[rows - 1](layer, x, x_stride, y, y_stride, relu);
 }
 

@@ -3,9 +3,10 @@
 // block of kPanelWidth outputs, input after input, that block's weights of the
 // input, so a pass reads the layer's weights once, front to back, and each
 // output keeps its own accumulator (no horizontal sums). At one row the pass is
-// bound by how fast one core reads the weights; the AVX-512 kernel reads them in
-// 64-byte loads, which is what reaches the floor (bench BM_PolicyForward beside
-// BM_StreamPaperWeights).
+// bound by how fast one core reads the weights (bench BM_PolicyForward beside
+// BM_StreamPaperWeights). Each cache line of weights is read once per pass: the
+// AVX-512 kernel walks whole panels (two at a time at one row), the AVX2 kernel
+// strips of 64, 32 or 16 outputs of each panel by the number of rows.
 #pragma once
 
 #include <cstddef>
@@ -57,11 +58,13 @@ struct PanelLayer {
 /// Packs `weight` (out x in, row-major, as LibTorch's Linear holds it) and `bias` (out).
 PanelLayer PackPanels(std::span<const float> weight, std::span<const float> bias, std::size_t in, std::size_t out);
 
-/// y = x Wᵀ + bias for `rows` ≤ 4 inputs (row r at x + r·x_stride, its outputs at
+/// y = x Wᵀ + bias for 1 ≤ `rows` ≤ 4 inputs (row r at x + r·x_stride, its outputs at
 /// y + r·y_stride), then ReLU when `relu`. Writes only the layer's `out` outputs.
 /// Each output is the products summed input after input, then its bias, in every
 /// kernel (the vector ones fuse each multiply-add), so they agree to float
-/// rounding and a row's outputs do not depend on the rows beside it.
+/// rounding (AVX2 and AVX-512 to the bit) and a row's outputs do not depend on
+/// the rows beside it. std::invalid_argument for other row counts or a kernel
+/// this CPU does not run.
 void ForwardPanels(MlpKernel kernel, const PanelLayer& layer, const float* x, std::size_t x_stride, std::size_t rows,
                    float* y, std::size_t y_stride, bool relu);
 

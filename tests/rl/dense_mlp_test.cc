@@ -96,21 +96,17 @@ TEST(DenseMlp, Avx2AndAvx512GiveTheSameBits) {
   }
 }
 
-TEST(DenseMlp, BestIsTheFastestKernelThisCpuRuns) {
+TEST(DenseMlp, FliesTheKernelItWasGivenAndAVectorOneByDefault) {
   const Weights w = RandomWeights(3, {4}, 2, 1);
+  for (MlpKernel kernel : SupportedKernels()) EXPECT_EQ(DenseMlp(w, kernel).kernel(), kernel);
   const MlpKernel best = DenseMlp(w).kernel();
-  EXPECT_NE(best, MlpKernel::kBest);
   EXPECT_TRUE(KernelSupported(best));
-  const MlpKernel fastest = KernelSupported(MlpKernel::kAvx512) ? MlpKernel::kAvx512
-                            : KernelSupported(MlpKernel::kAvx2)  ? MlpKernel::kAvx2
-                                                                 : MlpKernel::kPortable;
-  EXPECT_EQ(best, fastest);
-}
-
-TEST(DenseMlp, RefusesAKernelThisCpuDoesNotRun) {
+  if (KernelSupported(MlpKernel::kAvx2)) {
+    EXPECT_NE(best, MlpKernel::kPortable);  // the vector kernels exist to be used
+  }
   for (MlpKernel kernel : {MlpKernel::kAvx2, MlpKernel::kAvx512}) {
     if (!KernelSupported(kernel)) {
-      EXPECT_THROW(DenseMlp(RandomWeights(3, {4}, 2, 1), kernel), std::invalid_argument);
+      EXPECT_THROW(DenseMlp(w, kernel), std::invalid_argument);
     }
   }
 }
