@@ -58,6 +58,7 @@ gtest_discover_tests(wingman_rl_core_tests DISCOVERY_TIMEOUT 60)
 
 if(WINGMAN_WITH_TORCH)
   add_executable(wingman_rl_tests rl/actor_test.cc rl/dense_mlp_libtorch_test.cc rl/learner_test.cc rl/mlp_pass_test.cc rl/team_policy_test.cc rl/trainer_test.cc)
+  target_include_directories(wingman_rl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(wingman_rl_tests PRIVATE wingman::rl nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(wingman_rl_tests PRIVATE WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(wingman_rl_tests PRIVATE -Wno-shadow -Wno-conversion -Wno-pedantic -Wno-unused-parameter)

@@ -18,17 +18,14 @@ namespace wingman::rl {
 
 namespace {
 
-// Greedy actions of `network` for the rows of `obs` (the first of equal values).
-void Greedy(const DenseMlp& network, const std::vector<float>& obs, std::vector<float>& q, std::vector<int>& actions) {
-  const std::size_t rows = obs.size() / network.inputs(), width = network.outputs();
-  actions.assign(rows, 0);
-  if (rows == 0) return;
-  q.resize(rows * width);
-  network.Forward(obs, rows, q);
-  for (std::size_t k = 0; k < rows; ++k) {
-    const float* row = q.data() + k * width;
-    actions[k] = static_cast<int>(std::max_element(row, row + width) - row);
+// Greedy actions of `network` (none: no rows) for the rows of `obs`.
+void Greedy(const std::optional<DenseMlp>& network, const std::vector<float>& obs, std::vector<float>& q,
+            std::vector<int>& actions) {
+  if (!network) {
+    actions.clear();
+    return;
   }
+  GreedyActions(*network, obs, obs.size() / network->inputs(), q, actions);
 }
 
 std::optional<DenseMlp> DenseOf(const QNetwork& network) {
@@ -63,23 +60,22 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
       stage_steps_(stage.env_steps),
       slice_(slice),
       net_(sim::ObservationSize(settings.learner.observation), settings.learner.hidden, sim::kActionCount),
-      frozen_(std::move(frozen)),
       // each slice explores with its own stream; the first slice's is the one-process actor's
       rng_(slice.first == 0 ? sim::DeriveSeed(seed, 99) : sim::DeriveSeed(sim::DeriveSeed(seed, 99), slice.first)),
       learner_end_(slice.count),
       partner_end_(slice.count),
       fellow_end_(slice.count),
-      partner_dense_(DenseOf(frozen_.partner)),
-      fellow_dense_(DenseOf(frozen_.fellow)) {
+      partner_dense_(DenseOf(frozen.partner)),
+      fellow_dense_(DenseOf(frozen.fellow)) {
   const config::ScheduleConfig& sc = settings.schedule;
   // each role observes what its network was made for: the learner the config's
   // preset, the frozen partner the one its model file's width says
   TeamEnvOptions team;
   team.reallocate_roles = sc.multi_reallocate_roles;
-  team.single_learner = !frozen_.fellow.is_empty();
+  team.single_learner = fellow_dense_.has_value();
   team.presets[static_cast<int>(stage.role)] = settings.learner.observation;
   team.presets[1 - static_cast<int>(stage.role)] =
-      frozen_.partner.is_empty() ? sim::ObservationPreset::kPaper : sim::PresetOfSize(frozen_.partner->inputs()).value();
+      partner_dense_ ? sim::PresetOfSize(partner_dense_->inputs()).value() : sim::ObservationPreset::kPaper;
   DuelOptions duel;
   duel.scripted_share = sc.matrix_scripted_share;
   if (stage.opponent == Opponent::kMatrix) {  // the pool flies only in the matrix stages
@@ -118,13 +114,13 @@ void Actor::Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRe
   for (int i = 0; i < n; ++i) {
     envs_[i]->Observe(learner_obs_, partner_obs_, fellow_obs_);
     learner_end_[i] = learner_obs_.size() / net_->inputs();
-    partner_end_[i] = frozen_.partner.is_empty() ? 0 : partner_obs_.size() / frozen_.partner->inputs();
-    fellow_end_[i] = frozen_.fellow.is_empty() ? 0 : fellow_obs_.size() / frozen_.fellow->inputs();
+    partner_end_[i] = partner_dense_ ? partner_obs_.size() / partner_dense_->inputs() : 0;
+    fellow_end_[i] = fellow_dense_ ? fellow_obs_.size() / fellow_dense_->inputs() : 0;
   }
   if (!dense_) dense_ = DenseOf(net_);
-  Greedy(*dense_, learner_obs_, q_, learner_actions_);
-  if (partner_dense_) Greedy(*partner_dense_, partner_obs_, q_, partner_actions_);
-  if (fellow_dense_) Greedy(*fellow_dense_, fellow_obs_, q_, fellow_actions_);
+  Greedy(dense_, learner_obs_, q_, learner_actions_);
+  Greedy(partner_dense_, partner_obs_, q_, partner_actions_);
+  Greedy(fellow_dense_, fellow_obs_, q_, fellow_actions_);
   transitions_.clear();
   std::size_t l0 = 0, p0 = 0, f0 = 0;
   for (int i = 0; i < n; ++i) {

@@ -86,7 +86,6 @@ class Actor {
   std::int64_t stage_steps_;
   EnvSlice slice_;
   QNetwork net_;
-  FrozenNetworks frozen_;
   std::int64_t version_ = -1;
   std::vector<std::unique_ptr<TrainingEnv>> envs_;
   std::vector<double> ladder_;  // per-environment epsilon (several environments)
@@ -96,7 +95,8 @@ class Actor {
   std::vector<int> learner_actions_, partner_actions_, fellow_actions_;
   std::vector<Transition> transitions_;
   // the networks as the greedy choice flies them (rl::DenseMlp, several times
-  // LibTorch's speed at a few rows): the learner's repacked after each refresh
+  // LibTorch's speed at a few rows): the learner's repacked after each refresh;
+  // the frozen ones (none in a 1v1 stage) packed once
   std::optional<DenseMlp> dense_, partner_dense_, fellow_dense_;
   std::vector<float> q_;
 };

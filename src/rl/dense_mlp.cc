@@ -42,4 +42,17 @@ void DenseMlp::Forward(std::span<const float> in, std::size_t rows, std::span<fl
   }
 }
 
+void GreedyActions(const DenseMlp& network, std::span<const float> in, std::size_t rows, std::vector<float>& q,
+                   std::vector<int>& actions) {
+  const std::size_t width = network.outputs();
+  q.resize(rows * width);
+  actions.resize(rows);
+  if (rows == 0) return;
+  network.Forward(in, rows, q);
+  for (std::size_t k = 0; k < rows; ++k) {
+    const float* row = q.data() + k * width;
+    actions[k] = static_cast<int>(std::max_element(row, row + width) - row);
+  }
+}
+
 }  // namespace wingman::rl

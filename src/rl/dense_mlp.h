@@ -38,4 +38,9 @@ class DenseMlp {
   std::size_t widest_ = 0;  // the widest layer's outputs
 };
 
+/// The greedy action of each of `rows` inputs (the first of equal Q-values, as
+/// LibTorch's argmax), the Q-values left in `q` (resized to rows x outputs()).
+void GreedyActions(const DenseMlp& network, std::span<const float> in, std::size_t rows, std::vector<float>& q,
+                   std::vector<int>& actions);
+
 }  // namespace wingman::rl

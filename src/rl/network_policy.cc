@@ -32,12 +32,9 @@ NetworkPolicy::NetworkPolicy(const std::filesystem::path& model_file, std::strin
 NetworkPolicy::~NetworkPolicy() = default;
 
 std::vector<int> NetworkPolicy::Act(const std::vector<float>& observations) {
-  const std::vector<float> q = QValues(observations);
-  std::vector<int> actions(q.size() / sim::kActionCount);
-  for (std::size_t k = 0; k < actions.size(); ++k) {
-    const auto row = q.begin() + static_cast<std::ptrdiff_t>(k * sim::kActionCount);
-    actions[k] = static_cast<int>(std::max_element(row, row + sim::kActionCount) - row);  // the first of ties, as argmax
-  }
+  std::vector<float> q;
+  std::vector<int> actions;
+  GreedyActions(net_->q, observations, observations.size() / static_cast<std::size_t>(info_.inputs), q, actions);
   return actions;
 }
 

@@ -103,8 +103,7 @@ Assignment Allocate(const sim::Engagement& e, sim::Team team) {
 }
 
 Assignment AllocateLure(const sim::Engagement& e, sim::Team team) {
-  Assignment a = Allocate(e, team);
-  if (a.pursuit_target < 0) return a;  // no group (no live blue): nothing to lure
+  Assignment a = Allocate(e, team);  // with no live blue, no baits either: nothing to lure
   for (int r : LiveIds(e, team))
     if (a.role[r] == sim::Role::kBait) a.target[r] = a.pursuit_target;
   return a;

@@ -7,21 +7,14 @@
 #include "rl/learner.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
+#include "test_support.h"
 
 namespace wingman::rl {
 namespace {
 
 namespace fs = std::filesystem;
 
-sim::UavState Level(double x, double y, double z, double psi) {
-  sim::UavState s;
-  s.x_m = x;
-  s.y_m = y;
-  s.z_m = z;
-  s.v_mps = 200.0;
-  s.psi_rad = psi;
-  return s;
-}
+using testing::Level;
 
 // 2v2: red1 sits behind blue3 (Table I makes it pursue); red0 faces blue2 far off (the bait)
 sim::Engagement TwoVersusTwo(const sim::Model& m) {
@@ -99,7 +92,7 @@ TEST(TeamPolicy, EachNetworkObservesItsOwnPreset) {
   EXPECT_EQ(controls[1].nx, c1.nx);
 }
 
-TEST(TeamPolicy, EachAllocationModeAssignsItsOwnTargets) {
+TEST(TeamPolicy, TableIAndLureSendTheBaitToTheirOwnTargets) {
   const Models models;
   const sim::Model m;
   // as above: red1 pursues blue3, and Table I sends the bait red0 to blue2
@@ -117,11 +110,8 @@ TEST(TeamPolicy, EachAllocationModeAssignsItsOwnTargets) {
   const team::Assignment lure = assign(team::AllocationMode::kLure, models.bait);
   EXPECT_EQ(lure.role[0], sim::Role::kBait);
   EXPECT_EQ(lure.target[0], 3);  // the bait on the pursuer's blue
-  const team::Assignment focus = assign(team::AllocationMode::kFocus, "");
-  EXPECT_EQ(focus.baits, 0);
-  EXPECT_EQ(focus.role[0], sim::Role::kPursuit);
-  EXPECT_EQ(focus.target[0], 3);
-  EXPECT_EQ(focus.target[1], 3);
+  // (focus and nearest pursuit agree on this start; tests/cli/policy_spec_test.cc
+  // tells all four modes apart on a 3v2 one)
 }
 
 TEST(TeamPolicy, WrongRoleFilesAreClearErrors) {
