@@ -17,13 +17,14 @@ import collections
 import csv
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
 
 
 def read_cells(out_dir):
-    cells = collections.defaultdict(lambda: {"seeds": set(), "red_lost": set(), "first_blue": {}})
+    cells = collections.defaultdict(lambda: {"seeds": set(), "red_lost": set(), "first_blue": {}, "first_red": {}})
     with open(os.path.join(out_dir, "episodes.csv")) as f:
         for row in csv.DictReader(f):
             cell = cells[(row["scenario"], float(row["time_limit_s"]))]
@@ -31,26 +32,36 @@ def read_cells(out_dir):
             cell["seeds"].add(seed)
             if row["victim"].startswith("red"):
                 cell["red_lost"].add(seed)
+                t = float(row["removal_t_s"])
+                if seed not in cell["first_red"] or t < cell["first_red"][seed][1]:
+                    cell["first_red"][seed] = (row["victim"], t)
             elif row["victim"].startswith("blue"):
                 t = float(row["removal_t_s"])
                 cell["first_blue"][seed] = min(t, cell["first_blue"].get(seed, t))
     return cells
 
 
-def decisions_of(replay_html):
-    """The replay's decision labels: {"t": [...], "target": [[...]], "role": [[...]]}."""
+def replay_data(replay_html):
+    """The replay's data (src/io/replay_html.cc): "uavs", "decisions" ({"t", "target", "role"}), ..."""
     page = open(replay_html).read()
-    at = page.rfind('{"t":[', 0, page.find('"target":['))
-    return json.JSONDecoder().raw_decode(page[at:])[0]
+    found = re.search(r'<script type="application/json" class="wingman-replay">(.*?)</script>', page, re.S)
+    if found is None:
+        sys.exit(f"red_losses: error: {replay_html} holds no wingman-replay data")
+    return json.loads(found.group(1))
 
 
-def first_red_to_fall(episode_dir):
+def first_red_to_fall(episode_dir, expected):
+    """Classifies the first red removal of a simulated episode; `expected` is (victim, t) from the eval."""
     summary = json.load(open(os.path.join(episode_dir, "summary.json")))
-    with open(os.path.join(episode_dir, "trajectory.csv")) as f:
-        names = list(dict.fromkeys(row["uav"] for row in csv.DictReader(f)))
-    labels = decisions_of(os.path.join(episode_dir, "replay.html"))
-    removal = next(e for e in summary["events"] if e["target"].startswith("red"))
-    t, victim = removal["t_s"], removal["target"]
+    data = replay_data(os.path.join(episode_dir, "replay.html"))
+    names = [u["name"] for u in data["uavs"]]
+    labels = data["decisions"]
+    removal = next((e for e in summary["events"] if e["target"].startswith("red")), None)
+    replayed = (removal["target"], removal["t_s"]) if removal else None
+    if replayed is None or replayed[0] != expected[0] or abs(replayed[1] - expected[1]) > 0.05:
+        sys.exit(f"red_losses: error: the replay of {episode_dir} does not match the eval (eval: {expected[0]} at "
+                 f"{expected[1]:g} s, replay: {replayed}); fly it with the eval's red spec and --set options")
+    victim, t = replayed
     k = names.index(victim)
     last = max(n for n, td in enumerate(labels["t"]) if td < t - 1e-6)  # the decision before, not at, the removal
     role = labels["role"][last][k] or "none"
@@ -72,7 +83,10 @@ def main():
     ap.add_argument("--cell", default="2v2@300", help="SCENARIO@TIME_LIMIT to replay (default 2v2@300)")
     ap.add_argument("--wingman", default="build/wingman")
     ap.add_argument("sets", nargs="*", help="extra options for simulate (e.g. --set k=v), after --")
-    args = ap.parse_args()
+    argv = sys.argv[1:]
+    split = argv.index("--") if "--" in argv else len(argv)  # argparse would take "--set" as its own option
+    args = ap.parse_args(argv[:split])
+    args.sets = argv[split + 1:]
 
     cells = read_cells(args.out_dir)
     print("| cell | episodes | every red alive | mean time of the first blue's removal |")
@@ -96,7 +110,7 @@ def main():
                                  capture_output=True, text=True)
             if run.returncode != 0:
                 sys.exit(f"red_losses: error: simulate of seed {seed} failed: {run.stderr.strip()}")
-            counts[first_red_to_fall(out)] += 1
+            counts[first_red_to_fall(out, cell["first_red"][seed])] += 1
     print(f"\nfirst red to fall in the {len(cell['red_lost'])} episodes of {args.cell} that lost one ({args.replay}):\n")
     print("| phase | role | interceptor | kind | episodes |")
     print("|---|---|---|---|---|")

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "sim/model.h"
 #include "sim/types.h"
@@ -21,6 +22,19 @@ inline sim::UavState Level(double x_m, double y_m, double z_m, double psi_rad, d
   s.v_mps = v_mps;
   s.psi_rad = psi_rad;
   return s;
+}
+
+/// A 2v2 start (reds 0-1, blues 2-3): red1 sits 1 km behind blue3, a tail chase;
+/// red0 faces blue2 head-on 15 km away.
+inline std::vector<sim::UavState> TwoVersusTwoStart() {
+  return {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0), Level(0, 15000, 7000, kPi), Level(5000, 1000, 7000, 0)};
+}
+
+/// A 3v2 start (reds 0-2, blues 3-4): blue3 is right ahead of red0 and red1; red2
+/// is far off to the east, nearest to blue4.
+inline std::vector<sim::UavState> ThreeVersusTwoStart() {
+  return {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(20000, 0, 7000, kPi), Level(500, 3000, 7000, 0),
+          Level(20000, -8000, 7000, kPi)};
 }
 
 /// Specific energy: altitude plus kinetic height, m.

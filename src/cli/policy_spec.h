@@ -11,12 +11,12 @@
 
 namespace wingman::cli {
 
-enum class PolicyKind { kMatrix, kStraight, kCircle, kRandom, kPursuitModel, kBaitModel, kTeam, kTeamLure, kTeamFocus,
+enum class PolicyKind { kMatrix, kStraight, kCircle, kRandom, kPursuitModel, kBaitModel, kTeam, kTeamLure, kTeamFocus, kTeamCover,
                         kTeamNoRoles };
 
 struct PolicySpec {
   PolicyKind kind = PolicyKind::kMatrix;
-  std::string pursuit_model;  // kPursuitModel, kTeam, kTeamLure, kTeamFocus, kTeamNoRoles
+  std::string pursuit_model;  // kPursuitModel, kTeam, kTeamLure, kTeamFocus, kTeamCover, kTeamNoRoles
   std::string bait_model;     // kBaitModel, kTeam, kTeamLure
   bool shield = false;        // "+shield": the safety shield over a model-flown spec
   std::string text;           // the spec as written

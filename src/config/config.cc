@@ -148,6 +148,10 @@ std::vector<Field> BuildFields() {
   f.push_back(Number("shield.margin_range_m", "safety shield: ending the look-ahead within this range of an opponent that points at it (margin_antenna_train_deg) is a threat; 0 disables, m", WINGMAN_REF(model.shield.margin_range_m), 0.0, 100000.0));
   f.push_back(Number("shield.margin_antenna_train_deg", "safety shield: the margin zone's antenna train angle, degrees", WINGMAN_REF(model.shield.margin_antenna_train_rad), 0.0, 180.0, kDegToRad));
   f.push_back(Number("shield.airspace_margin_m", "safety shield: an action from whose end the UAV cannot level off (pull-up at the climb load, push-over at the dive load) this far inside the floor and ceiling counts as leaving the airspace; 0 disables, m", WINGMAN_REF(model.shield.airspace_margin_m), 0.0, 5000.0));
+  // [allocation]
+  f.push_back(Integer("allocation.period_decisions", "role and target allocation (model-flown teams, multi-UAV training) re-runs every this many decisions and after every removal; the paper's 10", WINGMAN_INT(model.allocation.period_decisions), 1, 100000));
+  f.push_back(Number("allocation.threat_range_m", "team-cover: a blue pointing at a red within this range threatens it, m", WINGMAN_REF(model.allocation.threat_range_m), 0.0, 100000.0));
+  f.push_back(Number("allocation.threat_antenna_train_deg", "team-cover: the threat zone's antenna train angle (of the blue on the red), degrees", WINGMAN_REF(model.allocation.threat_antenna_train_rad), 0.0, 180.0, kDegToRad));
   // [scripted]
   f.push_back(Number("scripted.circle_radius_min_m", "circling target: smallest radius, m", WINGMAN_REF(model.scripted.circle_radius_min_m), 100.0, 1e6));
   f.push_back(Number("scripted.circle_radius_max_m", "circling target: largest radius, m", WINGMAN_REF(model.scripted.circle_radius_max_m), 100.0, 1e6));

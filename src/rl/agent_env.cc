@@ -17,7 +17,7 @@ AgentEnv::AgentEnv(const sim::Model& model, AgentEnvConfig config, std::unique_p
     : model_(&model),
       config_(std::move(config)),
       blue_(std::move(blue)),
-      allocator_(10, config_.roles ? team::AllocationMode::kTableI : team::AllocationMode::kNearestPursuit) {
+      allocator_(config_.roles ? team::AllocationMode::kTableI : team::AllocationMode::kNearestPursuit) {
   if (!blue_) throw std::invalid_argument("AgentEnv: no blue policy");
   if (!(config_.time_limit_s > 0.0) || !(config_.time_limit_s <= sim::kMaxTimeLimitS))
     throw std::invalid_argument(fmt::format("time limit {} s: expected a positive number of seconds, at most {:g}",

@@ -8,7 +8,7 @@ TeamPolicy::TeamPolicy(const std::filesystem::path& pursuit_model, const std::fi
                        team::AllocationMode mode, std::string spec, bool shield)
     : spec_(std::move(spec)),
       pursuit_(pursuit_model, "pursuit"),
-      allocator_(10, mode),
+      allocator_(mode),
       shield_(shield ? std::make_unique<sim::SafetyShield>() : nullptr) {
   if (pursuit_.info().role != "pursuit")
     throw ModelError(pursuit_model.string() + ": holds a " + pursuit_.info().role + " policy, expected a pursuit one");

@@ -132,6 +132,17 @@ struct ShieldParams {
   double airspace_margin_m = 300.0;  // chosen on validation seeds (docs/MODEL.md §18)
 };
 
+/// How roles and targets are re-allocated (src/team/allocation.h): by the model-flown
+/// team policies and in the multi-UAV training.
+struct AllocationParams {
+  // re-allocate every this many decisions (and after every removal); the paper's 10
+  std::int64_t period_decisions = 10;
+  // team-cover: a red is threatened by a blue that points at it (antenna train angle
+  // below this) from within this range; the shield's margin zone without its aspect
+  double threat_range_m = 2000.0;
+  double threat_antenna_train_rad = 45.0 * kDegToRad;
+};
+
 struct ScriptedParams {
   double circle_radius_min_m = 830.0;   // circling target: radius uniform in [min, max]
   double circle_radius_max_m = 3000.0;
@@ -149,6 +160,7 @@ struct Model {
   BaitRewardParams bait;
   MatrixGameParams matrix_game;
   ShieldParams shield;
+  AllocationParams allocation;
   ScriptedParams scripted;
 };
 

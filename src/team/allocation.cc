@@ -1,6 +1,7 @@
 #include "team/allocation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 
@@ -155,6 +156,33 @@ void ObserveAssignedTargets(const sim::Engagement& e, sim::Team team, const Assi
   }
 }
 
+Assignment AllocateCover(const sim::Engagement& e, sim::Team team) {
+  Assignment a = NearestPursuit(e, team);
+  const std::vector<int> reds = LiveIds(e, team);
+  if (reds.size() < 2) return a;  // no one to cover a lone red
+  const sim::AllocationParams& zone = e.model().allocation;
+  int victim = -1, threat = -1;
+  double best = 0.0;
+  for (int r : reds)
+    for (int b : LiveIds(e, sim::Opponent(team))) {
+      const sim::RelativeGeometry g = sim::Relate(e.uav(b).state, e.uav(r).state);
+      if (g.distance_m >= zone.threat_range_m || g.antenna_train_rad >= zone.threat_antenna_train_rad) continue;
+      const double score = g.distance_m * (2.0 - std::cos(g.antenna_train_rad));  // as the extended observation's
+      if (victim < 0 || score < best) {
+        best = score;
+        victim = r;
+        threat = b;
+      }
+    }
+  if (victim < 0) return a;
+  for (int r : reds) a.target[r] = threat;
+  a.role[victim] = sim::Role::kBait;
+  a.pursuit_target = threat;
+  a.pursuers = static_cast<int>(reds.size()) - 1;
+  a.baits = 1;
+  return a;
+}
+
 Assignment NearestPursuit(const sim::Engagement& e, sim::Team team) {
   Assignment a = Empty(e);
   for (int r : LiveIds(e, team)) {
@@ -166,13 +194,15 @@ Assignment NearestPursuit(const sim::Engagement& e, sim::Team team) {
 
 const Assignment& Allocator::Update(const sim::Engagement& e, sim::Team team) {
   const int alive = e.AliveCount(sim::Team::kRed) + e.AliveCount(sim::Team::kBlue);
-  const bool due = last_decision_ < 0 || e.decisions() - last_decision_ >= period_ || alive != last_alive_;
+  const bool due = last_decision_ < 0 || e.decisions() - last_decision_ >= e.model().allocation.period_decisions ||
+                   alive != last_alive_;
   if (due) {
     switch (mode_) {
       case AllocationMode::kTableI: current_ = Allocate(e, team); break;
       case AllocationMode::kNearestPursuit: current_ = NearestPursuit(e, team); break;
       case AllocationMode::kLure: current_ = AllocateLure(e, team); break;
       case AllocationMode::kFocus: current_ = AllocateFocus(e, team); break;
+      case AllocationMode::kCover: current_ = AllocateCover(e, team); break;
       case AllocationMode::kRolesFixedAtStart:
         if (fixed_roles_.empty()) fixed_roles_ = Allocate(e, team).role;
         current_ = AllocateTargets(e, team, fixed_roles_);

@@ -51,6 +51,12 @@ Assignment AllocateLure(const sim::Engagement& engagement, sim::Team team);
 /// pursuit score is highest (Table I's group rule with no baits; beyond the paper).
 Assignment AllocateFocus(const sim::Engagement& engagement, sim::Team team);
 
+/// Roles by threat (beyond the paper; docs/MODEL.md §16): every red pursues its nearest
+/// live blue, except when a blue points at a red (model().allocation's threat zone):
+/// then the red it threatens most (the smallest d (2 - cos alpha_U) of the blue on it)
+/// baits that blue and every other red pursues it ("drag and bag").
+Assignment AllocateCover(const sim::Engagement& engagement, sim::Team team);
+
 /// Every red UAV a pursuer of its nearest live opponent (the ablation without roles).
 Assignment NearestPursuit(const sim::Engagement& engagement, sim::Team team);
 
@@ -73,6 +79,7 @@ enum class AllocationMode {
   kNearestPursuit,     // no roles: the ablation
   kLure,               // Table I's roles, the baits on the pursuit group's blue (AllocateLure)
   kFocus,              // no baits: every red in Table I's pursuit group (AllocateFocus)
+  kCover,              // roles by threat: the threatened red baits, the others pursue its threat (AllocateCover)
   kRolesFixedAtStart,  // roles from the first allocation, then targets only (training)
 };
 
@@ -81,12 +88,11 @@ inline bool HasBaits(AllocationMode mode) {
   return mode != AllocationMode::kNearestPursuit && mode != AllocationMode::kFocus;
 }
 
-/// Re-runs the allocation every `period` decisions and after every removal
-/// (paper V-C: every 10 decision steps or after a UAV is intercepted).
+/// Re-runs the allocation every model().allocation.period_decisions decisions and
+/// after every removal (paper V-C: every 10 decision steps or after a UAV is intercepted).
 class Allocator {
  public:
-  explicit Allocator(int period_decisions = 10, AllocationMode mode = AllocationMode::kTableI)
-      : period_(period_decisions), mode_(mode) {}
+  explicit Allocator(AllocationMode mode = AllocationMode::kTableI) : mode_(mode) {}
   void Reset() {
     last_decision_ = -1;
     fixed_roles_.clear();
@@ -97,7 +103,6 @@ class Allocator {
   int allocations() const { return allocations_; }
 
  private:
-  int period_;
   AllocationMode mode_;
   std::vector<sim::Role> fixed_roles_;  // kRolesFixedAtStart: by UAV id, from the first allocation
   int last_decision_ = -1;

@@ -38,7 +38,7 @@ TEST(PolicySpec, ParsingReadsNoFiles) {
   EXPECT_TRUE(focus.bait_model.empty());
   EXPECT_TRUE(focus.shield);
   EXPECT_EQ(ParsePolicySpec("random", "--blue").kind, PolicyKind::kRandom);
-  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,", "team-no-roles:", "team-lure:a", "team-focus:", "Matrix"})
+  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,", "team-no-roles:", "team-lure:a", "team-focus:", "team-cover:a", "Matrix"})
     EXPECT_THROW(ParsePolicySpec(bad, "--red"), UsageError) << "'" << bad << "'";
 }
 
@@ -63,6 +63,7 @@ TEST(PolicySpec, TeamSpecsLoadTheShippedModelsByDefault) {
   EXPECT_EQ(MakePolicy("team-no-roles", "--red")->Name(), "team-no-roles");
   EXPECT_EQ(MakePolicy("team-lure", "--red")->Name(), "team-lure");
   EXPECT_EQ(MakePolicy("team-focus+shield", "--red")->Name(), "team-focus+shield");
+  EXPECT_EQ(MakePolicy("team-cover+shield", "--red")->Name(), "team-cover+shield");
   EXPECT_EQ(MakePolicy("team:models/pursuit.pt,models/bait.pt", "--red")->Name(), "team:models/pursuit.pt,models/bait.pt");
   EXPECT_EQ(MakePolicy("pursuit:models/pursuit.pt", "--red")->Name(), "pursuit:models/pursuit.pt");
   std::filesystem::current_path(cwd);
@@ -73,10 +74,7 @@ TEST(PolicySpec, EachTeamSpecFliesItsOwnAllocation) {
   std::filesystem::current_path(WINGMAN_SOURCE_DIR);
   const sim::Model m;
   // 3v2: red0 and red1 close behind blue3; red2 far east, nearest to blue4
-  const sim::Engagement e(m, sim::Scenario{3, 2}, 300.0,
-                          {testing::Level(0, 0, 7000, 0), testing::Level(1000, 0, 7000, 0),
-                           testing::Level(20000, 0, 7000, testing::kPi), testing::Level(500, 3000, 7000, 0),
-                           testing::Level(20000, -8000, 7000, testing::kPi)});
+  const sim::Engagement e(m, sim::Scenario{3, 2}, 300.0, testing::ThreeVersusTwoStart());
   struct Red2 {
     int target;
     std::optional<sim::Role> role;
@@ -98,6 +96,29 @@ TEST(PolicySpec, EachTeamSpecFliesItsOwnAllocation) {
   EXPECT_EQ(focus.role, sim::Role::kPursuit);
   EXPECT_EQ(nearest.target, 4);
   EXPECT_EQ(nearest.role, sim::Role::kPursuit);
+}
+
+TEST(PolicySpec, TeamCoverBaitsTheBlueOnARedsTail) {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(WINGMAN_SOURCE_DIR);
+  const sim::Model m;
+  // 2v2: blue2 flies 1 500 m behind red0 with its nose on it; red1 sits 1 km behind blue3
+  const sim::Engagement e(m, sim::Scenario{2, 2}, 300.0,
+                          {testing::Level(0, 0, 7000, 0), testing::Level(5000, 0, 7000, 0),
+                           testing::Level(0, -1500, 7000, 0), testing::Level(5000, 1000, 7000, 0)});
+  auto decide = [&](const char* spec) {
+    std::unique_ptr<sim::Policy> p = MakePolicy(spec, "--red");
+    p->Reset(e, sim::Team::kRed, 1);
+    std::vector<sim::Controls> controls(4);
+    p->Decide(e, sim::Team::kRed, controls);
+    return p;
+  };
+  const std::unique_ptr<sim::Policy> cover = decide("team-cover"), nearest = decide("team-no-roles");
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(cover->AssignedRole(0), sim::Role::kBait);
+  EXPECT_EQ(cover->AssignedTarget(1), 2);  // red1 leaves blue3 to cover red0
+  EXPECT_EQ(nearest->AssignedRole(0), sim::Role::kPursuit);
+  EXPECT_EQ(nearest->AssignedTarget(1), 3);
 }
 
 TEST(PolicySpec, ModelFlownSpecsTakeTheShield) {

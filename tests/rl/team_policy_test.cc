@@ -14,13 +14,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using testing::Level;
-
-// 2v2: red1 sits behind blue3 (Table I makes it pursue); red0 faces blue2 far off (the bait)
+// Table I makes red1 (behind blue3) pursue and red0 (facing blue2 far off) bait
 sim::Engagement TwoVersusTwo(const sim::Model& m) {
-  return sim::Engagement(m, sim::Scenario{2, 2}, 300.0,
-                         std::vector<sim::UavState>{Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
-                                                    Level(0, 15000, 7000, 3.14159), Level(5000, 1000, 7000, 0)});
+  return sim::Engagement(m, sim::Scenario{2, 2}, 300.0, testing::TwoVersusTwoStart());
 }
 
 // Two small random networks saved as a pursuit and a bait model.
@@ -122,6 +118,7 @@ TEST(TeamPolicy, WrongRoleFilesAreClearErrors) {
   EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kNearestPursuit, "team-no-roles"));
   EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kFocus, "team-focus"));
   EXPECT_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kLure, "team-lure"), ModelError);
+  EXPECT_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kCover, "team-cover"), ModelError);
 }
 
 }  // namespace

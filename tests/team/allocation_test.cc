@@ -19,17 +19,8 @@ sim::Engagement Make(const sim::Model& m, sim::Scenario s, std::vector<sim::UavS
   return sim::Engagement(m, s, 300.0, std::move(starts));
 }
 
-// red1 sits 1 km behind blue1 (id 3, a tail chase); red0 faces blue0 (id 2) head-on far away
-sim::Engagement TwoVersusTwo(const sim::Model& m) {
-  return Make(m, {2, 2}, {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0), Level(0, 15000, 7000, kPi),
-                          Level(5000, 1000, 7000, 0)});
-}
-
-// blue3 is right ahead of red0 and red1; red2 is far off to the east near blue4
-sim::Engagement ThreeVersusTwo(const sim::Model& m) {
-  return Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(20000, 0, 7000, kPi),
-                          Level(500, 3000, 7000, 0), Level(20000, -8000, 7000, kPi)});
-}
+sim::Engagement TwoVersusTwo(const sim::Model& m) { return Make(m, {2, 2}, testing::TwoVersusTwoStart()); }
+sim::Engagement ThreeVersusTwo(const sim::Model& m) { return Make(m, {3, 2}, testing::ThreeVersusTwoStart()); }
 
 TEST(Allocation, TwoVersusOneIsAllPursuit) {
   const sim::Model m;
@@ -117,7 +108,7 @@ TEST(Allocation, FixedRolesKeepTheBaitOnceTheGroupHasFinished) {
   // the 3v2 of the test above: red0 intercepts blue3 in the first substep
   auto e = Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(20000, 0, 7000, kPi),
                             Level(0, 600, 7000, 0), Level(20000, -8000, 7000, kPi)});
-  Allocator allocator(10, AllocationMode::kRolesFixedAtStart);
+  Allocator allocator(AllocationMode::kRolesFixedAtStart);
   const Assignment first = allocator.Update(e, sim::Team::kRed);
   EXPECT_EQ(first.baits, 1);
   EXPECT_EQ(first.role[2], Role::kBait);  // red0 and red1 sit behind blue3: red2 baits
@@ -171,20 +162,88 @@ TEST(Allocation, ObservationsSplitByRoleAgainstTheAssignedTarget) {
   EXPECT_EQ(BaitCount(4, 3), 2);
 }
 
-TEST(Allocation, ReallocatesEveryTenDecisions) {
-  const sim::Model m;
+// The decisions at which `allocator` re-ran over `decisions` steps of a 2v2 where no UAV
+// is removed (every UAV flies straight and level, the blues far apart).
+std::vector<int> AllocationDecisions(const sim::Model& m, Allocator& allocator, int decisions) {
   auto e = Make(m, {2, 2}, {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
                             Level(0, 15000, 7000, kPi), Level(5000, 9000, 7000, 0)});
-  Allocator allocator(10);
   std::vector<int> when;
   std::vector<sim::Controls> c(4);
-  for (int k = 0; k < 25; ++k) {
+  for (int k = 0; k < decisions; ++k) {
     const int before = allocator.allocations();
     allocator.Update(e, sim::Team::kRed);
     if (allocator.allocations() > before) when.push_back(e.decisions());
     e.Step(c);
   }
-  EXPECT_EQ(when, (std::vector<int>{0, 10, 20}));
+  return when;
+}
+
+TEST(Allocation, ReallocatesEveryTenDecisions) {
+  const sim::Model m;
+  Allocator allocator;
+  EXPECT_EQ(AllocationDecisions(m, allocator, 25), (std::vector<int>{0, 10, 20}));
+}
+
+TEST(Allocation, ReallocatesAtTheConfiguredPeriod) {
+  sim::Model m;
+  m.allocation.period_decisions = 4;
+  Allocator allocator(AllocationMode::kCover);
+  EXPECT_EQ(AllocationDecisions(m, allocator, 10), (std::vector<int>{0, 4, 8}));
+}
+
+// blue2 flies 1 500 m behind red0 with its nose on it; red1 sits 1 km behind blue3
+std::vector<sim::UavState> BlueOnRedZerosTail(double blue3_y_m, double blue3_heading) {
+  return {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0), Level(0, -1500, 7000, 0),
+          Level(5000, blue3_y_m, 7000, blue3_heading)};
+}
+
+TEST(Allocation, CoverMakesTheThreatenedRedBaitItsThreat) {
+  sim::Model m;
+  auto e = Make(m, {2, 2}, BlueOnRedZerosTail(1000, 0));
+  Assignment a = AllocateCover(e, sim::Team::kRed);
+  EXPECT_EQ(a.role[0], Role::kBait);
+  EXPECT_EQ(a.role[1], Role::kPursuit);
+  EXPECT_EQ(a.target[0], 2);
+  EXPECT_EQ(a.target[1], 2);  // red1 leaves its nearest blue to cover red0
+  EXPECT_EQ(a.pursuit_target, 2);
+  EXPECT_EQ(a.baits, 1);
+  EXPECT_EQ(a.pursuers, 1);
+
+  // the same start outside a narrower threat zone: every red pursues its nearest blue
+  m.allocation.threat_range_m = 1400;
+  const Assignment nearest = AllocateCover(e, sim::Team::kRed);
+  EXPECT_EQ(nearest.role[0], Role::kPursuit);
+  EXPECT_EQ(nearest.target[0], 2);
+  EXPECT_EQ(nearest.target[1], 3);
+  EXPECT_EQ(nearest.baits, 0);
+  m.allocation.threat_range_m = 2000;
+  m.allocation.threat_antenna_train_rad = 0.0;
+  EXPECT_EQ(AllocateCover(e, sim::Team::kRed).baits, 0);
+}
+
+TEST(Allocation, CoverAnswersTheGreatestThreat) {
+  const sim::Model m;
+  // blue3 1 km behind red1, nose on it: closer than blue2 is to red0
+  auto e = Make(m, {2, 2}, BlueOnRedZerosTail(-1000, 0));
+  const Assignment a = AllocateCover(e, sim::Team::kRed);
+  EXPECT_EQ(a.role[1], Role::kBait);
+  EXPECT_EQ(a.role[0], Role::kPursuit);
+  EXPECT_EQ(a.target[0], 3);
+  EXPECT_EQ(a.target[1], 3);
+  // blue3 turned away (flying south, its tail to red1): blue2's threat on red0 is the one answered
+  auto away = Make(m, {2, 2}, BlueOnRedZerosTail(-1000, kPi));
+  const Assignment b = AllocateCover(away, sim::Team::kRed);
+  EXPECT_EQ(b.role[0], Role::kBait);
+  EXPECT_EQ(b.target[1], 2);
+}
+
+TEST(Allocation, CoverLeavesALoneRedPursuing) {
+  const sim::Model m;
+  auto e = Make(m, {1, 1}, {Level(0, 0, 7000, 0), Level(0, -1500, 7000, 0)});
+  const Assignment a = AllocateCover(e, sim::Team::kRed);
+  EXPECT_EQ(a.role[0], Role::kPursuit);
+  EXPECT_EQ(a.target[0], 1);
+  EXPECT_EQ(a.baits, 0);
 }
 
 TEST(Allocation, GeneralRuleForLargerTeams) {
