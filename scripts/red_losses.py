@@ -24,18 +24,20 @@ import tempfile
 
 
 def read_cells(out_dir):
-    cells = collections.defaultdict(lambda: {"seeds": set(), "red_lost": set(), "first_blue": {}, "first_red": {}})
+    """Per (scenario, time limit): its seeds, and by seed the first blue removal's time and the
+    first red removal's (victim, time); a seed absent from "first_red" kept every red."""
+    cells = collections.defaultdict(lambda: {"seeds": set(), "first_blue": {}, "first_red": {}})
     with open(os.path.join(out_dir, "episodes.csv")) as f:
         for row in csv.DictReader(f):
             cell = cells[(row["scenario"], float(row["time_limit_s"]))]
             seed = int(row["seed"])
             cell["seeds"].add(seed)
-            if row["victim"].startswith("red"):
-                cell["red_lost"].add(seed)
+            victim = row["victim"]
+            if victim.startswith("red"):
                 t = float(row["removal_t_s"])
                 if seed not in cell["first_red"] or t < cell["first_red"][seed][1]:
-                    cell["first_red"][seed] = (row["victim"], t)
-            elif row["victim"].startswith("blue"):
+                    cell["first_red"][seed] = (victim, t)
+            elif victim.startswith("blue"):
                 t = float(row["removal_t_s"])
                 cell["first_blue"][seed] = min(t, cell["first_blue"].get(seed, t))
     return cells
@@ -77,16 +79,16 @@ def first_red_to_fall(episode_dir, expected):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0],
+                                 epilog="options after -- (e.g. -- --set k=v) go to simulate, with --replay")
     ap.add_argument("out_dir")
     ap.add_argument("--replay", metavar="SPEC", help="the red spec the eval flew")
     ap.add_argument("--cell", default="2v2@300", help="SCENARIO@TIME_LIMIT to replay (default 2v2@300)")
     ap.add_argument("--wingman", default="build/wingman")
-    ap.add_argument("sets", nargs="*", help="extra options for simulate (e.g. --set k=v), after --")
     argv = sys.argv[1:]
     split = argv.index("--") if "--" in argv else len(argv)  # argparse would take "--set" as its own option
     args = ap.parse_args(argv[:split])
-    args.sets = argv[split + 1:]
+    simulate_options = argv[split + 1:]
 
     cells = read_cells(args.out_dir)
     print("| cell | episodes | every red alive | mean time of the first blue's removal |")
@@ -94,7 +96,7 @@ def main():
     for (scenario, limit), c in sorted(cells.items()):
         fb = c["first_blue"].values()
         mean = f"{sum(fb) / len(fb):.1f} s over {len(fb)}" if fb else "–"
-        print(f"| {scenario} at {limit:g} s | {len(c['seeds'])} | {len(c['seeds']) - len(c['red_lost'])} | {mean} |")
+        print(f"| {scenario} at {limit:g} s | {len(c['seeds'])} | {len(c['seeds']) - len(c['first_red'])} | {mean} |")
     if not args.replay:
         return
     scenario, limit = args.cell.split("@")
@@ -103,15 +105,15 @@ def main():
         sys.exit(f"red_losses: error: no cell {args.cell} in {args.out_dir}/episodes.csv")
     counts = collections.Counter()
     with tempfile.TemporaryDirectory() as tmp:
-        for seed in sorted(cell["red_lost"]):
+        for seed in sorted(cell["first_red"]):
             out = os.path.join(tmp, str(seed))
             run = subprocess.run([args.wingman, "simulate", "--scenario", scenario, "--red", args.replay, "--blue",
-                                  "matrix", "--seed", str(seed), "--time-limit", limit, "--out", out, *args.sets],
+                                  "matrix", "--seed", str(seed), "--time-limit", limit, "--out", out, *simulate_options],
                                  capture_output=True, text=True)
             if run.returncode != 0:
                 sys.exit(f"red_losses: error: simulate of seed {seed} failed: {run.stderr.strip()}")
             counts[first_red_to_fall(out, cell["first_red"][seed])] += 1
-    print(f"\nfirst red to fall in the {len(cell['red_lost'])} episodes of {args.cell} that lost one ({args.replay}):\n")
+    print(f"\nfirst red to fall in the {len(cell['first_red'])} episodes of {args.cell} that lost one ({args.replay}):\n")
     print("| phase | role | interceptor | kind | episodes |")
     print("|---|---|---|---|---|")
     for key, n in sorted(counts.items()):

@@ -30,6 +30,14 @@ inline std::vector<sim::UavState> TwoVersusTwoStart() {
   return {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0), Level(0, 15000, 7000, kPi), Level(5000, 1000, 7000, 0)};
 }
 
+/// A 2v2 start (reds 0-1, blues 2-3): blue2 flies 1 500 m behind red0 with its nose
+/// on it; blue3 sits at (5 000 m, `blue3_y_m`) heading `blue3_heading` (by default
+/// 1 km ahead of red1, flying away: a tail chase for red1).
+inline std::vector<sim::UavState> BlueOnRedZerosTailStart(double blue3_y_m = 1000, double blue3_heading = 0) {
+  return {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0), Level(0, -1500, 7000, 0),
+          Level(5000, blue3_y_m, 7000, blue3_heading)};
+}
+
 /// A 3v2 start (reds 0-2, blues 3-4): blue3 is right ahead of red0 and red1; red2
 /// is far off to the east, nearest to blue4.
 inline std::vector<sim::UavState> ThreeVersusTwoStart() {

@@ -81,13 +81,14 @@ std::optional<ObservationPreset> PresetOfSize(std::int64_t inputs) {
   return std::nullopt;
 }
 
+double ThreatScore(const RelativeGeometry& g) { return g.distance_m * (2.0 - std::cos(g.antenna_train_rad)); }
+
 int MostThreateningOther(const Engagement& e, int id, int target) {
   int best = -1;
   double best_score = 0.0;
   for (int k = 0; k < e.uav_count(); ++k) {
     if (k == target || !e.uav(k).alive || e.uav(k).team == e.uav(id).team) continue;
-    const RelativeGeometry g = Relate(e.uav(k).state, e.uav(id).state);
-    const double score = g.distance_m * (2.0 - std::cos(g.antenna_train_rad));
+    const double score = ThreatScore(Relate(e.uav(k).state, e.uav(id).state));
     if (best < 0 || score < best_score) {
       best_score = score;
       best = k;

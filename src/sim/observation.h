@@ -49,10 +49,13 @@ ObservationPreset ParseObservationPreset(const std::string& name);
 /// The preset `inputs` numbers wide, if any.
 std::optional<ObservationPreset> PresetOfSize(std::int64_t inputs);
 
+/// How much an opponent threatens a UAV, from the opponent's geometry on it
+/// (`Relate(opponent, uav)`): d (2 - cos alpha), alpha its antenna train angle on
+/// the UAV; the smaller, the greater the threat (a nose-on opponent counts at its
+/// distance, a tail-on one at three times it).
+double ThreatScore(const RelativeGeometry& opponent_on_uav);
 /// The opponent the extended preset watches besides `target`: of the other live
-/// opponents of `id`, the one with the smallest d (2 - cos alpha), alpha its
-/// antenna train angle on `id` (a nose-on opponent counts at its distance, a
-/// tail-on one at three times it); -1 when there is none.
+/// opponents of `id`, the one with the smallest ThreatScore; -1 when there is none.
 int MostThreateningOther(const Engagement& engagement, int id, int target);
 /// The nearest live teammate of `id`, or -1.
 int NearestTeammate(const Engagement& engagement, int id);

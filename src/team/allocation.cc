@@ -1,7 +1,6 @@
 #include "team/allocation.h"
 
 #include <algorithm>
-#include <cmath>
 #include <limits>
 #include <numeric>
 
@@ -161,13 +160,14 @@ Assignment AllocateCover(const sim::Engagement& e, sim::Team team) {
   const std::vector<int> reds = LiveIds(e, team);
   if (reds.size() < 2) return a;  // no one to cover a lone red
   const sim::AllocationParams& zone = e.model().allocation;
+  const std::vector<int> blues = LiveIds(e, sim::Opponent(team));
   int victim = -1, threat = -1;
   double best = 0.0;
   for (int r : reds)
-    for (int b : LiveIds(e, sim::Opponent(team))) {
+    for (int b : blues) {
       const sim::RelativeGeometry g = sim::Relate(e.uav(b).state, e.uav(r).state);
       if (g.distance_m >= zone.threat_range_m || g.antenna_train_rad >= zone.threat_antenna_train_rad) continue;
-      const double score = g.distance_m * (2.0 - std::cos(g.antenna_train_rad));  // as the extended observation's
+      const double score = sim::ThreatScore(g);
       if (victim < 0 || score < best) {
         best = score;
         victim = r;

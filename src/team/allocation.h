@@ -53,7 +53,7 @@ Assignment AllocateFocus(const sim::Engagement& engagement, sim::Team team);
 
 /// Roles by threat (beyond the paper; docs/MODEL.md §16): every red pursues its nearest
 /// live blue, except when a blue points at a red (model().allocation's threat zone):
-/// then the red it threatens most (the smallest d (2 - cos alpha_U) of the blue on it)
+/// then the red it threatens most (the smallest sim::ThreatScore of the blue on it)
 /// baits that blue and every other red pursues it ("drag and bag").
 Assignment AllocateCover(const sim::Engagement& engagement, sim::Team team);
 

@@ -102,10 +102,7 @@ TEST(PolicySpec, TeamCoverBaitsTheBlueOnARedsTail) {
   const std::filesystem::path cwd = std::filesystem::current_path();
   std::filesystem::current_path(WINGMAN_SOURCE_DIR);
   const sim::Model m;
-  // 2v2: blue2 flies 1 500 m behind red0 with its nose on it; red1 sits 1 km behind blue3
-  const sim::Engagement e(m, sim::Scenario{2, 2}, 300.0,
-                          {testing::Level(0, 0, 7000, 0), testing::Level(5000, 0, 7000, 0),
-                           testing::Level(0, -1500, 7000, 0), testing::Level(5000, 1000, 7000, 0)});
+  const sim::Engagement e(m, sim::Scenario{2, 2}, 300.0, testing::BlueOnRedZerosTailStart());
   auto decide = [&](const char* spec) {
     std::unique_ptr<sim::Policy> p = MakePolicy(spec, "--red");
     p->Reset(e, sim::Team::kRed, 1);

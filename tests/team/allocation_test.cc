@@ -191,15 +191,9 @@ TEST(Allocation, ReallocatesAtTheConfiguredPeriod) {
   EXPECT_EQ(AllocationDecisions(m, allocator, 10), (std::vector<int>{0, 4, 8}));
 }
 
-// blue2 flies 1 500 m behind red0 with its nose on it; red1 sits 1 km behind blue3
-std::vector<sim::UavState> BlueOnRedZerosTail(double blue3_y_m, double blue3_heading) {
-  return {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0), Level(0, -1500, 7000, 0),
-          Level(5000, blue3_y_m, 7000, blue3_heading)};
-}
-
 TEST(Allocation, CoverMakesTheThreatenedRedBaitItsThreat) {
   sim::Model m;
-  auto e = Make(m, {2, 2}, BlueOnRedZerosTail(1000, 0));
+  auto e = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart(1000, 0));
   Assignment a = AllocateCover(e, sim::Team::kRed);
   EXPECT_EQ(a.role[0], Role::kBait);
   EXPECT_EQ(a.role[1], Role::kPursuit);
@@ -224,14 +218,14 @@ TEST(Allocation, CoverMakesTheThreatenedRedBaitItsThreat) {
 TEST(Allocation, CoverAnswersTheGreatestThreat) {
   const sim::Model m;
   // blue3 1 km behind red1, nose on it: closer than blue2 is to red0
-  auto e = Make(m, {2, 2}, BlueOnRedZerosTail(-1000, 0));
+  auto e = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart(-1000, 0));
   const Assignment a = AllocateCover(e, sim::Team::kRed);
   EXPECT_EQ(a.role[1], Role::kBait);
   EXPECT_EQ(a.role[0], Role::kPursuit);
   EXPECT_EQ(a.target[0], 3);
   EXPECT_EQ(a.target[1], 3);
   // blue3 turned away (flying south, its tail to red1): blue2's threat on red0 is the one answered
-  auto away = Make(m, {2, 2}, BlueOnRedZerosTail(-1000, kPi));
+  auto away = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart(-1000, kPi));
   const Assignment b = AllocateCover(away, sim::Team::kRed);
   EXPECT_EQ(b.role[0], Role::kBait);
   EXPECT_EQ(b.target[1], 2);
