@@ -207,6 +207,7 @@ std::vector<Field> BuildFields() {
                     [](Settings& s, const std::string& v) { s.schedule.multi_scenarios = sim::ParseScenarioList(v); }}));
   f.push_back(Boolean("schedule.multi_reallocate_roles", "multi-UAV training: true re-allocates roles by Table I as evaluation does; false fixes them at the start (the paper)", WINGMAN_BOOL(schedule.multi_reallocate_roles)));
   f.push_back(Boolean("schedule.multi_single_learner", "multi-UAV training: true, only the trained role's lowest-id UAV learns in each episode and its fellows fly the turn's starting model frozen (the paper's literal one agent in training status)", WINGMAN_BOOL(schedule.multi_single_learner)));
+  f.push_back(Boolean("schedule.shield", "training: true flies every red UAV behind the safety shield (shield.*) as a +shield spec does in evaluation, the transitions holding the action flown; false flies the networks' choice (the paper)", WINGMAN_BOOL(schedule.shield)));
   f.push_back(Number("schedule.episode_time_limit_s", "training episodes end in a standoff after this, s", WINGMAN_REF(schedule.episode_time_limit_s), 1.0, sim::kMaxTimeLimitS));
   f.push_back(Integer("schedule.checkpoint_every_updates", "a checkpoint every this many updates", WINGMAN_INT(schedule.checkpoint_every_updates), 1, 1e9));
   f.push_back(Integer("schedule.log_every_steps", "a progress line every this many env steps", WINGMAN_INT(schedule.log_every_steps), 1, 1e10));

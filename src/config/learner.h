@@ -84,6 +84,10 @@ struct ScheduleConfig {
   // only the trained role's lowest-id UAV learns; its fellows of that role fly the
   // turn's starting network frozen
   bool multi_single_learner = false;
+  // true: in training every red UAV flies behind the safety shield (shield.*), as
+  // a `+shield` spec flies in evaluation; transitions hold the action flown
+  // (beyond the paper: a policy trained for the actions its shield leaves)
+  bool shield = false;
   double episode_time_limit_s = 300.0;
   std::int64_t checkpoint_every_updates = 2000;
   std::int64_t log_every_steps = 20000;

@@ -73,6 +73,7 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
   TeamEnvOptions team;
   team.reallocate_roles = sc.multi_reallocate_roles;
   team.single_learner = fellow_dense_.has_value();
+  team.shield = sc.shield;
   team.presets[static_cast<int>(stage.role)] = settings.learner.observation;
   team.presets[1 - static_cast<int>(stage.role)] =
       partner_dense_ ? sim::PresetOfSize(partner_dense_->inputs()).value() : sim::ObservationPreset::kPaper;
@@ -83,6 +84,7 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
     duel.self_play_models.assign(sc.self_play_models.begin(), sc.self_play_models.end());
   }
   duel.preset = settings.learner.observation;
+  duel.shield = sc.shield;
   for (int i = slice.first; i < slice.first + slice.count; ++i) {
     const std::uint64_t env_seed = sim::DeriveSeed(seed, 100 + i);
     if (!stage.scenarios.empty())
@@ -118,19 +120,23 @@ void Actor::Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRe
     fellow_end_[i] = fellow_dense_ ? fellow_obs_.size() / fellow_dense_->inputs() : 0;
   }
   if (!dense_) dense_ = DenseOf(net_);
-  Greedy(dense_, learner_obs_, q_, learner_actions_);
-  Greedy(partner_dense_, partner_obs_, q_, partner_actions_);
-  Greedy(fellow_dense_, fellow_obs_, q_, fellow_actions_);
+  Greedy(dense_, learner_obs_, learner_q_, learner_actions_);
+  Greedy(partner_dense_, partner_obs_, partner_q_, partner_actions_);
+  Greedy(fellow_dense_, fellow_obs_, fellow_q_, fellow_actions_);
   transitions_.clear();
   std::size_t l0 = 0, p0 = 0, f0 = 0;
   for (int i = 0; i < n; ++i) {
     const double e = Epsilon(i, steps);
     for (std::size_t k = l0; k < learner_end_[i]; ++k)
       if (rng_.Uniform01() < e) learner_actions_[k] = static_cast<int>(rng_.UniformInt(sim::kActionCount));
-    const EpisodeStep r = envs_[i]->Step(std::span<const int>(learner_actions_).subspan(l0, learner_end_[i] - l0),
-                                         std::span<const int>(partner_actions_).subspan(p0, partner_end_[i] - p0),
-                                         std::span<const int>(fellow_actions_).subspan(f0, fellow_end_[i] - f0),
-                                         transitions_);
+    constexpr std::size_t w = sim::kActionCount;
+    const Proposals proposals{std::span<const int>(learner_actions_).subspan(l0, learner_end_[i] - l0),
+                              std::span<const int>(partner_actions_).subspan(p0, partner_end_[i] - p0),
+                              std::span<const int>(fellow_actions_).subspan(f0, fellow_end_[i] - f0),
+                              std::span<const float>(learner_q_).subspan(l0 * w, (learner_end_[i] - l0) * w),
+                              std::span<const float>(partner_q_).subspan(p0 * w, (partner_end_[i] - p0) * w),
+                              std::span<const float>(fellow_q_).subspan(f0 * w, (fellow_end_[i] - f0) * w)};
+    const EpisodeStep r = envs_[i]->Step(proposals, transitions_);
     l0 = learner_end_[i];
     p0 = partner_end_[i];
     f0 = fellow_end_[i];

@@ -98,7 +98,7 @@ class Actor {
   // LibTorch's speed at a few rows): the learner's repacked after each refresh;
   // the frozen ones (none in a 1v1 stage) packed once
   std::optional<DenseMlp> dense_, partner_dense_, fellow_dense_;
-  std::vector<float> q_;
+  std::vector<float> learner_q_, partner_q_, fellow_q_;  // the greedy pass's Q-values, for a training shield
 };
 
 /// The actor's thread: builds the actor there (its LibTorch thread settings are

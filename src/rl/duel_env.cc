@@ -61,6 +61,7 @@ DuelEnv::DuelEnv(const sim::Model& model, Role role, Opponent opponent, double t
   for (const std::filesystem::path& file : options_.self_play_models)
     self_play_.push_back(std::make_unique<NetworkPolicy>(file, "self-play:" + file.string()));
   controls_.resize(2);
+  if (options_.shield) shield_ = std::make_unique<sim::SafetyShield>();
   Reset();
 }
 
@@ -111,11 +112,15 @@ void DuelEnv::Observe(std::vector<float>& learners, std::vector<float>&, std::ve
   learners.resize(learners.size() + sim::ObservationSize(options_.preset) - sim::kObservationSize, 0.0f);
 }
 
-EpisodeStep DuelEnv::Step(std::span<const int> learner_actions, std::span<const int>, std::span<const int>,
-                          std::vector<Transition>& transitions) {
+EpisodeStep DuelEnv::Step(const Proposals& proposals, std::vector<Transition>& transitions) {
+  if (proposals.learner.size() != 1) throw std::invalid_argument("DuelEnv::Step: one learner action expected");
   Transition& t = transitions.emplace_back();
   t.obs = ToRow(observation_);  // an extended row's blocks stay zero: no other UAV in a duel
-  t.action = learner_actions[0];
+  t.action = proposals.learner[0];
+  if (shield_) {
+    shield_->Prepare(*engagement_);
+    t.action = ShieldedAction(*shield_, *engagement_, 0, t.action, proposals.learner_q, {});
+  }
   sim::Observation next;
   const StepResult r = Act(t.action, next);
   t.next_obs = ToRow(next);

@@ -42,6 +42,9 @@ struct DuelOptions {
   /// What the TrainingEnv side observes (extended: the paper's 13 and two empty
   /// blocks, a duel having no other opponent and no teammate).
   sim::ObservationPreset preset = sim::ObservationPreset::kPaper;
+  /// Step flies the learner behind the safety shield, as `pursuit:PATH+shield` /
+  /// `bait:PATH+shield` do in evaluation (Act flies the action it is given).
+  bool shield = false;
 };
 
 class DuelEnv final : public TrainingEnv {
@@ -69,8 +72,8 @@ class DuelEnv final : public TrainingEnv {
 
   /// TrainingEnv: the one learner, no partners and no fellows.
   void Observe(std::vector<float>& learners, std::vector<float>& partners, std::vector<float>& fellows) const override;
-  EpisodeStep Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
-                   std::span<const int> fellow_actions, std::vector<Transition>& transitions) override;
+  EpisodeStep Step(const Proposals& proposals, std::vector<Transition>& transitions) override;
+  using TrainingEnv::Step;
 
   const sim::Engagement& engagement() const { return *engagement_; }
   std::int64_t episodes_started() const { return episode_; }
@@ -97,6 +100,7 @@ class DuelEnv final : public TrainingEnv {
   sim::Policy* blue_now_ = nullptr;
   std::vector<sim::Controls> controls_;
   sim::Observation observation_{};
+  std::unique_ptr<sim::SafetyShield> shield_;  // null: unshielded
 };
 
 }  // namespace wingman::rl

@@ -18,7 +18,8 @@ TeamEnv::TeamEnv(const sim::Model& model, Role trained, std::vector<sim::Scenari
       seed_(seed),
       options_(options),
       blue_(std::make_unique<sim::MatrixGamePolicy>()),
-      allocator_(options.reallocate_roles ? team::AllocationMode::kTableI : team::AllocationMode::kRolesFixedAtStart) {
+      allocator_(options.reallocate_roles ? team::AllocationMode::kTableI : team::AllocationMode::kRolesFixedAtStart),
+      shield_(options.shield ? std::make_unique<sim::SafetyShield>() : nullptr) {
   if (scenarios_.empty()) throw std::invalid_argument("the multi-UAV environment needs at least one scenario");
   Reset();
 }
@@ -66,18 +67,46 @@ void TeamEnv::Observe(std::vector<float>& learners, std::vector<float>& partners
   fellows.insert(fellows.end(), fellow_obs_.begin(), fellow_obs_.end());
 }
 
-EpisodeStep TeamEnv::Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
-                          std::span<const int> fellow_actions, std::vector<Transition>& transitions) {
+void TeamEnv::Shield(const Proposals& p) {
+  const sim::Engagement& e = *engagement_;
+  const int l = static_cast<int>(trained_);
+  const std::span<const int> proposed[3] = {p.learner, p.partner, p.fellow};
+  const std::span<const float> q[3] = {p.learner_q, p.partner_q, p.fellow_q};
+  const std::vector<int>* ids[3] = {&learner_ids_, &partners(), &fellow_ids_};
+  for (int g = 0; g < 3; ++g) flown_[g].assign(proposed[g].begin(), proposed[g].end());
+  if (!shield_) return;
+  shield_->Prepare(e);
+  chosen_.assign(e.uav_count(), -1);
+  static constexpr int kTrainedGroups[] = {0, 2}, kPartnerGroups[] = {1};  // the groups a role's UAVs are in
+  for (int r = 0; r < 2; ++r) {  // pursuers first, then baits, as TeamPolicy flies them
+    for (const int id : observed_.ids[r]) {
+      for (const int g : r == l ? std::span<const int>(kTrainedGroups) : std::span<const int>(kPartnerGroups)) {
+        const auto at = std::find(ids[g]->begin(), ids[g]->end(), id);
+        if (at == ids[g]->end()) continue;
+        const auto k = static_cast<std::size_t>(at - ids[g]->begin());
+        const std::span<const float> row =
+            q[g].size() >= (k + 1) * sim::kActionCount ? q[g].subspan(k * sim::kActionCount, sim::kActionCount)
+                                                       : std::span<const float>{};
+        flown_[g][k] = ShieldedAction(*shield_, e, id, proposed[g][k], row, chosen_);
+        chosen_[id] = flown_[g][k];
+      }
+    }
+  }
+}
+
+EpisodeStep TeamEnv::Step(const Proposals& proposals, std::vector<Transition>& transitions) {
   sim::Engagement& e = *engagement_;
   const std::vector<int>& learner_ids = learners();
   const std::vector<int>& partner_ids = partners();
-  if (learner_actions.size() != learner_ids.size() || partner_actions.size() != partner_ids.size() ||
-      fellow_actions.size() != fellow_ids_.size())
+  if (proposals.learner.size() != learner_ids.size() || proposals.partner.size() != partner_ids.size() ||
+      proposals.fellow.size() != fellow_ids_.size())
     throw std::invalid_argument("TeamEnv::Step: one action per learner, per partner and per fellow expected");
+  Shield(proposals);
+  const std::vector<int>& learner_actions = flown_[0];
   std::fill(controls_.begin(), controls_.end(), sim::Controls{});
   for (std::size_t k = 0; k < learner_ids.size(); ++k) controls_[learner_ids[k]] = sim::ActionControls(learner_actions[k]);
-  for (std::size_t k = 0; k < partner_ids.size(); ++k) controls_[partner_ids[k]] = sim::ActionControls(partner_actions[k]);
-  for (std::size_t k = 0; k < fellow_ids_.size(); ++k) controls_[fellow_ids_[k]] = sim::ActionControls(fellow_actions[k]);
+  for (std::size_t k = 0; k < partner_ids.size(); ++k) controls_[partner_ids[k]] = sim::ActionControls(flown_[1][k]);
+  for (std::size_t k = 0; k < fellow_ids_.size(); ++k) controls_[fellow_ids_[k]] = sim::ActionControls(flown_[2][k]);
   blue_->Decide(e, sim::Team::kBlue, controls_);
   e.Step(controls_);
 

@@ -12,6 +12,7 @@
 
 #include "rl/duel_env.h"
 #include "rl/training_env.h"
+#include "sim/shield.h"
 #include "sim/engagement.h"
 #include "sim/policy.h"
 #include "sim/scenario.h"
@@ -28,6 +29,9 @@ struct TeamEnvOptions {
   bool single_learner = false;
   /// What each role's network observes (by role index).
   team::RolePresets presets = team::kPaperPresets;
+  /// Every red UAV flies behind the safety shield, as a `+shield` team does in
+  /// evaluation (pursuers first, then baits, each in id order).
+  bool shield = false;
 };
 
 class TeamEnv final : public TrainingEnv {
@@ -41,8 +45,8 @@ class TeamEnv final : public TrainingEnv {
   /// A learner's transition is terminal when it or the target it observed is
   /// removed (its 1v1 game against that target is over, as in the duel). The
   /// episode ends with the engagement, or early once no learner is left.
-  EpisodeStep Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
-                   std::span<const int> fellow_actions, std::vector<Transition>& transitions) override;
+  EpisodeStep Step(const Proposals& proposals, std::vector<Transition>& transitions) override;
+  using TrainingEnv::Step;
 
   const sim::Engagement& engagement() const { return *engagement_; }
   /// UAV ids of the learners, partners and fellows, in Observe's order.
@@ -54,6 +58,7 @@ class TeamEnv final : public TrainingEnv {
  private:
   void Reset();
   void Allocate();  // the assignment, and who observes what, for this decision
+  void Shield(const Proposals& proposals);  // flown_ from the proposals, behind shield_
 
   const sim::Model* model_;
   Role trained_;
@@ -73,6 +78,9 @@ class TeamEnv final : public TrainingEnv {
   std::vector<int> learner_ids_, fellow_ids_;  // the trained role's, split
   std::vector<float> learner_obs_, fellow_obs_;
   std::vector<sim::Controls> controls_;
+  std::unique_ptr<sim::SafetyShield> shield_;  // null: unshielded
+  std::vector<int> chosen_;                    // by UAV id, this decision (the shield's teammates)
+  std::vector<int> flown_[3];                  // the actions flown: learners, partners, fellows
 };
 
 }  // namespace wingman::rl

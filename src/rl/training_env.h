@@ -3,11 +3,15 @@
 // No LibTorch here: the actor runs the networks and hands in the actions.
 #pragma once
 
+#include <algorithm>
+#include <array>
+#include <limits>
 #include <span>
 #include <vector>
 
 #include "rl/replay.h"
 #include "sim/events.h"
+#include "sim/shield.h"
 
 namespace wingman::rl {
 
@@ -17,6 +21,26 @@ struct EpisodeStep {
   sim::Outcome outcome = sim::Outcome::kOngoing;
   double episode_reward = 0.0;  // so far, per learner UAV, including this step
 };
+
+/// What the actor's networks chose for one decision, in Observe's order: the
+/// actions (the learners' after exploration) and, optionally, each row's 15
+/// Q-values (empty: not given), by which a shielded environment ranks the actions
+/// its shield allows.
+struct Proposals {
+  std::span<const int> learner, partner, fellow;
+  std::span<const float> learner_q, partner_q, fellow_q;
+};
+
+/// The action a UAV flies behind `shield` (prepared on `engagement`) when it
+/// proposed `proposed`: the proposal when no action is less threatened, else the
+/// shield's choice ranked by `q` (may be empty) as a `+shield` policy decides.
+inline int ShieldedAction(sim::SafetyShield& shield, const sim::Engagement& engagement, int id, int proposed,
+                          std::span<const float> q, std::span<const int> chosen) {
+  std::array<float, sim::kActionCount> preference{};
+  if (q.size() == preference.size()) std::copy(q.begin(), q.end(), preference.begin());
+  preference[proposed] = std::numeric_limits<float>::infinity();
+  return shield.Decide(engagement, id, preference, chosen);
+}
 
 class TrainingEnv {
  public:
@@ -28,10 +52,15 @@ class TrainingEnv {
   /// that Step's actions follow.
   virtual void Observe(std::vector<float>& learners, std::vector<float>& partners,
                        std::vector<float>& fellows) const = 0;
-  /// Flies one decision period; appends one transition per learner; when the
-  /// episode ends the environment starts the next one itself.
-  virtual EpisodeStep Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
-                           std::span<const int> fellow_actions, std::vector<Transition>& transitions) = 0;
+  /// Flies one decision period; appends one transition per learner (holding the
+  /// action flown, which behind a training shield may differ from the proposal);
+  /// when the episode ends the environment starts the next one itself.
+  virtual EpisodeStep Step(const Proposals& proposals, std::vector<Transition>& transitions) = 0;
+  /// The same, with no Q-values given.
+  EpisodeStep Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
+                   std::span<const int> fellow_actions, std::vector<Transition>& transitions) {
+    return Step(Proposals{learner_actions, partner_actions, fellow_actions, {}, {}, {}}, transitions);
+  }
 };
 
 }  // namespace wingman::rl

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <torch/torch.h>
 
 #include "sim/actions.h"
@@ -68,6 +70,31 @@ TEST(Actor, FliesTheNewestWeightsGreedily) {
   actor.Refresh(source);  // nothing newer: the same weights
   actor.Step(3, sink, finished);
   EXPECT_EQ(sink.actions, (std::vector<int>{first, first, second, second}));
+}
+
+TEST(Actor, ATrainingShieldOverridesTheGreedyChoiceAndTheTransitionsHoldWhatWasFlown) {
+  // greedy throughout, against the matrix game, flying straight on unless the shield forbids it
+  auto overridden = [](bool shield) {
+    config::Settings settings;
+    settings.learner.hidden = {8};
+    settings.learner.algorithm = config::Algorithm::kDoubleDqn;
+    settings.learner.single_env_epsilon_start = 0.0;
+    settings.learner.single_env_epsilon_end = 0.0;
+    settings.schedule.matrix_scripted_share = 0.0;
+    settings.schedule.shield = shield;
+    StageSpec stage{"test", Role::kPursuit, Opponent::kMatrix, 1000, {}};
+    Actor actor(settings, stage, EnvSlice::All(1), 7, FrozenNetworks{});
+    OneNetwork source;
+    const int straight = sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold);
+    source.Set(Preferring(straight));
+    actor.Refresh(source);
+    Recorder sink;
+    std::vector<EpisodeRecord> finished;
+    for (int step = 0; step < 300; ++step) actor.Step(step, sink, finished);
+    return static_cast<int>(std::count_if(sink.actions.begin(), sink.actions.end(), [&](int a) { return a != straight; }));
+  };
+  EXPECT_EQ(overridden(false), 0);
+  EXPECT_GT(overridden(true), 0);
 }
 
 }  // namespace
