@@ -74,7 +74,6 @@ void TeamEnv::Shield(const Proposals& p) {
   const std::span<const float> q[3] = {p.learner_q, p.partner_q, p.fellow_q};
   const std::vector<int>* ids[3] = {&learner_ids_, &partners(), &fellow_ids_};
   for (int g = 0; g < 3; ++g) flown_[g].assign(proposed[g].begin(), proposed[g].end());
-  if (!shield_) return;
   shield_->Prepare(e);
   chosen_.assign(e.uav_count(), -1);
   static constexpr int kTrainedGroups[] = {0, 2}, kPartnerGroups[] = {1};  // the groups a role's UAVs are in
@@ -101,12 +100,15 @@ EpisodeStep TeamEnv::Step(const Proposals& proposals, std::vector<Transition>& t
   if (proposals.learner.size() != learner_ids.size() || proposals.partner.size() != partner_ids.size() ||
       proposals.fellow.size() != fellow_ids_.size())
     throw std::invalid_argument("TeamEnv::Step: one action per learner, per partner and per fellow expected");
-  Shield(proposals);
-  const std::vector<int>& learner_actions = flown_[0];
+  // unshielded, the proposals fly as they are (no copy on the actor's step)
+  if (shield_) Shield(proposals);
+  const std::span<const int> learner_actions = shield_ ? std::span<const int>(flown_[0]) : proposals.learner;
+  const std::span<const int> partner_actions = shield_ ? std::span<const int>(flown_[1]) : proposals.partner;
+  const std::span<const int> fellow_actions = shield_ ? std::span<const int>(flown_[2]) : proposals.fellow;
   std::fill(controls_.begin(), controls_.end(), sim::Controls{});
   for (std::size_t k = 0; k < learner_ids.size(); ++k) controls_[learner_ids[k]] = sim::ActionControls(learner_actions[k]);
-  for (std::size_t k = 0; k < partner_ids.size(); ++k) controls_[partner_ids[k]] = sim::ActionControls(flown_[1][k]);
-  for (std::size_t k = 0; k < fellow_ids_.size(); ++k) controls_[fellow_ids_[k]] = sim::ActionControls(flown_[2][k]);
+  for (std::size_t k = 0; k < partner_ids.size(); ++k) controls_[partner_ids[k]] = sim::ActionControls(partner_actions[k]);
+  for (std::size_t k = 0; k < fellow_ids_.size(); ++k) controls_[fellow_ids_[k]] = sim::ActionControls(fellow_actions[k]);
   blue_->Decide(e, sim::Team::kBlue, controls_);
   e.Step(controls_);
 

@@ -58,7 +58,7 @@ class TeamEnv final : public TrainingEnv {
  private:
   void Reset();
   void Allocate();  // the assignment, and who observes what, for this decision
-  void Shield(const Proposals& proposals);  // flown_ from the proposals, behind shield_
+  void Shield(const Proposals& proposals);  // flown_ from the proposals, behind shield_ (set)
 
   const sim::Model* model_;
   Role trained_;

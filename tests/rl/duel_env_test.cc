@@ -9,7 +9,7 @@
 #include "rl/network_policy.h"
 #include "sim/actions.h"
 #include "sim/reward.h"
-#include "sim/shield.h"
+#include "shield_checks.h"
 
 namespace wingman::rl {
 namespace {
@@ -138,22 +138,9 @@ TEST(DuelEnv, BehindTheShieldStepFliesTheLeastThreatenedActionAndRecordsIt) {
   DuelOptions shielded;
   shielded.shield = true;
   DuelEnv env(m, Role::kBait, Opponent::kMatrix, 300.0, 11, shielded);
-  const int proposed = sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold);
-  sim::SafetyShield judge;
-  int overridden = 0;
-  std::vector<Transition> t;
-  for (int step = 0; step < 300; ++step) {
-    const sim::Engagement& e = env.engagement();
-    judge.Prepare(e);
-    const sim::ThreatCounts threats = judge.Threats(e, 0);
-    const int fewest = *std::min_element(threats.begin(), threats.end());
-    t.clear();
-    env.Step(std::vector<int>{proposed}, {}, {}, t);
-    ASSERT_EQ(t.size(), 1u);
-    EXPECT_EQ(threats[t[0].action], fewest) << "step " << step;
-    if (fewest == 0 && threats[proposed] == 0) EXPECT_EQ(t[0].action, proposed) << "step " << step;
-    overridden += t[0].action != proposed ? 1 : 0;
-  }
+  const int overridden = testing::CheckShieldedSteps(
+      env, [&]() -> const sim::Engagement& { return env.engagement(); }, [] { return 0; },
+      sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold), {}, 300);
   EXPECT_GT(overridden, 0);
 }
 

@@ -8,7 +8,7 @@
 #include "sim/actions.h"
 #include "sim/observation.h"
 #include "sim/reward.h"
-#include "sim/shield.h"
+#include "shield_checks.h"
 
 namespace wingman::rl {
 namespace {
@@ -236,32 +236,11 @@ TEST(TeamEnv, BehindTheShieldALearnerFliesItsProposalWhenSafeElseTheBestQSafeAct
   TeamEnvOptions options;
   options.shield = true;
   TeamEnv env(m, Role::kPursuit, {{1, 1}}, 300.0, 7, options);
-  const int proposed = sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold);
   std::vector<float> q(sim::kActionCount);
   for (int a = 0; a < sim::kActionCount; ++a) q[a] = static_cast<float>(a);  // the highest index preferred
-  sim::SafetyShield judge;
-  int overridden = 0;
-  std::vector<Transition> t;
-  for (int step = 0; step < 300; ++step) {
-    const sim::Engagement& e = env.engagement();
-    judge.Prepare(e);
-    const sim::ThreatCounts threats = judge.Threats(e, env.learners().at(0));
-    const int fewest = *std::min_element(threats.begin(), threats.end());
-    t.clear();
-    const std::vector<int> actions = {proposed};
-    env.Step(Proposals{actions, {}, {}, q, {}, {}}, t);
-    ASSERT_EQ(t.size(), 1u);
-    const int flown = t[0].action;
-    EXPECT_EQ(threats[flown], fewest) << "step " << step;
-    if (fewest == 0 && threats[proposed] == 0) EXPECT_EQ(flown, proposed) << "step " << step;
-    if (fewest == 0 && threats[proposed] > 0) {  // the safe action the Q-values rank highest
-      int best = -1;
-      for (int a = 0; a < sim::kActionCount; ++a)
-        if (threats[a] == 0) best = a;
-      EXPECT_EQ(flown, best) << "step " << step;
-    }
-    overridden += flown != proposed ? 1 : 0;
-  }
+  const int overridden = testing::CheckShieldedSteps(
+      env, [&]() -> const sim::Engagement& { return env.engagement(); }, [&] { return env.learners().at(0); },
+      sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold), q, 300);
   EXPECT_GT(overridden, 0);  // the matrix game's blue does threaten a red flying straight on
 }
 
