@@ -206,6 +206,7 @@ std::vector<Field> BuildFields() {
                    {[](const Settings& s) { return sim::ScenarioListName(s.schedule.multi_scenarios); },
                     [](Settings& s, const std::string& v) { s.schedule.multi_scenarios = sim::ParseScenarioList(v); }}));
   f.push_back(Boolean("schedule.multi_reallocate_roles", "multi-UAV training: true re-allocates roles by Table I as evaluation does; false fixes them at the start (the paper)", WINGMAN_BOOL(schedule.multi_reallocate_roles)));
+  f.push_back(Boolean("schedule.multi_no_roles", "multi-UAV training: true, no roles: every red UAV pursues its nearest live blue as team-no-roles does in evaluation, and the multi-UAV schedule has pursuit turns only; false, the paper's roles", WINGMAN_BOOL(schedule.multi_no_roles)));
   f.push_back(Boolean("schedule.multi_single_learner", "multi-UAV training: true, only the trained role's lowest-id UAV learns in each episode and its fellows fly the turn's starting model frozen (the paper's literal one agent in training status)", WINGMAN_BOOL(schedule.multi_single_learner)));
   f.push_back(Boolean("schedule.shield", "training: true flies every red UAV behind the safety shield (shield.*) as a +shield spec does in evaluation, the transitions holding the action flown; false flies the networks' choice (the paper)", WINGMAN_BOOL(schedule.shield)));
   f.push_back(Number("schedule.episode_time_limit_s", "training episodes end in a standoff after this, s", WINGMAN_REF(schedule.episode_time_limit_s), 1.0, sim::kMaxTimeLimitS));

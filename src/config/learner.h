@@ -80,6 +80,10 @@ struct ScheduleConfig {
   // false: roles fixed at the first allocation, targets re-allocated (the paper's
   // training); true: roles re-allocated by Table I as in evaluation
   bool multi_reallocate_roles = false;
+  // true: no roles in training: every red UAV pursues its nearest live blue (the
+  // team-no-roles allocation, re-allocated as evaluation does), and the multi-UAV
+  // schedule has pursuit turns only (beyond the paper: the ablation of its roles in training)
+  bool multi_no_roles = false;
   // true: the paper's literal "only one agent in training status": in each episode
   // only the trained role's lowest-id UAV learns; its fellows of that role fly the
   // turn's starting network frozen

@@ -71,7 +71,9 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
   // each role observes what its network was made for: the learner the config's
   // preset, the frozen partner the one its model file's width says
   TeamEnvOptions team;
-  team.reallocate_roles = sc.multi_reallocate_roles;
+  team.allocation = sc.multi_no_roles           ? team::AllocationMode::kNearestPursuit
+                    : sc.multi_reallocate_roles ? team::AllocationMode::kTableI
+                                                : team::AllocationMode::kRolesFixedAtStart;
   team.single_learner = fellow_dense_.has_value();
   team.shield = sc.shield;
   team.presets[static_cast<int>(stage.role)] = settings.learner.observation;

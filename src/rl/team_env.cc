@@ -18,7 +18,7 @@ TeamEnv::TeamEnv(const sim::Model& model, Role trained, std::vector<sim::Scenari
       seed_(seed),
       options_(options),
       blue_(std::make_unique<sim::MatrixGamePolicy>()),
-      allocator_(options.reallocate_roles ? team::AllocationMode::kTableI : team::AllocationMode::kRolesFixedAtStart),
+      allocator_(options.allocation),
       shield_(options.shield ? std::make_unique<sim::SafetyShield>() : nullptr) {
   if (scenarios_.empty()) throw std::invalid_argument("the multi-UAV environment needs at least one scenario");
   Reset();

@@ -21,9 +21,10 @@
 namespace wingman::rl {
 
 struct TeamEnvOptions {
-  /// Table I's roles every 10 decisions and after each removal, as evaluation
-  /// does, instead of roles fixed at the first allocation.
-  bool reallocate_roles = false;
+  /// Roles fixed at the first allocation, targets re-allocated (the paper's
+  /// training); kTableI re-allocates the roles as evaluation does; kNearestPursuit
+  /// has no roles (every red pursues its nearest blue, as team-no-roles does).
+  team::AllocationMode allocation = team::AllocationMode::kRolesFixedAtStart;
   /// Only the lowest-id UAV of the trained role at the episode's first
   /// allocation learns; the trained role's others are fellows (frozen).
   bool single_learner = false;

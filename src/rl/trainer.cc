@@ -65,7 +65,7 @@ std::vector<StageSpec> MultiSchedule(const config::ScheduleConfig& s) {
   std::vector<StageSpec> turns;
   for (std::int64_t round = 1; round <= s.multi_rounds; ++round)
     for (Role role : {Role::kPursuit, Role::kBait})
-      turns.push_back(MultiTurn(s, role, fmt::format("multi-{}-{}", RoleName(role), round)));
+      if (role == Role::kPursuit || !s.multi_no_roles) turns.push_back(MultiTurn(s, role, fmt::format("multi-{}-{}", RoleName(role), round)));
   return turns;
 }
 
@@ -171,6 +171,15 @@ void CheckLevers(const config::Settings& settings, const StageSpec& stage) {
     throw std::invalid_argument(
         "schedule.multi_single_learner and schedule.multi_reallocate_roles: expected at most one (a re-allocated role "
         "would take the single learner out of its role)");
+  }
+  if (sc.multi_no_roles && sc.multi_reallocate_roles) {
+    throw std::invalid_argument(
+        "schedule.multi_no_roles and schedule.multi_reallocate_roles: expected at most one (with no roles there is "
+        "none to re-allocate)");
+  }
+  if (sc.multi_no_roles && !stage.scenarios.empty() && stage.role == Role::kBait) {
+    throw std::invalid_argument(fmt::format(
+        "{}: schedule.multi_no_roles leaves no bait to train; expected a pursuit turn (multi-pursuit)", stage.name));
   }
   if (stage.opponent != Opponent::kMatrix || !stage.scenarios.empty()) return;
   for (const std::string& file : sc.self_play_models) {

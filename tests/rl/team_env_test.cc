@@ -143,13 +143,13 @@ TEST(TeamEnv, EpisodesEndAndRestartWithTerminalsOnlyAtRemovals) {
 }
 
 // With roles fixed (the paper's training) a removal never changes a role; with
-// reallocate_roles it is Table I's allocation of the engagement as it now stands.
+// AllocationMode::kTableI it is Table I's allocation of the engagement as it now stands.
 TEST(TeamEnv, RolesAreFixedOrReallocatedAsEvaluationDoes) {
   const sim::Model m;
   for (const bool reallocate : {false, true}) {
     SCOPED_TRACE(reallocate);
     TeamEnvOptions options;
-    options.reallocate_roles = reallocate;
+    options.allocation = reallocate ? team::AllocationMode::kTableI : team::AllocationMode::kRolesFixedAtStart;
     TeamEnv env(m, Role::kPursuit, {{2, 2}, {3, 2}}, 300.0, 17, options);
     sim::Rng rng(5);
     int checked = 0, switched = 0;
@@ -181,6 +181,36 @@ TEST(TeamEnv, RolesAreFixedOrReallocatedAsEvaluationDoes) {
       EXPECT_EQ(switched, 0);
     }
   }
+}
+
+// With no roles (schedule.multi_no_roles) every red learns as a pursuer of the blue
+// team-no-roles would give it, the nearest live one, and no red flies the partner.
+TEST(TeamEnv, WithoutRolesEveryRedLearnsToPursueItsNearestBlue) {
+  sim::Model m;
+  m.allocation.period_decisions = 1;  // re-allocated at every decision, so always the nearest now
+  TeamEnvOptions options;
+  options.allocation = team::AllocationMode::kNearestPursuit;
+  TeamEnv env(m, Role::kPursuit, {{2, 2}, {3, 2}}, 300.0, 23, options);
+  sim::Rng rng(3);
+  int episodes = 0;
+  for (int step = 0; step < 4000 && episodes < 6; ++step) {
+    const sim::Engagement& e = env.engagement();
+    EXPECT_TRUE(env.partners().empty());
+    const team::Assignment nearest = team::NearestPursuit(e, sim::Team::kRed);
+    std::vector<int> live;
+    for (int id : e.TeamIds(sim::Team::kRed))
+      if (e.uav(id).alive) live.push_back(id);
+    EXPECT_EQ(env.learners(), live);
+    for (int id : live) {
+      EXPECT_EQ(env.assignment().role[id], sim::Role::kPursuit);
+      EXPECT_EQ(env.assignment().target[id], nearest.target[id]) << "red " << id << " at step " << step;
+    }
+    std::vector<int> la(env.learners().size());
+    for (int& a : la) a = static_cast<int>(rng.UniformInt(sim::kActionCount));
+    std::vector<Transition> t;
+    if (env.Step(la, {}, {}, t).done) ++episodes;
+  }
+  EXPECT_GE(episodes, 2);
 }
 
 // The paper's literal "one agent in training status": in 3v2 and 2v1 one of the

@@ -258,6 +258,19 @@ TEST(Trainer, TheSelfPlayPoolIsCheckedBeforeTheStageStarts) {
   both.schedule.multi_single_learner = true;
   both.schedule.multi_reallocate_roles = true;
   EXPECT_NE(error_of(both).find("expected at most one"), std::string::npos) << error_of(both);
+  config::Settings no_roles_reallocated = Quick();
+  no_roles_reallocated.schedule.multi_no_roles = true;
+  no_roles_reallocated.schedule.multi_reallocate_roles = true;
+  EXPECT_NE(error_of(no_roles_reallocated).find("schedule.multi_no_roles and schedule.multi_reallocate_roles: expected at most one"),
+            std::string::npos)
+      << error_of(no_roles_reallocated);
+  config::Settings no_roles = Quick();
+  no_roles.schedule.multi_no_roles = true;
+  StageOptions bait_turn = o;
+  bait_turn.out = dir / "bait-turn";
+  const std::string no_bait = StageErrorOf(no_roles, FindStage("multi-bait", no_roles.schedule), bait_turn);
+  EXPECT_NE(no_bait.find("multi-bait: schedule.multi_no_roles leaves no bait to train"), std::string::npos) << no_bait;
+  EXPECT_FALSE(fs::exists(bait_turn.out / "checkpoint"));
   fs::remove_all(dir);
 }
 
@@ -284,6 +297,11 @@ TEST(Trainer, ScheduleAndStages) {
   EXPECT_EQ(FindStage("multi-bait", sc).role, Role::kBait);
   two_rounds.multi_scenarios = sim::ParseScenarioList("2v1,3v1");
   EXPECT_THROW(MultiSchedule(two_rounds), std::invalid_argument);  // no bait anywhere
+  two_rounds.multi_no_roles = true;  // pursuit turns only, so no bait is needed
+  const auto pursuit_turns = MultiSchedule(two_rounds);
+  ASSERT_EQ(pursuit_turns.size(), 2u);
+  EXPECT_EQ(pursuit_turns[0].name, "multi-pursuit-1");
+  EXPECT_EQ(pursuit_turns[1].name, "multi-pursuit-2");
   EXPECT_NEAR(EnvironmentEpsilon(lc, 7, 8), std::pow(0.4, 8.0), 1e-12);
 }
 
