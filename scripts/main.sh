@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
 # Sets everything up, builds, and runs the main job: the paper's Tables II-IV.
-# The shipped red team (models/team-pursuit.pt flown by every red UAV against its
-# nearest live blue, behind the safety shield: `team-no-roles+shield`, chosen on the
-# validation seeds, docs/MODEL.md section 18) against the matrix-game blue team in 2v1,
-# 2v2 and 3v2, 100 episodes at each of 60, 180 and 300 s, on the report seeds
-# 10001-10100 (never used to train or to choose anything), written to out/report/
-# (report.md with the tables, loss causes and plots, report.html with the tables and
-# each scenario's first episode in the browser replay viewer, winrates.json/.md,
-# episodes.csv, per scenario replay.html and a Tacview replay). Then the same table
-# for the paper's roles behind the same shield (`team+shield`, Table I's allocation
-# flying models/team-bait.pt as well) into out/report-roles/, for the shipped team
-# without its shield into out/report-no-roles-pure/, and for the paper's roles as
-# the pure policy (no shield) into out/report-pure/. Extra arguments go to every
-# eval.
+# The shipped red team (models/team-pursuit-shielded.pt, the pursuer trained behind the
+# safety shield, flown by every red UAV against its nearest live blue, behind the shield:
+# `team-no-roles:models/team-pursuit-shielded.pt+shield`, chosen on the validation seeds
+# and then against the team it replaced on seeds nothing else used, docs/MODEL.md
+# section 18) against the matrix-game blue team in 2v1, 2v2 and 3v2, 100 episodes at each
+# of 60, 180 and 300 s, on the report seeds 10001-10100 (never used to train or to choose
+# anything), written to out/report/ (report.md with the tables, loss causes and plots,
+# report.html with the tables and each scenario's first episode in the browser replay
+# viewer, winrates.json/.md, episodes.csv, per scenario replay.html and a Tacview replay).
+# Then the same table for the paper's design behind the same shield (`team+shield`,
+# Table I's roles flying models/team-pursuit.pt and models/team-bait.pt) into
+# out/report-roles/, for the shipped team without its shield into
+# out/report-no-roles-pure/, and for the paper's roles as the pure policy (no shield)
+# into out/report-pure/. Extra arguments go to every eval.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -26,7 +27,8 @@ main_table() {
   build/wingman eval --scenarios 2v1,2v2,3v2 --time-limits 60,180,300 --episodes 100 --seed 10001 \
     --blue matrix "$@"
 }
-main_table --red team-no-roles+shield --out out/report "$@"
+shipped=models/team-pursuit-shielded.pt
+main_table --red "team-no-roles:$shipped+shield" --out out/report "$@"
 main_table --red team+shield --out out/report-roles "$@"
-main_table --red team-no-roles --out out/report-no-roles-pure "$@"
+main_table --red "team-no-roles:$shipped" --out out/report-no-roles-pure "$@"
 main_table --red team --out out/report-pure "$@"
