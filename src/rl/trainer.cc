@@ -64,8 +64,10 @@ StageSpec MultiTurn(const config::ScheduleConfig& s, Role role, const std::strin
 std::vector<StageSpec> MultiSchedule(const config::ScheduleConfig& s) {
   std::vector<StageSpec> turns;
   for (std::int64_t round = 1; round <= s.multi_rounds; ++round)
-    for (Role role : {Role::kPursuit, Role::kBait})
-      if (role == Role::kPursuit || !s.multi_no_roles) turns.push_back(MultiTurn(s, role, fmt::format("multi-{}-{}", RoleName(role), round)));
+    for (Role role : {Role::kPursuit, Role::kBait}) {
+      if (role == Role::kBait && s.multi_no_roles) continue;  // no bait to train
+      turns.push_back(MultiTurn(s, role, fmt::format("multi-{}-{}", RoleName(role), round)));
+    }
   return turns;
 }
 

@@ -196,14 +196,22 @@ TEST(TeamEnv, WithoutRolesEveryRedLearnsToPursueItsNearestBlue) {
   for (int step = 0; step < 4000 && episodes < 6; ++step) {
     const sim::Engagement& e = env.engagement();
     EXPECT_TRUE(env.partners().empty());
-    const team::Assignment nearest = team::NearestPursuit(e, sim::Team::kRed);
+    // the nearest live blue from the states themselves, not from the allocator's own helper
+    auto range_sq = [&](int a, int b) {
+      const sim::UavState &p = e.uav(a).state, &q = e.uav(b).state;
+      return (p.x_m - q.x_m) * (p.x_m - q.x_m) + (p.y_m - q.y_m) * (p.y_m - q.y_m) + (p.z_m - q.z_m) * (p.z_m - q.z_m);
+    };
     std::vector<int> live;
     for (int id : e.TeamIds(sim::Team::kRed))
       if (e.uav(id).alive) live.push_back(id);
     EXPECT_EQ(env.learners(), live);
     for (int id : live) {
       EXPECT_EQ(env.assignment().role[id], sim::Role::kPursuit);
-      EXPECT_EQ(env.assignment().target[id], nearest.target[id]) << "red " << id << " at step " << step;
+      const int target = env.assignment().target[id];
+      ASSERT_GE(target, 0);
+      EXPECT_TRUE(e.uav(target).alive && e.uav(target).team == sim::Team::kBlue);
+      for (int blue : e.TeamIds(sim::Team::kBlue))
+        if (e.uav(blue).alive) EXPECT_LE(range_sq(id, target), range_sq(id, blue)) << "red " << id << " at step " << step;
     }
     std::vector<int> la(env.learners().size());
     for (int& a : la) a = static_cast<int>(rng.UniformInt(sim::kActionCount));
