@@ -94,6 +94,9 @@ if(WINGMAN_WITH_TORCH)
   # scripts/red_losses.py over a small eval, its replays, and a replay that does not match
   add_test(NAME Scripts.RedLosses COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/red_losses.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
   set_tests_properties(Scripts.RedLosses PROPERTIES TIMEOUT 300)
+  # scripts/compare_setups.py over two small evals, its exact test, and its errors
+  add_test(NAME Scripts.CompareSetups COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/compare_setups.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Scripts.CompareSetups PROPERTIES TIMEOUT 300)
 endif()
 
 add_executable(wingman_team_tests team/allocation_test.cc team/assignment_solver_test.cc)

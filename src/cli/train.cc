@@ -59,7 +59,9 @@ int Train(const TrainOptions& o) {
   if (!o.init.empty()) require_model("--init", o.init);
   if (multi) {
     require_model("--pursuit", o.pursuit);
-    require_model("--bait", o.bait);
+    // with no roles no red flies a bait: --bait is needed only beside the roles
+    if (!settings.schedule.multi_no_roles) require_model("--bait", o.bait);
+    else if (!o.bait.empty()) spdlog::info("--bait {}: not flown (schedule.multi_no_roles)", o.bait.string());
   }
   if (o.comm == nullptr || o.comm->root()) io::EnsureDirectory(o.out);
   InstallInterruptHandlers();
@@ -91,7 +93,7 @@ int Train(const TrainOptions& o) {
     options.out = dir;
     options.resume = o.resume;
     options.init_model = previous[role].empty() ? o.init : previous[role];
-    if (multi) options.partner_model = previous[1 - role];
+    if (multi && !settings.schedule.multi_no_roles) options.partner_model = previous[1 - role];
     options.interrupt = &TrainInterrupt();
     options.comm = o.comm;
     std::string against = rl::OpponentName(stage.opponent);

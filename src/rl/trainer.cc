@@ -197,14 +197,17 @@ void CheckLevers(const config::Settings& settings, const StageSpec& stage) {
 FrozenNetworks LoadFrozen(const config::Settings& settings, const StageSpec& stage, const StageOptions& options) {
   FrozenNetworks frozen;
   if (stage.scenarios.empty()) return frozen;
-  const std::string expected = stage.role == Role::kPursuit ? "bait" : "pursuit";
-  if (options.partner_model.empty())
-    throw ModelError(fmt::format("{}: a multi-UAV stage needs the {} model the other role flies", stage.name, expected));
-  ModelInfo info;
-  frozen.partner = LoadModel(options.partner_model, &info);
-  if (info.role != expected)
-    throw ModelError(fmt::format("{}: holds a {} policy, expected a {} one for {}", options.partner_model.string(),
-                                 info.role, expected, stage.name));
+  // with no roles no red flies the other role: a partner file, if named, is not loaded
+  if (!settings.schedule.multi_no_roles) {
+    const std::string expected = stage.role == Role::kPursuit ? "bait" : "pursuit";
+    if (options.partner_model.empty())
+      throw ModelError(fmt::format("{}: a multi-UAV stage needs the {} model the other role flies", stage.name, expected));
+    ModelInfo info;
+    frozen.partner = LoadModel(options.partner_model, &info);
+    if (info.role != expected)
+      throw ModelError(fmt::format("{}: holds a {} policy, expected a {} one for {}", options.partner_model.string(),
+                                   info.role, expected, stage.name));
+  }
   if (settings.schedule.multi_single_learner) {
     if (options.init_model.empty())
       throw ModelError(fmt::format("{}: schedule.multi_single_learner needs the model the stage starts from", stage.name));

@@ -201,6 +201,15 @@ TEST(Trainer, MultiUavTurnTrainsOneRoleBesideTheFrozenOther) {
   StageOptions missing = o;
   missing.partner_model.clear();
   EXPECT_THROW(TrainStage(s, stage, missing), ModelError);
+  // with no roles no red flies a bait: the turn needs none
+  config::Settings no_roles = s;
+  no_roles.schedule.multi_no_roles = true;
+  StageOptions alone = missing;
+  alone.out = dir / "no-roles";
+  const StageResult rn = TrainStage(no_roles, stage, alone);
+  ASSERT_TRUE(rn.completed);
+  EXPECT_EQ(rn.updates, 500);
+  EXPECT_EQ(ReadJson(alone.out / "summary.json")["partner_model"], "");
   StageOptions wrong = o;
   SaveModel(QNetwork(sim::kObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount), "pursuit", dir / "p.pt");
   wrong.partner_model = dir / "p.pt";
