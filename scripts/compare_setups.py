@@ -8,7 +8,8 @@ seeds. Prints a markdown table (per model: w/s/l of every cell, and the episodes
 red alive, from episodes.csv), then the set-ups' wins in --cell compared by an exact
 one-sided permutation test of the rank sums (Wilcoxon-Mann-Whitney; ties take mid-ranks):
 the share of the ways to split the models into two groups of these sizes whose first group's
-rank sum is at least the one observed. With five models a side the smallest p is 1/252.
+rank sum is at least the one observed; and per cell, the losses by the same test (p that the
+first set-up loses more). With five models a side the smallest p is 1/252.
 """
 import argparse
 import csv
@@ -101,8 +102,10 @@ def main():
     (label_a, _), (label_b, _) = args.setups
     wins = {label: [m[args.cell][0] for l, _, m in models if l == label] for label in (label_a, label_b)}
     for cell in cells:
-        losses = {label: sum(m[cell][2] for l, _, m in models if l == label) for label in (label_a, label_b)}
-        print(f"- {cell}: losses {label_a} {losses[label_a]}, {label_b} {losses[label_b]}")
+        losses = {label: [m[cell][2] for l, _, m in models if l == label] for label in (label_a, label_b)}
+        p_lose = permutation_p(losses[label_a], losses[label_b])
+        print(f"- {cell}: losses {label_a} {losses[label_a]} ({sum(losses[label_a])}), {label_b} {losses[label_b]} "
+              f"({sum(losses[label_b])}); one-sided exact rank-sum p that {label_a} loses more = {p_lose:.4f}")
     mean = {label: sum(v) / len(v) for label, v in wins.items()}
     p = permutation_p(wins[label_a], wins[label_b])
     print(f"- {args.cell} wins: {label_a} {wins[label_a]} (mean {mean[label_a]:.1f}), {label_b} {wins[label_b]} "

@@ -29,6 +29,8 @@ echo "$out" | grep -q "^| x | a | .* | $alive |$" || fail "row of a (every red a
 $out"
 [ "$(echo "$out" | grep -c '^| [xy] |')" -eq 2 ] || fail "expected two model rows:
 $out"
+echo "$out" | grep -q "^- 2v2@300: losses x \[[0-9]*\] ([0-9]*), y \[[0-9]*\] ([0-9]*); .* p that x loses more = " || fail "no loss line:
+$out"
 echo "$out" | grep -q "^- 2v2@60 wins: x \[[0-9]*\] (mean .*), y \[[0-9]*\] .* p that x wins more = " || fail "no test line:
 $out"
 
