@@ -24,10 +24,13 @@ def cell_name(scenario, limit):
 
 
 def read_model(out_dir):
-    """By cell name: (win, standoff, lose, episodes with every red alive)."""
+    """What the eval flew (seed, blue, episodes per cell) and by cell name: (win, standoff,
+    lose, episodes with every red alive)."""
     try:
         with open(os.path.join(out_dir, "winrates.json")) as f:
-            rows = json.load(f)["rows"]
+            winrates = json.load(f)
+        rows = winrates["rows"]
+        flown = (winrates["seed"], winrates["blue"], tuple(r["episodes"] for r in rows))
         red_lost = {}
         with open(os.path.join(out_dir, "episodes.csv")) as f:
             for row in csv.DictReader(f):
@@ -42,7 +45,7 @@ def read_model(out_dir):
         cell = cell_name(r["scenario"], float(r["time_limit_s"]))
         alive = r["episodes"] - len(red_lost.get(cell, ()))
         cells[cell] = (r["win"], r["standoff"], r["lose"], alive)
-    return cells
+    return flown, cells
 
 
 def mid_ranks(values):
@@ -73,7 +76,7 @@ def permutation_p(first, second):
 
 def parse_setup(text):
     label, sep, dirs = text.partition("=")
-    if not sep or not label or not dirs:
+    if not sep or not label or not dirs or "" in dirs.split(","):
         raise argparse.ArgumentTypeError(f"{text}: expected LABEL=OUT[,OUT...]")
     return label, dirs.split(",")
 
@@ -84,11 +87,18 @@ def main():
     parser.add_argument("setups", nargs=2, type=parse_setup, metavar="LABEL=OUT,...")
     args = parser.parse_args()
 
-    models = [(label, d, read_model(d)) for label, dirs in args.setups for d in dirs]
+    if args.setups[0][0] == args.setups[1][0]:
+        sys.exit(f"compare_setups.py: both set-ups are labelled {args.setups[0][0]} (expected two labels)")
+    read = [(label, d, *read_model(d)) for label, dirs in args.setups for d in dirs]
+    first = read[0]
+    for label, d, flown, m in read:
+        if list(m) != list(first[3]):
+            sys.exit(f"compare_setups.py: {d}: cells {', '.join(m)}, expected {', '.join(first[3])} as in {first[1]}")
+        if flown != first[2]:
+            sys.exit(f"compare_setups.py: {d}: flown from seed {flown[0]} against {flown[1]}, {flown[2]} episodes per "
+                     f"cell; expected seed {first[2][0]} against {first[2][1]}, {first[2][2]} as in {first[1]}")
+    models = [(label, d, m) for label, d, _, m in read]
     cells = list(models[0][2])
-    for label, d, m in models:
-        if list(m) != cells:
-            sys.exit(f"compare_setups.py: {d}: cells {', '.join(m)}, expected {', '.join(cells)} as in {models[0][1]}")
     if args.cell not in cells:
         sys.exit(f"compare_setups.py: --cell {args.cell}: not flown (expected one of {', '.join(cells)})")
 

@@ -105,7 +105,9 @@ int Train(const TrainOptions& o) {
     if (!result.completed) return 130;
     previous[role] = result.model;
   }
-  if (stages.size() > 1) {
+  if (stages.size() > 1 && settings.schedule.multi_no_roles) {
+    spdlog::info("train: schedule complete; final model {} (pursuit; no bait with no roles)", previous[0].string());
+  } else if (stages.size() > 1) {
     spdlog::info("train: schedule complete; final models {} (pursuit) and {} (bait)", previous[0].string(),
                  previous[1].string());
   }

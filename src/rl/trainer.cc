@@ -197,8 +197,7 @@ void CheckLevers(const config::Settings& settings, const StageSpec& stage) {
 FrozenNetworks LoadFrozen(const config::Settings& settings, const StageSpec& stage, const StageOptions& options) {
   FrozenNetworks frozen;
   if (stage.scenarios.empty()) return frozen;
-  // with no roles no red flies the other role: a partner file, if named, is not loaded
-  if (!settings.schedule.multi_no_roles) {
+  if (!settings.schedule.multi_no_roles) {  // with no roles TrainStage names no partner
     const std::string expected = stage.role == Role::kPursuit ? "bait" : "pursuit";
     if (options.partner_model.empty())
       throw ModelError(fmt::format("{}: a multi-UAV stage needs the {} model the other role flies", stage.name, expected));
@@ -287,7 +286,10 @@ void PlotRewardCurve(const fs::path& metrics_csv, const fs::path& png, const std
                  {"episode", "mean of 50 episodes"}, {raw, MovingAverage(points, false, 50)});
 }
 
-StageResult TrainStage(const config::Settings& settings, const StageSpec& stage, const StageOptions& options) {
+StageResult TrainStage(const config::Settings& settings, const StageSpec& stage, const StageOptions& requested) {
+  // with no roles no red flies the other role: a partner named anyway is neither loaded nor recorded
+  StageOptions options = requested;
+  if (settings.schedule.multi_no_roles) options.partner_model.clear();
   const config::LearnerConfig& lc = settings.learner;
   const config::ScheduleConfig& sc = settings.schedule;
   const config::Algorithm algorithm = lc.algorithm;

@@ -145,6 +145,8 @@ TEST(TrainCommand, BadInputIsOneLine) {
       {"compare --config " + quick + " --snapshots 0", "--snapshots 0: expected 1 to 1000"},
       {"compare --config " + quick + " --stage multi-pursuit", "greedy curves are for the 1v1 stages"},
       {"train --config " + quick + " --stage pursuit-straight --resume", "--resume: nothing to resume in"},
+      {"train --config " + quick + " --stage multi-pursuit --pursuit " + std::string(WINGMAN_SOURCE_DIR) +
+           "/models/team-pursuit.pt --bait /nonexistent.pt", "--bait /nonexistent.pt: model file not found"},
   };
   for (const Case& c : cases) {
     const Result r = RunWingman(c.args + " --out " + out.string());
@@ -167,6 +169,23 @@ TEST(TrainCommand, AQuickStageRunsAndItsModelFlies) {
   const Result wrong = RunWingman("simulate --red pursuit:" + (out / "model.pt").string() + " --out " + (out / "sim").string());
   EXPECT_NE(wrong.code, 0);
   EXPECT_NE(wrong.output.find("holds a bait policy"), std::string::npos) << wrong.output;
+  fs::remove_all(out);
+}
+#endif
+
+#ifdef WINGMAN_WITH_TORCH
+// schedule.multi_no_roles flies no bait: a --bait that names no file is no error there
+TEST(TrainCommand, AMultiUavTurnWithoutRolesNeedsNoBait) {
+  const fs::path out = TempDir("train_no_roles");
+  const std::string paper = std::string(WINGMAN_SOURCE_DIR) + "/configs/paper.toml";
+  const std::string pursuit = std::string(WINGMAN_SOURCE_DIR) + "/models/team-pursuit.pt";
+  const Result r = RunWingman("train --config " + paper + " --stage multi-pursuit --pursuit " + pursuit +
+                              " --bait /nonexistent.pt --set schedule.multi_no_roles=true --set schedule.multi_steps=1200 --out " +
+                              out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("--bait /nonexistent.pt: not flown (schedule.multi_no_roles)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("multi-pursuit: done"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out / "model.pt"));
   fs::remove_all(out);
 }
 #endif

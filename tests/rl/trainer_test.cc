@@ -201,21 +201,26 @@ TEST(Trainer, MultiUavTurnTrainsOneRoleBesideTheFrozenOther) {
   StageOptions missing = o;
   missing.partner_model.clear();
   EXPECT_THROW(TrainStage(s, stage, missing), ModelError);
-  // with no roles no red flies a bait: the turn needs none
-  config::Settings no_roles = s;
-  no_roles.schedule.multi_no_roles = true;
-  StageOptions alone = missing;
-  alone.out = dir / "no-roles";
-  const StageResult rn = TrainStage(no_roles, stage, alone);
-  ASSERT_TRUE(rn.completed);
-  EXPECT_EQ(rn.updates, 500);
-  EXPECT_EQ(ReadJson(alone.out / "summary.json")["partner_model"], "");
   StageOptions wrong = o;
   SaveModel(QNetwork(sim::kObservationSize, std::vector<std::int64_t>{16}, sim::kActionCount), "pursuit", dir / "p.pt");
   wrong.partner_model = dir / "p.pt";
   const std::string wrong_role = StageErrorOf(s, stage, wrong);
   EXPECT_NE(wrong_role.find("expected a bait one"), std::string::npos) << wrong_role;
   EXPECT_THROW(TrainStage(s, stage, wrong), ModelError);
+
+  // with no roles no red flies a bait: the turn needs none, and one named (here of the wrong
+  // role) is neither loaded nor recorded
+  config::Settings no_roles = s;
+  no_roles.schedule.multi_no_roles = true;
+  for (const fs::path& partner : {fs::path(), dir / "p.pt"}) {
+    StageOptions alone = o;
+    alone.partner_model = partner;
+    alone.out = dir / ("no-roles" + std::to_string(partner.empty()));
+    const StageResult rn = TrainStage(no_roles, stage, alone);
+    ASSERT_TRUE(rn.completed) << partner;
+    EXPECT_EQ(rn.updates, 500);
+    EXPECT_EQ(ReadJson(alone.out / "summary.json")["partner_model"], "") << partner;
+  }
 
   // an extended learner with a single learner: its fellows fly the (widened)
   // paper model it starts from, beside the paper-preset partner

@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
-# scripts/compare_setups.py end to end: two small evals (2v2 at 60 and 300 s, a few
-# episodes) compared as two set-ups; its table against the evals' own records, its exact
-# rank-sum test on known values, and one clear error for a cell not flown and for evals
-# of different cells.
+# scripts/compare_setups.py: on hand-made eval records with known counts (two red removals in
+# one episode, a blue's removal, tied wins), on two real small evals (the files wingman
+# writes), its exact rank-sum test on known values, and one clear error for each bad input.
 # Usage: compare_setups.sh WINGMAN_BINARY SOURCE_DIR
 set -euo pipefail
 wingman=$1
@@ -12,27 +11,40 @@ trap 'rm -rf "$work"' EXIT
 cd "$src"
 fail() { echo "compare_setups.sh: $*"; exit 1; }
 
-"$wingman" eval --scenarios 2v2 --time-limits 60,300 --episodes 4 --seed 5201 --blue matrix \
-  --red team-no-roles --out "$work/a" > /dev/null
-"$wingman" eval --scenarios 2v2 --time-limits 60,300 --episodes 4 --seed 5201 --blue matrix \
-  --red team-no-roles:models/pursuit.pt --out "$work/b" > /dev/null
-"$wingman" eval --scenarios 2v1 --time-limits 60 --episodes 2 --seed 5201 --blue matrix \
-  --red team-no-roles --out "$work/c" > /dev/null
+# fixture NAME WIN60 WIN300 LOSE300 SEED: four episodes per cell; at 60 s seed 1 loses both reds
+# and seed 2 one, at 300 s only a blue is removed
+fixture() {
+  mkdir -p "$work/$1"
+  cat > "$work/$1/winrates.json" <<JSON
+{"red": "x", "blue": "matrix", "seed": $5, "rows": [
+ {"scenario": "2v2", "time_limit_s": 60.0, "episodes": 4, "win": $2, "standoff": $((4 - $2)), "lose": 0},
+ {"scenario": "2v2", "time_limit_s": 300.0, "episodes": 4, "win": $3, "standoff": $((4 - $3 - $4)), "lose": $4}]}
+JSON
+  cat > "$work/$1/episodes.csv" <<CSV
+scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause
+2v2,60,1,standoff,60.0,20.0,red0,blue0,intercepted_by_target
+2v2,60,1,standoff,60.0,30.0,red1,blue1,intercepted_by_target
+2v2,60,2,standoff,60.0,40.0,red1,blue0,intercepted_by_other
+2v2,60,3,win,50.0,45.0,blue0,red0,intercepted_by_target
+2v2,300,4,win,50.0,45.0,blue1,red1,intercepted_by_target
+CSV
+}
+fixture f1 3 4 0 7
+fixture f2 2 3 1 7
+fixture f3 2 4 0 7
+fixture g1 1 3 1 7
+fixture other-seed 1 3 1 8
 
-out=$(python3 scripts/compare_setups.py --cell 2v2@60 x="$work/a" y="$work/b")
-# one row per model, and the every-red-alive count read from episodes.csv
-alive=$(python3 -c '
-import csv, sys
-lost = {(r["time_limit_s"], r["seed"]) for r in csv.DictReader(open(sys.argv[1])) if r["victim"].startswith("red")}
-print(", ".join(str(4 - sum(1 for t, _ in lost if float(t) == limit)) for limit in (60, 300)))' "$work/a/episodes.csv")
-echo "$out" | grep -q "^| x | a | .* | $alive |$" || fail "row of a (every red alive $alive) missing:
-$out"
-[ "$(echo "$out" | grep -c '^| [xy] |')" -eq 2 ] || fail "expected two model rows:
-$out"
-echo "$out" | grep -q "^- 2v2@300: losses x \[[0-9]*\] ([0-9]*), y \[[0-9]*\] ([0-9]*); .* p that x loses more = " || fail "no loss line:
-$out"
-echo "$out" | grep -q "^- 2v2@60 wins: x \[[0-9]*\] (mean .*), y \[[0-9]*\] .* p that x wins more = " || fail "no test line:
-$out"
+out=$(python3 scripts/compare_setups.py --cell 2v2@60 a="$work/f1,$work/f2" b="$work/f3,$work/g1")
+expect() { echo "$out" | grep -qxF -- "$1" || fail "expected the line '$1' in:
+$out"; }
+expect "| a | f1 | 3/1/0 | 4/0/0 | 2, 4 |"
+expect "| a | f2 | 2/2/0 | 3/0/1 | 2, 4 |"
+expect "| b | g1 | 1/3/0 | 3/0/1 | 2, 4 |"
+# wins 3,2 against 2,1: mid-ranks 4, 2.5 against 2.5, 1; 2 of the 6 splits reach 6.5
+expect "- 2v2@60 wins: a [3, 2] (mean 2.5), b [2, 1] (mean 1.5); one-sided exact rank-sum p that a wins more = 0.3333"
+# losses 0,1 against 0,1: mid-ranks 1.5, 3.5 each side; 5 of the 6 splits reach 5
+expect "- 2v2@300: losses a [0, 1] (1), b [0, 1] (1); one-sided exact rank-sum p that a loses more = 0.8333"
 
 # the exact test: five above five is 1 of 252 splits; all tied is every split
 python3 - <<'PY' || fail "permutation test gives wrong values"
@@ -43,13 +55,31 @@ assert abs(permutation_p([5, 6, 7, 8, 9], [0, 1, 2, 3, 4]) - 1 / 252) < 1e-12
 assert permutation_p([0, 1, 2, 3, 4], [5, 6, 7, 8, 9]) == 1.0
 assert permutation_p([3, 3], [3, 3]) == 1.0
 assert abs(permutation_p([4, 2], [3, 1]) - 2 / 6) < 1e-12  # {4,3}, {4,2} of six pairs
+assert abs(permutation_p([1, 1], [1, 0]) - 3 / 6) < 1e-12  # ranks 3, 3, 3, 1: the three pairs without the 0
 assert mid_ranks([3, 1, 3, 2]) == [3.5, 1.0, 3.5, 2.0]
 PY
 
-if err=$(python3 scripts/compare_setups.py --cell 3v2@60 x="$work/a" y="$work/b" 2>&1); then fail "accepted a cell not flown"; fi
-echo "$err" | grep -q "3v2@60: not flown (expected one of 2v2@60, 2v2@300)" || fail "bad error: $err"
-if err=$(python3 scripts/compare_setups.py --cell 2v2@60 x="$work/a" y="$work/c" 2>&1); then fail "accepted evals of other cells"; fi
-echo "$err" | grep -q "cells 2v1@60, expected 2v2@60, 2v2@300" || fail "bad error: $err"
-if err=$(python3 scripts/compare_setups.py --cell 2v2@60 x="$work/a" y="$work/missing" 2>&1); then fail "accepted a missing eval"; fi
-echo "$err" | grep -q "missing: not a readable wingman eval directory" || fail "bad error: $err"
+# real evals: the files wingman writes are read
+"$wingman" eval --scenarios 2v2 --time-limits 60,300 --episodes 3 --seed 5201 --blue matrix \
+  --red team-no-roles --out "$work/a" > /dev/null 2>&1
+"$wingman" eval --scenarios 2v2 --time-limits 60,300 --episodes 3 --seed 5201 --blue matrix \
+  --red team-no-roles:models/pursuit.pt --out "$work/b" > /dev/null 2>&1
+"$wingman" eval --scenarios 2v1 --time-limits 60 --episodes 2 --seed 5201 --blue matrix \
+  --red team-no-roles --out "$work/c" > /dev/null 2>&1
+real=$(python3 scripts/compare_setups.py --cell 2v2@300 x="$work/a" y="$work/b")
+[ "$(echo "$real" | grep -c '^| [xy] | [ab] | [0-9]*/[0-9]*/[0-9]* | [0-9]*/[0-9]*/[0-9]* | [0-9]*, [0-9]* |$')" -eq 2 ] ||
+  fail "expected two model rows of the real evals:
+$real"
+
+bad() {  # bad EXPECTED ARGS...: refused with one line holding EXPECTED
+  local err
+  if err=$(python3 scripts/compare_setups.py "${@:2}" 2>&1); then fail "accepted ${*:2}"; fi
+  echo "$err" | grep -qF -- "$1" || fail "bad error for ${*:2}: $err"
+}
+bad "3v2@60: not flown (expected one of 2v2@60, 2v2@300)" --cell 3v2@60 x="$work/a" y="$work/b"
+bad "cells 2v1@60, expected 2v2@60, 2v2@300" --cell 2v2@60 x="$work/a" y="$work/c"
+bad "missing: not a readable wingman eval directory" --cell 2v2@60 x="$work/a" y="$work/missing"
+bad "other-seed: flown from seed 8 against matrix" --cell 2v2@60 x="$work/f1" y="$work/other-seed"
+bad "both set-ups are labelled x" --cell 2v2@60 x="$work/f1" x="$work/f2"
+bad "expected LABEL=OUT[,OUT...]" --cell 2v2@60 x="$work/f1," y="$work/f2"
 echo "compare_setups.sh: ok"

@@ -1,19 +1,23 @@
 #!/usr/bin/env bash
-# scripts/roles_in_training.sh end to end on a tiny budget: both set-ups for two training
-# seeds (the role-less runs fly no bait), their evals, the comparison table; run again it
-# keeps what is finished; too few arguments is one clear error.
+# scripts/roles_in_training.sh end to end on a tiny budget, called from another directory with
+# a relative OUT: both set-ups for two training seeds (the role-less runs name and fly no bait),
+# their evals, the comparison table; run again it keeps what is finished, resumes a run whose
+# model is gone from its checkpoint, and flies again an eval older than its model; too few
+# arguments is one clear error.
 # Usage: roles_in_training.sh WINGMAN_BINARY SOURCE_DIR
 set -euo pipefail
 export WINGMAN=$1
-src=$2
+src=$(realpath "$2")
 work=$(mktemp -d "${TMPDIR:-/tmp}/wingman_roles_in_training.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-cd "$src"
+cd "$work"
 fail() { echo "roles_in_training.sh: $*"; exit 1; }
+run() { "$src/scripts/roles_in_training.sh" r 1,2 5201 3 --set schedule.multi_steps=1200; }
 
-scripts/roles_in_training.sh "$work/r" 1,2 5201 3 --set schedule.multi_steps=1200 > "$work/first.txt"
+run > first.txt
+[ -f "$work/r/compare.md" ] || fail "OUT r was not made in the caller's directory"
 for s in 1 2; do
-  python3 - "$work/r" "$s" <<'PY' || fail "summaries of seed $s wrong"
+  python3 - r "$s" <<'PY' || fail "summaries of seed $s wrong"
 import json, sys
 out, seed = sys.argv[1], int(sys.argv[2])
 roles = json.load(open(f"{out}/roles-s{seed}/summary.json"))
@@ -21,20 +25,33 @@ noroles = json.load(open(f"{out}/noroles-s{seed}/summary.json"))
 assert roles["partner_model"] == "models/experiments/bait-shielded-far.pt", roles["partner_model"]
 assert noroles["partner_model"] == "", noroles["partner_model"]
 for summary in (roles, noroles):
-    assert summary["env_steps"] >= 1200, summary["env_steps"]
+    assert 1200 <= summary["env_steps"] < 2400, summary["env_steps"]  # the extra --set reached train
 PY
 done
-[ "$(grep -c '^| roles | roles-s[12] |' "$work/r/compare.md")" -eq 2 ] || fail "expected two roles rows: $(cat "$work/r/compare.md")"
-[ "$(grep -c '^| no-roles | noroles-s[12] |' "$work/r/compare.md")" -eq 2 ] || fail "expected two no-roles rows: $(cat "$work/r/compare.md")"
-grep -q "^- 2v2@60 wins: roles \[.*\] (mean .*), no-roles \[.*\] (mean .*); .* p that roles wins more = " "$work/r/compare.md" || fail "no test line"
-cmp -s "$work/first.txt" "$work/r/compare.md" || fail "printed table differs from compare.md"
+[ "$(grep -c '^| roles | roles-s[12] |' r/compare.md)" -eq 2 ] || fail "expected two roles rows: $(cat r/compare.md)"
+[ "$(grep -c '^| no-roles | noroles-s[12] |' r/compare.md)" -eq 2 ] || fail "expected two no-roles rows: $(cat r/compare.md)"
+grep -q "^- 2v2@60 wins: roles \[.*\] (mean .*), no-roles \[.*\] (mean .*); .* p that roles wins more = " r/compare.md || fail "no test line"
+cmp -s first.txt r/compare.md || fail "printed table differs from compare.md"
 
-stamp=$(stat -c %Y "$work/r/roles-s1/model.pt")
+# run again: nothing finished is redone
+model=$(stat -c %Y r/roles-s1/model.pt) evaluated=$(stat -c %Y r/eval/noroles-s2/report.md)
 sleep 1
-scripts/roles_in_training.sh "$work/r" 1,2 5201 3 --set schedule.multi_steps=1200 > "$work/second.txt"
-[ "$(stat -c %Y "$work/r/roles-s1/model.pt")" = "$stamp" ] || fail "a finished run was trained again"
-cmp -s "$work/first.txt" "$work/second.txt" || fail "the rerun's table differs"
+run > second.txt
+[ "$(stat -c %Y r/roles-s1/model.pt)" = "$model" ] || fail "a finished run was trained again"
+[ "$(stat -c %Y r/eval/noroles-s2/report.md)" = "$evaluated" ] || fail "a finished eval was flown again"
+cmp -s first.txt second.txt || fail "the rerun's table differs"
 
-if err=$(scripts/roles_in_training.sh "$work/x" 1 2>&1); then fail "accepted two arguments"; fi
+# a run whose model is gone resumes from its checkpoint (no second "starting from"), and its
+# eval, now older than the model, is flown again
+rm r/roles-s1/model.pt r/roles-s1/summary.json
+sleep 1
+run > third.txt
+[ -f r/roles-s1/model.pt ] || fail "the resumed run wrote no model"
+[ "$(grep -c 'multi-pursuit: starting from' r/roles-s1.log)" -eq 1 ] || fail "the run started afresh: $(cat r/roles-s1.log)"
+[ "$(grep -c 'multi-pursuit: done' r/roles-s1.log)" -eq 2 ] || fail "the resumed run did not finish: $(cat r/roles-s1.log)"
+[ r/eval/roles-s1/report.md -nt r/roles-s1/model.pt ] || fail "the eval of the resumed model was not flown again"
+
+if err=$("$src/scripts/roles_in_training.sh" x 1 2>&1); then fail "accepted two arguments"; fi
 echo "$err" | grep -q "expected OUT SEEDS EVAL_SEED EPISODES" || fail "bad error: $err"
+[ ! -e x ] || fail "made OUT before refusing the arguments"
 echo "roles_in_training.sh: ok"
