@@ -12,11 +12,12 @@ rank sum is at least the one observed; and per cell, the losses by the same test
 first set-up loses more). With five models a side the smallest p is 1/252.
 """
 import argparse
-import csv
 import itertools
 import json
 import os
 import sys
+
+from red_losses import read_cells
 
 
 def cell_name(scenario, limit):
@@ -31,13 +32,8 @@ def read_model(out_dir):
             winrates = json.load(f)
         rows = winrates["rows"]
         flown = (winrates["seed"], winrates["blue"], tuple(r["episodes"] for r in rows))
-        red_lost = {}
-        with open(os.path.join(out_dir, "episodes.csv")) as f:
-            for row in csv.DictReader(f):
-                cell = cell_name(row["scenario"], float(row["time_limit_s"]))
-                seeds = red_lost.setdefault(cell, set())
-                if row["victim"].startswith("red"):
-                    seeds.add(int(row["seed"]))
+        # the seeds that lost a red, per cell, as red_losses.py reads them
+        red_lost = {cell_name(*key): set(cell["first_red"]) for key, cell in read_cells(out_dir).items()}
     except (OSError, KeyError, ValueError) as e:
         sys.exit(f"compare_setups.py: {out_dir}: not a readable wingman eval directory ({e})")
     cells = {}
