@@ -93,7 +93,7 @@ int Train(const TrainOptions& o) {
     options.out = dir;
     options.resume = o.resume;
     options.init_model = previous[role].empty() ? o.init : previous[role];
-    if (multi && !settings.schedule.multi_no_roles) options.partner_model = previous[1 - role];
+    if (multi) options.partner_model = previous[1 - role];  // TrainStage drops it with no roles
     options.interrupt = &TrainInterrupt();
     options.comm = o.comm;
     std::string against = rl::OpponentName(stage.opponent);
