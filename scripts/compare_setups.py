@@ -34,7 +34,7 @@ def read_model(out_dir):
         flown = (winrates["seed"], winrates["blue"], tuple(r["episodes"] for r in rows))
         # the seeds that lost a red, per cell, as red_losses.py reads them
         red_lost = {cell_name(*key): set(cell["first_red"]) for key, cell in read_cells(out_dir).items()}
-    except (OSError, KeyError, ValueError) as e:
+    except (OSError, KeyError, TypeError, ValueError) as e:
         sys.exit(f"compare_setups.py: {out_dir}: not a readable wingman eval directory ({e})")
     cells = {}
     for r in rows:
@@ -81,10 +81,19 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--cell", required=True, help="the cell whose wins are compared, e.g. 2v2@60")
     parser.add_argument("setups", nargs=2, type=parse_setup, metavar="LABEL=OUT,...")
+    # one line, as every other error here (argparse's own prints its usage first)
+    parser.error = lambda message: sys.exit(f"compare_setups.py: error: {message}")
     args = parser.parse_args()
 
     if args.setups[0][0] == args.setups[1][0]:
         sys.exit(f"compare_setups.py: both set-ups are labelled {args.setups[0][0]} (expected two labels)")
+    seen = {}
+    for label, dirs in args.setups:
+        for d in dirs:
+            real = os.path.realpath(d)
+            if real in seen:
+                sys.exit(f"compare_setups.py: {d}: listed twice (as {seen[real]} too; expected each model once)")
+            seen[real] = d
     read = [(label, d, *read_model(d)) for label, dirs in args.setups for d in dirs]
     first = read[0]
     for label, d, flown, m in read:

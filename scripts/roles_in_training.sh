@@ -7,12 +7,14 @@
 # and of each cell's losses).
 #   scripts/roles_in_training.sh OUT SEEDS EVAL_SEED EPISODES [--set KEY=VALUE ...]
 # e.g. scripts/roles_in_training.sh runs/roles-in-training 1,2,3,4,5 12101 500
-# Trains OUT/roles-sN and OUT/noroles-sN (the two of one seed side by side, one core each;
+# Trains OUT/roles-sN and OUT/noroles-sN (the two of one seed side by side, sharing the cores;
 # about 17 min a pair here), evaluates into OUT/eval/ (about 5 min a pair), writes
 # OUT/compare.md. Run it again after a kill: finished runs and evals are kept (an eval older than
 # its model is flown again), a killed run resumes from its checkpoint; killing the script stops
-# its runs, which save their checkpoints. Extra arguments go to every `wingman train` (a test uses
-# a tiny budget). WINGMAN names the binary (default build/wingman).
+# its runs, which save their checkpoints. A rerun may add training seeds but must keep
+# EVAL_SEED, EPISODES and the extra arguments (kept in OUT/args), or what is kept would stand
+# for runs it is not. Extra arguments go to every `wingman train` (a test uses a tiny budget).
+# WINGMAN names the binary (default build/wingman).
 set -euo pipefail
 if [ $# -lt 4 ]; then
   echo "roles_in_training: error: expected OUT SEEDS EVAL_SEED EPISODES [--set KEY=VALUE ...], got $# arguments" >&2
@@ -25,6 +27,13 @@ shift 4
 cd "$(dirname "$0")/.."
 wingman=${wingman:-$PWD/build/wingman}
 mkdir -p "$out/eval"
+args="eval_seed=$eval_seed episodes=$episodes train_args=$*"
+if [ ! -f "$out/args" ]; then
+  printf '%s\n' "$args" > "$out/args"
+elif [ "$(cat "$out/args")" != "$args" ]; then
+  echo "roles_in_training: error: $out was begun with $(cat "$out/args"), not $args (expected the same, or another OUT)" >&2
+  exit 2
+fi
 
 pids=() jobs_=()
 # a killed script takes its runs with it (a rerun would otherwise resume a run still going)

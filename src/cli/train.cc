@@ -50,6 +50,7 @@ int Train(const TrainOptions& o) {
     throw UsageError(std::string("--stage: ") + e.what());
   }
   const bool multi = !stages.front().scenarios.empty();
+  const fs::path bait = o.bait.empty() ? fs::path("models/bait.pt") : o.bait;
   auto require_model = [](const char* flag, const fs::path& p) {
     if (!fs::exists(p))
       throw UsageError(std::string(flag) + " " + p.string() + ": model file not found (expected a .pt file written by wingman train)");
@@ -60,9 +61,10 @@ int Train(const TrainOptions& o) {
   if (multi) {
     require_model("--pursuit", o.pursuit);
     // with no roles no red flies a bait: --bait is needed only beside the roles
-    if (!settings.schedule.multi_no_roles) require_model("--bait", o.bait);
-    else if (!o.bait.empty()) spdlog::info("--bait {}: not flown (schedule.multi_no_roles)", o.bait.string());
+    if (!settings.schedule.multi_no_roles) require_model("--bait", bait);
   }
+  // said once the usage is known good, so that a usage error stays one line
+  bool note_unflown_bait = multi && settings.schedule.multi_no_roles && !o.bait.empty();
   if (o.comm == nullptr || o.comm->root()) io::EnsureDirectory(o.out);
   InstallInterruptHandlers();
 
@@ -71,7 +73,7 @@ int Train(const TrainOptions& o) {
   fs::path previous[2];
   if (multi) {
     previous[static_cast<int>(rl::Role::kPursuit)] = o.pursuit;
-    previous[static_cast<int>(rl::Role::kBait)] = o.bait;
+    previous[static_cast<int>(rl::Role::kBait)] = bait;
   }
   for (const rl::StageSpec& stage : stages) {
     const fs::path dir = stages.size() == 1 ? o.out : o.out / stage.name;
@@ -89,6 +91,8 @@ int Train(const TrainOptions& o) {
       throw UsageError(fmt::format("--resume: nothing to resume in {} (no checkpoint of {}; run without --resume to start it)",
                                    dir.string(), stage.name));
     }
+    if (note_unflown_bait) spdlog::info("--bait {}: not flown (schedule.multi_no_roles)", o.bait.string());
+    note_unflown_bait = false;
     rl::StageOptions options;
     options.out = dir;
     options.resume = o.resume;

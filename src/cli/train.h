@@ -18,7 +18,7 @@ struct TrainOptions {
   std::filesystem::path init;  // start the (first) stage from this model
   // multi-UAV stages: the models each role starts from (trained) or flies (frozen)
   std::filesystem::path pursuit = "models/pursuit.pt";
-  std::filesystem::path bait = "models/bait.pt";
+  std::filesystem::path bait;  // empty: models/bait.pt beside the roles; flown by no red without them
   bool resume = false;
   dist::Communicator* comm = nullptr;  // the ranks of an MPI job (null: one process)
 };

@@ -147,6 +147,10 @@ TEST(TrainCommand, BadInputIsOneLine) {
       {"train --config " + quick + " --stage pursuit-straight --resume", "--resume: nothing to resume in"},
       {"train --config " + quick + " --stage multi-pursuit --pursuit " + std::string(WINGMAN_SOURCE_DIR) +
            "/models/team-pursuit.pt --bait /nonexistent.pt", "--bait /nonexistent.pt: model file not found"},
+      // the note that no red flies the --bait comes after the usage checks, not before their error
+      {"train --config " + quick + " --stage multi-pursuit --pursuit " + std::string(WINGMAN_SOURCE_DIR) +
+           "/models/team-pursuit.pt --bait /nonexistent.pt --set schedule.multi_no_roles=true --resume",
+       "--resume: nothing to resume in"},
   };
   for (const Case& c : cases) {
     const Result r = RunWingman(c.args + " --out " + out.string());

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # scripts/compare_setups.py: on hand-made eval records with known counts (two red removals in
 # one episode, a blue's removal, tied wins), on two real small evals (the files wingman
-# writes), its exact rank-sum test on known values, and one clear error for each bad input.
+# writes), its exact rank-sum test on known values, and one clear error line for each bad input
+# (argparse's own errors included).
 # Usage: compare_setups.sh WINGMAN_BINARY SOURCE_DIR
 set -euo pipefail
 wingman=$1
@@ -75,6 +76,7 @@ bad() {  # bad EXPECTED ARGS...: refused with one line holding EXPECTED
   local err
   if err=$(python3 scripts/compare_setups.py "${@:2}" 2>&1); then fail "accepted ${*:2}"; fi
   echo "$err" | grep -qF -- "$1" || fail "bad error for ${*:2}: $err"
+  [ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] || fail "not one line for ${*:2}: $err"
 }
 bad "3v2@60: not flown (expected one of 2v2@60, 2v2@300)" --cell 3v2@60 x="$work/a" y="$work/b"
 bad "cells 2v1@60, expected 2v2@60, 2v2@300" --cell 2v2@60 x="$work/a" y="$work/c"
@@ -82,4 +84,8 @@ bad "missing: not a readable wingman eval directory" --cell 2v2@60 x="$work/a" y
 bad "other-seed: flown from seed 8 against matrix" --cell 2v2@60 x="$work/f1" y="$work/other-seed"
 bad "both set-ups are labelled x" --cell 2v2@60 x="$work/f1" x="$work/f2"
 bad "expected LABEL=OUT[,OUT...]" --cell 2v2@60 x="$work/f1," y="$work/f2"
+bad "the following arguments are required: --cell" x="$work/f1" y="$work/f2"
+bad "listed twice (as $work/f1 too" --cell 2v2@60 x="$work/f1" y="$work/f2,$work/./f1"
+mkdir -p "$work/not-object" && echo '[]' > "$work/not-object/winrates.json"
+bad "not-object: not a readable wingman eval directory" --cell 2v2@60 x="$work/f1" y="$work/not-object"
 echo "compare_setups.sh: ok"

@@ -2,8 +2,8 @@
 # scripts/roles_in_training.sh end to end on a tiny budget, called from another directory with
 # a relative OUT: both set-ups for two training seeds (the role-less runs name and fly no bait),
 # their evals, the comparison table; run again it keeps what is finished, resumes a run whose
-# model is gone from its checkpoint, and flies again an eval older than its model; too few
-# arguments is one clear error.
+# model is gone from its checkpoint, and flies again an eval older than its model; a rerun with
+# other eval or training arguments, and too few arguments, are one clear error each.
 # Usage: roles_in_training.sh WINGMAN_BINARY SOURCE_DIR
 set -euo pipefail
 export WINGMAN=$1
@@ -50,6 +50,13 @@ run > third.txt
 [ "$(grep -c 'multi-pursuit: starting from' r/roles-s1.log)" -eq 1 ] || fail "the run started afresh: $(cat r/roles-s1.log)"
 [ "$(grep -c 'multi-pursuit: done' r/roles-s1.log)" -eq 2 ] || fail "the resumed run did not finish: $(cat r/roles-s1.log)"
 [ r/eval/roles-s1/report.md -nt r/roles-s1/model.pt ] || fail "the eval of the resumed model was not flown again"
+
+# a rerun that would fly other episodes (or train with other arguments) is refused, not mixed in
+if err=$("$src/scripts/roles_in_training.sh" r 1,2 5201 4 --set schedule.multi_steps=1200 2>&1); then fail "accepted other episodes"; fi
+[ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] || fail "not one line: $err"
+echo "$err" | grep -q "was begun with eval_seed=5201 episodes=3 .*, not eval_seed=5201 episodes=4" || fail "bad error: $err"
+if err=$("$src/scripts/roles_in_training.sh" r 1,2 5201 3 2>&1); then fail "accepted other training arguments"; fi
+echo "$err" | grep -q "was begun with" || fail "bad error: $err"
 
 if err=$("$src/scripts/roles_in_training.sh" x 1 2>&1); then fail "accepted two arguments"; fi
 echo "$err" | grep -q "expected OUT SEEDS EVAL_SEED EPISODES" || fail "bad error: $err"
