@@ -36,7 +36,9 @@ inline int CheckShieldedSteps(TrainingEnv& env, const std::function<const sim::E
     if (t.size() != 1) return overridden;
     const int flown = t[0].action;
     EXPECT_EQ(threats[flown], fewest) << "step " << step;
-    if (fewest == 0 && threats[proposed] == 0) EXPECT_EQ(flown, proposed) << "step " << step;
+    if (fewest == 0 && threats[proposed] == 0) {
+      EXPECT_EQ(flown, proposed) << "step " << step;
+    }
     if (!q.empty() && fewest == 0 && threats[proposed] > 0) {
       int best = -1;
       for (int a = 0; a < sim::kActionCount; ++a)

@@ -136,7 +136,7 @@ TEST(StageFiles, AResumedStageKeepsTheSnapshotsUpToItsCheckpoint) {
   const fs::path d = TempDir("snapshots_resume");
   {
     SnapshotLog log(d, 100, 0, false);
-    for (std::int64_t steps : {100, 200, 300}) log.Take(steps, steps / 10, 0.1 * steps, [](const fs::path& f) { std::ofstream(f) << "w"; });
+    for (std::int64_t steps : {100, 200, 300}) log.Take(steps, steps / 10, 0.1 * static_cast<double>(steps), [](const fs::path& f) { std::ofstream(f) << "w"; });
   }
   SnapshotLog resumed(d, 100, 250, true);  // the checkpoint was at 250 steps
   EXPECT_EQ(resumed.last(), 200);

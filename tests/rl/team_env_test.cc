@@ -210,8 +210,11 @@ TEST(TeamEnv, WithoutRolesEveryRedLearnsToPursueItsNearestBlue) {
       const int target = env.assignment().target[id];
       ASSERT_GE(target, 0);
       EXPECT_TRUE(e.uav(target).alive && e.uav(target).team == sim::Team::kBlue);
-      for (int blue : e.TeamIds(sim::Team::kBlue))
-        if (e.uav(blue).alive) EXPECT_LE(range_sq(id, target), range_sq(id, blue)) << "red " << id << " at step " << step;
+      for (int blue : e.TeamIds(sim::Team::kBlue)) {
+        if (e.uav(blue).alive) {
+          EXPECT_LE(range_sq(id, target), range_sq(id, blue)) << "red " << id << " at step " << step;
+        }
+      }
     }
     std::vector<int> la(env.learners().size());
     for (int& a : la) a = static_cast<int>(rng.UniformInt(sim::kActionCount));
