@@ -88,7 +88,8 @@ int main(int argc, char** argv) {
   train->add_option("--out", train_options.out, "Output directory (one subdirectory per stage for the whole schedule)")->capture_default_str();
   train->add_option("--init", train_options.init, "Start from this model file instead of random weights");
   train->add_option("--pursuit", train_options.pursuit, "Multi-UAV stages: the pursuit model to start from / fly frozen")->capture_default_str();
-  train->add_option("--bait", train_options.bait, "Multi-UAV stages: the bait model to start from / fly frozen (default models/bait.pt; not needed with schedule.multi_no_roles)");
+  train->add_option("--bait", train_options.bait, std::string("Multi-UAV stages: the bait model to start from / fly frozen (default ") +
+                                                   wingman::cli::kDefaultBaitModel + "; not needed with schedule.multi_no_roles)");
   train->add_flag("--resume", train_options.resume, "Continue a killed run from its checkpoint (completed stages are skipped)");
 
   wingman::cli::CompareOptions compare_options;

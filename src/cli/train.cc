@@ -50,7 +50,7 @@ int Train(const TrainOptions& o) {
     throw UsageError(std::string("--stage: ") + e.what());
   }
   const bool multi = !stages.front().scenarios.empty();
-  const fs::path bait = o.bait.empty() ? fs::path("models/bait.pt") : o.bait;
+  const fs::path bait = o.bait.empty() ? fs::path(kDefaultBaitModel) : o.bait;
   auto require_model = [](const char* flag, const fs::path& p) {
     if (!fs::exists(p))
       throw UsageError(std::string(flag) + " " + p.string() + ": model file not found (expected a .pt file written by wingman train)");

@@ -10,6 +10,9 @@
 
 namespace wingman::cli {
 
+/// The bait multi-UAV stages fly beside the roles when --bait is not given.
+inline constexpr const char* kDefaultBaitModel = "models/bait.pt";
+
 struct TrainOptions {
   std::filesystem::path config;
   std::vector<std::string> overrides;
@@ -18,7 +21,7 @@ struct TrainOptions {
   std::filesystem::path init;  // start the (first) stage from this model
   // multi-UAV stages: the models each role starts from (trained) or flies (frozen)
   std::filesystem::path pursuit = "models/pursuit.pt";
-  std::filesystem::path bait;  // empty: models/bait.pt beside the roles; flown by no red without them
+  std::filesystem::path bait;  // empty: kDefaultBaitModel beside the roles; flown by no red without them
   bool resume = false;
   dist::Communicator* comm = nullptr;  // the ranks of an MPI job (null: one process)
 };
