@@ -41,8 +41,10 @@ find_package(Threads REQUIRED)
 # --- wingman::sim: the simulator core. No LibTorch, no I/O. --------------------
 add_library(wingman_sim
   src/sim/actions.cc
+  src/sim/bracket.cc
   src/sim/dynamics.cc
   src/sim/engagement.cc
+  src/sim/evasion.cc
   src/sim/events.cc
   src/sim/geometry.cc
   src/sim/initialisation.cc

@@ -34,7 +34,7 @@ std::unique_ptr<sim::Policy> MakeModelPolicy(const PolicySpec& spec, std::string
 }
 
 // A team of the shipped models (or the spec's) under allocation `kMode`; the bait model
-// is read only when the mode has baits (team::HasBaits).
+// is read only when the mode flies the bait network (team::NeedsBaitModel).
 template <team::AllocationMode kMode>
 std::unique_ptr<sim::Policy> MakeTeam(const PolicySpec& s, std::string_view) {
   return std::make_unique<rl::TeamPolicy>(s.pursuit_model, s.bait_model, kMode, s.text, s.shield);
@@ -96,6 +96,15 @@ const PolicyEntry kRegistry[] = {
      "roles by threat: the red a blue points at baits it, the others pursue it; models as team's",
      PolicyArgument::kOptional, true,
      TeamModels, MakeTeam<team::AllocationMode::kCover>},
+    {"team-drag", PolicyKind::kTeamDrag, "team-drag[:PURSUIT]",
+     "roles by threat as team-cover's, the red a blue points at dragging it away (no bait model); default models/team-pursuit.pt",
+     PolicyArgument::kOptional, true, NoRolesModel, MakeTeam<team::AllocationMode::kDrag>},
+    {"team-escort", PolicyKind::kTeamEscort, "team-escort[:PURSUIT]",
+     "every red on the blue that points at a red (team-cover's threat), else its nearest; default models/team-pursuit.pt",
+     PolicyArgument::kOptional, true, NoRolesModel, MakeTeam<team::AllocationMode::kEscort>},
+    {"team-bracket", PolicyKind::kTeamBracket, "team-bracket[:PURSUIT]",
+     "every red on its nearest blue, a second red on one blue bracketing it; default models/team-pursuit.pt",
+     PolicyArgument::kOptional, true, NoRolesModel, MakeTeam<team::AllocationMode::kBracket>},
     {"team-no-roles", PolicyKind::kTeamNoRoles, "team-no-roles[:PURSUIT]", "default models/team-pursuit.pt",
      PolicyArgument::kOptional, true, NoRolesModel,
      MakeTeam<team::AllocationMode::kNearestPursuit>},

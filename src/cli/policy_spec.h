@@ -12,11 +12,11 @@
 namespace wingman::cli {
 
 enum class PolicyKind { kMatrix, kStraight, kCircle, kRandom, kPursuitModel, kBaitModel, kTeam, kTeamLure, kTeamFocus, kTeamCover,
-                        kTeamNoRoles };
+                        kTeamDrag, kTeamEscort, kTeamBracket, kTeamNoRoles };
 
 struct PolicySpec {
   PolicyKind kind = PolicyKind::kMatrix;
-  std::string pursuit_model;  // kPursuitModel, kTeam, kTeamLure, kTeamFocus, kTeamCover, kTeamNoRoles
+  std::string pursuit_model;  // kPursuitModel and every team kind
   std::string bait_model;     // kBaitModel, kTeam, kTeamLure
   bool shield = false;        // "+shield": the safety shield over a model-flown spec
   std::string text;           // the spec as written

@@ -150,8 +150,10 @@ std::vector<Field> BuildFields() {
   f.push_back(Number("shield.airspace_margin_m", "safety shield: an action from whose end the UAV cannot level off (pull-up at the climb load, push-over at the dive load) this far inside the floor and ceiling counts as leaving the airspace; 0 disables, m", WINGMAN_REF(model.shield.airspace_margin_m), 0.0, 5000.0));
   // [allocation]
   f.push_back(Integer("allocation.period_decisions", "role and target allocation (model-flown teams, multi-UAV training) re-runs every this many decisions and after every removal; the paper's 10", WINGMAN_INT(model.allocation.period_decisions), 1, 100000));
-  f.push_back(Number("allocation.threat_range_m", "team-cover: a blue pointing at a red within this range threatens it, m", WINGMAN_REF(model.allocation.threat_range_m), 0.0, 100000.0));
-  f.push_back(Number("allocation.threat_antenna_train_deg", "team-cover: the threat zone's antenna train angle (of the blue on the red), degrees", WINGMAN_REF(model.allocation.threat_antenna_train_rad), 0.0, 180.0, kDegToRad));
+  f.push_back(Number("allocation.threat_range_m", "team-cover, team-drag, team-escort: a blue pointing at a red within this range threatens it, m", WINGMAN_REF(model.allocation.threat_range_m), 0.0, 100000.0));
+  f.push_back(Number("allocation.threat_antenna_train_deg", "team-cover, team-drag, team-escort: the threat zone's antenna train angle (of the blue on the red), degrees", WINGMAN_REF(model.allocation.threat_antenna_train_rad), 0.0, 180.0, kDegToRad));
+  f.push_back(Number("allocation.bracket_radius_m", "team-bracket: the second red on a blue flies round it at this radius, m", WINGMAN_REF(model.allocation.bracket_radius_m), 100.0, 100000.0));
+  f.push_back(Number("allocation.bracket_angle_deg", "team-bracket: the second red brackets until it is this far round the blue from the lead (horizontal angle at the blue), degrees", WINGMAN_REF(model.allocation.bracket_angle_rad), 0.0, 180.0, kDegToRad));
   // [scripted]
   f.push_back(Number("scripted.circle_radius_min_m", "circling target: smallest radius, m", WINGMAN_REF(model.scripted.circle_radius_min_m), 100.0, 1e6));
   f.push_back(Number("scripted.circle_radius_max_m", "circling target: largest radius, m", WINGMAN_REF(model.scripted.circle_radius_max_m), 100.0, 1e6));

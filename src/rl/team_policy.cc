@@ -1,18 +1,35 @@
 #include "rl/team_policy.h"
 
+#include <algorithm>
+#include <array>
+#include <limits>
+
 #include "sim/actions.h"
 
 namespace wingman::rl {
+
+namespace {
+
+// A manoeuvre's scores as the shield's float preference, infinities clamped to the float range.
+std::array<float, sim::kActionCount> ToFloat(const sim::Scores& s) {
+  std::array<float, sim::kActionCount> out{};
+  constexpr double kMax = std::numeric_limits<float>::max();
+  for (int i = 0; i < sim::kActionCount; ++i) out[i] = static_cast<float>(std::clamp(s[i], -kMax, kMax));
+  return out;
+}
+
+}  // namespace
 
 TeamPolicy::TeamPolicy(const std::filesystem::path& pursuit_model, const std::filesystem::path& bait_model,
                        team::AllocationMode mode, std::string spec, bool shield)
     : spec_(std::move(spec)),
       pursuit_(pursuit_model, "pursuit"),
+      mode_(mode),
       allocator_(mode),
       shield_(shield ? std::make_unique<sim::SafetyShield>() : nullptr) {
   if (pursuit_.info().role != "pursuit")
     throw ModelError(pursuit_model.string() + ": holds a " + pursuit_.info().role + " policy, expected a pursuit one");
-  if (team::HasBaits(mode)) {
+  if (team::NeedsBaitModel(mode)) {
     bait_ = std::make_unique<NetworkPolicy>(bait_model, "bait");
     if (bait_->info().role != "bait")
       throw ModelError(bait_model.string() + ": holds a " + bait_->info().role + " policy, expected a bait one");
@@ -34,10 +51,27 @@ void TeamPolicy::Decide(const sim::Engagement& e, sim::Team team, std::span<sim:
   for (int r = 0; r < 2; ++r) {  // pursuers decide first, so the shield's baits give way to them
     if (observed_.ids[r].empty()) continue;
     const std::vector<int> actions =
-        (r == 0 ? pursuit_ : *bait_).ActFor(e, observed_.ids[r], observed_.obs[r], shield_.get(), chosen_);
+        r == 1 && !bait_ ? FlyManoeuvre(e, observed_.ids[r])
+                        : (r == 0 ? pursuit_ : *bait_).ActFor(e, observed_.ids[r], observed_.obs[r], shield_.get(), chosen_);
     for (std::size_t k = 0; k < observed_.ids[r].size(); ++k)
       controls[observed_.ids[r][k]] = sim::ActionControls(actions[k]);
   }
+}
+
+std::vector<int> TeamPolicy::FlyManoeuvre(const sim::Engagement& e, std::span<const int> ids) {
+  std::vector<int> actions(ids.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const int id = ids[k];
+    const sim::Scores& s = mode_ == team::AllocationMode::kBracket
+                               ? bracket_.Score(e, id, assignment_.target[id], team::BracketLead(e, assignment_, id),
+                                                e.model().allocation.bracket_radius_m)
+                               : evasion_.Score(e, id);
+    // the shield ranks the manoeuvre's scores as it ranks a network's Q-values
+    actions[k] = shield_ ? shield_->Decide(e, id, ToFloat(s), chosen_)
+                         : static_cast<int>(std::max_element(s.begin(), s.end()) - s.begin());
+    chosen_[id] = actions[k];
+  }
+  return actions;
 }
 
 }  // namespace wingman::rl

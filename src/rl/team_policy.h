@@ -1,6 +1,7 @@
 // The red team policy of the paper's multi-role game: the allocator assigns
 // roles and targets, each UAV observes its assigned target and flies the
-// pursuit or the bait network.
+// pursuit or the bait network (or, under AllocationMode::kDrag and kBracket, a bait
+// flies the drag of sim/evasion.h or the bracket of sim/bracket.h).
 #pragma once
 
 #include <filesystem>
@@ -9,6 +10,8 @@
 #include <vector>
 
 #include "rl/network_policy.h"
+#include "sim/bracket.h"
+#include "sim/evasion.h"
 #include "team/allocation.h"
 
 namespace wingman::rl {
@@ -16,8 +19,8 @@ namespace wingman::rl {
 class TeamPolicy final : public sim::Policy {
  public:
   /// `mode`: how roles and targets are allocated (`bait_model` is read only when
-  /// team::HasBaits(mode)). `shield`: every UAV flies the best
-  /// action the safety shield allows.
+  /// team::NeedsBaitModel(mode); under kDrag and kBracket the baits fly a manoeuvre).
+  /// `shield`: every UAV flies the best action the safety shield allows.
   TeamPolicy(const std::filesystem::path& pursuit_model, const std::filesystem::path& bait_model,
              team::AllocationMode mode, std::string spec, bool shield = false);
   std::string Name() const override { return spec_; }
@@ -34,9 +37,15 @@ class TeamPolicy final : public sim::Policy {
   const team::Assignment& assignment() const { return assignment_; }
 
  private:
+  // the manoeuvre's actions for the baits `ids` (through the shield when it is on)
+  std::vector<int> FlyManoeuvre(const sim::Engagement& engagement, std::span<const int> ids);
+
   std::string spec_;
   NetworkPolicy pursuit_;
-  std::unique_ptr<NetworkPolicy> bait_;  // absent without roles
+  std::unique_ptr<NetworkPolicy> bait_;  // absent unless team::NeedsBaitModel(mode)
+  team::AllocationMode mode_;            // kDrag, kBracket: the baits fly a manoeuvre, not a network
+  sim::Evasion evasion_;
+  sim::Bracket bracket_;
   team::Allocator allocator_;
   team::Assignment assignment_;
   team::ObservationsByRole observed_;

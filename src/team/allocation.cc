@@ -4,6 +4,7 @@
 #include <limits>
 #include <numeric>
 
+#include "sim/bracket.h"
 #include "team/assignment_solver.h"
 
 namespace wingman::team {
@@ -183,6 +184,48 @@ Assignment AllocateCover(const sim::Engagement& e, sim::Team team) {
   return a;
 }
 
+Assignment AllocateEscort(const sim::Engagement& e, sim::Team team) {
+  Assignment a = AllocateCover(e, team);
+  if (a.baits == 0) return a;
+  for (sim::Role& role : a.role) role = sim::Role::kPursuit;
+  a.pursuers += a.baits;
+  a.baits = 0;
+  return a;
+}
+
+namespace {
+
+// Of the live pursuers on blue `target` other than `except`, the one with the highest
+// pursuit score (the lower id on ties), or -1.
+int LeadOn(const sim::Engagement& e, const Assignment& a, int target, int except) {
+  int lead = -1;
+  for (int r = 0; r < e.uav_count(); ++r) {
+    if (r == except || a.target[r] != target || a.role[r] != sim::Role::kPursuit || !e.uav(r).alive) continue;
+    if (lead < 0 || PursuitScore(e, r, target) > PursuitScore(e, lead, target)) lead = r;
+  }
+  return lead;
+}
+
+}  // namespace
+
+int BracketLead(const sim::Engagement& e, const Assignment& a, int id) { return LeadOn(e, a, a.target[id], id); }
+
+Assignment AllocateBracket(const sim::Engagement& e, sim::Team team) {
+  Assignment a = NearestPursuit(e, team);
+  for (int b : LiveIds(e, sim::Opponent(team))) {
+    const int lead = LeadOn(e, a, b, -1);
+    for (int r : LiveIds(e, team)) {
+      if (r == lead || a.target[r] != b) continue;
+      if (sim::BracketAngle(e.uav(b).state, e.uav(lead).state, e.uav(r).state) >= e.model().allocation.bracket_angle_rad)
+        continue;  // already round the blue from the lead: both pursue
+      a.role[r] = sim::Role::kBait;
+      --a.pursuers;
+      ++a.baits;
+    }
+  }
+  return a;
+}
+
 Assignment NearestPursuit(const sim::Engagement& e, sim::Team team) {
   Assignment a = Empty(e);
   for (int r : LiveIds(e, team)) {
@@ -202,7 +245,10 @@ const Assignment& Allocator::Update(const sim::Engagement& e, sim::Team team) {
       case AllocationMode::kNearestPursuit: current_ = NearestPursuit(e, team); break;
       case AllocationMode::kLure: current_ = AllocateLure(e, team); break;
       case AllocationMode::kFocus: current_ = AllocateFocus(e, team); break;
-      case AllocationMode::kCover: current_ = AllocateCover(e, team); break;
+      case AllocationMode::kCover:
+      case AllocationMode::kDrag: current_ = AllocateCover(e, team); break;
+      case AllocationMode::kEscort: current_ = AllocateEscort(e, team); break;
+      case AllocationMode::kBracket: current_ = AllocateBracket(e, team); break;
       case AllocationMode::kRolesFixedAtStart:
         if (fixed_roles_.empty()) fixed_roles_ = Allocate(e, team).role;
         current_ = AllocateTargets(e, team, fixed_roles_);

@@ -57,6 +57,19 @@ Assignment AllocateFocus(const sim::Engagement& engagement, sim::Team team);
 /// baits that blue and every other red pursues it ("drag and bag").
 Assignment AllocateCover(const sim::Engagement& engagement, sim::Team team);
 
+/// AllocateCover's targets, every red a pursuer: the threatened red too pursues the blue
+/// on it (beyond the paper; docs/MODEL.md §16).
+Assignment AllocateEscort(const sim::Engagement& engagement, sim::Team team);
+
+/// Every red a pursuer of its nearest live blue (NearestPursuit), except that where two or
+/// more reds are on one blue, the lead (the highest pursuit score) pursues and each other
+/// red that is not yet model().allocation.bracket_angle_rad round the blue from the lead
+/// baits it by bracketing (beyond the paper; docs/MODEL.md §16).
+Assignment AllocateBracket(const sim::Engagement& engagement, sim::Team team);
+/// The lead of bracketing red `id` in `assignment`: the pursuer on its target with the
+/// highest pursuit score, or -1.
+int BracketLead(const sim::Engagement& engagement, const Assignment& assignment, int id);
+
 /// Every red UAV a pursuer of its nearest live opponent (the ablation without roles).
 Assignment NearestPursuit(const sim::Engagement& engagement, sim::Team team);
 
@@ -80,12 +93,17 @@ enum class AllocationMode {
   kLure,               // Table I's roles, the baits on the pursuit group's blue (AllocateLure)
   kFocus,              // no baits: every red in Table I's pursuit group (AllocateFocus)
   kCover,              // roles by threat: the threatened red baits, the others pursue its threat (AllocateCover)
+  kDrag,               // AllocateCover's roles, the threatened red flying the drag (sim/evasion.h), not the bait network
+  kEscort,             // AllocateCover's targets with no bait: every red pursues the blue on a red (AllocateEscort)
+  kBracket,            // nearest pursuit, a second red on a blue bracketing it (AllocateBracket, sim/bracket.h)
   kRolesFixedAtStart,  // roles from the first allocation, then targets only (training)
 };
 
-/// Whether allocations in `mode` can make a UAV a bait (so a team flying it needs a bait model).
-inline bool HasBaits(AllocationMode mode) {
-  return mode != AllocationMode::kNearestPursuit && mode != AllocationMode::kFocus;
+/// Whether a team flying `mode` flies the bait network (so needs a bait model): every mode
+/// that makes baits, except kDrag, whose baits fly the drag manoeuvre.
+inline bool NeedsBaitModel(AllocationMode mode) {
+  return mode != AllocationMode::kNearestPursuit && mode != AllocationMode::kFocus && mode != AllocationMode::kDrag &&
+         mode != AllocationMode::kEscort && mode != AllocationMode::kBracket;
 }
 
 /// Re-runs the allocation every model().allocation.period_decisions decisions and

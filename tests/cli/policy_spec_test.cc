@@ -2,15 +2,19 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <set>
+#include <utility>
 #include <vector>
 
-#include <filesystem>
-
 #include "cli/errors.h"
+#include "sim/actions.h"
+#include "sim/bracket.h"
 #include "sim/engagement.h"
+#include "sim/evasion.h"
 #include "test_support.h"
 
 namespace wingman::cli {
@@ -38,7 +42,8 @@ TEST(PolicySpec, ParsingReadsNoFiles) {
   EXPECT_TRUE(focus.bait_model.empty());
   EXPECT_TRUE(focus.shield);
   EXPECT_EQ(ParsePolicySpec("random", "--blue").kind, PolicyKind::kRandom);
-  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,", "team-no-roles:", "team-lure:a", "team-focus:", "team-cover:a", "Matrix"})
+  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,", "team-no-roles:", "team-lure:a", "team-focus:", "team-cover:a", "team-drag:",
+                          "team-escort:", "team-bracket:", "Matrix"})
     EXPECT_THROW(ParsePolicySpec(bad, "--red"), UsageError) << "'" << bad << "'";
 }
 
@@ -64,6 +69,10 @@ TEST(PolicySpec, TeamSpecsLoadTheShippedModelsByDefault) {
   EXPECT_EQ(MakePolicy("team-lure", "--red")->Name(), "team-lure");
   EXPECT_EQ(MakePolicy("team-focus+shield", "--red")->Name(), "team-focus+shield");
   EXPECT_EQ(MakePolicy("team-cover+shield", "--red")->Name(), "team-cover+shield");
+  EXPECT_EQ(MakePolicy("team-drag+shield", "--red")->Name(), "team-drag+shield");
+  EXPECT_EQ(MakePolicy("team-escort", "--red")->Name(), "team-escort");
+  EXPECT_EQ(MakePolicy("team-bracket:models/team-pursuit-shielded.pt+shield", "--red")->Name(),
+            "team-bracket:models/team-pursuit-shielded.pt+shield");
   EXPECT_EQ(MakePolicy("team:models/pursuit.pt,models/bait.pt", "--red")->Name(), "team:models/pursuit.pt,models/bait.pt");
   EXPECT_EQ(MakePolicy("pursuit:models/pursuit.pt", "--red")->Name(), "pursuit:models/pursuit.pt");
   std::filesystem::current_path(cwd);
@@ -116,6 +125,38 @@ TEST(PolicySpec, TeamCoverBaitsTheBlueOnARedsTail) {
   EXPECT_EQ(cover->AssignedTarget(1), 2);  // red1 leaves blue3 to cover red0
   EXPECT_EQ(nearest->AssignedRole(0), sim::Role::kPursuit);
   EXPECT_EQ(nearest->AssignedTarget(1), 3);
+}
+
+TEST(PolicySpec, TeamDragAndTeamBracketFlyTheirManoeuvres) {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(WINGMAN_SOURCE_DIR);
+  const sim::Model m;
+  auto fly = [&](const char* spec, const sim::Engagement& e, int id) {
+    std::unique_ptr<sim::Policy> p = MakePolicy(spec, "--red");
+    p->Reset(e, sim::Team::kRed, 1);
+    std::vector<sim::Controls> controls(e.uav_count());
+    p->Decide(e, sim::Team::kRed, controls);
+    return std::make_pair(p->AssignedRole(id), controls[id]);
+  };
+  auto same = [](const sim::Controls& a, const sim::Controls& b) {
+    return a.nx == b.nx && a.nz == b.nz && a.phi_rad == b.phi_rad;
+  };
+  // the threatened red drags: sim::Evasion's choice, not the bait network's
+  const sim::Engagement tail(m, sim::Scenario{2, 2}, 300.0, testing::BlueOnRedZerosTailStart());
+  const auto [drag_role, drag] = fly("team-drag", tail, 0);
+  sim::Evasion evasion;
+  EXPECT_EQ(drag_role, sim::Role::kBait);
+  EXPECT_TRUE(same(drag, sim::ActionControls(evasion.Decide(tail, 0))));
+  // the second red on a blue brackets it: sim::Bracket's best action round blue2 against red0
+  const sim::Engagement two_on_one(m, sim::Scenario{2, 1}, 300.0,
+                                   {testing::Level(0, -2000, 7000, 0), testing::Level(600, -2100, 7000, 0),
+                                    testing::Level(0, 0, 7000, 0)});
+  const auto [bracket_role, bracket] = fly("team-bracket", two_on_one, 1);
+  std::filesystem::current_path(cwd);
+  sim::Bracket rule;
+  const sim::Scores& s = rule.Score(two_on_one, 1, 2, 0, m.allocation.bracket_radius_m);
+  EXPECT_EQ(bracket_role, sim::Role::kBait);
+  EXPECT_TRUE(same(bracket, sim::ActionControls(static_cast<int>(std::max_element(s.begin(), s.end()) - s.begin()))));
 }
 
 TEST(PolicySpec, ModelFlownSpecsTakeTheShield) {

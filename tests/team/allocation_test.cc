@@ -215,6 +215,72 @@ TEST(Allocation, CoverMakesTheThreatenedRedBaitItsThreat) {
   EXPECT_EQ(AllocateCover(e, sim::Team::kRed).baits, 0);
 }
 
+TEST(Allocation, EscortSendsEveryRedAfterTheBlueOnARedWithNoBait) {
+  const sim::Model m;
+  auto e = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart(1000, 0));
+  const Assignment a = AllocateEscort(e, sim::Team::kRed);
+  EXPECT_EQ(a.role[0], Role::kPursuit);  // the threatened red pursues its threat, it does not bait it
+  EXPECT_EQ(a.role[1], Role::kPursuit);
+  EXPECT_EQ(a.target[0], 2);
+  EXPECT_EQ(a.target[1], 2);  // red1 leaves its nearest blue for red0's threat, as under team-cover
+  EXPECT_EQ(a.pursuers, 2);
+  EXPECT_EQ(a.baits, 0);
+  // with no threat it is the nearest pursuit
+  auto calm = TwoVersusTwo(m);
+  const Assignment b = AllocateEscort(calm, sim::Team::kRed), nearest = NearestPursuit(calm, sim::Team::kRed);
+  EXPECT_EQ(b.target, nearest.target);
+  EXPECT_EQ(b.role, nearest.role);
+}
+
+TEST(Allocation, BracketSendsTheSecondRedOnABlueRoundIt) {
+  const sim::Model m;
+  // blue2 flies north; red0 2 km behind it, red1 beside red0: both nearest to blue2
+  auto beside = Make(m, {2, 1}, {Level(0, -2000, 7000, 0), Level(600, -2100, 7000, 0), Level(0, 0, 7000, 0)});
+  const Assignment a = AllocateBracket(beside, sim::Team::kRed);
+  EXPECT_EQ(a.target[0], 2);
+  EXPECT_EQ(a.target[1], 2);
+  EXPECT_EQ(a.role[0], Role::kPursuit);  // the lead: the better pursuit score, right behind the blue
+  EXPECT_EQ(a.role[1], Role::kBait);
+  EXPECT_EQ(a.pursuers, 1);
+  EXPECT_EQ(a.baits, 1);
+  EXPECT_EQ(BracketLead(beside, a, 1), 0);
+  // red1 already on the far side of the blue: the bracket is made, both pursue
+  auto made = Make(m, {2, 1}, {Level(0, -2000, 7000, 0), Level(300, 2000, 7000, kPi), Level(0, 0, 7000, 0)});
+  const Assignment b = AllocateBracket(made, sim::Team::kRed);
+  EXPECT_EQ(b.role[0], Role::kPursuit);
+  EXPECT_EQ(b.role[1], Role::kPursuit);
+  EXPECT_EQ(b.baits, 0);
+  // each red nearest to another blue: nothing to bracket
+  auto duels = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart());
+  EXPECT_EQ(AllocateBracket(duels, sim::Team::kRed).baits, 0);
+}
+
+TEST(Allocation, TheAllocatorRunsEachModesRule) {
+  const sim::Model m;
+  auto e = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart(1000, 0));
+  auto roles = [&](AllocationMode mode) {
+    Allocator allocator(mode);
+    return allocator.Update(e, sim::Team::kRed).role;
+  };
+  EXPECT_EQ(roles(AllocationMode::kDrag), AllocateCover(e, sim::Team::kRed).role);  // the drag's roles are cover's
+  EXPECT_EQ(roles(AllocationMode::kDrag)[0], Role::kBait);
+  EXPECT_EQ(roles(AllocationMode::kEscort), AllocateEscort(e, sim::Team::kRed).role);
+  auto two_on_one = Make(m, {2, 1}, {Level(0, -2000, 7000, 0), Level(600, -2100, 7000, 0), Level(0, 0, 7000, 0)});
+  Allocator bracket(AllocationMode::kBracket);
+  EXPECT_EQ(bracket.Update(two_on_one, sim::Team::kRed).role, AllocateBracket(two_on_one, sim::Team::kRed).role);
+}
+
+TEST(Allocation, OnlyTheNetworkBaitModesNeedABaitModel) {
+  EXPECT_TRUE(NeedsBaitModel(AllocationMode::kTableI));
+  EXPECT_TRUE(NeedsBaitModel(AllocationMode::kCover));
+  EXPECT_TRUE(NeedsBaitModel(AllocationMode::kLure));
+  EXPECT_FALSE(NeedsBaitModel(AllocationMode::kNearestPursuit));
+  EXPECT_FALSE(NeedsBaitModel(AllocationMode::kFocus));
+  EXPECT_FALSE(NeedsBaitModel(AllocationMode::kDrag));  // its baits fly the drag manoeuvre
+  EXPECT_FALSE(NeedsBaitModel(AllocationMode::kEscort));
+  EXPECT_FALSE(NeedsBaitModel(AllocationMode::kBracket));
+}
+
 TEST(Allocation, CoverAnswersTheGreatestThreat) {
   const sim::Model m;
   // blue3 1 km behind red1, nose on it: closer than blue2 is to red0
