@@ -1,8 +1,6 @@
 #include "rl/team_policy.h"
 
-#include <algorithm>
 #include <array>
-#include <limits>
 
 #include "sim/actions.h"
 
@@ -10,11 +8,10 @@ namespace wingman::rl {
 
 namespace {
 
-// A manoeuvre's scores as the shield's float preference, infinities clamped to the float range.
+// A manoeuvre's scores as the shield's float preference (its -infinity stays -infinity).
 std::array<float, sim::kActionCount> ToFloat(const sim::Scores& s) {
   std::array<float, sim::kActionCount> out{};
-  constexpr double kMax = std::numeric_limits<float>::max();
-  for (int i = 0; i < sim::kActionCount; ++i) out[i] = static_cast<float>(std::clamp(s[i], -kMax, kMax));
+  for (int i = 0; i < sim::kActionCount; ++i) out[i] = static_cast<float>(s[i]);
   return out;
 }
 
@@ -68,7 +65,7 @@ std::vector<int> TeamPolicy::FlyManoeuvre(const sim::Engagement& e, std::span<co
                                : evasion_.Score(e, id);
     // the shield ranks the manoeuvre's scores as it ranks a network's Q-values
     actions[k] = shield_ ? shield_->Decide(e, id, ToFloat(s), chosen_)
-                         : static_cast<int>(std::max_element(s.begin(), s.end()) - s.begin());
+                         : sim::BestAction(s);
     chosen_[id] = actions[k];
   }
   return actions;

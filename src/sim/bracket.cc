@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "sim/dynamics.h"
 #include "sim/geometry.h"
 
 namespace wingman::sim {
@@ -14,18 +15,12 @@ namespace {
 // Bearing of `p` seen from `centre` in the horizontal plane (atan2 of north over east).
 double Bearing(const UavState& centre, const UavState& p) { return std::atan2(p.y_m - centre.y_m, p.x_m - centre.x_m); }
 
-// `a` wrapped into (-pi, pi].
-double Wrap(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
-  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
-}
-
 constexpr double kMaxStepRad = 30.0 * std::numbers::pi / 180.0;
 
 }  // namespace
 
 double BracketAngle(const UavState& target, const UavState& lead, const UavState& red) {
-  return std::abs(Wrap(Bearing(target, red) - Bearing(target, lead)));
+  return std::abs(WrapPi(Bearing(target, red) - Bearing(target, lead)));
 }
 
 const Scores& Bracket::Score(const Engagement& e, int id, int target, int lead, double radius_m) {
@@ -37,7 +32,7 @@ const Scores& Bracket::Score(const Engagement& e, int id, int target, int lead, 
   t.y_m += v.y * dt;
   t.z_m += v.z * dt;
   const double own_bearing = Bearing(t, e.uav(id).state);
-  const double wanted = lead < 0 ? 0.0 : Wrap(Bearing(t, e.uav(lead).state) + std::numbers::pi - own_bearing);
+  const double wanted = lead < 0 ? 0.0 : WrapPi(Bearing(t, e.uav(lead).state) + std::numbers::pi - own_bearing);
   const double aim = own_bearing + std::clamp(wanted, -kMaxStepRad, kMaxStepRad);
   const Vec3 point{t.x_m + radius_m * std::cos(aim), t.y_m + radius_m * std::sin(aim), t.z_m};
   own_.Compute(e.uav(id).state, e.model());

@@ -25,9 +25,4 @@ const Scores& Evasion::Score(const Engagement& e, int id) {
   return scores_;
 }
 
-int Evasion::Decide(const Engagement& e, int id) {
-  const Scores& s = Score(e, id);
-  return static_cast<int>(std::max_element(s.begin(), s.end()) - s.begin());
-}
-
 }  // namespace wingman::sim

@@ -18,10 +18,9 @@ namespace wingman::sim {
 
 class Evasion {
  public:
-  /// The drag scores of UAV `id`'s actions now (computes the rollouts).
+  /// The drag scores of UAV `id`'s actions now (computes the rollouts); sim::BestAction
+  /// picks the action to fly from them.
   const Scores& Score(const Engagement& engagement, int id);
-  /// The action with the highest drag score (the lowest index on ties).
-  int Decide(const Engagement& engagement, int id);
 
  private:
   ActionRollouts own_, opponent_;

@@ -186,7 +186,6 @@ Assignment AllocateCover(const sim::Engagement& e, sim::Team team) {
 
 Assignment AllocateEscort(const sim::Engagement& e, sim::Team team) {
   Assignment a = AllocateCover(e, team);
-  if (a.baits == 0) return a;
   for (sim::Role& role : a.role) role = sim::Role::kPursuit;
   a.pursuers += a.baits;
   a.baits = 0;

@@ -102,8 +102,18 @@ enum class AllocationMode {
 /// Whether a team flying `mode` flies the bait network (so needs a bait model): every mode
 /// that makes baits, except kDrag, whose baits fly the drag manoeuvre.
 inline bool NeedsBaitModel(AllocationMode mode) {
-  return mode != AllocationMode::kNearestPursuit && mode != AllocationMode::kFocus && mode != AllocationMode::kDrag &&
-         mode != AllocationMode::kEscort && mode != AllocationMode::kBracket;
+  switch (mode) {  // no default: a new mode must say
+    case AllocationMode::kTableI:
+    case AllocationMode::kLure:
+    case AllocationMode::kCover:
+    case AllocationMode::kRolesFixedAtStart: return true;
+    case AllocationMode::kNearestPursuit:
+    case AllocationMode::kFocus:
+    case AllocationMode::kDrag:
+    case AllocationMode::kEscort:
+    case AllocationMode::kBracket: return false;
+  }
+  return true;  // unreachable
 }
 
 /// Re-runs the allocation every model().allocation.period_decisions decisions and

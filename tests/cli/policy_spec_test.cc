@@ -15,6 +15,7 @@
 #include "sim/bracket.h"
 #include "sim/engagement.h"
 #include "sim/evasion.h"
+#include "sim/matrix_game.h"
 #include "test_support.h"
 
 namespace wingman::cli {
@@ -141,22 +142,28 @@ TEST(PolicySpec, TeamDragAndTeamBracketFlyTheirManoeuvres) {
   auto same = [](const sim::Controls& a, const sim::Controls& b) {
     return a.nx == b.nx && a.nz == b.nz && a.phi_rad == b.phi_rad;
   };
-  // the threatened red drags: sim::Evasion's choice, not the bait network's
+  // the threatened red drags: sim::Evasion's choice, not the bait network's (team-cover's, the same role here)
   const sim::Engagement tail(m, sim::Scenario{2, 2}, 300.0, testing::BlueOnRedZerosTailStart());
   const auto [drag_role, drag] = fly("team-drag", tail, 0);
+  const auto [cover_role, cover] = fly("team-cover", tail, 0);
   sim::Evasion evasion;
   EXPECT_EQ(drag_role, sim::Role::kBait);
-  EXPECT_TRUE(same(drag, sim::ActionControls(evasion.Decide(tail, 0))));
+  EXPECT_EQ(cover_role, sim::Role::kBait);
+  EXPECT_TRUE(same(drag, sim::ActionControls(sim::BestAction(evasion.Score(tail, 0)))));
+  EXPECT_FALSE(same(drag, cover));  // so this start tells the drag from the bait network
   // the second red on a blue brackets it: sim::Bracket's best action round blue2 against red0
   const sim::Engagement two_on_one(m, sim::Scenario{2, 1}, 300.0,
                                    {testing::Level(0, -2000, 7000, 0), testing::Level(600, -2100, 7000, 0),
                                     testing::Level(0, 0, 7000, 0)});
   const auto [bracket_role, bracket] = fly("team-bracket", two_on_one, 1);
+  const auto [pursuer_role, pursuer] = fly("team-no-roles", two_on_one, 1);
   std::filesystem::current_path(cwd);
   sim::Bracket rule;
-  const sim::Scores& s = rule.Score(two_on_one, 1, 2, 0, m.allocation.bracket_radius_m);
   EXPECT_EQ(bracket_role, sim::Role::kBait);
-  EXPECT_TRUE(same(bracket, sim::ActionControls(static_cast<int>(std::max_element(s.begin(), s.end()) - s.begin()))));
+  EXPECT_TRUE(same(bracket, sim::ActionControls(sim::BestAction(
+                                rule.Score(two_on_one, 1, 2, 0, m.allocation.bracket_radius_m)))));
+  EXPECT_EQ(pursuer_role, sim::Role::kPursuit);
+  EXPECT_FALSE(same(bracket, pursuer));  // so this start tells the bracket from the pursuit network
 }
 
 TEST(PolicySpec, ModelFlownSpecsTakeTheShield) {

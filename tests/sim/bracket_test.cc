@@ -37,7 +37,7 @@ TEST(Bracket, FliesRoundTheTargetToTheSideOppositeTheLeadOutsideItsReach) {
   std::vector<Controls> c(3, ActionControls(ActionIndex(Direction::kStraight, Throttle::kHold)));
   for (int k = 0; k < 40 && BracketAngle(e.uav(2).state, e.uav(0).state, e.uav(1).state) < 0.75 * kPi; ++k) {
     const Scores& s = bracket.Score(e, 1, 2, 0, radius);
-    c[1] = ActionControls(static_cast<int>(std::max_element(s.begin(), s.end()) - s.begin()));
+    c[1] = ActionControls(BestAction(s));
     e.Step(c);
     const UavState &r = e.uav(1).state, &b = e.uav(2).state;
     closest = std::min(closest, std::hypot(r.x_m - b.x_m, r.y_m - b.y_m, r.z_m - b.z_m));

@@ -257,17 +257,22 @@ TEST(Allocation, BracketSendsTheSecondRedOnABlueRoundIt) {
 
 TEST(Allocation, TheAllocatorRunsEachModesRule) {
   const sim::Model m;
+  // each start tells the mode's rule apart from the others the allocator knows
   auto e = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart(1000, 0));
-  auto roles = [&](AllocationMode mode) {
-    Allocator allocator(mode);
-    return allocator.Update(e, sim::Team::kRed).role;
-  };
-  EXPECT_EQ(roles(AllocationMode::kDrag), AllocateCover(e, sim::Team::kRed).role);  // the drag's roles are cover's
-  EXPECT_EQ(roles(AllocationMode::kDrag)[0], Role::kBait);
-  EXPECT_EQ(roles(AllocationMode::kEscort), AllocateEscort(e, sim::Team::kRed).role);
   auto two_on_one = Make(m, {2, 1}, {Level(0, -2000, 7000, 0), Level(600, -2100, 7000, 0), Level(0, 0, 7000, 0)});
-  Allocator bracket(AllocationMode::kBracket);
-  EXPECT_EQ(bracket.Update(two_on_one, sim::Team::kRed).role, AllocateBracket(two_on_one, sim::Team::kRed).role);
+  auto expect_runs = [](AllocationMode mode, const sim::Engagement& at, const Assignment& rule) {
+    Allocator allocator(mode);
+    const Assignment a = allocator.Update(at, sim::Team::kRed);
+    EXPECT_EQ(a.role, rule.role);
+    EXPECT_EQ(a.target, rule.target);
+  };
+  expect_runs(AllocationMode::kDrag, e, AllocateCover(e, sim::Team::kRed));  // the drag's roles are cover's
+  expect_runs(AllocationMode::kEscort, e, AllocateEscort(e, sim::Team::kRed));
+  expect_runs(AllocationMode::kBracket, two_on_one, AllocateBracket(two_on_one, sim::Team::kRed));
+  EXPECT_NE(AllocateCover(e, sim::Team::kRed).role, AllocateEscort(e, sim::Team::kRed).role);
+  EXPECT_NE(AllocateCover(e, sim::Team::kRed).target, Allocate(e, sim::Team::kRed).target);
+  EXPECT_NE(AllocateEscort(e, sim::Team::kRed).target, NearestPursuit(e, sim::Team::kRed).target);
+  EXPECT_NE(AllocateBracket(two_on_one, sim::Team::kRed).role, NearestPursuit(two_on_one, sim::Team::kRed).role);
 }
 
 TEST(Allocation, OnlyTheNetworkBaitModesNeedABaitModel) {
