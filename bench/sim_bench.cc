@@ -5,7 +5,9 @@
 #include <memory>
 #include <vector>
 
+#include "sim/bracket.h"
 #include "sim/engagement.h"
+#include "sim/evasion.h"
 #include "sim/matrix_game.h"
 #include "sim/policy.h"
 #include "sim/scripted.h"
@@ -99,6 +101,37 @@ void BM_ShieldDecision(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_ShieldDecision)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// The role manoeuvres' scores for one red in the same close geometry (team-drag's
+// drag against one blue, team-bracket's bracket round it): each computes its own
+// rollouts, beside the shield's of the same decision (BM_ShieldDecision).
+Engagement CloseTwoVersusOne(const Model& model) {
+  UavState lead, red, blue;
+  lead.z_m = red.z_m = blue.z_m = 7000.0;
+  lead.v_mps = red.v_mps = blue.v_mps = 200.0;
+  lead.y_m = -2000.0;
+  red.x_m = 1000.0;
+  red.y_m = -300.0;
+  return Engagement(model, Scenario{2, 1}, 300.0, std::vector<UavState>{lead, red, blue});
+}
+
+void BM_DragScores(benchmark::State& state) {
+  const Model model;
+  const Engagement engagement = CloseTwoVersusOne(model);
+  Evasion evasion;
+  for (auto _ : state) benchmark::DoNotOptimize(evasion.Score(engagement, 1));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DragScores)->Unit(benchmark::kMicrosecond);
+
+void BM_BracketScores(benchmark::State& state) {
+  const Model model;
+  const Engagement engagement = CloseTwoVersusOne(model);
+  Bracket bracket;
+  for (auto _ : state) benchmark::DoNotOptimize(bracket.Score(engagement, 1, 2, 0, 1500.0));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_BracketScores)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace wingman::sim
