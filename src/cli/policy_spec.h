@@ -12,7 +12,7 @@
 namespace wingman::cli {
 
 enum class PolicyKind { kMatrix, kStraight, kCircle, kRandom, kPursuitModel, kBaitModel, kTeam, kTeamLure, kTeamFocus, kTeamCover,
-                        kTeamDrag, kTeamEscort, kTeamBracket, kTeamNoRoles };
+                        kTeamDrag, kTeamEscort, kTeamBracket, kTeamExtend, kTeamNoRoles };
 
 struct PolicySpec {
   PolicyKind kind = PolicyKind::kMatrix;

@@ -154,6 +154,12 @@ std::vector<Field> BuildFields() {
   f.push_back(Number("allocation.threat_antenna_train_deg", "team-cover, team-drag, team-escort: the threat zone's antenna train angle (of the blue on the red), degrees", WINGMAN_REF(model.allocation.threat_antenna_train_rad), 0.0, 180.0, kDegToRad));
   f.push_back(Number("allocation.bracket_radius_m", "team-bracket: the second red on a blue flies round it at this radius, m", WINGMAN_REF(model.allocation.bracket_radius_m), 100.0, 100000.0));
   f.push_back(Number("allocation.bracket_angle_deg", "team-bracket: the second red brackets until it is this far round the blue from the lead (horizontal angle at the blue), degrees", WINGMAN_REF(model.allocation.bracket_angle_rad), 0.0, 180.0, kDegToRad));
+  f.push_back(Number("allocation.extend_after_s", "team-extend: a red leaves a slow fight with one blue only once it was slow at an allocation at least this long ago, s", WINGMAN_REF(model.allocation.extend_after_s), 0.0, 3600.0));
+  f.push_back(Number("allocation.extend_speed_mps", "team-extend: a red leaves a fight with one blue only while that blue and every red on it are slower than this, m/s", WINGMAN_REF(model.allocation.extend_speed_mps), 0.0, 10000.0));
+  f.push_back(Number("allocation.extend_fight_range_m", "team-extend: and every red on it is within this distance of it, m", WINGMAN_REF(model.allocation.extend_fight_range_m), 0.0, 100000.0));
+  f.push_back(Number("allocation.extend_leave_deg", "team-extend: the red leaves only when the blue's nose is at least this far off it (antenna train angle of the blue on it), degrees", WINGMAN_REF(model.allocation.extend_leave_rad), 0.0, 180.0, kDegToRad));
+  f.push_back(Number("allocation.extend_range_m", "team-extend: the red that left the fight pursues again this far from the blue, m", WINGMAN_REF(model.allocation.extend_range_m), 100.0, 100000.0));
+  f.push_back(Number("allocation.extend_max_s", "team-extend: or after this long out of the fight, s", WINGMAN_REF(model.allocation.extend_max_s), 1.0, 3600.0));
   // [scripted]
   f.push_back(Number("scripted.circle_radius_min_m", "circling target: smallest radius, m", WINGMAN_REF(model.scripted.circle_radius_min_m), 100.0, 1e6));
   f.push_back(Number("scripted.circle_radius_max_m", "circling target: largest radius, m", WINGMAN_REF(model.scripted.circle_radius_max_m), 100.0, 1e6));

@@ -145,6 +145,17 @@ struct AllocationParams {
   // until it is at least this far round the blue from the lead (the horizontal angle at the blue)
   double bracket_radius_m = 1500.0;
   double bracket_angle_rad = 120.0 * kDegToRad;
+  // team-extend: where two or more reds fight one blue slowly and closely (the blue and every
+  // red on it below this speed, the reds within this distance of it), seen so at an
+  // allocation at least extend_after_s ago and still so, the red the blue's nose is furthest
+  // from, once at least this far off (the blue's antenna train angle on it), leaves the
+  // fight until it is this far from that blue or has been out this long
+  double extend_after_s = 0.0;      // chosen on validation seeds (docs/MODEL.md §18)
+  double extend_speed_mps = 200.0;  // chosen on validation seeds
+  double extend_fight_range_m = 1500.0;
+  double extend_leave_rad = 90.0 * kDegToRad;
+  double extend_range_m = 3000.0;
+  double extend_max_s = 20.0;
 };
 
 struct ScriptedParams {

@@ -1,6 +1,7 @@
 #include "team/allocation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 
@@ -225,6 +226,125 @@ Assignment AllocateBracket(const sim::Engagement& e, sim::Team team) {
   return a;
 }
 
+namespace {
+
+int Decisions(const sim::Engagement& e, double seconds) {
+  return static_cast<int>(std::llround(seconds / e.model().flight.decision_period_s));
+}
+
+}  // namespace
+
+void ExtendRoles::Reset() {
+  fight_since_.clear();
+  out_since_.clear();
+  out_from_.clear();
+}
+
+bool ExtendRoles::Returns(const sim::Engagement& e, int red) const {
+  const int blue = out_from_[red];
+  if (!e.uav(blue).alive) return true;
+  const sim::AllocationParams& p = e.model().allocation;
+  return sim::Relate(e.uav(red).state, e.uav(blue).state).distance_m >= p.extend_range_m ||
+         e.decisions() - out_since_[red] >= Decisions(e, p.extend_max_s);
+}
+
+namespace {
+
+// The pursuers on blue `blue` in `a`, and whether a red is out of the fight on it.
+struct OnBlue {
+  std::vector<int> pursuers;
+  bool someone_out = false;
+};
+OnBlue On(const sim::Engagement& e, const Assignment& a, sim::Team team, int blue) {
+  OnBlue on;
+  for (int r : LiveIds(e, team)) {
+    if (a.target[r] != blue) continue;
+    if (a.role[r] == sim::Role::kPursuit) on.pursuers.push_back(r);
+    else on.someone_out = true;
+  }
+  return on;
+}
+
+// Whether the blue and every red in `reds` are slower than extend_speed_mps, the reds within
+// extend_fight_range_m of the blue: a turning fight that has bled its speed.
+bool SlowAndClose(const sim::Engagement& e, const std::vector<int>& reds, int blue) {
+  const sim::AllocationParams& p = e.model().allocation;
+  return e.uav(blue).state.v_mps < p.extend_speed_mps && std::all_of(reds.begin(), reds.end(), [&](int r) {
+           return e.uav(r).state.v_mps < p.extend_speed_mps &&
+                  sim::Relate(e.uav(r).state, e.uav(blue).state).distance_m < p.extend_fight_range_m;
+         });
+}
+
+}  // namespace
+
+int ExtendRoles::FreeFighter(const sim::Engagement& e, const Assignment& a, sim::Team team, int blue) const {
+  const OnBlue on = On(e, a, team, blue);
+  if (on.someone_out || on.pursuers.size() < 2 || fight_since_[blue] < 0 ||
+      e.decisions() - fight_since_[blue] < Decisions(e, e.model().allocation.extend_after_s) ||
+      !SlowAndClose(e, on.pursuers, blue))
+    return -1;
+  // the red the blue's nose is furthest from leaves, and only once that nose is far enough from it
+  int free = -1;
+  double away = -1.0;
+  for (int r : on.pursuers) {
+    const double ata = sim::Relate(e.uav(blue).state, e.uav(r).state).antenna_train_rad;
+    if (ata > away) {
+      away = ata;
+      free = r;
+    }
+  }
+  return away >= e.model().allocation.extend_leave_rad ? free : -1;
+}
+
+bool ExtendRoles::ChangeDue(const sim::Engagement& e, const Assignment& a, sim::Team team) const {
+  if (fight_since_.empty()) return false;  // nothing allocated yet
+  for (int r : LiveIds(e, team))
+    if (out_since_[r] >= 0 && Returns(e, r)) return true;
+  for (int b : LiveIds(e, sim::Opponent(team)))
+    if (FreeFighter(e, a, team, b) >= 0) return true;
+  return false;
+}
+
+Assignment ExtendRoles::Allocate(const sim::Engagement& e, sim::Team team) {
+  const std::size_t n = static_cast<std::size_t>(e.uav_count());
+  if (out_since_.size() != n) {
+    fight_since_.assign(n, -1);
+    out_since_.assign(n, -1);
+    out_from_.assign(n, -1);
+  }
+  Assignment a = NearestPursuit(e, team);
+  const int now = e.decisions();
+  const auto take_out = [&](int red, int blue) {
+    a.target[red] = blue;
+    a.role[red] = sim::Role::kBait;
+    --a.pursuers;
+    ++a.baits;
+  };
+  for (int r : LiveIds(e, team)) {  // who is out stays out until it returns
+    if (out_since_[r] < 0) continue;
+    if (Returns(e, r)) {
+      if (e.uav(out_from_[r]).alive) fight_since_[out_from_[r]] = now;  // back in: the clock restarts
+      out_since_[r] = -1;
+    } else {
+      take_out(r, out_from_[r]);
+    }
+  }
+  for (int b : LiveIds(e, sim::Opponent(team))) {
+    const OnBlue on = On(e, a, team, b);
+    if (on.pursuers.size() < 2 || !SlowAndClose(e, on.pursuers, b)) {  // no slow fight on b (now)
+      if (!on.someone_out) fight_since_[b] = -1;
+      continue;
+    }
+    if (fight_since_[b] < 0) fight_since_[b] = now;
+    const int free = FreeFighter(e, a, team, b);
+    if (free < 0) continue;
+    out_since_[free] = now;
+    out_from_[free] = b;
+    take_out(free, b);
+  }
+  return a;
+}
+
 Assignment NearestPursuit(const sim::Engagement& e, sim::Team team) {
   Assignment a = Empty(e);
   for (int r : LiveIds(e, team)) {
@@ -237,7 +357,7 @@ Assignment NearestPursuit(const sim::Engagement& e, sim::Team team) {
 const Assignment& Allocator::Update(const sim::Engagement& e, sim::Team team) {
   const int alive = e.AliveCount(sim::Team::kRed) + e.AliveCount(sim::Team::kBlue);
   const bool due = last_decision_ < 0 || e.decisions() - last_decision_ >= e.model().allocation.period_decisions ||
-                   alive != last_alive_;
+                   alive != last_alive_ || (mode_ == AllocationMode::kExtend && extend_.ChangeDue(e, current_, team));
   if (due) {
     switch (mode_) {
       case AllocationMode::kTableI: current_ = Allocate(e, team); break;
@@ -248,6 +368,7 @@ const Assignment& Allocator::Update(const sim::Engagement& e, sim::Team team) {
       case AllocationMode::kDrag: current_ = AllocateCover(e, team); break;
       case AllocationMode::kEscort: current_ = AllocateEscort(e, team); break;
       case AllocationMode::kBracket: current_ = AllocateBracket(e, team); break;
+      case AllocationMode::kExtend: current_ = extend_.Allocate(e, team); break;
       case AllocationMode::kRolesFixedAtStart:
         if (fixed_roles_.empty()) fixed_roles_ = Allocate(e, team).role;
         current_ = AllocateTargets(e, team, fixed_roles_);

@@ -70,6 +70,33 @@ Assignment AllocateBracket(const sim::Engagement& engagement, sim::Team team);
 /// highest pursuit score, or -1.
 int BracketLead(const sim::Engagement& engagement, const Assignment& assignment, int id);
 
+/// team-extend's roles (beyond the paper; docs/MODEL.md §16): every red a pursuer of its
+/// nearest live blue, except that where two or more reds are in a slow, close fight with one
+/// blue (model().allocation's extend_speed_mps, extend_fight_range_m), seen so at an
+/// allocation at least extend_after_s ago and still so now, the red that blue's nose is
+/// furthest from, once at least extend_leave_rad off, leaves the fight (the free fighter:
+/// role kBait, flying the drag manoeuvre's scores, sim/evasion.h) until it is extend_range_m
+/// from that blue or has been out extend_max_s; then it pursues again, with the speed it
+/// gained, and that blue's clock restarts. It remembers who is out, so one per team and episode.
+class ExtendRoles {
+ public:
+  void Reset();
+  Assignment Allocate(const sim::Engagement& engagement, sim::Team team);
+  /// Whether the roles change now (the allocation is due): a red that is out comes back in
+  /// (its blue fell, or it is far enough or has been out long enough), or one leaves.
+  bool ChangeDue(const sim::Engagement& engagement, const Assignment& current, sim::Team team) const;
+
+ private:
+  bool Returns(const sim::Engagement& engagement, int red) const;
+  // The red that leaves the fight on `blue` now, or -1: no red is out on it, two or more
+  // pursue it in a slow and close fight, seen so at an allocation at least extend_after_s ago,
+  // and its nose is at least extend_leave_rad off that red.
+  int FreeFighter(const sim::Engagement& engagement, const Assignment& a, sim::Team team, int blue) const;
+  std::vector<int> fight_since_;  // by blue id: the allocation's decision since which a slow fight is on it, or -1
+  std::vector<int> out_since_;    // by red id: the decision it left the fight, or -1
+  std::vector<int> out_from_;     // by red id: the blue it left
+};
+
 /// Every red UAV a pursuer of its nearest live opponent (the ablation without roles).
 Assignment NearestPursuit(const sim::Engagement& engagement, sim::Team team);
 
@@ -96,6 +123,7 @@ enum class AllocationMode {
   kDrag,               // AllocateCover's roles, the threatened red flying the drag (sim/evasion.h), not the bait network
   kEscort,             // AllocateCover's targets with no bait: every red pursues the blue on a red (AllocateEscort)
   kBracket,            // nearest pursuit, a second red on a blue bracketing it (AllocateBracket, sim/bracket.h)
+  kExtend,             // nearest pursuit, a second red on a long 2-on-1 leaving the fight for a while (ExtendRoles)
   kRolesFixedAtStart,  // roles from the first allocation, then targets only (training)
 };
 
@@ -111,7 +139,8 @@ inline bool NeedsBaitModel(AllocationMode mode) {
     case AllocationMode::kFocus:
     case AllocationMode::kDrag:
     case AllocationMode::kEscort:
-    case AllocationMode::kBracket: return false;
+    case AllocationMode::kBracket:
+    case AllocationMode::kExtend: return false;
   }
   return true;  // unreachable
 }
@@ -124,6 +153,7 @@ class Allocator {
   void Reset() {
     last_decision_ = -1;
     fixed_roles_.clear();
+    extend_.Reset();
   }
   /// The assignment for the current decision, re-allocated when due.
   const Assignment& Update(const sim::Engagement& engagement, sim::Team team);
@@ -133,6 +163,7 @@ class Allocator {
  private:
   AllocationMode mode_;
   std::vector<sim::Role> fixed_roles_;  // kRolesFixedAtStart: by UAV id, from the first allocation
+  ExtendRoles extend_;                  // kExtend
   int last_decision_ = -1;
   int last_alive_ = -1;
   int allocations_ = 0;

@@ -255,6 +255,94 @@ TEST(Allocation, BracketSendsTheSecondRedOnABlueRoundIt) {
   EXPECT_EQ(AllocateBracket(duels, sim::Team::kRed).baits, 0);
 }
 
+// A slow 2-on-1 (120 m/s, as the turning fights that bleed to the 100 m/s floor): blue2 at
+// the origin flying +y with red0 600 m ahead on its nose, red1 600 m off its wing and a
+// little behind (the blue's nose 99 degrees off it); both reds nearest to blue2.
+std::vector<sim::UavState> SlowTwoOnOne(double red1_x_m = 600, double red1_y_m = -100, double v_mps = 120) {
+  return {Level(0, 600, 7000, 0, v_mps), Level(red1_x_m, red1_y_m, 7000, 0, v_mps), Level(0, 0, 7000, 0, v_mps)};
+}
+
+TEST(Allocation, ExtendTakesTheRedTheBlueIsNotOnOutOfASlowFight) {
+  const sim::Model m;
+  auto slow = Make(m, {2, 1}, SlowTwoOnOne());
+  ExtendRoles extend;
+  const Assignment a = extend.Allocate(slow, sim::Team::kRed);
+  EXPECT_EQ(a.role[0], Role::kPursuit);  // the blue is on red0: it stays engaged
+  EXPECT_EQ(a.role[1], Role::kBait);     // red1, off the blue's nose, leaves (the free fighter)
+  EXPECT_EQ(a.target[1], 2);
+  EXPECT_EQ(a.pursuers, 1);
+  EXPECT_EQ(a.baits, 1);
+  // one red out per blue: it stays out while it is near and has not been out long
+  EXPECT_FALSE(extend.ChangeDue(slow, a, sim::Team::kRed));
+  EXPECT_EQ(extend.Allocate(slow, sim::Team::kRed).role, a.role);
+  // 3 km from the blue it comes back in (ChangeDue: the allocator re-allocates at once)
+  auto far = Make(m, {2, 1}, SlowTwoOnOne(0, -3100));
+  EXPECT_TRUE(extend.ChangeDue(far, a, sim::Team::kRed));
+  const Assignment back = extend.Allocate(far, sim::Team::kRed);
+  EXPECT_EQ(back.role[1], Role::kPursuit);
+  EXPECT_EQ(back.baits, 0);
+}
+
+TEST(Allocation, ExtendLeavesFastFarAndNoseOnFightsAlone) {
+  const sim::Model m;
+  auto expect_no_one_leaves = [&](const sim::Model& model, std::vector<sim::UavState> starts, const char* what) {
+    auto e = Make(model, {2, 1}, std::move(starts));
+    ExtendRoles extend;
+    const Assignment a = extend.Allocate(e, sim::Team::kRed);
+    EXPECT_EQ(a.role, NearestPursuit(e, sim::Team::kRed).role) << what;
+    EXPECT_EQ(a.target, NearestPursuit(e, sim::Team::kRed).target) << what;
+  };
+  expect_no_one_leaves(m, SlowTwoOnOne(600, -100, 250), "a fast fight");
+  expect_no_one_leaves(m, SlowTwoOnOne(1800, -100), "red1 outside the fight's 1 500 m");
+  expect_no_one_leaves(m, SlowTwoOnOne(600, 300), "the blue's nose 63 degrees off red1");
+  sim::Model narrow;
+  narrow.allocation.extend_leave_rad = testing::Deg(100);
+  expect_no_one_leaves(narrow, SlowTwoOnOne(), "the nose 99 degrees off, 100 asked");
+  // each red nearest to its own blue: no fight of two on one
+  expect_no_one_leaves(m, {Level(0, 600, 7000, 0, 120), Level(8000, 600, 7000, 0, 120), Level(0, 0, 7000, 0, 120)},
+                       "a lone red on the blue");
+}
+
+// Flies every UAV of `e` straight and level for `decisions` decision periods: the
+// formation, and so the fight's geometry, stays as it is while the clock runs.
+void FlyStraight(sim::Engagement& e, int decisions) {
+  const std::vector<sim::Controls> level(e.uav_count(), sim::Controls{0.0, 1.0, 0.0});
+  for (int k = 0; k < decisions; ++k) e.Step(level);
+}
+
+TEST(Allocation, ExtendWaitsForAFightSeenAtAnAllocationAndComesBackInTime) {
+  sim::Model m;
+  m.allocation.extend_after_s = 5.0;
+  auto slow = Make(m, {2, 1}, SlowTwoOnOne());
+  ExtendRoles extend;
+  const Assignment first = extend.Allocate(slow, sim::Team::kRed);
+  EXPECT_EQ(first.baits, 0);  // the fight is seen now; 5 s must pass
+  FlyStraight(slow, 4);
+  EXPECT_FALSE(extend.ChangeDue(slow, first, sim::Team::kRed));
+  FlyStraight(slow, 1);
+  EXPECT_TRUE(extend.ChangeDue(slow, first, sim::Team::kRed));
+  const Assignment out = extend.Allocate(slow, sim::Team::kRed);
+  EXPECT_EQ(out.role[1], Role::kBait);
+  // out for extend_max_s (20 s) without getting 3 km away: back in, and the clock restarts
+  FlyStraight(slow, 19);
+  EXPECT_FALSE(extend.ChangeDue(slow, out, sim::Team::kRed));
+  FlyStraight(slow, 1);
+  EXPECT_TRUE(extend.ChangeDue(slow, out, sim::Team::kRed));
+  EXPECT_EQ(extend.Allocate(slow, sim::Team::kRed).baits, 0);
+  FlyStraight(slow, 5);
+  EXPECT_EQ(extend.Allocate(slow, sim::Team::kRed).baits, 1);
+}
+
+TEST(Allocation, ExtendForgetsItsFightsOnReset) {
+  const sim::Model m;
+  auto slow = Make(m, {2, 1}, SlowTwoOnOne());
+  ExtendRoles extend;
+  EXPECT_FALSE(extend.ChangeDue(slow, NearestPursuit(slow, sim::Team::kRed), sim::Team::kRed));  // nothing allocated
+  EXPECT_EQ(extend.Allocate(slow, sim::Team::kRed).baits, 1);
+  extend.Reset();
+  EXPECT_FALSE(extend.ChangeDue(slow, NearestPursuit(slow, sim::Team::kRed), sim::Team::kRed));
+}
+
 TEST(Allocation, TheAllocatorRunsEachModesRule) {
   const sim::Model m;
   // each start tells the mode's rule apart from the others the allocator knows
@@ -269,6 +357,9 @@ TEST(Allocation, TheAllocatorRunsEachModesRule) {
   expect_runs(AllocationMode::kDrag, e, AllocateCover(e, sim::Team::kRed));  // the drag's roles are cover's
   expect_runs(AllocationMode::kEscort, e, AllocateEscort(e, sim::Team::kRed));
   expect_runs(AllocationMode::kBracket, two_on_one, AllocateBracket(two_on_one, sim::Team::kRed));
+  auto slow = Make(m, {2, 1}, SlowTwoOnOne());
+  expect_runs(AllocationMode::kExtend, slow, ExtendRoles().Allocate(slow, sim::Team::kRed));
+  EXPECT_NE(ExtendRoles().Allocate(slow, sim::Team::kRed).role, NearestPursuit(slow, sim::Team::kRed).role);
   EXPECT_NE(AllocateCover(e, sim::Team::kRed).role, AllocateEscort(e, sim::Team::kRed).role);
   EXPECT_NE(AllocateCover(e, sim::Team::kRed).target, Allocate(e, sim::Team::kRed).target);
   EXPECT_NE(AllocateEscort(e, sim::Team::kRed).target, NearestPursuit(e, sim::Team::kRed).target);
@@ -284,6 +375,7 @@ TEST(Allocation, OnlyTheNetworkBaitModesNeedABaitModel) {
   EXPECT_FALSE(NeedsBaitModel(AllocationMode::kDrag));  // its baits fly the drag manoeuvre
   EXPECT_FALSE(NeedsBaitModel(AllocationMode::kEscort));
   EXPECT_FALSE(NeedsBaitModel(AllocationMode::kBracket));
+  EXPECT_FALSE(NeedsBaitModel(AllocationMode::kExtend));  // its free fighter flies the drag manoeuvre
 }
 
 TEST(Allocation, CoverAnswersTheGreatestThreat) {
