@@ -44,7 +44,7 @@ TEST(PolicySpec, ParsingReadsNoFiles) {
   EXPECT_TRUE(focus.shield);
   EXPECT_EQ(ParsePolicySpec("random", "--blue").kind, PolicyKind::kRandom);
   for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,", "team-no-roles:", "team-lure:a", "team-focus:", "team-cover:a", "team-drag:",
-                          "team-escort:", "team-bracket:", "Matrix"})
+                          "team-escort:", "team-bracket:", "team-extend:", "Matrix"})
     EXPECT_THROW(ParsePolicySpec(bad, "--red"), UsageError) << "'" << bad << "'";
 }
 
@@ -74,6 +74,8 @@ TEST(PolicySpec, TeamSpecsLoadTheShippedModelsByDefault) {
   EXPECT_EQ(MakePolicy("team-escort", "--red")->Name(), "team-escort");
   EXPECT_EQ(MakePolicy("team-bracket:models/team-pursuit-shielded.pt+shield", "--red")->Name(),
             "team-bracket:models/team-pursuit-shielded.pt+shield");
+  EXPECT_EQ(MakePolicy("team-extend:models/team-pursuit-shielded.pt+shield", "--red")->Name(),
+            "team-extend:models/team-pursuit-shielded.pt+shield");
   EXPECT_EQ(MakePolicy("team:models/pursuit.pt,models/bait.pt", "--red")->Name(), "team:models/pursuit.pt,models/bait.pt");
   EXPECT_EQ(MakePolicy("pursuit:models/pursuit.pt", "--red")->Name(), "pursuit:models/pursuit.pt");
   std::filesystem::current_path(cwd);
@@ -164,6 +166,34 @@ TEST(PolicySpec, TeamDragAndTeamBracketFlyTheirManoeuvres) {
                                 rule.Score(two_on_one, 1, 2, 0, m.allocation.bracket_radius_m)))));
   EXPECT_EQ(pursuer_role, sim::Role::kPursuit);
   EXPECT_FALSE(same(bracket, pursuer));  // so this start tells the bracket from the pursuit network
+}
+
+TEST(PolicySpec, TeamExtendsFreeFighterFliesTheDrag) {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(WINGMAN_SOURCE_DIR);
+  const sim::Model m;
+  // a slow 2-on-1: blue2 flies +y with red0 on its nose, red1 off its wing and a little behind
+  const sim::Engagement slow(m, sim::Scenario{2, 1}, 300.0,
+                             {testing::Level(0, 1000, 7000, 0, 120), testing::Level(600, -100, 7000, 0, 120),
+                              testing::Level(0, 0, 7000, 0, 120)});
+  auto fly = [&](const char* spec) {
+    std::unique_ptr<sim::Policy> p = MakePolicy(spec, "--red");
+    p->Reset(slow, sim::Team::kRed, 1);
+    std::vector<sim::Controls> controls(slow.uav_count());
+    p->Decide(slow, sim::Team::kRed, controls);
+    return std::make_pair(p->AssignedRole(1), controls[1]);
+  };
+  const auto [free_role, free] = fly("team-extend");
+  const auto [pursuer_role, pursuer] = fly("team-no-roles");
+  std::filesystem::current_path(cwd);
+  auto same = [](const sim::Controls& a, const sim::Controls& b) {
+    return a.nx == b.nx && a.nz == b.nz && a.phi_rad == b.phi_rad;
+  };
+  sim::Evasion evasion;
+  EXPECT_EQ(free_role, sim::Role::kBait);
+  EXPECT_TRUE(same(free, sim::ActionControls(sim::BestAction(evasion.Score(slow, 1)))));
+  EXPECT_EQ(pursuer_role, sim::Role::kPursuit);
+  EXPECT_FALSE(same(free, pursuer));  // so this start tells the free fighter from the pursuit network
 }
 
 TEST(PolicySpec, ModelFlownSpecsTakeTheShield) {

@@ -119,10 +119,11 @@ TEST(TeamPolicy, WrongRoleFilesAreClearErrors) {
   EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kFocus, "team-focus"));
   EXPECT_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kLure, "team-lure"), ModelError);
   EXPECT_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kCover, "team-cover"), ModelError);
-  // the drag, escort and bracket baits fly manoeuvres, not the bait network
+  // the drag, escort, bracket and extend baits fly manoeuvres, not the bait network
   EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kDrag, "team-drag"));
   EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kEscort, "team-escort"));
   EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kBracket, "team-bracket"));
+  EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kExtend, "team-extend"));
 }
 
 }  // namespace

@@ -256,10 +256,10 @@ TEST(Allocation, BracketSendsTheSecondRedOnABlueRoundIt) {
 }
 
 // A slow 2-on-1 (120 m/s, as the turning fights that bleed to the 100 m/s floor): blue2 at
-// the origin flying +y with red0 600 m ahead on its nose, red1 600 m off its wing and a
+// the origin flying +y with red0 1 km ahead on its nose (outside its reach), red1 600 m off its wing and a
 // little behind (the blue's nose 99 degrees off it); both reds nearest to blue2.
 std::vector<sim::UavState> SlowTwoOnOne(double red1_x_m = 600, double red1_y_m = -100, double v_mps = 120) {
-  return {Level(0, 600, 7000, 0, v_mps), Level(red1_x_m, red1_y_m, 7000, 0, v_mps), Level(0, 0, 7000, 0, v_mps)};
+  return {Level(0, 1000, 7000, 0, v_mps), Level(red1_x_m, red1_y_m, 7000, 0, v_mps), Level(0, 0, 7000, 0, v_mps)};
 }
 
 TEST(Allocation, ExtendTakesTheRedTheBlueIsNotOnOutOfASlowFight) {
@@ -285,7 +285,7 @@ TEST(Allocation, ExtendTakesTheRedTheBlueIsNotOnOutOfASlowFight) {
 
 TEST(Allocation, ExtendLeavesFastFarAndNoseOnFightsAlone) {
   const sim::Model m;
-  auto expect_no_one_leaves = [&](const sim::Model& model, std::vector<sim::UavState> starts, const char* what) {
+  auto expect_no_one_leaves = [](const sim::Model& model, std::vector<sim::UavState> starts, const char* what) {
     auto e = Make(model, {2, 1}, std::move(starts));
     ExtendRoles extend;
     const Assignment a = extend.Allocate(e, sim::Team::kRed);
@@ -299,8 +299,10 @@ TEST(Allocation, ExtendLeavesFastFarAndNoseOnFightsAlone) {
   narrow.allocation.extend_leave_rad = testing::Deg(100);
   expect_no_one_leaves(narrow, SlowTwoOnOne(), "the nose 99 degrees off, 100 asked");
   // each red nearest to its own blue: no fight of two on one
-  expect_no_one_leaves(m, {Level(0, 600, 7000, 0, 120), Level(8000, 600, 7000, 0, 120), Level(0, 0, 7000, 0, 120)},
-                       "a lone red on the blue");
+  auto duels = Make(m, {2, 2}, {Level(0, 1000, 7000, 0, 120), Level(8000, 1000, 7000, 0, 120),
+                                Level(0, 0, 7000, 0, 120), Level(8000, 0, 7000, 0, 120)});
+  ExtendRoles extend;
+  EXPECT_EQ(extend.Allocate(duels, sim::Team::kRed).baits, 0);
 }
 
 // Flies every UAV of `e` straight and level for `decisions` decision periods: the
