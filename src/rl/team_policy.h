@@ -1,7 +1,7 @@
 // The red team policy of the paper's multi-role game: the allocator assigns
 // roles and targets, each UAV observes its assigned target and flies the
-// pursuit or the bait network (or, under AllocationMode::kDrag and kBracket, a bait
-// flies the drag of sim/evasion.h or the bracket of sim/bracket.h).
+// pursuit or the bait network (or, under AllocationMode::kDrag, kBracket and kExtend, a bait
+// flies the drag of sim/evasion.h, kDrag and kExtend, or the bracket of sim/bracket.h).
 #pragma once
 
 #include <filesystem>
@@ -19,7 +19,7 @@ namespace wingman::rl {
 class TeamPolicy final : public sim::Policy {
  public:
   /// `mode`: how roles and targets are allocated (`bait_model` is read only when
-  /// team::NeedsBaitModel(mode); under kDrag and kBracket the baits fly a manoeuvre).
+  /// team::NeedsBaitModel(mode); under kDrag, kBracket and kExtend the baits fly a manoeuvre).
   /// `shield`: every UAV flies the best action the safety shield allows.
   TeamPolicy(const std::filesystem::path& pursuit_model, const std::filesystem::path& bait_model,
              team::AllocationMode mode, std::string spec, bool shield = false);
@@ -43,7 +43,7 @@ class TeamPolicy final : public sim::Policy {
   std::string spec_;
   NetworkPolicy pursuit_;
   std::unique_ptr<NetworkPolicy> bait_;  // absent unless team::NeedsBaitModel(mode)
-  team::AllocationMode mode_;            // kDrag, kBracket: the baits fly a manoeuvre, not a network
+  team::AllocationMode mode_;            // kDrag, kBracket, kExtend: the baits fly a manoeuvre, not a network
   sim::Evasion evasion_;
   sim::Bracket bracket_;
   team::Allocator allocator_;
