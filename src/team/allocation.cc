@@ -232,24 +232,6 @@ int Decisions(const sim::Engagement& e, double seconds) {
   return static_cast<int>(std::llround(seconds / e.model().flight.decision_period_s));
 }
 
-}  // namespace
-
-void ExtendRoles::Reset() {
-  fight_since_.clear();
-  out_since_.clear();
-  out_from_.clear();
-}
-
-bool ExtendRoles::Returns(const sim::Engagement& e, int red) const {
-  const int blue = out_from_[red];
-  if (!e.uav(blue).alive) return true;
-  const sim::AllocationParams& p = e.model().allocation;
-  return sim::Relate(e.uav(red).state, e.uav(blue).state).distance_m >= p.extend_range_m ||
-         e.decisions() - out_since_[red] >= Decisions(e, p.extend_max_s);
-}
-
-namespace {
-
 // The pursuers on blue `blue` in `a`, and whether a red is out of the fight on it.
 struct OnBlue {
   std::vector<int> pursuers;
@@ -276,6 +258,20 @@ bool SlowAndClose(const sim::Engagement& e, const std::vector<int>& reds, int bl
 }
 
 }  // namespace
+
+void ExtendRoles::Reset() {
+  fight_since_.clear();
+  out_since_.clear();
+  out_from_.clear();
+}
+
+bool ExtendRoles::Returns(const sim::Engagement& e, int red) const {
+  const int blue = out_from_[red];
+  if (!e.uav(blue).alive) return true;
+  const sim::AllocationParams& p = e.model().allocation;
+  return sim::Relate(e.uav(red).state, e.uav(blue).state).distance_m >= p.extend_range_m ||
+         e.decisions() - out_since_[red] >= Decisions(e, p.extend_max_s);
+}
 
 int ExtendRoles::FreeFighter(const sim::Engagement& e, const Assignment& a, sim::Team team, int blue) const {
   const OnBlue on = On(e, a, team, blue);
