@@ -106,7 +106,7 @@ const PolicyEntry kRegistry[] = {
      "every red on its nearest blue, a second red on one blue bracketing it; default models/team-pursuit.pt",
      PolicyArgument::kOptional, true, NoRolesModel, MakeTeam<team::AllocationMode::kBracket>},
     {"team-extend", PolicyKind::kTeamExtend, "team-extend[:PURSUIT]",
-     "every red on its nearest blue, a second red on a long 2-on-1 leaving the fight for a while; default models/team-pursuit.pt",
+     "every red on its nearest blue, the red off a blue's nose in a slow fight of two on that blue leaving it for a while; default models/team-pursuit.pt",
      PolicyArgument::kOptional, true, NoRolesModel, MakeTeam<team::AllocationMode::kExtend>},
     {"team-no-roles", PolicyKind::kTeamNoRoles, "team-no-roles[:PURSUIT]", "default models/team-pursuit.pt",
      PolicyArgument::kOptional, true, NoRolesModel,

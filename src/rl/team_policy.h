@@ -1,7 +1,7 @@
 // The red team policy of the paper's multi-role game: the allocator assigns
 // roles and targets, each UAV observes its assigned target and flies the
-// pursuit or the bait network (or, under AllocationMode::kDrag, kBracket and kExtend, a bait
-// flies the drag of sim/evasion.h, kDrag and kExtend, or the bracket of sim/bracket.h).
+// pursuit or the bait network (or a manoeuvre: under AllocationMode::kDrag and kExtend a
+// bait flies the drag of sim/evasion.h, under kBracket the bracket of sim/bracket.h).
 #pragma once
 
 #include <filesystem>

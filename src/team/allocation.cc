@@ -293,7 +293,7 @@ int ExtendRoles::FreeFighter(const sim::Engagement& e, const Assignment& a, sim:
 }
 
 bool ExtendRoles::ChangeDue(const sim::Engagement& e, const Assignment& a, sim::Team team) const {
-  if (fight_since_.empty()) return false;  // nothing allocated yet
+  if (out_since_.size() != static_cast<std::size_t>(e.uav_count())) return false;  // nothing allocated for it yet
   for (int r : LiveIds(e, team))
     if (out_since_[r] >= 0 && Returns(e, r)) return true;
   for (int b : LiveIds(e, sim::Opponent(team)))

@@ -71,13 +71,15 @@ Assignment AllocateBracket(const sim::Engagement& engagement, sim::Team team);
 int BracketLead(const sim::Engagement& engagement, const Assignment& assignment, int id);
 
 /// team-extend's roles (beyond the paper; docs/MODEL.md §16): every red a pursuer of its
-/// nearest live blue, except that where two or more reds are in a slow, close fight with one
-/// blue (model().allocation's extend_speed_mps, extend_fight_range_m), seen so at an
-/// allocation at least extend_after_s ago and still so now, the red that blue's nose is
-/// furthest from, once at least extend_leave_rad off, leaves the fight (the free fighter:
-/// role kBait, flying the drag manoeuvre's scores, sim/evasion.h) until it is extend_range_m
-/// from that blue or has been out extend_max_s; then it pursues again, with the speed it
-/// gained, and that blue's clock restarts. It remembers who is out, so one per team and episode.
+/// nearest live blue, except that where two or more reds pursue one blue and all of them are
+/// in a slow, close fight with it (model().allocation's extend_speed_mps, extend_fight_range_m),
+/// seen so at an allocation at least extend_after_s ago and still so now, the red that blue's
+/// nose is furthest from, once at least extend_leave_rad off, leaves the fight (the free
+/// fighter: role kBait, flying the drag manoeuvre's scores, sim/evasion.h) until it is
+/// extend_range_m from that blue or has been out extend_max_s; then it pursues again and that
+/// blue's clock restarts (at extend_after_s = 0 a red can leave again at once if the fight is
+/// still slow and close). At most one red is out per blue at a time. It remembers who is
+/// out, so one per team policy, Reset for every episode.
 class ExtendRoles {
  public:
   void Reset();
@@ -123,7 +125,7 @@ enum class AllocationMode {
   kDrag,               // AllocateCover's roles, the threatened red flying the drag (sim/evasion.h), not the bait network
   kEscort,             // AllocateCover's targets with no bait: every red pursues the blue on a red (AllocateEscort)
   kBracket,            // nearest pursuit, a second red on a blue bracketing it (AllocateBracket, sim/bracket.h)
-  kExtend,             // nearest pursuit, a second red on a long 2-on-1 leaving the fight for a while (ExtendRoles)
+  kExtend,             // nearest pursuit, a red in a slow fight of two on one blue leaving it for a while (ExtendRoles)
   kRolesFixedAtStart,  // roles from the first allocation, then targets only (training)
 };
 

@@ -275,7 +275,7 @@ TEST(Allocation, ExtendTakesTheRedTheBlueIsNotOnOutOfASlowFight) {
   // one red out per blue: it stays out while it is near and has not been out long
   EXPECT_FALSE(extend.ChangeDue(slow, a, sim::Team::kRed));
   EXPECT_EQ(extend.Allocate(slow, sim::Team::kRed).role, a.role);
-  // 3 km from the blue it comes back in (ChangeDue: the allocator re-allocates at once)
+  // 3 km from the blue it comes back in (ChangeDue says the roles change now)
   auto far = Make(m, {2, 1}, SlowTwoOnOne(0, -3100));
   EXPECT_TRUE(extend.ChangeDue(far, a, sim::Team::kRed));
   const Assignment back = extend.Allocate(far, sim::Team::kRed);
@@ -341,8 +341,27 @@ TEST(Allocation, ExtendForgetsItsFightsOnReset) {
   ExtendRoles extend;
   EXPECT_FALSE(extend.ChangeDue(slow, NearestPursuit(slow, sim::Team::kRed), sim::Team::kRed));  // nothing allocated
   EXPECT_EQ(extend.Allocate(slow, sim::Team::kRed).baits, 1);
+  // the blue's nose now 63 degrees off red1: an out red stays out, a new one would not leave
+  auto nose_on = Make(m, {2, 1}, SlowTwoOnOne(600, 300));
+  ExtendRoles kept = extend;
+  EXPECT_EQ(kept.Allocate(nose_on, sim::Team::kRed).baits, 1);
   extend.Reset();
   EXPECT_FALSE(extend.ChangeDue(slow, NearestPursuit(slow, sim::Team::kRed), sim::Team::kRed));
+  EXPECT_EQ(extend.Allocate(nose_on, sim::Team::kRed).baits, 0);
+}
+
+TEST(Allocation, TheExtendAllocatorChangesRolesOffItsSchedule) {
+  sim::Model m;
+  m.allocation.extend_after_s = 5.0;
+  auto slow = Make(m, {2, 1}, SlowTwoOnOne());
+  Allocator allocator(AllocationMode::kExtend);
+  EXPECT_EQ(allocator.Update(slow, sim::Team::kRed).baits, 0);
+  for (int k = 1; k <= 5; ++k) {
+    FlyStraight(slow, 1);
+    const Assignment& a = allocator.Update(slow, sim::Team::kRed);
+    EXPECT_EQ(a.baits, k == 5 ? 1 : 0) << "decision " << k;  // the fight's 5 s, not the 10-decision period
+  }
+  EXPECT_EQ(allocator.allocations(), 2);
 }
 
 TEST(Allocation, TheAllocatorRunsEachModesRule) {
