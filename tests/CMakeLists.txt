@@ -99,6 +99,8 @@ if(WINGMAN_WITH_TORCH)
   # scripts/compare_setups.py over two small evals, its exact test, and its errors
   add_test(NAME Scripts.CompareSetups COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/compare_setups.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
   set_tests_properties(Scripts.CompareSetups PROPERTIES TIMEOUT 300)
+  # scripts/endgames.py on hand-made records with known endgames, and its errors
+  add_test(NAME Scripts.Endgames COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/endgames.sh ${PROJECT_SOURCE_DIR})
   # scripts/paired_cells.py on hand-made records, its exact sign test, and its errors
   add_test(NAME Scripts.PairedCells COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/paired_cells.sh ${PROJECT_SOURCE_DIR})
   # scripts/roles_in_training.sh on a tiny budget: both set-ups, their evals, the table, a rerun
