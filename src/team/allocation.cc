@@ -195,6 +195,14 @@ Assignment AllocateEscort(const sim::Engagement& e, sim::Team team) {
 
 namespace {
 
+// Makes pursuer `red` of `a` a bait of blue `target` (the role manoeuvres' baits).
+void MakeBait(Assignment& a, int red, int target) {
+  a.target[red] = target;
+  a.role[red] = sim::Role::kBait;
+  --a.pursuers;
+  ++a.baits;
+}
+
 // Of the live pursuers on blue `target` other than `except`, the one with the highest
 // pursuit score (the lower id on ties), or -1.
 int LeadOn(const sim::Engagement& e, const Assignment& a, int target, int except) {
@@ -218,9 +226,7 @@ Assignment AllocateBracket(const sim::Engagement& e, sim::Team team) {
       if (r == lead || a.target[r] != b) continue;
       if (sim::BracketAngle(e.uav(b).state, e.uav(lead).state, e.uav(r).state) >= e.model().allocation.bracket_angle_rad)
         continue;  // already round the blue from the lead: both pursue
-      a.role[r] = sim::Role::kBait;
-      --a.pursuers;
-      ++a.baits;
+      MakeBait(a, r, b);
     }
   }
   return a;
@@ -310,19 +316,13 @@ Assignment ExtendRoles::Allocate(const sim::Engagement& e, sim::Team team) {
   }
   Assignment a = NearestPursuit(e, team);
   const int now = e.decisions();
-  const auto take_out = [&](int red, int blue) {
-    a.target[red] = blue;
-    a.role[red] = sim::Role::kBait;
-    --a.pursuers;
-    ++a.baits;
-  };
   for (int r : LiveIds(e, team)) {  // who is out stays out until it returns
     if (out_since_[r] < 0) continue;
     if (Returns(e, r)) {
       if (e.uav(out_from_[r]).alive) fight_since_[out_from_[r]] = now;  // back in: the clock restarts
       out_since_[r] = -1;
     } else {
-      take_out(r, out_from_[r]);
+      MakeBait(a, r, out_from_[r]);
     }
   }
   for (int b : LiveIds(e, sim::Opponent(team))) {
@@ -336,7 +336,7 @@ Assignment ExtendRoles::Allocate(const sim::Engagement& e, sim::Team team) {
     if (free < 0) continue;
     out_since_[free] = now;
     out_from_[free] = b;
-    take_out(free, b);
+    MakeBait(a, free, b);
   }
   return a;
 }
