@@ -92,8 +92,10 @@ add_library(wingman_rl_core
   src/rl/model_file.cc
   src/rl/network_policy.cc
   src/rl/panel_kernels.cc
+  src/rl/provenance.cc
   src/rl/rate_limiter.cc
   src/rl/replay.cc
+  src/rl/shield_teacher.cc
   src/rl/stage_files.cc
   src/rl/sum_tree.cc
   src/rl/team_env.cc
@@ -101,8 +103,15 @@ add_library(wingman_rl_core
   src/rl/weights_file.cc
 )
 add_library(wingman::rl_core ALIAS wingman_rl_core)
-target_link_libraries(wingman_rl_core PUBLIC wingman::sim wingman::team wingman::dist
-  PRIVATE wingman::io fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(wingman_rl_core PUBLIC wingman::sim wingman::team wingman::dist nlohmann_json::nlohmann_json
+  PRIVATE wingman::io fmt::fmt spdlog::spdlog)
+# the commit a model's provenance names, checked at every build (cmake/commit.cmake)
+add_custom_target(wingman_commit_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/wingman_commit.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/commit.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/wingman_commit.h)
+add_dependencies(wingman_rl_core wingman_commit_header)
+target_include_directories(wingman_rl_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # --- wingman::team: role and target allocation (paper Table I). No LibTorch.
 add_library(wingman_team

@@ -89,6 +89,10 @@ EpisodeResult PlayEpisode(const config::Settings& settings, const sim::Scenario&
     removals.AfterStep(now, r.record.removals);
   });
   if (e.numerical_fault()) throw std::runtime_error(e.fault_message());
+  if (const std::optional<sim::ShieldTally> tally = red.ShieldCount()) {
+    r.record.shield_decisions = tally->decisions;
+    r.record.shield_overrides = tally->overrides;
+  }
   r.record.scenario = scenario.Name();
   r.record.time_limit_s = time_limit_s;
   r.record.seed = seed;
@@ -110,6 +114,8 @@ std::string PackResults(const std::vector<std::size_t>& jobs, const std::vector<
     p.Put(r.record.duration_s);
     p.Put(r.distance_sum_m);
     p.Put(static_cast<double>(r.distance_samples));
+    p.Put(static_cast<double>(r.record.shield_decisions));
+    p.Put(static_cast<double>(r.record.shield_overrides));
     p.Put(static_cast<double>(r.record.uav_names.size()));
     for (const std::string& name : r.record.uav_names) p.Put(name);
     p.Put(static_cast<double>(r.record.removals.size()));
@@ -134,6 +140,8 @@ void UnpackResults(const std::string& bytes, std::vector<EpisodeResult>& results
     r.record.duration_s = u.Double();
     r.distance_sum_m = u.Double();
     r.distance_samples = static_cast<std::int64_t>(u.Double());
+    r.record.shield_decisions = static_cast<std::int64_t>(u.Double());
+    r.record.shield_overrides = static_cast<std::int64_t>(u.Double());
     for (auto n = static_cast<std::size_t>(u.Double()); n > 0; --n) r.record.uav_names.push_back(u.String());
     for (auto n = static_cast<std::size_t>(u.Double()); n > 0; --n) {
       Removal m;
@@ -284,6 +292,10 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
         if (rec.outcome == sim::Outcome::kLose) ++row.red_removals_in_losses[static_cast<int>(removal.cause)];
       }
       survived += reds_all_alive ? 1 : 0;
+      if (rec.shield_decisions >= 0) {
+        row.shield_decisions = std::max<std::int64_t>(row.shield_decisions, 0) + rec.shield_decisions;
+        row.shield_overrides = std::max<std::int64_t>(row.shield_overrides, 0) + rec.shield_overrides;
+      }
       if (rec.outcome == sim::Outcome::kWin) {
         ++row.win;
         win_time += rec.duration_s;

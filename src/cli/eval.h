@@ -56,6 +56,9 @@ struct EpisodeRecord {
   double duration_s = 0.0;
   std::vector<std::string> uav_names;  // by UAV id
   std::vector<Removal> removals;       // in time order
+  /// A red `+shield` spec's decisions behind its shield and the shield's
+  /// overrides in the episode (-1, -1: red flies no shield).
+  std::int64_t shield_decisions = -1, shield_overrides = -1;
 };
 
 using CauseCounts = std::array<int, sim::kRemovalCauseCount>;
@@ -73,6 +76,9 @@ struct EvalRow {
   double mean_distance_m = 0.0;   // live red UAVs to their nearest live blue, over all decisions
   CauseCounts red_removals{};          // red UAVs removed, by cause, over every episode
   CauseCounts red_removals_in_losses{};  // the same over the lost episodes
+  /// A red `+shield` spec: its decisions behind the shield and the overrides, over
+  /// every episode of the cell (-1, -1: red flies no shield).
+  std::int64_t shield_decisions = -1, shield_overrides = -1;
 };
 
 /// Plays every (scenario, time limit) cell; pure computation, no files. With

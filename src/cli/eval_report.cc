@@ -20,6 +20,12 @@ nlohmann::ordered_json CausesJson(const CauseCounts& counts) {
   return out;
 }
 
+// The share of red's decisions that its shield overrode, rounded to 1e-4.
+double OverrideRate(const EvalRow& r) {
+  if (r.shield_decisions <= 0) return 0.0;
+  return std::round(1e4 * static_cast<double>(r.shield_overrides) / static_cast<double>(r.shield_decisions)) / 1e4;
+}
+
 }  // namespace
 
 std::string WinratesJson(const EvalOptions& o, const std::vector<EvalRow>& rows) {
@@ -43,6 +49,11 @@ std::string WinratesJson(const EvalOptions& o, const std::vector<EvalRow>& rows)
     row["mean_distance_m"] = std::round(r.mean_distance_m);
     row["red_removals"] = CausesJson(r.red_removals);
     row["red_removals_in_losses"] = CausesJson(r.red_removals_in_losses);
+    if (r.shield_decisions >= 0) {
+      row["shield_decisions"] = r.shield_decisions;
+      row["shield_overrides"] = r.shield_overrides;
+      row["shield_override_rate"] = OverrideRate(r);
+    }
     doc["rows"].push_back(row);
   }
   return doc.dump(2) + "\n";
@@ -85,6 +96,8 @@ io::Table WinratesTable(const EvalOptions& o, const std::vector<EvalRow>& rows) 
   io::Table t;
   t.header = {"scenario", "time limit", "episodes", "win", "standoff", "lose", "paper (w/s/l %)", "mean win time",
               "mean lose time", "red survival", "mean red-blue distance"};
+  const bool shielded = !rows.empty() && rows.front().shield_decisions >= 0;
+  if (shielded) t.header.push_back("shield overrides");
   for (const EvalRow& r : rows) {
     auto mean = [](int n, double time) { return n > 0 ? fmt::format("{:.1f} s", time) : std::string("–"); };
     const char* paper = o.blue == "matrix" ? PaperCell(r.scenario, r.time_limit_s) : nullptr;
@@ -92,6 +105,7 @@ io::Table WinratesTable(const EvalOptions& o, const std::vector<EvalRow>& rows) 
                       std::to_string(r.win), std::to_string(r.standoff), std::to_string(r.lose), paper ? paper : "–",
                       mean(r.win, r.mean_win_time_s), mean(r.lose, r.mean_lose_time_s),
                       fmt::format("{:.0f}%", 100.0 * r.red_survival), fmt::format("{:.0f} m", r.mean_distance_m)});
+    if (shielded) t.rows.back().push_back(fmt::format("{:.2f}%", 100.0 * OverrideRate(r)));
   }
   return t;
 }
@@ -103,14 +117,18 @@ std::string WinratesMarkdown(const EvalOptions& o, const std::vector<EvalRow>& r
 }
 
 std::string EpisodesCsv(const std::vector<EpisodeRecord>& episodes) {
-  std::string csv = "scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause\n";
+  std::string csv =
+      "scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause,shield_decisions,shield_overrides\n";
   for (const EpisodeRecord& e : episodes) {
     const std::string head = fmt::format("{},{:g},{},{},{:.1f}", e.scenario, e.time_limit_s, e.seed,
                                          sim::OutcomeName(e.outcome), e.duration_s);
-    if (e.removals.empty()) csv += head + ",,,,\n";
+    // empty for a red without a shield
+    const std::string shield =
+        e.shield_decisions >= 0 ? fmt::format("{},{}", e.shield_decisions, e.shield_overrides) : std::string(",");
+    if (e.removals.empty()) csv += head + ",,,,," + shield + "\n";
     for (const Removal& r : e.removals) {
-      csv += fmt::format("{},{:.1f},{},{},{}\n", head, r.t_s, e.uav_names[r.victim],
-                         r.by >= 0 ? e.uav_names[r.by] : std::string(), sim::RemovalCauseName(r.cause));
+      csv += fmt::format("{},{:.1f},{},{},{},{}\n", head, r.t_s, e.uav_names[r.victim],
+                         r.by >= 0 ? e.uav_names[r.by] : std::string(), sim::RemovalCauseName(r.cause), shield);
     }
   }
   return csv;

@@ -16,6 +16,7 @@
 #include "cli/policy_spec.h"
 #include "cli/simulate.h"
 #include "dist/mpi.h"
+#include "rl/provenance.h"
 #ifdef WINGMAN_WITH_TORCH
 #include "cli/compare.h"
 #include "cli/train.h"
@@ -79,6 +80,12 @@ int main(int argc, char** argv) {
   config->add_option("--config", config_file, "TOML settings file (default: built-in defaults)");
   config->add_option("--set", config_overrides, "Override one setting: section.key=value (repeatable)");
 
+  std::filesystem::path model_file;
+  CLI::App* model = app.add_subcommand("model", "Inspect a model file");
+  model->require_subcommand(1);
+  CLI::App* model_info = model->add_subcommand("info", "Print a model's sizes and provenance: each stage of its chain from random weights (commit, seed, settings digest, steps, wall time, parent)");
+  model_info->add_option("file", model_file, "The model file")->required();
+
 #ifdef WINGMAN_WITH_TORCH
   wingman::cli::TrainOptions train_options;
   CLI::App* train = app.add_subcommand("train", "Train the red learner: one stage (--stage), the whole 1v1 schedule, or the multi-UAV turns (--stage multi)");
@@ -141,6 +148,12 @@ int main(int argc, char** argv) {
   eval_options.comm = world;
   if (simulate->parsed())
     return wingman::cli::ReportErrors("simulate", [&] { return wingman::cli::Simulate(sim_options); });
+  if (model_info->parsed()) {
+    return wingman::cli::ReportErrors("model info", [&] {
+      std::fputs(wingman::rl::DescribeModel(model_file).c_str(), stdout);
+      return 0;
+    });
+  }
   if (config->parsed()) {
     return wingman::cli::ReportErrors("config", [&] {
       std::fputs(wingman::config::ToToml(wingman::cli::ResolveSettings(config_file, config_overrides)).c_str(), stdout);

@@ -182,6 +182,8 @@ std::vector<Field> BuildFields() {
   f.push_back(Integer("learner.buffer_capacity", "replay buffer capacity, transitions", WINGMAN_INT(learner.buffer_capacity), 1, 1e8));
   f.push_back(Number("learner.huber_delta", "Huber loss threshold", WINGMAN_REF(learner.huber_delta), 1e-6, 1e6));
   f.push_back(Number("learner.grad_clip_norm", "gradient-norm clip", WINGMAN_REF(learner.grad_clip_norm), 1e-6, 1e6));
+  f.push_back(Number("learner.margin_loss_weight", "behind a teaching shield (schedule.shield): weight of DQfD's large-margin loss max(0, Q(s, refused) + gap - Q(s, the shield's choice)) at states where the shield refused (or, watching, would have refused) the proposal; 0 disables", WINGMAN_REF(learner.margin_loss_weight), 0.0, 1000.0));
+  f.push_back(Number("learner.margin_loss_gap", "the large-margin loss's gap, in Q-value units", WINGMAN_REF(learner.margin_loss_gap), 0.0, 1000.0));
   f.push_back(Integer("learner.target_sync_updates", "copy online to target every this many updates", WINGMAN_INT(learner.target_sync_updates), 1, 1e9));
   f.push_back(Number("learner.per_alpha", "prioritized replay: priority exponent alpha", WINGMAN_REF(learner.per_alpha), 0.0, 1.0));
   f.push_back(Number("learner.per_beta_start", "prioritized replay: importance exponent beta at the start (annealed to 1)", WINGMAN_REF(learner.per_beta_start), 0.0, 1.0));
@@ -221,6 +223,11 @@ std::vector<Field> BuildFields() {
   f.push_back(Integer("schedule.checkpoint_every_updates", "a checkpoint every this many updates", WINGMAN_INT(schedule.checkpoint_every_updates), 1, 1e9));
   f.push_back(Integer("schedule.log_every_steps", "a progress line every this many env steps", WINGMAN_INT(schedule.log_every_steps), 1, 1e10));
   f.push_back(Integer("schedule.snapshot_every_steps", "save the model every this many env steps into snapshots/ (0: never)", WINGMAN_INT(schedule.snapshot_every_steps), 0, 1e10));
+  // [teacher]
+  f.push_back(Boolean("teacher.lesson", "training behind the shield: a refused proposal is also stored as a transition of its own, ending as the shield predicts (interception: r_intercepted, crash: r_punish, margin only: teacher.margin_refusal_reward)", WINGMAN_BOOL(schedule.teacher.lesson)));
+  f.push_back(Number("teacher.margin_refusal_reward", "teacher.lesson: the reward of a proposal refused for a margin only (the widened zone or the airspace's margin)", WINGMAN_REF(schedule.teacher.margin_refusal_reward), -1000.0, 0.0));
+  f.push_back(Boolean("teacher.shadow", "training behind the shield, annealed: a learner flying an episode alone is still watched by the shield, and where it would have refused the proposal the transition names the refusal and its choice for the large-margin loss (DAgger)", WINGMAN_BOOL(schedule.teacher.shadow)));
+  f.push_back(Number("teacher.anneal_fraction", "training behind the shield: > 0, each red flies an episode behind it with probability max(0, 1 - t / (this x the stage's steps)), alone otherwise; 0, always behind it", WINGMAN_REF(schedule.teacher.anneal_fraction), 0.0, 1.0));
   return f;
 }
 

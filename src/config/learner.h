@@ -37,6 +37,11 @@ struct LearnerConfig {
   std::int64_t buffer_capacity = 100000;
   double huber_delta = 1.0;
   double grad_clip_norm = 10.0;
+  // DQfD's large margin (Hester et al. 2018) behind a teaching shield: at states
+  // where the shield refused the proposal, weight x max(0, Q(s, refused) + gap -
+  // Q(s, the shield's choice)) joins the loss (0: off)
+  double margin_loss_weight = 0.0;
+  double margin_loss_gap = 1.0;
   std::int64_t target_sync_updates = 500;  // copy online -> target every this many updates
   // prioritized replay
   double per_alpha = 0.6;
@@ -54,6 +59,28 @@ struct LearnerConfig {
   std::int64_t publish_every_updates = 20;   // actors' network refreshed this often
   std::int64_t threads = 1;                  // torch threads of the learner
   std::int64_t seed = 1;
+};
+
+/// The shield as a teacher in training behind it (schedule.shield; beyond the
+/// paper, docs/experiments/shield-teacher.md): what a refused proposal teaches, and how the shield
+/// leaves so that the network ends the turn flying alone.
+struct TeacherConfig {
+  // where the shield refuses a learner's proposal, the proposal is also stored as
+  // a transition of its own that ends as the shield predicts (Alshiekh et al.
+  // 2018, the punishment variant): an interception with the role's r_intercepted,
+  // a crash (collision, leaving the airspace) with its r_punish, a refusal for a
+  // margin only (the widened zone, the airspace's margin) with margin_refusal_reward
+  bool lesson = false;
+  double margin_refusal_reward = -5.0;
+  // > 0: each red flies an episode behind the shield with probability
+  // max(0, 1 - t / (anneal_fraction x the stage's steps)), drawn per episode; the
+  // rest of the stage it flies alone (0: always behind it)
+  double anneal_fraction = 0.0;
+  // DAgger (Ross et al. 2011): a learner flying an episode alone (annealing) is
+  // still watched by the shield; where it would have refused the proposal, the
+  // transition (of the proposal, flown) names the refusal and the shield's choice
+  // for the large-margin loss
+  bool shadow = false;
 };
 
 /// Step budgets of the paper's schedule (paper V): env steps per stage.
@@ -92,6 +119,7 @@ struct ScheduleConfig {
   // a `+shield` spec flies in evaluation; transitions hold the action flown
   // (beyond the paper: a policy trained for the actions its shield leaves)
   bool shield = false;
+  TeacherConfig teacher;  // with shield: the shield as a teacher
   double episode_time_limit_s = 300.0;
   std::int64_t checkpoint_every_updates = 2000;
   std::int64_t log_every_steps = 20000;

@@ -57,6 +57,7 @@ bool PublishedWeights::CopyIfNewer(std::int64_t& version, QNetwork& into) {
 Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice slice, std::uint64_t seed,
              FrozenNetworks frozen)
     : config_(&settings.learner),
+      teacher_(&settings.schedule.teacher),
       stage_steps_(stage.env_steps),
       slice_(slice),
       net_(sim::ObservationSize(settings.learner.observation), settings.learner.hidden, sim::kActionCount),
@@ -76,6 +77,7 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
                                                 : team::AllocationMode::kRolesFixedAtStart;
   team.single_learner = fellow_dense_.has_value();
   team.shield = sc.shield;
+  team.teacher = sc.teacher;
   team.presets[static_cast<int>(stage.role)] = settings.learner.observation;
   team.presets[1 - static_cast<int>(stage.role)] =
       partner_dense_ ? sim::PresetOfSize(partner_dense_->inputs()).value() : sim::ObservationPreset::kPaper;
@@ -87,6 +89,7 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
   }
   duel.preset = settings.learner.observation;
   duel.shield = sc.shield;
+  duel.teacher = sc.teacher;
   for (int i = slice.first; i < slice.first + slice.count; ++i) {
     const std::uint64_t env_seed = sim::DeriveSeed(seed, 100 + i);
     if (!stage.scenarios.empty())
@@ -126,6 +129,7 @@ void Actor::Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRe
   Greedy(partner_dense_, partner_obs_, partner_q_, partner_actions_);
   Greedy(fellow_dense_, fellow_obs_, fellow_q_, fellow_actions_);
   transitions_.clear();
+  const double shielded = ShieldProbability(*teacher_, steps, stage_steps_);
   std::size_t l0 = 0, p0 = 0, f0 = 0;
   for (int i = 0; i < n; ++i) {
     const double e = Epsilon(i, steps);
@@ -138,12 +142,14 @@ void Actor::Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRe
                               std::span<const float>(learner_q_).subspan(l0 * w, (learner_end_[i] - l0) * w),
                               std::span<const float>(partner_q_).subspan(p0 * w, (partner_end_[i] - p0) * w),
                               std::span<const float>(fellow_q_).subspan(f0 * w, (fellow_end_[i] - f0) * w)};
+    envs_[i]->SetShieldProbability(shielded);
     const EpisodeStep r = envs_[i]->Step(proposals, transitions_);
     l0 = learner_end_[i];
     p0 = partner_end_[i];
     f0 = fellow_end_[i];
     const int global = slice_.first + i;
-    if (r.done) finished.push_back({steps + global + 1, global, r.episode_reward, r.outcome, e});
+    if (r.done)
+      finished.push_back({steps + global + 1, global, r.episode_reward, r.outcome, e, r.shield_decisions, r.shield_overrides});
   }
   sink.Add(transitions_);
 }

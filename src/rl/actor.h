@@ -83,6 +83,7 @@ class Actor {
   double Epsilon(int env, std::int64_t steps) const;
 
   const config::LearnerConfig* config_;
+  const config::TeacherConfig* teacher_;
   std::int64_t stage_steps_;
   EnvSlice slice_;
   QNetwork net_;

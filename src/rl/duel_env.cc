@@ -61,7 +61,10 @@ DuelEnv::DuelEnv(const sim::Model& model, Role role, Opponent opponent, double t
   for (const std::filesystem::path& file : options_.self_play_models)
     self_play_.push_back(std::make_unique<NetworkPolicy>(file, "self-play:" + file.string()));
   controls_.resize(2);
-  if (options_.shield) shield_ = std::make_unique<sim::SafetyShield>();
+  if (options_.shield) {
+    shield_ = std::make_unique<sim::SafetyShield>();
+    teacher_.emplace(model, role, options_.teacher);
+  }
   Reset();
 }
 
@@ -86,6 +89,7 @@ void DuelEnv::Reset() {
   }
   engagement_ = std::make_unique<sim::Engagement>(*model_, sim::Scenario{1, 1}, time_limit_s_, episode_seed);
   blue_now_->Reset(*engagement_, sim::Team::kBlue, sim::DeriveSeed(episode_seed, 2));
+  if (teacher_) teacher_->StartEpisode(episode_seed, 2);
   observation_ = sim::Observe(engagement_->uav(0).state, engagement_->uav(1).state, *model_);
 }
 
@@ -117,16 +121,37 @@ EpisodeStep DuelEnv::Step(const Proposals& proposals, std::vector<Transition>& t
   Transition& t = transitions.emplace_back();
   t.obs = ToRow(observation_);  // an extended row's blocks stay zero: no other UAV in a duel
   t.action = proposals.learner[0];
-  if (shield_) {
+  ShieldTeacher::Decision d{t.action};
+  if (shield_ && (teacher_->Shielded(0) || teacher_->Watches())) {
     shield_->Prepare(*engagement_);
-    t.action = ShieldedAction(*shield_, *engagement_, 0, t.action, proposals.learner_q, {});
+    if (teacher_->Shielded(0)) {
+      d = teacher_->Decide(*shield_, *engagement_, 0, t.action, proposals.learner_q, {});
+      teacher_->Count(d);
+    } else {
+      d = teacher_->Watch(*shield_, *engagement_, 0, t.action, proposals.learner_q, {});
+    }
+    t.action = d.flown;
+    t.refused = d.refused;
+    t.preferred = d.preferred;
+  }
+  EpisodeStep step;
+  if (teacher_) {  // before Act, whose reset clears the counts
+    step.shield_decisions = teacher_->counts().decisions;
+    step.shield_overrides = teacher_->counts().overrides;
   }
   sim::Observation next;
   const StepResult r = Act(t.action, next);
   t.next_obs = ToRow(next);
   t.reward = r.reward;
   t.terminal = r.terminal;
-  return {r.done, r.outcome, r.episode_reward};
+  if (teacher_) {
+    const ObservationRow obs = t.obs;  // t is not to be touched once another is appended
+    teacher_->Teach(d, obs, transitions);
+  }
+  step.done = r.done;
+  step.outcome = r.outcome;
+  step.episode_reward = r.episode_reward;
+  return step;
 }
 
 }  // namespace wingman::rl

@@ -5,9 +5,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "rl/shield_teacher.h"
 #include "rl/training_env.h"
 #include "sim/engagement.h"
 #include "sim/observation.h"
@@ -45,6 +47,8 @@ struct DuelOptions {
   /// Step flies the learner behind the safety shield, as `pursuit:PATH+shield` /
   /// `bait:PATH+shield` do in evaluation (Act flies the action it is given).
   bool shield = false;
+  /// With shield: what its refusals teach and how it leaves (ShieldTeacher).
+  config::TeacherConfig teacher;
 };
 
 class DuelEnv final : public TrainingEnv {
@@ -74,6 +78,9 @@ class DuelEnv final : public TrainingEnv {
   void Observe(std::vector<float>& learners, std::vector<float>& partners, std::vector<float>& fellows) const override;
   EpisodeStep Step(const Proposals& proposals, std::vector<Transition>& transitions) override;
   using TrainingEnv::Step;
+  void SetShieldProbability(double p) override {
+    if (teacher_) teacher_->set_probability(p);
+  }
 
   const sim::Engagement& engagement() const { return *engagement_; }
   std::int64_t episodes_started() const { return episode_; }
@@ -101,6 +108,7 @@ class DuelEnv final : public TrainingEnv {
   std::vector<sim::Controls> controls_;
   sim::Observation observation_{};
   std::unique_ptr<sim::SafetyShield> shield_;  // null: unshielded
+  std::optional<ShieldTeacher> teacher_;       // with shield_
 };
 
 }  // namespace wingman::rl

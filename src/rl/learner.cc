@@ -57,6 +57,19 @@ torch::Tensor Learner::Targets(const torch::Tensor& rewards, const torch::Tensor
   return rewards + static_cast<float>(config_.gamma) * (1.0f - terminals) * bootstrap;
 }
 
+torch::Tensor Learner::MarginLoss(const torch::Tensor& q_all, const Batch& batch) const {
+  const auto n = static_cast<std::int64_t>(batch.size());
+  const auto i64 = torch::TensorOptions().dtype(torch::kInt64);
+  const torch::Tensor refused = torch::from_blob(const_cast<std::int64_t*>(batch.refused.data()), {n, 1}, i64);
+  const torch::Tensor preferred = torch::from_blob(const_cast<std::int64_t*>(batch.preferred.data()), {n, 1}, i64);
+  const torch::Tensor taught = refused.squeeze(1) >= 0;
+  // rows with none gather action 0 and are masked out
+  const torch::Tensor q_refused = q_all.gather(1, refused.clamp_min(0)).squeeze(1);
+  const torch::Tensor q_preferred = q_all.gather(1, preferred.clamp_min(0)).squeeze(1);
+  const torch::Tensor hinge = torch::relu(q_refused + config_.margin_loss_gap - q_preferred);
+  return config_.margin_loss_weight * hinge * taught.to(torch::kFloat32);
+}
+
 double Learner::Backward(const Batch& batch, std::vector<float>& td_errors) {
   const auto n = static_cast<std::int64_t>(batch.size());
   const std::int64_t kObs = online_->inputs();
@@ -79,8 +92,11 @@ double Learner::Backward(const Batch& batch, std::vector<float>& td_errors) {
       F::huber_loss(q, y, F::HuberLossFuncOptions().reduction(torch::kNone).delta(config_.huber_delta));
   // the mean over the whole batch: over this rank's share of it, each share's sum
   // over the whole batch's size, so that the ranks' gradients add up to its mean
-  const torch::Tensor loss = comm_->size() == 1 ? (weights * per_sample).mean()
-                                                : (weights * per_sample).sum() / static_cast<double>(config_.batch_size);
+  torch::Tensor sample_loss = weights * per_sample;
+  if (config_.margin_loss_weight > 0.0 && batch.refused.size() == batch.size() && batch.preferred.size() == batch.size())
+    sample_loss = sample_loss + MarginLoss(q_all, batch);
+  const torch::Tensor loss = comm_->size() == 1 ? sample_loss.mean()
+                                                : sample_loss.sum() / static_cast<double>(config_.batch_size);
   // a non-finite number stops training before it reaches the weights or the
   // replay priorities (a NaN priority would collapse sampling onto one slot)
   const double loss_value = loss.item<double>();
@@ -401,8 +417,9 @@ Weights WeightsOf(const QNetwork& network, const std::string& role) {
   return w;
 }
 
-void SaveModel(const QNetwork& network, const std::string& role, const fs::path& file) {
-  const Weights w = WeightsOf(network, role);
+void SaveModel(const QNetwork& network, const std::string& role, const fs::path& file, const std::string& provenance) {
+  Weights w = WeightsOf(network, role);
+  w.provenance = provenance;
   if (file.has_parent_path()) fs::create_directories(file.parent_path());
   io::WriteFileAtomically(file, EncodeWeights(w));
 }

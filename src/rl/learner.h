@@ -82,6 +82,9 @@ class Learner {
   /// across the ranks), TD errors into `td_errors`; throws NumericalError on a
   /// non-finite loss or TD error.
   double Backward(const Batch& batch, std::vector<float>& td_errors);
+  /// Per sample: learner.margin_loss_weight x max(0, Q(s, refused) + gap - Q(s, preferred))
+  /// where the shield refused (or would have refused) a proposal, 0 elsewhere.
+  torch::Tensor MarginLoss(const torch::Tensor& q_all, const Batch& batch) const;
   /// Sums the ranks' gradients, and their shares of the loss (returned).
   double ReduceGradients(double loss);
 };
@@ -102,7 +105,9 @@ std::uint64_t WeightsChecksum(const QNetwork& network);
 
 /// The network's description and parameters as a weights file holds them.
 Weights WeightsOf(const QNetwork& network, const std::string& role);
-void SaveModel(const QNetwork& network, const std::string& role, const std::filesystem::path& file);
+/// Writes `network` as a weights file, with `provenance` (rl/provenance.h) when given.
+void SaveModel(const QNetwork& network, const std::string& role, const std::filesystem::path& file,
+               const std::string& provenance = {});
 /// Loads a model file; throws ModelError with one line naming the file and what
 /// was expected (missing, not a Wingman model, wrong observation/action size).
 QNetwork LoadModel(const std::filesystem::path& file, ModelInfo* info = nullptr);

@@ -59,6 +59,10 @@ std::vector<int> NetworkPolicy::ActFor(const sim::Engagement& e, std::span<const
   return actions;
 }
 
+void NetworkPolicy::Reset(const sim::Engagement&, sim::Team, std::uint64_t) {
+  if (shield_) shield_->ResetTally();
+}
+
 void NetworkPolicy::Decide(const sim::Engagement& e, sim::Team team, std::span<sim::Controls> controls) {
   obs_.clear();
   std::vector<int> ids;

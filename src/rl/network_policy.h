@@ -22,7 +22,11 @@ class NetworkPolicy final : public sim::Policy {
   NetworkPolicy(const std::filesystem::path& model_file, std::string spec, bool shield = false);
   ~NetworkPolicy() override;
   std::string Name() const override { return spec_; }
+  void Reset(const sim::Engagement& engagement, sim::Team team, std::uint64_t seed) override;
   void Decide(const sim::Engagement& engagement, sim::Team team, std::span<sim::Controls> controls) override;
+  std::optional<sim::ShieldTally> ShieldCount() const override {
+    return shield_ ? std::optional(shield_->tally()) : std::nullopt;
+  }
   /// Greedy actions for a batch of observations (row-major, n x the preset's width).
   std::vector<int> Act(const std::vector<float>& observations);
   /// Q-values for a batch of observations (row-major, n x 15).

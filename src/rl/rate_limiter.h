@@ -25,6 +25,7 @@ struct EpisodeRecord {
   double reward = 0.0;
   sim::Outcome outcome = sim::Outcome::kOngoing;
   double epsilon = 0.0;
+  std::int64_t shield_decisions = 0, shield_overrides = 0;  // behind a training shield
 };
 
 class RateLimiter {

@@ -34,6 +34,8 @@ void ReplayBuffer::Sample(std::size_t batch_size, double beta, sim::Rng& rng, Ba
   out.obs.resize(batch_size * kObs);
   out.next_obs.resize(batch_size * kObs);
   out.actions.resize(batch_size);
+  out.refused.resize(batch_size);
+  out.preferred.resize(batch_size);
   out.rewards.resize(batch_size);
   out.terminals.resize(batch_size);
   out.weights.assign(batch_size, 1.0f);
@@ -67,6 +69,8 @@ void ReplayBuffer::Sample(std::size_t batch_size, double beta, sim::Rng& rng, Ba
     std::copy_n(t.obs.begin(), kObs, out.obs.begin() + b * kObs);
     std::copy_n(t.next_obs.begin(), kObs, out.next_obs.begin() + b * kObs);
     out.actions[b] = t.action;
+    out.refused[b] = t.refused;
+    out.preferred[b] = t.preferred;
     out.rewards[b] = t.reward;
     out.terminals[b] = t.terminal ? 1.0f : 0.0f;
   }

@@ -32,6 +32,12 @@ struct Transition {
   float reward = 0.0f;
   ObservationRow next_obs{};
   bool terminal = false;  // no bootstrap from next_obs
+  /// Behind a teaching shield: the proposal the shield refused (or, watching a
+  /// red that flies alone, would have refused) at obs, and the action it chose
+  /// instead, which the large-margin loss ranks above it (learner.margin_loss_weight);
+  /// -1: none.
+  std::int32_t refused = -1;
+  std::int32_t preferred = -1;
 };
 
 struct ReplayConfig {
@@ -48,6 +54,8 @@ struct Batch {
   std::vector<std::uint64_t> generations;  // to drop priority updates of overwritten slots
   std::vector<float> obs;
   std::vector<std::int64_t> actions;
+  std::vector<std::int64_t> refused;    // Transition::refused, -1 for none
+  std::vector<std::int64_t> preferred;  // Transition::preferred (where refused is not -1)
   std::vector<float> rewards;
   std::vector<float> next_obs;
   std::vector<float> terminals;  // 1 for terminal

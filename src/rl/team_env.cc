@@ -21,6 +21,7 @@ TeamEnv::TeamEnv(const sim::Model& model, Role trained, std::vector<sim::Scenari
       allocator_(options.allocation),
       shield_(options.shield ? std::make_unique<sim::SafetyShield>() : nullptr) {
   if (scenarios_.empty()) throw std::invalid_argument("the multi-UAV environment needs at least one scenario");
+  if (shield_) teacher_.emplace(model, trained, options.teacher);
   Reset();
 }
 
@@ -32,6 +33,7 @@ void TeamEnv::Reset() {
   const sim::Scenario scenario = scenarios_[pick.UniformInt(scenarios_.size())];
   engagement_ = std::make_unique<sim::Engagement>(*model_, scenario, time_limit_s_, episode_seed);
   blue_->Reset(*engagement_, sim::Team::kBlue, sim::DeriveSeed(episode_seed, 2));
+  if (teacher_) teacher_->StartEpisode(episode_seed, engagement_->uav_count());
   allocator_.Reset();
   controls_.assign(engagement_->uav_count(), sim::Controls{});
   designated_ = -1;
@@ -74,6 +76,7 @@ void TeamEnv::Shield(const Proposals& p) {
   const std::span<const float> q[3] = {p.learner_q, p.partner_q, p.fellow_q};
   const std::vector<int>* ids[3] = {&learner_ids_, &partners(), &fellow_ids_};
   for (int g = 0; g < 3; ++g) flown_[g].assign(proposed[g].begin(), proposed[g].end());
+  learner_decisions_.assign(learner_ids_.size(), {});
   shield_->Prepare(e);
   chosen_.assign(e.uav_count(), -1);
   static constexpr int kTrainedGroups[] = {0, 2}, kPartnerGroups[] = {1};  // the groups a role's UAVs are in
@@ -86,8 +89,18 @@ void TeamEnv::Shield(const Proposals& p) {
         const std::span<const float> row =
             q[g].size() >= (k + 1) * sim::kActionCount ? q[g].subspan(k * sim::kActionCount, sim::kActionCount)
                                                        : std::span<const float>{};
-        flown_[g][k] = ShieldedAction(*shield_, e, id, proposed[g][k], row, chosen_);
-        chosen_[id] = flown_[g][k];
+        // a red flying this episode alone (annealing) flies its proposal, which
+        // the shielded teammates after it avoid
+        ShieldTeacher::Decision d{proposed[g][k]};
+        if (teacher_->Shielded(id)) {
+          d = teacher_->Decide(*shield_, e, id, proposed[g][k], row, chosen_);
+          if (g == 0) teacher_->Count(d);
+        } else if (g == 0 && teacher_->Watches()) {
+          d = teacher_->Watch(*shield_, e, id, proposed[g][k], row, chosen_);
+        }
+        if (g == 0) learner_decisions_[k] = d;
+        flown_[g][k] = d.flown;
+        chosen_[id] = d.flown;
       }
     }
   }
@@ -126,12 +139,22 @@ EpisodeStep TeamEnv::Step(const Proposals& proposals, std::vector<Transition>& t
     sim::ObserveInto(e, id, target, preset, t.next_obs);
     t.terminal = eliminated || !e.uav(id).alive || !e.uav(target).alive;
     step_reward += t.reward;
+    if (shield_) {
+      t.refused = learner_decisions_[k].refused;
+      t.preferred = learner_decisions_[k].preferred;
+      const ObservationRow obs = t.obs;  // t is not to be touched once another is appended
+      teacher_->Teach(learner_decisions_[k], obs, transitions);
+    }
   }
   episode_reward_ += step_reward / std::max(1, learners_at_start_);
 
   EpisodeStep r;
   r.episode_reward = episode_reward_;
   r.outcome = e.outcome();
+  if (teacher_) {
+    r.shield_decisions = teacher_->counts().decisions;
+    r.shield_overrides = teacher_->counts().overrides;
+  }
   if (!e.done()) Allocate();
   r.done = e.done() || learners().empty();
   if (r.done) Reset();

@@ -10,7 +10,10 @@
 #include <memory>
 #include <vector>
 
+#include <optional>
+
 #include "rl/duel_env.h"
+#include "rl/shield_teacher.h"
 #include "rl/training_env.h"
 #include "sim/shield.h"
 #include "sim/engagement.h"
@@ -33,6 +36,8 @@ struct TeamEnvOptions {
   /// Every red UAV flies behind the safety shield, as a `+shield` team does in
   /// evaluation (pursuers first, then baits, each in id order).
   bool shield = false;
+  /// With shield: what its refusals teach and how it leaves (ShieldTeacher).
+  config::TeacherConfig teacher;
 };
 
 class TeamEnv final : public TrainingEnv {
@@ -48,6 +53,9 @@ class TeamEnv final : public TrainingEnv {
   /// episode ends with the engagement, or early once no learner is left.
   EpisodeStep Step(const Proposals& proposals, std::vector<Transition>& transitions) override;
   using TrainingEnv::Step;
+  void SetShieldProbability(double p) override {
+    if (teacher_) teacher_->set_probability(p);
+  }
 
   const sim::Engagement& engagement() const { return *engagement_; }
   /// UAV ids of the learners, partners and fellows, in Observe's order.
@@ -82,6 +90,8 @@ class TeamEnv final : public TrainingEnv {
   std::unique_ptr<sim::SafetyShield> shield_;  // null: unshielded
   std::vector<int> chosen_;                    // by UAV id, this decision (the shield's teammates)
   std::vector<int> flown_[3];                  // the actions flown: learners, partners, fellows
+  std::optional<ShieldTeacher> teacher_;       // with shield_
+  std::vector<ShieldTeacher::Decision> learner_decisions_;  // this decision's, by learner
 };
 
 }  // namespace wingman::rl

@@ -34,6 +34,7 @@ TeamPolicy::TeamPolicy(const std::filesystem::path& pursuit_model, const std::fi
 }
 
 void TeamPolicy::Reset(const sim::Engagement&, sim::Team, std::uint64_t) {
+  if (shield_) shield_->ResetTally();
   allocator_.Reset();
   assignment_ = {};
 }

@@ -26,6 +26,9 @@ class TeamPolicy final : public sim::Policy {
   std::string Name() const override { return spec_; }
   void Reset(const sim::Engagement& engagement, sim::Team team, std::uint64_t seed) override;
   void Decide(const sim::Engagement& engagement, sim::Team team, std::span<sim::Controls> controls) override;
+  std::optional<sim::ShieldTally> ShieldCount() const override {
+    return shield_ ? std::optional(shield_->tally()) : std::nullopt;
+  }
   int AssignedTarget(int id) const override {
     return id >= 0 && id < static_cast<int>(assignment_.target.size()) ? assignment_.target[id] : -1;
   }

@@ -23,6 +23,7 @@
 #include "rl/actor.h"
 #include "rl/data_parallel.h"
 #include "rl/learner.h"
+#include "rl/provenance.h"
 #include "rl/rate_limiter.h"
 #include "rl/replay.h"
 #include "rl/stage_files.h"
@@ -183,6 +184,19 @@ void CheckLevers(const config::Settings& settings, const StageSpec& stage) {
     throw std::invalid_argument(fmt::format(
         "{}: schedule.multi_no_roles leaves no bait to train; expected a pursuit turn (multi-pursuit)", stage.name));
   }
+  const config::TeacherConfig& teacher = sc.teacher;
+  const bool teaches = teacher.lesson || teacher.anneal_fraction > 0.0 || teacher.shadow ||
+                       settings.learner.margin_loss_weight > 0.0;
+  if (teaches && !sc.shield) {
+    throw std::invalid_argument(
+        "teacher.lesson, teacher.anneal_fraction, teacher.shadow and learner.margin_loss_weight: expected "
+        "schedule.shield = true (they teach from the training shield's refusals)");
+  }
+  if (teacher.shadow && (teacher.anneal_fraction == 0.0 || settings.learner.margin_loss_weight == 0.0)) {
+    throw std::invalid_argument(
+        "teacher.shadow: expected teacher.anneal_fraction > 0 (a learner flying alone to watch) and "
+        "learner.margin_loss_weight > 0 (the loss its labels feed)");
+  }
   if (stage.opponent != Opponent::kMatrix || !stage.scenarios.empty()) return;
   for (const std::string& file : sc.self_play_models) {
     const Weights w = LoadWeights(file, kAnyObservationPreset, sim::kActionCount);
@@ -231,6 +245,11 @@ class ProgressLog {
 
   /// Time the learner waited for the actor (counted once learning has started).
   void Waited(double seconds) { waited_s_ += seconds; }
+  /// A finished episode's shield counts (behind a training shield).
+  void Shielded(const EpisodeRecord& r) {
+    shield_decisions_ += r.shield_decisions;
+    shield_overrides_ += r.shield_overrides;
+  }
 
   void Maybe(std::int64_t steps, std::int64_t updates, std::int64_t episodes,
              const std::deque<std::pair<double, bool>>& recent, double loss) {
@@ -244,6 +263,11 @@ class ProgressLog {
                  "{:.1f} updates/s, {:.0f} env steps/s, learner waited {:.0f}%, loss {:.4f}, ETA {:.0f} s",
                  stage_.name, steps, stage_.env_steps, episodes, mean, 100.0 * wins, recent.size(), updates_per_s,
                  steps_per_s, 100.0 * waited_s_ / dt, loss, eta);
+    if (shield_decisions_ > 0)
+      spdlog::info("{}: the shield overrode {:.1f}% of {} learner decisions (episodes since the last line)", stage_.name,
+                   100.0 * static_cast<double>(shield_overrides_) / static_cast<double>(shield_decisions_),
+                   shield_decisions_);
+    shield_decisions_ = shield_overrides_ = 0;
     waited_s_ = 0.0;
     last_time_ = Clock::now();
     last_steps_ = steps;
@@ -255,6 +279,7 @@ class ProgressLog {
   std::int64_t every_, next_, last_steps_, last_updates_;
   Clock::time_point last_time_ = Clock::now();
   double waited_s_ = 0.0;
+  std::int64_t shield_decisions_ = 0, shield_overrides_ = 0;
 };
 
 // A finished stage's files (rank 0): the reward plot, model.pt, config.toml, summary.json.
@@ -262,7 +287,19 @@ void WriteStageFiles(const config::Settings& settings, const StageSpec& stage, c
                      const StageResult& result, const QNetwork& online, int ranks) {
   const config::LearnerConfig& lc = settings.learner;
   PlotRewardCurve(options.out / "metrics.csv", options.out / "reward_curve.png", stage.name);
-  SaveModel(online, RoleName(stage.role), result.model);
+  StageProvenance provenance;
+  provenance.stage = stage.name;
+  provenance.settings_toml = config::ToToml(settings);
+  provenance.settings_digest = SettingsDigest(settings, stage, options);
+  provenance.seed = lc.seed;
+  provenance.env_steps = result.env_steps;
+  provenance.updates = result.updates;
+  provenance.episodes = result.episodes;
+  provenance.wall_s = result.wall_s;
+  provenance.ranks = ranks;
+  provenance.init_model = options.init_model;
+  provenance.partner_model = options.partner_model;
+  SaveModel(online, RoleName(stage.role), result.model, ProvenanceJson(provenance));
   io::WriteFileAtomically(options.out / "config.toml", config::ToToml(settings));
   nlohmann::ordered_json summary = {
       {"stage", stage.name}, {"role", RoleName(stage.role)}, {"opponent", OpponentName(stage.opponent)},
@@ -385,6 +422,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   auto record_episodes = [&](const auto& records) {
     for (const EpisodeRecord& r : records) {
       ++episodes;
+      progress_log.Shielded(r);
       metrics->Write(r, episodes, last_loss, wall());
       recent.emplace_back(r.reward, r.outcome == sim::Outcome::kWin);
       if (recent.size() > 100) recent.pop_front();

@@ -20,6 +20,9 @@ struct EpisodeStep {
   bool done = false;  // the next Observe sees a new episode
   sim::Outcome outcome = sim::Outcome::kOngoing;
   double episode_reward = 0.0;  // so far, per learner UAV, including this step
+  /// Behind a training shield: the episode's learner decisions and overrides so
+  /// far (when done, the whole episode's).
+  std::int64_t shield_decisions = 0, shield_overrides = 0;
 };
 
 /// What the actor's networks chose for one decision, in Observe's order: the
@@ -56,6 +59,9 @@ class TrainingEnv {
   /// action flown, which behind a training shield may differ from the proposal);
   /// when the episode ends the environment starts the next one itself.
   virtual EpisodeStep Step(const Proposals& proposals, std::vector<Transition>& transitions) = 0;
+  /// Behind a training shield: the probability that a red flies the episodes
+  /// that start from now on behind it (teacher.anneal_fraction); 1 by default.
+  virtual void SetShieldProbability(double /*p*/) {}
   /// The same, with no Q-values given.
   EpisodeStep Step(std::span<const int> learner_actions, std::span<const int> partner_actions,
                    std::span<const int> fellow_actions, std::vector<Transition>& transitions) {

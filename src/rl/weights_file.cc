@@ -13,7 +13,8 @@ namespace wingman::rl {
 
 namespace {
 
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 1;                 // no provenance
+constexpr std::uint32_t kVersionWithProvenance = 2;
 
 // The file is little-endian; memcpy of native values is only right on such a machine.
 static_assert(std::endian::native == std::endian::little, "weights files are little-endian");
@@ -78,8 +79,9 @@ std::string EncodeWeights(const Weights& w) {
   if (w.tensors.size() != sizes.size()) throw ModelError("weights: the tensors do not match the description");
   for (std::size_t k = 0; k < sizes.size(); ++k)
     if (w.tensors[k].size() != sizes[k]) throw ModelError("weights: the tensors do not match the description");
+  if (w.provenance.size() > kMaxProvenanceBytes) throw ModelError("weights: the provenance is too long");
   std::string out(kWeightsMagic);
-  Put(out, kVersion);
+  Put(out, w.provenance.empty() ? kVersion : kVersionWithProvenance);
   Put(out, static_cast<std::uint32_t>(w.info.role.size()));
   out += w.info.role;
   Put(out, w.info.inputs);
@@ -87,6 +89,10 @@ std::string EncodeWeights(const Weights& w) {
   Put(out, static_cast<std::uint32_t>(w.info.hidden.size()));
   for (std::int64_t width : w.info.hidden) Put(out, width);
   for (const std::vector<float>& t : w.tensors) out.append(reinterpret_cast<const char*>(t.data()), t.size() * sizeof(float));
+  if (!w.provenance.empty()) {
+    Put(out, static_cast<std::uint32_t>(w.provenance.size()));
+    out += w.provenance;
+  }
   Put(out, Fnv1a64(out));
   return out;
 }
@@ -96,7 +102,8 @@ Weights DecodeWeights(std::string_view bytes, std::int64_t inputs, std::int64_t 
   if (!LooksLikeWeights(bytes)) throw r.Fail("it does not start with WINGMANW");
   r.Take(kWeightsMagic.size(), "the magic");
   const auto version = r.Get<std::uint32_t>("the version");
-  if (version != kVersion) throw r.Fail(fmt::format("version {}, expected {}", version, kVersion));
+  if (version != kVersion && version != kVersionWithProvenance)
+    throw r.Fail(fmt::format("version {}, expected {} or {}", version, kVersion, kVersionWithProvenance));
   Weights w;
   const auto role_len = r.Get<std::uint32_t>("the role");
   if (role_len > 16) throw r.Fail(fmt::format("a {}-byte role", role_len));
@@ -114,6 +121,11 @@ Weights DecodeWeights(std::string_view bytes, std::int64_t inputs, std::int64_t 
     for (float x : t)
       if (!std::isfinite(x)) throw r.Fail("a non-finite weight (NaN or infinity)");
     w.tensors.push_back(std::move(t));
+  }
+  if (version == kVersionWithProvenance) {
+    const auto length = r.Get<std::uint32_t>("the provenance");
+    if (length > kMaxProvenanceBytes) throw r.Fail(fmt::format("a {}-byte provenance (at most {})", length, kMaxProvenanceBytes));
+    w.provenance = std::string(r.Take(length, "the provenance"));
   }
   const std::size_t body = r.at();
   const auto digest = r.Get<std::uint64_t>("the digest");

@@ -7,7 +7,9 @@
 // Layout, little-endian: "WINGMANW", u32 version (1), u32 role length, role bytes,
 // i64 inputs, i64 actions, u32 hidden layers, i64 width each, then for each
 // linear layer its weight [out x in] row-major and its bias [out] as float32,
-// then the u64 FNV-1a digest of every byte before it.
+// then the u64 FNV-1a digest of every byte before it. Version 2 adds, after the
+// weights, u32 provenance length and the provenance (JSON text, rl/provenance.h):
+// where the weights came from. A file without provenance is written as version 1.
 #pragma once
 
 #include <filesystem>
@@ -26,7 +28,11 @@ inline constexpr std::string_view kWeightsMagic = "WINGMANW";
 struct Weights {
   ModelInfo info;
   std::vector<std::vector<float>> tensors;
+  std::string provenance;  // JSON text; empty: none (a version-1 file)
 };
+
+/// The largest provenance a weights file holds, bytes.
+inline constexpr std::size_t kMaxProvenanceBytes = std::size_t{4} << 20;
 
 /// The bytes of a weights file. Throws ModelError when the tensors do not match the description.
 std::string EncodeWeights(const Weights& weights);

@@ -16,6 +16,12 @@ namespace wingman::sim {
 /// may keep per-engagement state (a random stream, a held manoeuvre); Reset
 /// starts it afresh. Implementations: scripted targets, the matrix game, and
 /// (in wingman::rl) the learned networks.
+/// How often a policy's safety shield overrode its choice (`+shield` specs).
+struct ShieldTally {
+  std::int64_t decisions = 0;  // UAV decisions made behind the shield
+  std::int64_t overrides = 0;  // of which the shield flew another action than the policy's first choice
+};
+
 class Policy {
  public:
   virtual ~Policy() = default;
@@ -38,6 +44,8 @@ class Policy {
     (void)id;
     return std::nullopt;
   }
+  /// Behind a safety shield: its overrides since Reset; none for a policy without one.
+  virtual std::optional<ShieldTally> ShieldCount() const { return std::nullopt; }
 };
 
 /// Called after every decision period, e.g. to record reward series.

@@ -71,19 +71,20 @@ const ActionRollouts& SafetyShield::Next(std::vector<ActionRollouts>& cache, std
   return cache[slot];
 }
 
-bool SafetyShield::LastPeriodThreat(const ActionRollouts& own, int i, const ActionRollouts& opp, int j) const {
+bool SafetyShield::LastPeriodThreat(const ActionRollouts& own, int i, const ActionRollouts& opp, int j,
+                                    bool with_margin) const {
   const PeriodEvent event = game_->FirstEvent(own, i, opp, j);
   if (Removes(event)) return true;
-  return event == PeriodEvent::kNone && margin_ != nullptr && (*margin_)(opp.End(j), own.End(i));
+  return with_margin && event == PeriodEvent::kNone && margin_ != nullptr && (*margin_)(opp.End(j), own.End(i));
 }
 
-bool SafetyShield::Doomed(int id, int i, int k, int j) {
+bool SafetyShield::Doomed(int id, int i, int k, int j, bool with_margin) {
   const ActionRollouts& own = Next(own_next_, own_ready_, i, rollouts_[id].End(i));
   const ActionRollouts& opp = Next(opp_next_, opp_ready_, k * kActionCount + j, rollouts_[k].End(j));
   for (int i2 = 0; i2 < kActionCount; ++i2) {
     if (own.LeavesAirspace(i2) || !LevelsInside(own.End(i2))) continue;
     bool threatened = false;
-    for (int j2 = 0; j2 < kActionCount && !threatened; ++j2) threatened = LastPeriodThreat(own, i2, opp, j2);
+    for (int j2 = 0; j2 < kActionCount && !threatened; ++j2) threatened = LastPeriodThreat(own, i2, opp, j2, with_margin);
     if (!threatened) return false;  // i2 escapes whatever opp does
   }
   return true;
@@ -124,6 +125,37 @@ ThreatCounts SafetyShield::Threats(const Engagement& e, int id, std::span<const 
   return threats;
 }
 
+ThreatKind SafetyShield::Kind(const Engagement& e, int id, int action, std::span<const int> chosen) {
+  assert(game_ != nullptr && id < static_cast<int>(rollouts_.size()));
+  own_ready_.assign(kActionCount, 0);
+  const ActionRollouts& own = rollouts_[id];
+  if (own.LeavesAirspace(action)) return ThreatKind::kCrash;
+  for (std::size_t mate = 0; mate < chosen.size() && model_.shield.teammates; ++mate) {
+    const int m = static_cast<int>(mate);
+    if (m == id || chosen[mate] < 0 || !e.uav(m).alive || e.uav(m).team != e.uav(id).team) continue;
+    if (game_->FirstEvent(own, action, rollouts_[m], chosen[mate], false) == PeriodEvent::kCollision)
+      return ThreatKind::kCrash;
+  }
+  ThreatKind worst = LevelsInside(own.End(action)) ? ThreatKind::kNone : ThreatKind::kMargin;
+  for (int k = 0; k < e.uav_count(); ++k) {
+    if (!e.uav(k).alive || e.uav(k).team == e.uav(id).team) continue;
+    for (int j = 0; j < kActionCount; ++j) {
+      const PeriodEvent event = game_->FirstEvent(own, action, rollouts_[k], j);
+      if (event == PeriodEvent::kIntercepted) return ThreatKind::kIntercepted;
+      if (Removes(event)) worst = ThreatKind::kCrash;
+      if (event != PeriodEvent::kNone || worst == ThreatKind::kCrash) continue;
+      if (model_.shield.depth < 2) {
+        if (LastPeriodThreat(own, action, rollouts_[k], j)) worst = ThreatKind::kMargin;
+      } else if (Doomed(id, action, k, j)) {
+        // doomed whatever it does next: by a removal, or only by the margin zone
+        if (Doomed(id, action, k, j, false)) return ThreatKind::kIntercepted;
+        worst = ThreatKind::kMargin;
+      }
+    }
+  }
+  return worst;
+}
+
 namespace {
 
 template <class Preference>
@@ -145,9 +177,17 @@ int SafetyShield::Choose(std::span<const float> preference, const ThreatCounts& 
 int SafetyShield::Decide(const Engagement& e, int id, std::span<const float> preference, std::span<const int> chosen) {
   const ThreatCounts threats = Threats(e, id, chosen);
   const bool any_safe = *std::min_element(threats.begin(), threats.end()) == 0;
-  if (any_safe || !model_.shield.matrix_game_when_unsafe) return Choose(preference, threats);
-  LiveOpponentRollouts(e, id, rollouts_, opponents_);
-  return FewestThreatsThenPreferred(game_->Score(rollouts_[id], opponents_), threats);
+  int action = 0;
+  if (any_safe || !model_.shield.matrix_game_when_unsafe) {
+    action = Choose(preference, threats);
+  } else {
+    LiveOpponentRollouts(e, id, rollouts_, opponents_);
+    action = FewestThreatsThenPreferred(game_->Score(rollouts_[id], opponents_), threats);
+  }
+  ++tally_.decisions;
+  const auto first = std::max_element(preference.begin(), preference.end()) - preference.begin();
+  tally_.overrides += action != first ? 1 : 0;
+  return action;
 }
 
 }  // namespace wingman::sim

@@ -16,6 +16,7 @@
 
 #include "sim/engagement.h"
 #include "sim/matrix_game.h"
+#include "sim/policy.h"
 
 namespace wingman::sim {
 
@@ -23,6 +24,12 @@ namespace wingman::sim {
 /// it; leaving the airspace (or no longer being able to pull out) or colliding
 /// with a teammate's chosen action counts as every pair, plus one.
 using ThreatCounts = std::array<int, kActionCount>;
+
+/// What the shield predicts of an action it refused, worst first: removal by an
+/// opponent's interception (in the period, or at depth 2 whatever the UAV does
+/// next), a crash (a collision, leaving the airspace), or only a margin (the
+/// widened zone at the look-ahead's end, or the airspace's margin).
+enum class ThreatKind { kNone, kMargin, kCrash, kIntercepted };
 
 class SafetyShield {
  public:
@@ -38,15 +45,25 @@ class SafetyShield {
   /// that with ShieldParams::matrix_game_when_unsafe, when no action is safe, the
   /// matrix game's scores against every live opponent rank the least threatened.
   int Decide(const Engagement& engagement, int id, std::span<const float> preference, std::span<const int> chosen = {});
+  /// What the shield predicts for UAV `id` flying `action` (the worst threat of
+  /// any opponent action, as Threats counts them; kNone: safe). Prepare must have
+  /// seen this state; used where the shield teaches (a refused proposal's lesson).
+  ThreatKind Kind(const Engagement& engagement, int id, int action, std::span<const int> chosen = {});
+  /// Decide's decisions and overrides (its choice other than the preference's
+  /// first, the lowest index on ties) since the last ResetTally.
+  const ShieldTally& tally() const { return tally_; }
+  void ResetTally() { tally_ = {}; }
 
  private:
   // whether own action i against opponent k's action j leads to a state from
   // which every own action of the next period is threatened
-  bool Doomed(int id, int i, int k, int j);
+  // (`with_margin` false: the margin zone is no threat)
+  bool Doomed(int id, int i, int k, int j, bool with_margin = true);
   // whether from `s` the UAV can level off inside the airspace's margin (ShieldParams::airspace_margin_m)
   bool LevelsInside(const UavState& s) const;
   // whether the look-ahead's last period, own action i against opp action j, threatens
-  bool LastPeriodThreat(const ActionRollouts& own, int i, const ActionRollouts& opp, int j) const;
+  bool LastPeriodThreat(const ActionRollouts& own, int i, const ActionRollouts& opp, int j,
+                        bool with_margin = true) const;
   const ActionRollouts& Next(std::vector<ActionRollouts>& cache, std::vector<std::uint8_t>& ready, int slot,
                              const UavState& from);
 
@@ -60,6 +77,7 @@ class SafetyShield {
   std::vector<ActionRollouts> own_next_, opp_next_;
   std::vector<std::uint8_t> own_ready_, opp_ready_;
   std::vector<const ActionRollouts*> opponents_;  // Decide's, for the matrix game's scores
+  ShieldTally tally_;
 };
 
 }  // namespace wingman::sim

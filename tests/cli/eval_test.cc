@@ -123,8 +123,8 @@ TEST(Eval, EpisodeRecordsAgreeWithTheTable) {
     EXPECT_EQ(table_in_losses, red_removed_in_losses);
   }
   const std::string csv = EpisodesCsv(episodes);
-  EXPECT_EQ(csv.rfind("scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause\n", 0), 0u);
-  EXPECT_NE(csv.find(",red0,blue0,intercepted_by_target\n"), std::string::npos) << csv;
+  EXPECT_EQ(csv.rfind("scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause,shield_decisions,shield_overrides\n", 0), 0u);
+  EXPECT_NE(csv.find(",red0,blue0,intercepted_by_target,,\n"), std::string::npos) << csv;
   const std::string md = LossCausesMarkdown(rows);
   EXPECT_NE(md.find("| 1v1 | 120 s | " + std::to_string(rows[1].lose) + " | " +
                     std::to_string(rows[1].red_removals_in_losses[0]) + " ("),
@@ -134,11 +134,41 @@ TEST(Eval, EpisodeRecordsAgreeWithTheTable) {
 
 TEST(Eval, AnEpisodeWithoutRemovalsIsOneRow) {
   EpisodeRecord e{"1v1", 60.0, 3, sim::Outcome::kStandoff, 60.0, {"red0", "blue0"}, {}};
-  EXPECT_EQ(EpisodesCsv({e}), "scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause\n"
-                              "1v1,60,3,standoff,60.0,,,,\n");
+  EXPECT_EQ(EpisodesCsv({e}), "scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause,shield_decisions,shield_overrides\n"
+                              "1v1,60,3,standoff,60.0,,,,,,\n");
   e.outcome = sim::Outcome::kLose;
   e.removals = {{12.34, 0, sim::Team::kRed, -1, sim::RemovalCause::kAirspaceExit}};
-  EXPECT_NE(EpisodesCsv({e}).find("1v1,60,3,lose,60.0,12.3,red0,,airspace_exit\n"), std::string::npos);
+  EXPECT_NE(EpisodesCsv({e}).find("1v1,60,3,lose,60.0,12.3,red0,,airspace_exit,,\n"), std::string::npos);
+  e.shield_decisions = 24;
+  e.shield_overrides = 3;
+  EXPECT_NE(EpisodesCsv({e}).find("1v1,60,3,lose,60.0,12.3,red0,,airspace_exit,24,3\n"), std::string::npos);
+}
+
+TEST(Eval, AShieldedRedCountsItsOverrides) {
+  EvalOptions o = Small();
+  o.scenarios = {"2v1"};
+  o.time_limits_s = {60.0};
+  o.episodes = 3;
+  o.red = "team-no-roles:" + std::string(WINGMAN_SOURCE_DIR "/models/team-pursuit-shielded.pt") + "+shield";
+  std::vector<EpisodeRecord> episodes;
+  const std::vector<EvalRow> rows = Evaluate(o, config::Settings{}, &episodes);
+  std::int64_t decisions = 0, overrides = 0;
+  for (const EpisodeRecord& e : episodes) {
+    ASSERT_GT(e.shield_decisions, 0);  // every episode flies some decisions behind it
+    EXPECT_LE(e.shield_overrides, e.shield_decisions);
+    decisions += e.shield_decisions;
+    overrides += e.shield_overrides;
+  }
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].shield_decisions, decisions);
+  EXPECT_EQ(rows[0].shield_overrides, overrides);
+  EXPECT_NE(WinratesJson(o, rows).find("\"shield_override_rate\""), std::string::npos);
+  EXPECT_NE(WinratesMarkdown(o, rows).find("shield overrides"), std::string::npos);
+  o.red = "team-no-roles:" + std::string(WINGMAN_SOURCE_DIR "/models/team-pursuit-shielded.pt");  // pure: no count
+  const std::vector<EvalRow> pure = Evaluate(o, config::Settings{}, &episodes);
+  EXPECT_EQ(pure[0].shield_decisions, -1);
+  EXPECT_EQ(episodes[0].shield_decisions, -1);
+  EXPECT_EQ(WinratesJson(o, pure).find("shield_override_rate"), std::string::npos);
 }
 
 TEST(Eval, BadOptionsAreUsageErrors) {

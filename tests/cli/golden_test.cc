@@ -65,7 +65,8 @@ TEST(Golden, SmallEvalAtOneTwoAndEightJobs) {
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_EQ(Sha256(out / "winrates.json"), "e6c9ea66d0302cea231e0120558d416d6b39ca11e1158665b44b1fc364aed2ed")
         << jobs << " jobs";
-    EXPECT_EQ(Sha256(out / "episodes.csv"), "dd11d77f65487e0a2994075246df83d88ba5655c9c81fa21b361338bdb9c9775")
+    // (with the shield columns, empty for a red without one: without them the bytes pinned before, dd11d77f)
+    EXPECT_EQ(Sha256(out / "episodes.csv"), "8ff3f14d0ebd6286bd2c992c161d075f0604261315cac1b7d59ac26456fd94a2")
         << jobs << " jobs";
     fs::remove_all(out);
   }

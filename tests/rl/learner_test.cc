@@ -150,6 +150,45 @@ Batch RandomBatchOf(std::int64_t n, std::uint64_t seed) {
   return b;
 }
 
+TEST(Learner, TheLargeMarginLossRanksTheFlownActionAboveTheRefusedOne) {
+  config::LearnerConfig c = Small("double_dqn");
+  Batch b = RandomBatchOf(8, 41);
+  b.weights.assign(8, 1.0f);
+  Learner plain(c);
+  std::vector<float> td;
+  b.refused.assign(8, -1);
+  b.preferred.assign(8, -1);
+  c.margin_loss_weight = 5.0;
+  c.margin_loss_gap = 100.0;  // far beyond any Q-value gap of a fresh network: every hinge is active
+  Learner taught(c);
+  // nothing refused: the same loss as without the margin
+  EXPECT_DOUBLE_EQ(Learner(c).Update(b, td).loss, Learner(Small("double_dqn")).Update(b, td).loss);
+  b.preferred = b.actions;
+  for (std::size_t i = 0; i < b.size(); ++i) b.refused[i] = (b.actions[i] + 1) % sim::kActionCount;
+  const double with = Learner(c).Update(b, td).loss;
+  const double without = plain.Update(b, td).loss;
+  EXPECT_GT(with, without + 5.0 * 50.0);  // each hinge about 100, weighted 5, averaged over the batch
+  // a few updates with the margin open the gap Q(s, flown) - Q(s, refused)
+  auto gap = [&](Learner& l) {
+    torch::NoGradGuard no_grad;
+    const torch::Tensor obs = torch::from_blob(b.obs.data(), {8, sim::kObservationSize}).clone();
+    const torch::Tensor q = l.online()->forward(obs);
+    double sum = 0.0;
+    for (std::int64_t i = 0; i < 8; ++i)
+      sum += q[i][b.actions[i]].item<double>() - q[i][b.refused[i]].item<double>();
+    return sum / 8.0;
+  };
+  const double before = gap(taught);
+  Learner untaught(Small("double_dqn"));
+  for (int k = 0; k < 20; ++k) {
+    taught.Update(b, td);
+    untaught.Update(b, td);
+  }
+  // (measured: 0.006 before, 0.103 taught, -0.014 untaught)
+  EXPECT_GT(gap(taught), before + 0.05);
+  EXPECT_GT(gap(taught), gap(untaught) + 0.05);
+}
+
 // The learner's updates written with autograd on copies of its networks,
 // LibTorch's clip_grad_norm_ and torch::optim::Adam: the weights it should reach.
 // Several steps, since one Adam step from a fresh state hardly sees a gradient's

@@ -285,6 +285,99 @@ TEST(TeamEnv, BehindTheShieldALearnerFliesItsProposalWhenSafeElseTheBestQSafeAct
   EXPECT_GT(overridden, 0);  // the matrix game's blue does threaten a red flying straight on
 }
 
+TEST(TeamEnv, ATeachingShieldStoresEachRefusedProposalAsItsLesson) {
+  const sim::Model m;
+  TeamEnvOptions options;
+  options.shield = true;
+  options.teacher.lesson = true;
+  TeamEnv env(m, Role::kPursuit, {{1, 1}}, 300.0, 7, options);
+  const int proposed = sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold);
+  int lessons = 0, refusals = 0;
+  std::int64_t counted = 0;
+  std::vector<Transition> t;
+  for (int step = 0; step < 300; ++step) {
+    t.clear();
+    const EpisodeStep r = env.Step(std::vector<int>{proposed}, {}, {}, t);
+    ASSERT_GE(t.size(), 1u);
+    ASSERT_LE(t.size(), 2u);
+    const Transition& flown = t[0];
+    if (flown.action == proposed) {
+      EXPECT_EQ(flown.refused, -1);
+      EXPECT_EQ(t.size(), 1u);
+    } else {
+      EXPECT_EQ(flown.refused, proposed);  // named for the large-margin loss
+      EXPECT_EQ(flown.preferred, flown.action);
+      ++refusals;
+    }
+    if (t.size() == 2) {  // the lesson: the proposal, terminal, from the same observation
+      ++lessons;
+      EXPECT_EQ(t[1].action, proposed);
+      EXPECT_TRUE(t[1].terminal);
+      EXPECT_LT(t[1].reward, 0.0f);
+      EXPECT_EQ(t[1].obs, flown.obs);
+    }
+    if (r.done) counted += r.shield_overrides;
+  }
+  EXPECT_GT(lessons, 0);
+  EXPECT_LE(lessons, refusals);
+  EXPECT_LE(counted, refusals);
+}
+
+TEST(TeamEnv, AnAnnealedShieldThatHasLeftFliesTheProposals) {
+  const sim::Model m;
+  TeamEnvOptions options;
+  options.shield = true;
+  options.teacher.lesson = true;
+  TeamEnv env(m, Role::kPursuit, {{2, 1}}, 60.0, 7, options);
+  env.SetShieldProbability(0.0);  // from the next episode on
+  const std::vector<int> proposed(2, sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold));
+  std::vector<Transition> t;
+  bool restarted = false;
+  for (int step = 0; step < 400; ++step) {
+    t.clear();
+    const std::vector<int> actions(env.learners().size(), proposed[0]);
+    const EpisodeStep r = env.Step(actions, {}, {}, t);
+    if (restarted) {
+      for (const Transition& x : t) {
+        EXPECT_EQ(x.action, proposed[0]);
+        EXPECT_EQ(x.refused, -1);
+      }
+      EXPECT_EQ(r.shield_decisions, 0);
+    }
+    restarted = restarted || r.done;
+  }
+  EXPECT_TRUE(restarted);
+}
+
+TEST(TeamEnv, AWatchingShieldLabelsTheProposalsItWouldHaveRefused) {
+  const sim::Model m;
+  TeamEnvOptions options;
+  options.shield = true;
+  options.teacher.lesson = true;  // no lesson for a proposal that is flown anyway
+  options.teacher.shadow = true;
+  TeamEnv env(m, Role::kPursuit, {{1, 1}}, 300.0, 7, options);
+  env.SetShieldProbability(0.0);
+  const int proposed = sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold);
+  std::vector<Transition> t;
+  int labelled = 0;
+  bool restarted = false;
+  for (int step = 0; step < 400; ++step) {
+    t.clear();
+    const EpisodeStep r = env.Step(std::vector<int>{proposed}, {}, {}, t);
+    if (restarted) {
+      ASSERT_EQ(t.size(), 1u);
+      EXPECT_EQ(t[0].action, proposed);  // flown alone
+      if (t[0].refused >= 0) {
+        ++labelled;
+        EXPECT_EQ(t[0].refused, proposed);
+        EXPECT_NE(t[0].preferred, proposed);
+      }
+    }
+    restarted = restarted || r.done;
+  }
+  EXPECT_GT(labelled, 0);
+}
+
 TEST(TeamEnv, WithoutTheShieldTheLearnersFlyTheirProposals) {
   const sim::Model m;
   TeamEnv env(m, Role::kPursuit, {{1, 1}}, 300.0, 7);

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rl/learner.h"
+#include "rl/provenance.h"
 #include "sim/actions.h"
 #include "rl/network_policy.h"
 #include "sim/engagement.h"
@@ -237,6 +238,44 @@ TEST(Trainer, MultiUavTurnTrainsOneRoleBesideTheFrozenOther) {
   ASSERT_TRUE(rs.completed);
   EXPECT_EQ(rs.updates, 500);
   EXPECT_EQ(LoadModel(rs.model)->inputs(), sim::kExtendedObservationSize);
+}
+
+TEST(Trainer, ATeacherTurnBehindTheShieldTrainsAndItsLeversNeedTheShield) {
+  config::Settings s = Quick();
+  s.schedule.multi_no_roles = true;
+  s.schedule.multi_scenarios = {{2, 1}};
+  s.schedule.episode_time_limit_s = 60;
+  const fs::path dir = TempDir("teacher");
+  StageSpec stage = FindStage("multi-pursuit", s.schedule);
+  stage.env_steps = 1600;
+  s.learner.learning_starts = 800;
+  StageOptions o;
+  o.out = dir / "turn";
+  config::Settings unshielded = s;
+  unshielded.schedule.teacher.lesson = true;
+  const std::string e = StageErrorOf(unshielded, stage, o);
+  EXPECT_NE(e.find("expected schedule.shield = true"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(o.out / "checkpoint")) << "written before the check";
+  config::Settings margin = s;
+  margin.learner.margin_loss_weight = 1.0;
+  EXPECT_NE(StageErrorOf(margin, stage, o).find("expected schedule.shield = true"), std::string::npos);
+
+  config::Settings taught = s;
+  taught.schedule.shield = true;
+  taught.schedule.teacher.lesson = true;
+  taught.schedule.teacher.anneal_fraction = 0.5;
+  taught.learner.margin_loss_weight = 1.0;
+  const StageResult r = TrainStage(taught, stage, o);
+  ASSERT_TRUE(r.completed);
+  EXPECT_EQ(r.updates, 200);  // (1600 - 800) * 0.25: lessons add transitions, not env steps
+  // the model says where it came from
+  const nlohmann::json p = ReadProvenance(r.model);
+  EXPECT_EQ(p["stage"], "multi-pursuit");
+  EXPECT_EQ(p["seed"], taught.learner.seed);
+  EXPECT_EQ(p["env_steps"], 1600);
+  EXPECT_EQ(p["settings_toml"], config::ToToml(taught));
+  EXPECT_TRUE(p["init_model"].is_null());  // random weights
+  fs::remove_all(dir);
 }
 
 TEST(Trainer, TheSelfPlayPoolIsCheckedBeforeTheStageStarts) {

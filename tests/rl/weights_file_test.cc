@@ -83,5 +83,25 @@ TEST(WeightsFile, EveryDamageIsOneClearError) {
   EXPECT_THROW(EncodeWeights(ragged), ModelError);
 }
 
+TEST(WeightsFile, ProvenanceTravelsInVersionTwoAndVersionOneStillReads) {
+  Weights w = Small();
+  const std::string v1 = EncodeWeights(w);
+  EXPECT_EQ(v1[8], 1);  // no provenance: version 1, the bytes of before
+  EXPECT_TRUE(DecodeWeights(v1, 13, 15, "m.pt").provenance.empty());
+  w.provenance = R"({"stage":"pursuit-straight","seed":7})";
+  const std::string v2 = EncodeWeights(w);
+  EXPECT_EQ(v2[8], 2);
+  const Weights back = DecodeWeights(v2, 13, 15, "m.pt");
+  EXPECT_EQ(back.provenance, w.provenance);
+  EXPECT_EQ(back.tensors, w.tensors);
+  // cut inside the provenance, or a length past the end: one line naming the file
+  EXPECT_NE(Decode(v2.substr(0, v2.size() - 20)).find("m.pt: not a valid Wingman weights file"), std::string::npos);
+  std::string huge = v2;
+  const std::size_t length_at = v2.size() - 8 - w.provenance.size() - 4;
+  const std::uint32_t too_long = 0xFFFFFFF0u;
+  std::memcpy(huge.data() + length_at, &too_long, 4);
+  EXPECT_NE(Decode(huge).find("provenance"), std::string::npos) << Decode(huge);
+}
+
 }  // namespace
 }  // namespace wingman::rl

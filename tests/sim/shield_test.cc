@@ -169,6 +169,58 @@ TEST(SafetyShield, TiesGoToThePreferenceThenTheLowestIndex) {
   EXPECT_EQ(SafetyShield::Choose(preference, t), 4);
 }
 
+TEST(SafetyShield, KindNamesWhatItPredictsForARefusedAction) {
+  Model m;
+  m.shield.depth = 1;
+  m.shield.margin_range_m = 0.0;
+  // the blue 600 m behind the red: flying straight on is an interception
+  const Engagement tail = Make(m, {1, 1}, {Level(0, 600, 7000, 0.0, 200.0), Level(0, 0, 7000, 0.0, 250.0)});
+  SafetyShield shield;
+  shield.Prepare(tail);
+  EXPECT_EQ(shield.Kind(tail, 0, kStraightHold), ThreatKind::kIntercepted);
+  // far from everyone: nothing
+  const Engagement far = Make(m, {1, 1}, {Level(0, 0, 7000, 0.0), Level(0, 30000, 7000, kPi)});
+  shield.Prepare(far);
+  EXPECT_EQ(shield.Kind(far, 0, kStraightHold), ThreatKind::kNone);
+  // diving at the floor: a crash
+  UavState low = Level(0, 0, 1800, 0.0, 250.0);
+  low.gamma_rad = -Deg(45);
+  const Engagement floor = Make(m, {1, 1}, {low, Level(0, 30000, 7000, kPi)});
+  shield.Prepare(floor);
+  EXPECT_EQ(shield.Kind(floor, 0, ActionIndex(Direction::kDive, Throttle::kAccelerate)), ThreatKind::kCrash);
+  // into a teammate that already chose: a crash
+  const Engagement mates =
+      Make(m, {2, 1}, {Level(0, 0, 7000, 0.0), Level(0, 300, 7000, kPi), Level(0, 30000, 7000, kPi)});
+  shield.Prepare(mates);
+  const std::vector<int> chosen = {-1, kStraightHold, -1};
+  EXPECT_EQ(shield.Kind(mates, 0, kStraightHold, chosen), ThreatKind::kCrash);
+  // climbing into the ceiling's margin: a margin only
+  UavState climbing = Level(0, 0, 12400, 0.0, 300.0);
+  climbing.gamma_rad = 0.4;
+  const Engagement ceiling = Make(m, {1, 1}, {climbing, Level(0, 30000, 7000, kPi)});
+  shield.Prepare(ceiling);
+  EXPECT_EQ(shield.Kind(ceiling, 0, ActionIndex(Direction::kClimb, Throttle::kAccelerate)), ThreatKind::kMargin);
+}
+
+TEST(SafetyShield, DecideCountsItsDecisionsAndOverrides) {
+  Model m;
+  m.shield.depth = 1;
+  m.shield.margin_range_m = 0.0;
+  const Engagement tail = Make(m, {1, 1}, {Level(0, 600, 7000, 0.0, 200.0), Level(0, 0, 7000, 0.0, 250.0)});
+  const Engagement far = Make(m, {1, 1}, {Level(0, 0, 7000, 0.0), Level(0, 30000, 7000, kPi)});
+  std::vector<float> preference(kActionCount, 0.0f);
+  preference[kStraightHold] = 1.0f;
+  SafetyShield shield;
+  shield.Prepare(far);
+  EXPECT_EQ(shield.Decide(far, 0, preference), kStraightHold);
+  shield.Prepare(tail);
+  EXPECT_NE(shield.Decide(tail, 0, preference), kStraightHold);
+  EXPECT_EQ(shield.tally().decisions, 2);
+  EXPECT_EQ(shield.tally().overrides, 1);
+  shield.ResetTally();
+  EXPECT_EQ(shield.tally().decisions, 0);
+}
+
 // Each step of look-ahead (and the margin) only adds threats: on random close
 // encounters, depth 2 flags every pair depth 1 flags, and the margin more still.
 TEST(SafetyShield, DeeperLookAheadOnlyAddsThreats) {
