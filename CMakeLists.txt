@@ -146,12 +146,18 @@ add_library(wingman_io
   src/io/plot.cc
   src/io/recording_files.cc
   src/io/replay_html.cc
+  src/io/run_folder.cc
   src/io/table.cc
   src/io/summary_json.cc
   src/io/trajectory_csv.cc
   src/io/viewer_bundle.cc
 )
 add_dependencies(wingman_io wingman_viewer_bundle)
+# the version and the commit (at configure time) a run records in its manifest
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
+  OUTPUT_VARIABLE WINGMAN_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+set_source_files_properties(src/io/run_folder.cc PROPERTIES
+  COMPILE_DEFINITIONS "WINGMAN_VERSION=\"${PROJECT_VERSION}\";WINGMAN_COMMIT=\"${WINGMAN_COMMIT}\"")
 add_library(wingman::io ALIAS wingman_io)
 target_link_libraries(wingman_io PUBLIC wingman::sim PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 

@@ -32,6 +32,7 @@ add_executable(wingman_io_tests
   io/atomic_file_test.cc
   io/plot_test.cc
   io/replay_html_test.cc
+  io/run_folder_test.cc
   io/summary_json_test.cc
   io/table_test.cc
   io/trajectory_csv_test.cc
