@@ -183,6 +183,7 @@ add_library(wingman_cli
   src/cli/errors.cc
   src/cli/eval.cc
   src/cli/eval_report.cc
+  src/cli/output_folder.cc
   src/cli/simulate.cc
   src/cli/policy_spec.cc
 )

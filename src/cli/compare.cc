@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -10,6 +11,7 @@
 
 #include "cli/errors.h"
 #include "cli/eval.h"
+#include "cli/output_folder.h"
 #include "cli/simulate.h"
 #include "cli/train.h"
 #include "io/atomic_file.h"
@@ -141,7 +143,7 @@ int Compare(const CompareOptions& o) {
                                  "multi-UAV stage)", stage.name));
   if (o.steps > 0) stage.env_steps = o.steps;
   if (!o.init.empty() && !fs::exists(o.init)) throw UsageError("--init " + o.init.string() + ": model file not found");
-  io::EnsureDirectory(o.out);
+  io::RunFolder folder = ClaimOutputFolder(o.out, {"compare", o.command_line, /*trains=*/true, o.resume, o.force});
   InstallInterruptHandlers();
 
   std::vector<AlgorithmRuns> all;
@@ -171,7 +173,10 @@ int Compare(const CompareOptions& o) {
         spdlog::info("compare: training {} (seed {}) on {} for {} env steps", runs.name, s.learner.seed, stage.name,
                      stage.env_steps);
         r = rl::TrainStage(s, stage, so);
-        if (!r.completed) return 130;
+        if (!r.completed) {
+          folder.Finish("interrupted");
+          return InterruptedExitCode();
+        }
       }
       const int envs = config::UsesManyEnvs(a) ? static_cast<int>(s.learner.environments) : 1;
       nlohmann::ordered_json row = {{"algorithm", runs.name}, {"seed", s.learner.seed}, {"environments", envs},
@@ -239,6 +244,7 @@ int Compare(const CompareOptions& o) {
   }
   io::WriteFileAtomically(o.out / "compare.json", nlohmann::ordered_json{{"stage", stage.name}, {"rows", table}}.dump(2) + "\n");
   io::WriteFileAtomically(o.out / "compare.md", md);
+  folder.Finish("finished");
   std::fputs(md.c_str(), stdout);
   spdlog::info("compare: wrote compare.md, compare.json and the plots to {}", o.out.string());
   return 0;

@@ -21,6 +21,8 @@ struct CompareOptions {
   std::filesystem::path init;            // start every algorithm from this model (default: random weights)
   std::filesystem::path out = "runs/compare";
   bool resume = false;
+  bool force = false;                    // --force: move an earlier run's files aside (io::RunFolder)
+  std::vector<std::string> command_line;  // the arguments after the program, for the run manifest
   int seeds = 1;              // training seeds learner.seed, learner.seed + 1, ...
   int eval_episodes = 100;    // greedy episodes per snapshot (0: no greedy curves)
   std::uint64_t eval_seed = 40001;  // their seeds: eval_seed .. eval_seed + eval_episodes - 1

@@ -7,6 +7,7 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <system_error>
 #include <thread>
 
@@ -14,6 +15,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli/errors.h"
+#include "cli/output_folder.h"
 #include "cli/policy_spec.h"
 #include "cli/simulate.h"
 #include "io/atomic_file.h"
@@ -312,7 +314,9 @@ int Eval(const EvalOptions& o) {
   const config::Settings settings = ResolveSettings(o.config, o.overrides);
   CheckOptions(o);
   dist::Communicator& comm = o.comm != nullptr ? *o.comm : dist::Local();
-  if (comm.root()) io::EnsureDirectory(o.out);
+  // rank 0 owns the folder and writes every file
+  std::optional<io::RunFolder> folder;
+  if (comm.root()) folder = ClaimOutputFolder(o.out, {"eval", o.command_line, false, false, o.force});
   spdlog::info("eval: red {} vs blue {}, {} episode(s) per cell from seed {}", o.red, o.blue, o.episodes, o.seed);
   const auto started = std::chrono::steady_clock::now();
   std::vector<EpisodeRecord> episodes;
@@ -347,6 +351,7 @@ int Eval(const EvalOptions& o) {
                           s, o.seed, longest, s, s, s, s, s, s);
   }
   io::WriteFileAtomically(o.out / "report.md", report);
+  folder->Finish("finished");
   std::fputs(md.c_str(), stdout);
   spdlog::info("eval: wrote report.md, report.html, winrates.json, winrates.md, episodes.csv, config.toml and, per scenario, replay.html, replay.acmi and tracks.png "
                "of its first episode (seed {}, {:g} s) to {}", o.seed, longest, o.out.string());

@@ -28,6 +28,8 @@ struct EvalOptions {
   std::uint64_t seed = 1;  // episode k flies seed + k (replay it with simulate --seed)
   int jobs = 0;            // worker threads; 0: one per core
   std::filesystem::path out = "out/eval";
+  bool force = false;                    // --force: move an earlier run's files aside (io::RunFolder)
+  std::vector<std::string> command_line;  // the arguments after the program, for the run manifest
   std::filesystem::path config;
   std::vector<std::string> overrides;
   /// The ranks of an MPI job (null: one process): rank r plays the episodes

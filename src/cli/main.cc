@@ -48,6 +48,13 @@ int main(int argc, char** argv) {
   CLI::App app{"Wingman: multi-UAV pursuit-evasion games with deep reinforcement learning"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "wingman 0.1.0");
+  app.footer("Exit codes: 0 done; 1 an error; 2 a usage error, or an output folder refused (it holds another run: "
+             "see --resume, --force); 75 the output folder is in use by another run; 128 + N a training stopped by "
+             "signal N (130 SIGINT, 143 SIGTERM) after saving its checkpoint (--resume continues it). "
+             "Output folders, locks and manifests: docs/run-folders.md\n");
+  // the command line as given, for each run's manifest (wingman-run.json)
+  const std::vector<std::string> command_line(argv + 1, argv + argc);
+  const char* force_help = "Replace the earlier run in --out: its files move aside to a sibling OUT.old-<time>";
 
   wingman::cli::SimulateOptions sim_options;
   CLI::App* simulate = app.add_subcommand("simulate", "Fly one engagement; write summary.json, trajectory.csv, replay.acmi and tracks.png");
@@ -59,6 +66,7 @@ int main(int argc, char** argv) {
   simulate->add_option("--out", sim_options.out, "Output directory")->capture_default_str();
   simulate->add_option("--config", sim_options.config, "TOML settings file (default: built-in defaults, as configs/default.toml)");
   simulate->add_option("--set", sim_options.overrides, "Override one setting: section.key=value (repeatable)");
+  simulate->add_flag("--force", sim_options.force, force_help);
 
   wingman::cli::EvalOptions eval_options;
   CLI::App* eval = app.add_subcommand("eval", "Play fixed-seed episodes; write win/standoff/lose tables (winrates.json, winrates.md)");
@@ -72,6 +80,7 @@ int main(int argc, char** argv) {
   eval->add_option("--out", eval_options.out, "Output directory")->capture_default_str();
   eval->add_option("--config", eval_options.config, "TOML settings file");
   eval->add_option("--set", eval_options.overrides, "Override one setting: section.key=value (repeatable)");
+  eval->add_flag("--force", eval_options.force, force_help);
 
   std::filesystem::path config_file;
   std::vector<std::string> config_overrides;
@@ -90,7 +99,9 @@ int main(int argc, char** argv) {
   train->add_option("--pursuit", train_options.pursuit, "Multi-UAV stages: the pursuit model to start from / fly frozen")->capture_default_str();
   train->add_option("--bait", train_options.bait, std::string("Multi-UAV stages: the bait model to start from / fly frozen (default ") +
                                                    wingman::cli::kDefaultBaitModel + "; not needed with schedule.multi_no_roles)");
-  train->add_flag("--resume", train_options.resume, "Continue a killed run from its checkpoint (completed stages are skipped)");
+  CLI::Option* train_resume =
+      train->add_flag("--resume", train_options.resume, "Continue a killed run from its checkpoint (completed stages are skipped)");
+  train->add_flag("--force", train_options.force, force_help)->excludes(train_resume);
 
   wingman::cli::CompareOptions compare_options;
   CLI::App* compare = app.add_subcommand("compare", "Train DQN, Double DQN, Double DQN + PER and MEADDQN + PER on one task; plot and tabulate (paper Fig. 9)");
@@ -101,7 +112,9 @@ int main(int argc, char** argv) {
   compare->add_option("--algorithms", compare_options.algorithms, "Comma-separated algorithms")->delimiter(',')->capture_default_str();
   compare->add_option("--init", compare_options.init, "Start every algorithm from this model file");
   compare->add_option("--out", compare_options.out, "Output directory")->capture_default_str();
-  compare->add_flag("--resume", compare_options.resume, "Reuse finished algorithms and resume an interrupted one");
+  CLI::Option* compare_resume =
+      compare->add_flag("--resume", compare_options.resume, "Reuse finished algorithms and resume an interrupted one");
+  compare->add_flag("--force", compare_options.force, force_help)->excludes(compare_resume);
   compare->add_option("--seeds", compare_options.seeds, "Training seeds per algorithm (learner.seed, +1, ...)")->transform(DecimalInteger())->capture_default_str();
   compare->add_option("--eval-episodes", compare_options.eval_episodes, "Greedy episodes per snapshot on held-out seeds (0: no greedy curves)")->transform(DecimalInteger())->capture_default_str();
   compare->add_option("--eval-seed", compare_options.eval_seed, "The greedy episodes' first seed")->transform(DecimalInteger())->capture_default_str();
@@ -139,6 +152,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   eval_options.comm = world;
+  eval_options.command_line = command_line;
+  sim_options.command_line = command_line;
   if (simulate->parsed())
     return wingman::cli::ReportErrors("simulate", [&] { return wingman::cli::Simulate(sim_options); });
   if (config->parsed()) {
@@ -149,6 +164,8 @@ int main(int argc, char** argv) {
   }
 #ifdef WINGMAN_WITH_TORCH
   train_options.comm = world;
+  train_options.command_line = command_line;
+  compare_options.command_line = command_line;
   if (train->parsed())
     return wingman::cli::ReportErrors("train", [&] { return wingman::cli::Train(train_options); }, *world);
   if (compare->parsed()) return wingman::cli::ReportErrors("compare", [&] { return wingman::cli::Compare(compare_options); });

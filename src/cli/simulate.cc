@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli/errors.h"
+#include "cli/output_folder.h"
 #include "cli/policy_spec.h"
 #include "io/atomic_file.h"
 #include "io/plot.h"
@@ -112,12 +113,13 @@ int Simulate(const SimulateOptions& o) {
   const config::Settings settings = ResolveSettings(o.config, o.overrides);
   auto red = MakePolicy(o.red, "--red");
   auto blue = MakePolicy(o.blue, "--blue");
-  io::EnsureDirectory(o.out);
+  io::RunFolder folder = ClaimOutputFolder(o.out, {"simulate", o.command_line, false, false, o.force});
 
   spdlog::info("simulate {}: red {} vs blue {}, seed {}, time limit {} s", scenario.Name(),
                red->Name(), blue->Name(), o.seed, o.time_limit_s);
   io::WriteFileAtomically(o.out / "config.toml", config::ToToml(settings));
   RecordEngagement(settings, scenario, *red, *blue, o.seed, o.time_limit_s, o.out, true);
+  folder.Finish("finished");
   return 0;
 }
 

@@ -19,6 +19,8 @@ struct SimulateOptions {
   std::uint64_t seed = 7;
   double time_limit_s = 300.0;
   std::filesystem::path out = "out/simulate";
+  bool force = false;                    // --force: move an earlier run's files aside (io::RunFolder)
+  std::vector<std::string> command_line;  // the arguments after the program, for the run manifest
   std::filesystem::path config;     // empty: built-in defaults
   std::vector<std::string> overrides;  // --set section.key=value
 };

@@ -2,11 +2,13 @@
 
 #include <csignal>
 #include <filesystem>
+#include <optional>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "cli/errors.h"
+#include "cli/output_folder.h"
 #include "cli/simulate.h"
 #include "io/atomic_file.h"
 #include "rl/trainer.h"
@@ -22,9 +24,22 @@ std::atomic<bool>& TrainInterrupt() {
 
 namespace {
 
-void OnInterrupt(int) { TrainInterrupt().store(true); }
+std::atomic<int>& InterruptSignal() {
+  static std::atomic<int> signal{0};
+  return signal;
+}
+
+void OnInterrupt(int signal) {
+  InterruptSignal().store(signal);
+  TrainInterrupt().store(true);
+}
 
 }  // namespace
+
+int InterruptedExitCode() {
+  const int signal = InterruptSignal().load();
+  return 128 + (signal > 0 ? signal : SIGINT);
+}
 
 void InstallInterruptHandlers() {
   std::signal(SIGINT, OnInterrupt);
@@ -65,7 +80,10 @@ int Train(const TrainOptions& o) {
   }
   // said once the usage is known good, so that a usage error stays one line
   bool note_unflown_bait = multi && settings.schedule.multi_no_roles && !o.bait.empty();
-  if (o.comm == nullptr || o.comm->root()) io::EnsureDirectory(o.out);
+  // rank 0 owns the folder; the other ranks never write there
+  std::optional<io::RunFolder> folder;
+  if (o.comm == nullptr || o.comm->root())
+    folder = ClaimOutputFolder(o.out, {"train", o.command_line, /*trains=*/true, o.resume, o.force});
   InstallInterruptHandlers();
 
   // the last model of each role: the next stage of that role starts from it; in
@@ -106,9 +124,13 @@ int Train(const TrainOptions& o) {
     spdlog::info("{}: {} env steps vs {} ({}), writing to {}", stage.name, stage.env_steps, against,
                  config::AlgorithmName(settings.learner.algorithm), dir.string());
     const rl::StageResult result = rl::TrainStage(settings, stage, options);
-    if (!result.completed) return 130;
+    if (!result.completed) {
+      if (folder) folder->Finish("interrupted");
+      return InterruptedExitCode();
+    }
     previous[role] = result.model;
   }
+  if (folder) folder->Finish("finished");
   if (stages.size() > 1 && settings.schedule.multi_no_roles) {
     spdlog::info("train: schedule complete; final model {} (pursuit; no bait with no roles)", previous[0].string());
   } else if (stages.size() > 1) {

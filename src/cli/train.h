@@ -23,15 +23,19 @@ struct TrainOptions {
   std::filesystem::path pursuit = "models/pursuit.pt";
   std::filesystem::path bait;  // empty: kDefaultBaitModel beside the roles; flown by no red without them
   bool resume = false;
+  bool force = false;                    // --force: move an earlier run's files aside (io::RunFolder)
+  std::vector<std::string> command_line;  // the arguments after the program, for the run manifest
   dist::Communicator* comm = nullptr;  // the ranks of an MPI job (null: one process)
 };
 
-/// Set by SIGINT: the running stage saves a checkpoint and returns.
+/// Set by SIGINT and SIGTERM: the running stage saves a checkpoint and returns.
 std::atomic<bool>& TrainInterrupt();
 /// Routes SIGINT and SIGTERM to TrainInterrupt().
 void InstallInterruptHandlers();
+/// 128 + the signal that set TrainInterrupt() (130 for SIGINT, 143 for SIGTERM).
+int InterruptedExitCode();
 
-/// Returns 0 when done, 130 when interrupted (after saving a checkpoint).
+/// Returns 0 when done, InterruptedExitCode() when interrupted (after saving a checkpoint).
 int Train(const TrainOptions& options);
 
 }  // namespace wingman::cli
