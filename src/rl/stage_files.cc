@@ -1,6 +1,8 @@
 #include "rl/stage_files.h"
 
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -33,6 +35,20 @@ void FaultDelay() {
     return v == nullptr ? 0 : std::max(0, std::atoi(v));
   }();
   if (ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+}
+
+// Fault injection for the checkpoint-failure test (tests/scripts/run_folders.sh):
+// WINGMAN_FAULT_CHECKPOINT_WRITE=N fails the N-th checkpoint write of the process
+// as a full disk would, once its files are written but before it is swapped in.
+void FaultWrite(const fs::path& file) {
+  static const long n = [] {
+    const char* v = std::getenv("WINGMAN_FAULT_CHECKPOINT_WRITE");
+    return v == nullptr ? 0L : std::max(0L, std::atol(v));
+  }();
+  static std::atomic<long> writes{0};
+  if (n > 0 && ++writes == n)
+    throw std::runtime_error(fmt::format("cannot write {}: {} (WINGMAN_FAULT_CHECKPOINT_WRITE={})", file.string(),
+                                         std::system_category().message(ENOSPC), n));
 }
 
 }  // namespace
@@ -224,10 +240,18 @@ void WriteCheckpoint(const fs::path& out, const std::function<void(const fs::pat
   const fs::path dir = out / "checkpoint";
   const fs::path old = out / "checkpoint.old";
   fs::remove_all(tmp);
-  save_weights(tmp);
-  FaultDelay();
-  io::WriteFileAtomically(tmp / "state.json", state_json);
-  io::WriteFileAtomically(tmp / "config.toml", settings_toml);
+  try {
+    save_weights(tmp);
+    FaultDelay();
+    io::WriteFileAtomically(tmp / "state.json", state_json);
+    io::WriteFileAtomically(tmp / "config.toml", settings_toml);
+    FaultWrite(tmp / "config.toml");
+  } catch (const std::exception& e) {
+    // a write that failed (disk full, quota, I/O) leaves the last checkpoint as it was
+    std::error_code ignored;
+    fs::remove_all(tmp, ignored);
+    throw std::runtime_error(fmt::format("checkpoint not saved (the previous one in {} is kept): {}", dir.string(), e.what()));
+  }
   RecoverCheckpoint(out);  // a swap a kill left half done is finished first
   fs::remove_all(old);
   if (fs::exists(dir)) fs::rename(dir, old);

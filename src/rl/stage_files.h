@@ -100,6 +100,7 @@ std::filesystem::path RecoverCheckpoint(const std::filesystem::path& out);
 /// Writes a checkpoint into out/checkpoint without ever leaving none: a complete
 /// out/checkpoint.tmp (the weights by `save_weights`, state.json, config.toml) is
 /// swapped in by two renames, and RecoverCheckpoint repairs a kill between them.
+/// A write that fails throws std::runtime_error and leaves out/checkpoint as it was.
 void WriteCheckpoint(const std::filesystem::path& out, const std::function<void(const std::filesystem::path&)>& save_weights,
                      const std::string& state_json, const std::string& settings_toml);
 
