@@ -94,6 +94,10 @@ if(WINGMAN_WITH_TORCH)
   # SIGKILL at random points of a training run, then --resume, many times over
   add_test(NAME Trainer.KillAndResume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill_resume.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
   set_tests_properties(Trainer.KillAndResume PROPERTIES TIMEOUT 300)
+  # a run owns its folder: two trainings into one, reruns, an eval into a training, --force,
+  # a failing checkpoint write, SIGTERM/SIGINT/SIGKILL and --resume (docs/run-folders.md)
+  add_test(NAME Cli.RunFolders COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_folders.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Cli.RunFolders PROPERTIES TIMEOUT 300)
   # scripts/red_losses.py over a small eval, its replays, and a replay that does not match
   add_test(NAME Scripts.RedLosses COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/red_losses.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
   set_tests_properties(Scripts.RedLosses PROPERTIES TIMEOUT 300)
