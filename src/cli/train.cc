@@ -10,7 +10,6 @@
 #include "cli/errors.h"
 #include "cli/output_folder.h"
 #include "cli/simulate.h"
-#include "io/atomic_file.h"
 #include "rl/trainer.h"
 
 namespace wingman::cli {
