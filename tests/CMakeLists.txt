@@ -32,6 +32,7 @@ add_executable(wingman_io_tests
   io/atomic_file_test.cc
   io/plot_test.cc
   io/replay_html_test.cc
+  io/run_folder_test.cc
   io/summary_json_test.cc
   io/table_test.cc
   io/trajectory_csv_test.cc
@@ -39,7 +40,8 @@ add_executable(wingman_io_tests
 target_link_libraries(wingman_io_tests PRIVATE wingman::io nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(wingman_io_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(wingman_cli_tests cli/compare_test.cc cli/eval_test.cc cli/golden_test.cc cli/hostile_input_test.cc cli/policy_spec_test.cc cli/simulate_test.cc)
+add_executable(wingman_cli_tests cli/compare_test.cc cli/eval_test.cc cli/golden_test.cc cli/hostile_input_test.cc cli/output_folder_test.cc
+  cli/policy_spec_test.cc cli/simulate_test.cc)
 target_link_libraries(wingman_cli_tests PRIVATE wingman_cli nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(wingman_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wingman_cli_tests PRIVATE
@@ -93,6 +95,10 @@ if(WINGMAN_WITH_TORCH)
   # SIGKILL at random points of a training run, then --resume, many times over
   add_test(NAME Trainer.KillAndResume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill_resume.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
   set_tests_properties(Trainer.KillAndResume PROPERTIES TIMEOUT 300)
+  # a run owns its folder: two trainings into one, reruns, an eval into a training, --force,
+  # a failing checkpoint write, SIGTERM/SIGINT/SIGKILL and --resume (docs/run-folders.md)
+  add_test(NAME Cli.RunFolders COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_folders.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Cli.RunFolders PROPERTIES TIMEOUT 300)
   # scripts/red_losses.py over a small eval, its replays, and a replay that does not match
   add_test(NAME Scripts.RedLosses COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/red_losses.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
   set_tests_properties(Scripts.RedLosses PROPERTIES TIMEOUT 300)
