@@ -162,11 +162,10 @@ add_library(wingman_io
   src/io/viewer_bundle.cc
 )
 add_dependencies(wingman_io wingman_viewer_bundle)
-# the version and the commit (at configure time) a run records in its manifest
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
-  OUTPUT_VARIABLE WINGMAN_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-set_source_files_properties(src/io/run_folder.cc PROPERTIES
-  COMPILE_DEFINITIONS "WINGMAN_VERSION=\"${PROJECT_VERSION}\";WINGMAN_COMMIT=\"${WINGMAN_COMMIT}\"")
+# the version and the commit (generated/wingman_commit.h, at every build) a run records in its manifest
+set_source_files_properties(src/io/run_folder.cc PROPERTIES COMPILE_DEFINITIONS "WINGMAN_VERSION=\"${PROJECT_VERSION}\"")
+add_dependencies(wingman_io wingman_commit_header)
+target_include_directories(wingman_io PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_library(wingman::io ALIAS wingman_io)
 target_link_libraries(wingman_io PUBLIC wingman::sim PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 

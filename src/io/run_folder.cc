@@ -20,12 +20,10 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "wingman_commit.h"  // generated at build time (cmake/commit.cmake)
 
 #ifndef WINGMAN_VERSION
 #define WINGMAN_VERSION "unknown"
-#endif
-#ifndef WINGMAN_COMMIT
-#define WINGMAN_COMMIT ""
 #endif
 
 namespace wingman::io {
@@ -353,8 +351,8 @@ void RunFolder::WriteManifest(const std::string& ended, const std::string& outco
   j["command"] = request_.command;
   j["arguments"] = request_.arguments;
   j["version"] = WINGMAN_VERSION;
-  if (std::string(WINGMAN_COMMIT).empty()) j["commit"] = nullptr;
-  else j["commit"] = WINGMAN_COMMIT;
+  if (std::string(WINGMAN_GIT_COMMIT) == "unknown") j["commit"] = nullptr;
+  else j["commit"] = WINGMAN_GIT_COMMIT;
   j["pid"] = static_cast<long>(::getpid());
   j["started"] = started_;
   j["resumed"] = continued_;
