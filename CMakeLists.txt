@@ -196,7 +196,7 @@ add_library(wingman_cli
   src/cli/policy_spec.cc
 )
 target_link_libraries(wingman_cli PUBLIC wingman::sim wingman::team wingman::config wingman::io wingman::dist
-  CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
+  wingman::rl_core CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
 if(WINGMAN_WITH_TORCH)
   target_sources(wingman_cli PRIVATE src/cli/compare.cc src/cli/train.cc)
   target_link_libraries(wingman_cli PUBLIC wingman::rl)

@@ -1,11 +1,12 @@
 // The safety shield as a teacher in training (beyond the paper; docs/MODEL.md
-// §18, docs/experiments/shield-teacher.md): it flies the proposals it allows, refuses the others as a `+shield`
-// policy does, and turns every refusal into a lesson for the network: the
-// refused proposal's own transition, ending as the shield predicts (Alshiekh et
-// al. 2018, the punishment variant), and the refusal named on the flown one for
-// the learner's large-margin loss. It can also leave: each red flies an episode
-// behind it with a probability that falls over the stage (teacher.anneal_fraction).
-// No LibTorch here.
+// §18, docs/experiments/shield-teacher.md). It flies the proposals it allows and
+// refuses the others as a `+shield` policy does, and turns every refusal into a
+// lesson: the refused proposal's own transition, ending as the shield predicts
+// (Alshiekh et al. 2018, the punishment variant), and the refusal named on the
+// flown one for the learner's large-margin loss. It can also leave: each red
+// flies an episode behind it with a probability that falls over the stage
+// (teacher.anneal_fraction), and still watch a learner flying alone
+// (teacher.shadow, DAgger). No LibTorch here.
 #pragma once
 
 #include <cstdint>

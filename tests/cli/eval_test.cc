@@ -144,6 +144,7 @@ TEST(Eval, AnEpisodeWithoutRemovalsIsOneRow) {
   EXPECT_NE(EpisodesCsv({e}).find("1v1,60,3,lose,60.0,12.3,red0,,airspace_exit,24,3\n"), std::string::npos);
 }
 
+#ifdef WINGMAN_WITH_TORCH  // model-flown specs
 TEST(Eval, AShieldedRedCountsItsOverrides) {
   EvalOptions o = Small();
   o.scenarios = {"2v1"};
@@ -170,6 +171,7 @@ TEST(Eval, AShieldedRedCountsItsOverrides) {
   EXPECT_EQ(episodes[0].shield_decisions, -1);
   EXPECT_EQ(WinratesJson(o, pure).find("shield_override_rate"), std::string::npos);
 }
+#endif
 
 TEST(Eval, BadOptionsAreUsageErrors) {
   EvalOptions o = Small();
