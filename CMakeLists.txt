@@ -198,7 +198,7 @@ add_library(wingman_cli
 target_link_libraries(wingman_cli PUBLIC wingman::sim wingman::team wingman::config wingman::io wingman::dist
   wingman::rl_core CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
 if(WINGMAN_WITH_TORCH)
-  target_sources(wingman_cli PRIVATE src/cli/compare.cc src/cli/train.cc)
+  target_sources(wingman_cli PRIVATE src/cli/compare.cc src/cli/recipe.cc src/cli/train.cc)
   target_link_libraries(wingman_cli PUBLIC wingman::rl)
   target_compile_definitions(wingman_cli PUBLIC WINGMAN_WITH_TORCH=1)
   target_compile_options(wingman_cli PRIVATE -Wno-shadow -Wno-conversion -Wno-pedantic -Wno-unused-parameter)

@@ -13,7 +13,8 @@
 # Table I's roles flying models/team-pursuit.pt and models/team-bait.pt) into
 # out/report-roles/, for the shipped team without its shield into
 # out/report-no-roles-pure/, and for the paper's roles as the pure policy (no shield)
-# into out/report-pure/. Extra arguments go to every eval.
+# into out/report-pure/; then the ablations (a random-weights network behind the shield,
+# the matrix game flying red) and their table, out/ablations.md. Extra arguments go to every eval.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -32,3 +33,11 @@ main_table --red "team-no-roles:$shipped+shield" --out out/report "$@"
 main_table --red team+shield --out out/report-roles "$@"
 main_table --red "team-no-roles:$shipped" --out out/report-no-roles-pure "$@"
 main_table --red team --out out/report-pure "$@"
+# The ablations (docs/experiments/shield-teacher.md): what the network adds to the shield
+# (a network with seeded random weights and no training, behind the same shield) and what
+# both add to the matrix game (the matrix game flying red), then one table of the four
+build/wingman model init --config configs/paper.toml --seed 1 --out out/random-weights.pt --force
+main_table --red "team-no-roles:out/random-weights.pt+shield" --out out/report-random-shielded "$@"
+main_table --red matrix --out out/report-matrix-red "$@"
+scripts/ablation_table.py out/report out/report-no-roles-pure out/report-random-shielded out/report-matrix-red \
+  | tee out/ablations.md

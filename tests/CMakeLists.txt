@@ -42,6 +42,9 @@ gtest_discover_tests(wingman_io_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(wingman_cli_tests cli/compare_test.cc cli/eval_test.cc cli/golden_test.cc cli/hostile_input_test.cc cli/output_folder_test.cc
   cli/policy_spec_test.cc cli/simulate_test.cc)
+if(WINGMAN_WITH_TORCH)
+  target_sources(wingman_cli_tests PRIVATE cli/recipe_test.cc cli/train_test.cc)  # training: LibTorch
+endif()
 target_link_libraries(wingman_cli_tests PRIVATE wingman_cli nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(wingman_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wingman_cli_tests PRIVATE
@@ -105,6 +108,8 @@ if(WINGMAN_WITH_TORCH)
   # scripts/compare_setups.py over two small evals, its exact test, and its errors
   add_test(NAME Scripts.CompareSetups COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/compare_setups.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
   set_tests_properties(Scripts.CompareSetups PROPERTIES TIMEOUT 300)
+  # scripts/ablation_table.py on hand-made winrates.json, and its errors
+  add_test(NAME Scripts.AblationTable COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/ablation_table.sh ${PROJECT_SOURCE_DIR})
   # scripts/endgames.py on hand-made records with known endgames, and its errors
   add_test(NAME Scripts.Endgames COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/endgames.sh ${PROJECT_SOURCE_DIR})
   # scripts/paired_cells.py on hand-made records, its exact sign test, and its errors

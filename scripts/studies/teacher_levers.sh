@@ -26,6 +26,8 @@ declare -A sets=(
   [lesson-anneal]="--set teacher.lesson=true --set teacher.anneal_fraction=0.75"
   [all]="--set teacher.lesson=true --set learner.margin_loss_weight=1 --set teacher.anneal_fraction=0.75"
   [dagger]="--set teacher.anneal_fraction=0.75 --set teacher.shadow=true --set learner.margin_loss_weight=1"
+  [anneal-half]="--set teacher.anneal_fraction=0.5"
+  [anneal-half-extended]="--set teacher.anneal_fraction=0.5 --set learner.observation=extended"
   [all-extended]="--set teacher.lesson=true --set learner.margin_loss_weight=1 --set teacher.anneal_fraction=0.75 --set learner.observation=extended"
 )
 names=("$@")

@@ -96,16 +96,29 @@ int main(int argc, char** argv) {
   model_info->add_option("file", model_file, "The model file")->required();
 
 #ifdef WINGMAN_WITH_TORCH
+  wingman::cli::InitModelOptions init_options;
+  CLI::App* model_init = model->add_subcommand("init", "Write a network with the settings' seeded random weights and no training (an ablation: what training adds)");
+  model_init->add_option("--config", init_options.config, "TOML settings file (learner.hidden, learner.observation, learner.seed)");
+  model_init->add_option("--set", init_options.overrides, "Override one setting: section.key=value (repeatable)");
+  model_init->add_option("--role", init_options.role, "pursuit or bait")->capture_default_str();
+  model_init->add_option("--out", init_options.out, "The model file to write")->required();
+  model_init->add_flag("--force", init_options.force, "Replace the file if it exists");
+  std::string init_seed;
+  model_init->add_option("--seed", init_seed, "The seed of the weights (learner.seed)")->transform(DecimalInteger());
   wingman::cli::TrainOptions train_options;
   CLI::App* train = app.add_subcommand("train", "Train the red learner: one stage (--stage), the whole 1v1 schedule, or the multi-UAV turns (--stage multi)");
   train->add_option("--config", train_options.config, "TOML settings file, e.g. configs/paper.toml or configs/quick.toml");
   train->add_option("--set", train_options.overrides, "Override one setting: section.key=value (repeatable)");
-  train->add_option("--stage", train_options.stage, "One stage: pursuit-straight, pursuit-circle, pursuit-random, pursuit-mixed, pursuit-matrix, bait-..., multi-pursuit, multi-bait; or multi (every multi-UAV turn); default: the whole 1v1 schedule");
+  CLI::Option* train_stage = train->add_option("--stage", train_options.stage, "One stage: pursuit-straight, pursuit-circle, pursuit-random, pursuit-mixed, pursuit-matrix, bait-..., multi-pursuit, multi-bait; or multi (every multi-UAV turn); default: the whole 1v1 schedule");
   train->add_option("--out", train_options.out, "Output directory (one subdirectory per stage for the whole schedule)")->capture_default_str();
-  train->add_option("--init", train_options.init, "Start from this model file instead of random weights");
-  train->add_option("--pursuit", train_options.pursuit, "Multi-UAV stages: the pursuit model to start from / fly frozen")->capture_default_str();
-  train->add_option("--bait", train_options.bait, std::string("Multi-UAV stages: the bait model to start from / fly frozen (default ") +
+  CLI::Option* train_init = train->add_option("--init", train_options.init, "Start from this model file instead of random weights");
+  CLI::Option* train_pursuit = train->add_option("--pursuit", train_options.pursuit, "Multi-UAV stages: the pursuit model to start from / fly frozen")->capture_default_str();
+  CLI::Option* train_bait = train->add_option("--bait", train_options.bait, std::string("Multi-UAV stages: the bait model to start from / fly frozen (default ") +
                                                    wingman::cli::kDefaultBaitModel + "; not needed with schedule.multi_no_roles)");
+  train->add_option("--recipe", train_options.recipe, "Every stage from random weights to the shipped team, one folder each under --out, then the choice between candidates on validation seeds (docs/recipe.md): team")
+      ->excludes(train_stage)->excludes(train_init)->excludes(train_pursuit)->excludes(train_bait);
+  std::string train_seed;
+  train->add_option("--seed", train_seed, "The training seed (learner.seed)")->transform(DecimalInteger());
   CLI::Option* train_resume =
       train->add_flag("--resume", train_options.resume, "Continue a killed run from its checkpoint (completed stages are skipped)");
   train->add_flag("--force", train_options.force, force_help)->excludes(train_resume);
@@ -177,8 +190,11 @@ int main(int argc, char** argv) {
   }
 #ifdef WINGMAN_WITH_TORCH
   train_options.comm = world;
+  if (!train_seed.empty()) train_options.overrides.push_back("learner.seed=" + train_seed);
+  if (!init_seed.empty()) init_options.overrides.push_back("learner.seed=" + init_seed);
   train_options.command_line = command_line;
   compare_options.command_line = command_line;
+  if (model_init->parsed()) return wingman::cli::ReportErrors("model init", [&] { return wingman::cli::InitModel(init_options); });
   if (train->parsed())
     return wingman::cli::ReportErrors("train", [&] { return wingman::cli::Train(train_options); }, *world);
   if (compare->parsed()) return wingman::cli::ReportErrors("compare", [&] { return wingman::cli::Compare(compare_options); });

@@ -9,7 +9,11 @@
 
 #include "cli/errors.h"
 #include "cli/output_folder.h"
+#include "cli/recipe.h"
 #include "cli/simulate.h"
+#include "rl/learner.h"
+#include "rl/provenance.h"
+#include "rl/stage_files.h"
 #include "rl/trainer.h"
 
 namespace wingman::cli {
@@ -53,7 +57,29 @@ bool Completed(const fs::path& stage_dir) {
 
 }  // namespace
 
+int InitModel(const InitModelOptions& o) {
+  const config::Settings settings = ResolveSettings(o.config, o.overrides);
+  try {
+    rl::ParseRole(o.role);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--role: ") + e.what());
+  }
+  if (fs::exists(o.out) && !o.force)
+    throw UsageError(fmt::format("{}: exists (a model file is not overwritten; expected a new file, or --force)", o.out.string()));
+  rl::Learner learner(settings.learner);
+  rl::StageProvenance provenance;
+  provenance.stage = "init";
+  provenance.settings_toml = config::ToToml(settings);
+  provenance.settings_digest = rl::Digest(provenance.settings_toml);
+  provenance.seed = settings.learner.seed;
+  rl::SaveModel(learner.online(), o.role, o.out, rl::ProvenanceJson(provenance));
+  spdlog::info("model init: {} policy with random weights (learner.seed {}) written to {}", o.role, settings.learner.seed,
+               o.out.string());
+  return 0;
+}
+
 int Train(const TrainOptions& o) {
+  if (!o.recipe.empty()) return RunRecipe(o);
   const config::Settings settings = ResolveSettings(o.config, o.overrides);
   std::vector<rl::StageSpec> stages;
   try {

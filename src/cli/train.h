@@ -17,6 +17,7 @@ struct TrainOptions {
   std::filesystem::path config;
   std::vector<std::string> overrides;
   std::string stage;  // empty: the whole 1v1 schedule; "multi": every multi-UAV turn
+  std::string recipe;  // non-empty: every stage of this recipe (cli/recipe.h), from random weights
   std::filesystem::path out = "runs/train";
   std::filesystem::path init;  // start the (first) stage from this model
   // multi-UAV stages: the models each role starts from (trained) or flies (frozen)
@@ -28,6 +29,19 @@ struct TrainOptions {
   dist::Communicator* comm = nullptr;  // the ranks of an MPI job (null: one process)
 };
 
+/// `wingman model init`: a network with the settings' seeded random weights and no
+/// training, as a model file (the ablation "what the training adds").
+struct InitModelOptions {
+  std::filesystem::path config;
+  std::vector<std::string> overrides;
+  std::string role = "pursuit";
+  std::filesystem::path out;
+  bool force = false;  // replace an existing file
+};
+
+/// Writes options.out (atomically; an existing file only with force). Returns 0.
+int InitModel(const InitModelOptions& options);
+
 /// Set by SIGINT and SIGTERM: the running stage saves a checkpoint and returns.
 std::atomic<bool>& TrainInterrupt();
 /// Routes SIGINT and SIGTERM to TrainInterrupt().
@@ -35,7 +49,8 @@ void InstallInterruptHandlers();
 /// 128 + the signal that set TrainInterrupt() (130 for SIGINT, 143 for SIGTERM).
 int InterruptedExitCode();
 
-/// Returns 0 when done, InterruptedExitCode() when interrupted (after saving a checkpoint).
+/// Returns 0 when done, InterruptedExitCode() when interrupted (after saving a
+/// checkpoint). With options.recipe, runs the recipe (RunRecipe).
 int Train(const TrainOptions& options);
 
 }  // namespace wingman::cli

@@ -228,6 +228,14 @@ std::vector<Field> BuildFields() {
   f.push_back(Number("teacher.margin_refusal_reward", "teacher.lesson: the reward of a proposal refused for a margin only (the widened zone or the airspace's margin)", WINGMAN_REF(schedule.teacher.margin_refusal_reward), -1000.0, 0.0));
   f.push_back(Boolean("teacher.shadow", "training behind the shield, annealed: a learner flying an episode alone is still watched by the shield, and where it would have refused the proposal the transition names the refusal and its choice for the large-margin loss (DAgger)", WINGMAN_BOOL(schedule.teacher.shadow)));
   f.push_back(Number("teacher.anneal_fraction", "training behind the shield: > 0, each red flies an episode behind it with probability max(0, 1 - t / (this x the stage's steps)), alone otherwise; 0, always behind it", WINGMAN_REF(schedule.teacher.anneal_fraction), 0.0, 1.0));
+  // [recipe]
+  f.push_back(Integer("recipe.matrix_turns", "train --recipe: pursuit-matrix stages in a row, each from the last", WINGMAN_INT(schedule.recipe.matrix_turns), 1, 100));
+  f.push_back(Integer("recipe.teacher_steps", "train --recipe: env steps of the teacher turn (multi-UAV pursuit without roles behind the training shield, annealed away)", WINGMAN_INT(schedule.recipe.teacher_steps), 1, 1e10));
+  f.push_back(Number("recipe.teacher_anneal_fraction", "train --recipe: the teacher turn's teacher.anneal_fraction (the shield leaves over this fraction of the turn)", WINGMAN_REF(schedule.recipe.teacher_anneal_fraction), 0.0, 1.0));
+  f.push_back(Integer("recipe.candidate_every_steps", "train --recipe: a candidate team every this many env steps of the teacher turn once the shield has left (and its last model)", WINGMAN_INT(schedule.recipe.candidate_every_steps), 1, 1e10));
+  f.push_back(Integer("recipe.validation_seed", "train --recipe: the first seed of the episodes the candidates are chosen on (flown pure against the matrix game)", WINGMAN_INT(schedule.recipe.validation_seed), 0, 1e15));
+  f.push_back(Integer("recipe.validation_episodes", "train --recipe: episodes per scenario of the choice", WINGMAN_INT(schedule.recipe.validation_episodes), 1, 1e6));
+  f.push_back(Number("recipe.validation_time_limit_s", "train --recipe: the choice's episodes end in a standoff after this, s", WINGMAN_REF(schedule.recipe.validation_time_limit_s), 1.0, sim::kMaxTimeLimitS));
   return f;
 }
 

@@ -83,6 +83,26 @@ struct TeacherConfig {
   bool shadow = false;
 };
 
+/// `train --recipe team` (beyond the paper, docs/recipe.md): what the recipe adds to
+/// the schedule's stages to go from random weights to the shipped team.
+struct RecipeConfig {
+  // pursuit-matrix stages in a row (the second from the first): the matrix stage's
+  // budget twice is what the pursuer needs against the matrix game
+  std::int64_t matrix_turns = 2;
+  // the teacher turn: multi-UAV pursuit without roles behind the training shield,
+  // annealed away over this fraction of its steps
+  std::int64_t teacher_steps = 300000;
+  double teacher_anneal_fraction = 0.5;
+  // the teacher turn's snapshots weighed in the choice, every this many env steps
+  // once the shield has left (and its last model)
+  std::int64_t candidate_every_steps = 50000;
+  // the choice between candidates: each flown pure (team-no-roles) against the
+  // matrix game on these seeds, in schedule.multi_scenarios at this time limit
+  std::int64_t validation_seed = 5201;
+  std::int64_t validation_episodes = 100;
+  double validation_time_limit_s = 300.0;
+};
+
 /// Step budgets of the paper's schedule (paper V): env steps per stage.
 struct ScheduleConfig {
   std::int64_t basic_straight_steps = 200000;
@@ -120,6 +140,7 @@ struct ScheduleConfig {
   // (beyond the paper: a policy trained for the actions its shield leaves)
   bool shield = false;
   TeacherConfig teacher;  // with shield: the shield as a teacher
+  RecipeConfig recipe;    // train --recipe
   double episode_time_limit_s = 300.0;
   std::int64_t checkpoint_every_updates = 2000;
   std::int64_t log_every_steps = 20000;

@@ -110,9 +110,16 @@ void RunGnuplot(const TempDir& dir, const std::string& script, const std::filesy
   std::string program = "gnuplot";
   std::string script_arg = script_path.string();
   char* argv[] = {program.data(), script_arg.data(), nullptr};
+  // in a process group of its own: a Ctrl-C at the terminal (or a signal to the
+  // job's group) stops the training, which saves its checkpoint, not the plot it waits for
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = 0;
-  const int spawn_error = ::posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  const int spawn_error = ::posix_spawnp(&pid, "gnuplot", &actions, &attributes, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
   if (spawn_error == ENOENT) {
     Fail(png, "gnuplot not found on PATH (install gnuplot, e.g. gnuplot-nox)");
   }

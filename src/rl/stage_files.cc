@@ -261,9 +261,28 @@ void WriteCheckpoint(const fs::path& out, const std::function<void(const fs::pat
   fs::remove_all(old);
 }
 
+namespace {
+
+// Whether the settings TOML at `file`, read by this build, digests to `digest`.
+bool SameSettingsReread(const fs::path& file, const std::string& digest,
+                        const std::function<std::string(const std::string&)>& reread_digest) {
+  if (!reread_digest || !fs::exists(file)) return false;
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return reread_digest(text.str()) == digest;
+  } catch (const std::exception&) {
+    return false;  // a key this build does not know, or a value it refuses: other settings
+  }
+}
+
+}  // namespace
+
 ResumePoint Resume(const fs::path& out, const std::string& stage_name, std::int64_t stage_env_steps,
                    const std::string& digest, const std::string& expected_hidden,
-                   const std::function<void(const fs::path&, std::int64_t)>& load) {
+                   const std::function<void(const fs::path&, std::int64_t)>& load,
+                   const std::function<std::string(const std::string&)>& reread_digest) {
   const fs::path checkpoint = RecoverCheckpoint(out);
   const fs::path state_file = checkpoint / "state.json", metrics = out / "metrics.csv";
   if (!fs::exists(state_file)) {
@@ -297,6 +316,8 @@ ResumePoint Resume(const fs::path& out, const std::string& stage_name, std::int6
                                  checkpoint.string(), hidden, expected_hidden));
   if (written_digest.empty()) {
     spdlog::warn("{}: the checkpoint predates settings digests: its settings cannot be checked", checkpoint.string());
+  } else if (written_digest != digest && SameSettingsReread(checkpoint / "config.toml", digest, reread_digest)) {
+    spdlog::info("{}: written by another build; its settings read the same here", checkpoint.string());
   } else if (written_digest != digest) {
     throw ModelError(fmt::format("{}: the checkpoint was written under other settings (digest {}, now {}): resume with "
                                  "the same --config, --set, --pursuit and --bait, or start over without --resume",

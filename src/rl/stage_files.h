@@ -116,10 +116,14 @@ struct ResumePoint {
 /// without a digest: a warning), with counters in range; `load` then reads the
 /// weights and sets the update count, and metrics.csv is cut back to the checkpoint.
 /// A stage never started starts (no checkpoint, no metrics). Throws ModelError
-/// naming the file and what was expected otherwise.
+/// naming the file and what was expected otherwise. A checkpoint whose digest
+/// differs still resumes when `reread_digest`, given the checkpoint's config.toml,
+/// finds the same digest: settings written by an older binary (with fewer keys, or
+/// other comments), read as this binary reads them, that are these settings.
 ResumePoint Resume(const std::filesystem::path& out, const std::string& stage_name, std::int64_t stage_env_steps,
                    const std::string& digest, const std::string& expected_hidden,
-                   const std::function<void(const std::filesystem::path&, std::int64_t)>& load);
+                   const std::function<void(const std::filesystem::path&, std::int64_t)>& load,
+                   const std::function<std::string(const std::string& settings_toml)>& reread_digest = {});
 
 /// Rewrites `csv` (atomically) with its header and its first `episodes` rows, so
 /// that the file agrees with a checkpoint taken after that many episodes; a row

@@ -146,11 +146,18 @@ ResumePoint StartLearner(dist::Communicator& comm, const config::Settings& setti
                          const StageOptions& options, const std::string& digest, Learner& learner) {
   ResumePoint start;
   if (options.resume && comm.root()) {
+    // the checkpoint's settings as this build reads them: a build with more keys resumes an older one's run
+    auto reread_digest = [&](const std::string& toml) {
+      config::Settings written;
+      config::ApplyToml(written, toml, "the checkpoint's config.toml");
+      return SettingsDigest(written, stage, options);
+    };
     start = Resume(options.out, stage.name, stage.env_steps, digest, config::FormatHidden(settings.learner.hidden),
                    [&](const fs::path& dir, std::int64_t updates) {
                      learner.LoadCheckpoint(dir);
                      learner.set_updates(updates);
-                   });
+                   },
+                   reread_digest);
   }
   if (comm.size() > 1 && options.resume) ShareResumePoint(comm, options.out, start, learner);
   if (!start.resumed && !options.init_model.empty()) {
@@ -282,16 +289,14 @@ class ProgressLog {
   std::int64_t shield_decisions_ = 0, shield_overrides_ = 0;
 };
 
-// A finished stage's files (rank 0): the reward plot, model.pt, config.toml, summary.json.
-void WriteStageFiles(const config::Settings& settings, const StageSpec& stage, const StageOptions& options,
-                     const StageResult& result, const QNetwork& online, int ranks) {
-  const config::LearnerConfig& lc = settings.learner;
-  PlotRewardCurve(options.out / "metrics.csv", options.out / "reward_curve.png", stage.name);
+// What a model saved after `result`'s counters records of its training.
+std::string StageProvenanceJson(const config::Settings& settings, const StageSpec& stage, const StageOptions& options,
+                                const StageResult& result, int ranks) {
   StageProvenance provenance;
   provenance.stage = stage.name;
   provenance.settings_toml = config::ToToml(settings);
   provenance.settings_digest = SettingsDigest(settings, stage, options);
-  provenance.seed = lc.seed;
+  provenance.seed = settings.learner.seed;
   provenance.env_steps = result.env_steps;
   provenance.updates = result.updates;
   provenance.episodes = result.episodes;
@@ -299,7 +304,15 @@ void WriteStageFiles(const config::Settings& settings, const StageSpec& stage, c
   provenance.ranks = ranks;
   provenance.init_model = options.init_model;
   provenance.partner_model = options.partner_model;
-  SaveModel(online, RoleName(stage.role), result.model, ProvenanceJson(provenance));
+  return ProvenanceJson(provenance);
+}
+
+// A finished stage's files (rank 0): the reward plot, model.pt, config.toml, summary.json.
+void WriteStageFiles(const config::Settings& settings, const StageSpec& stage, const StageOptions& options,
+                     const StageResult& result, const QNetwork& online, int ranks) {
+  const config::LearnerConfig& lc = settings.learner;
+  PlotRewardCurve(options.out / "metrics.csv", options.out / "reward_curve.png", stage.name);
+  SaveModel(online, RoleName(stage.role), result.model, StageProvenanceJson(settings, stage, options, result, ranks));
   io::WriteFileAtomically(options.out / "config.toml", config::ToToml(settings));
   nlohmann::ordered_json summary = {
       {"stage", stage.name}, {"role", RoleName(stage.role)}, {"opponent", OpponentName(stage.opponent)},
@@ -389,9 +402,17 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
 
   const auto t0 = Clock::now();
   auto wall = [&] { return start_wall_s + std::chrono::duration<double>(Clock::now() - t0).count(); };
+  std::int64_t episodes = start_episodes;
+  // a snapshot carries its provenance as a stage's model does (a recipe may ship one)
   auto snapshot = [&](std::int64_t steps, double wall_s) {
+    StageResult so_far;
+    so_far.env_steps = steps;
+    so_far.updates = learner.updates();
+    so_far.episodes = episodes;
+    so_far.wall_s = wall_s;
+    const std::string provenance = StageProvenanceJson(settings, stage, options, so_far, ranks);
     snapshots->Take(steps, learner.updates(), wall_s,
-                    [&](const fs::path& file) { SaveModel(learner.online(), RoleName(stage.role), file); });
+                    [&](const fs::path& file) { SaveModel(learner.online(), RoleName(stage.role), file, provenance); });
   };
   // rank r steps environments r n .. r n + n - 1 of the job's ranks x n
   const EnvSlice slice{comm.rank() * n_envs, n_envs, ranks * n_envs};
@@ -414,7 +435,6 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   const double batch_fraction = static_cast<double>(batch_share) / static_cast<double>(lc.batch_size);
   std::vector<EpisodeRecord> pending;  // a data-parallel rank's episodes, until the next round
   double last_loss = 0.0;
-  std::int64_t episodes = start_episodes;
   std::deque<std::pair<double, bool>> recent;  // (reward, won) of the last 100 episodes
   ProgressLog progress_log(stage, sc.log_every_steps, start_steps, learner.updates());
   bool interrupted = false;

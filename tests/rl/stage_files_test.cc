@@ -192,6 +192,31 @@ TEST(StageFiles, ResumeNamesAnotherStagesCheckpointAndLoadsAMatchingOne) {
   EXPECT_EQ(loads, 1);
 }
 
+TEST(StageFiles, ACheckpointOfAnotherBuildResumesWhenItsSettingsReadTheSameHere) {
+  const fs::path out = TempDir("resume_reread");
+  WriteCheckpoint(out, [](const fs::path& dir) { Write(dir / "weights", "w"); },
+                  R"({"stage": "pursuit-straight", "hidden": "64,64", "settings_digest": "older", "updates": 7,
+                      "env_steps": 100, "episodes": 0, "wall_s": 1.5})",
+                  "the settings as the older build wrote them");
+  int loads = 0;
+  const auto load = [&](const fs::path&, std::int64_t) { ++loads; };
+  std::string seen;
+  // the digest of the checkpoint's settings as this build reads them
+  const auto same = [&](const std::string& toml) {
+    seen = toml;
+    return std::string("now");
+  };
+  const auto other = [](const std::string&) { return std::string("something else"); };
+  const auto unreadable = [](const std::string&) -> std::string { throw std::invalid_argument("an unknown key"); };
+  EXPECT_THROW(Resume(out, "pursuit-straight", 1000, "now", "64,64", load, other), ModelError);
+  EXPECT_THROW(Resume(out, "pursuit-straight", 1000, "now", "64,64", load, unreadable), ModelError);
+  EXPECT_THROW(Resume(out, "pursuit-straight", 1000, "now", "64,64", load), ModelError);
+  EXPECT_EQ(loads, 0);
+  EXPECT_TRUE(Resume(out, "pursuit-straight", 1000, "now", "64,64", load, same).resumed);
+  EXPECT_EQ(seen, "the settings as the older build wrote them");
+  EXPECT_EQ(loads, 1);
+}
+
 TEST(StageFiles, AKillBetweenTheSwapsRenamesPutsTheOldCheckpointBack) {
   const fs::path d = TempDir("recover");
   Write(d / "checkpoint.old" / "state.json", "{}");
