@@ -14,6 +14,7 @@ packages=(
   python3                   # the kill-and-resume test's checks
   chromium                  # the replay viewer's browser tests (headless, software WebGL)
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python package and its tests
+  python3-venv python3-pip python3-setuptools python3-wheel  # pip install . (pyproject.toml)
   python3-torch             # the Python examples' DQN
   openmpi-bin libopenmpi-dev  # mpirun: data-parallel train and distributed eval, their tests
 )

@@ -10,6 +10,13 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
 (cd build && ctest --output-on-failure -j"$(nproc)")
+# the recipe at the quick preset, random weights to its team (docs/recipe.md), and that team flown
+rm -rf build/recipe-quick build/recipe-quick-eval
+build/wingman train --recipe team --config configs/quick.toml --seed 1 --out build/recipe-quick
+red=$(python3 -c 'import json; print(json.load(open("build/recipe-quick/summary.json"))["red"])')
+build/wingman eval --scenarios 2v1,2v2 --time-limits 60 --episodes 5 --blue matrix --red "$red" \
+  --out build/recipe-quick-eval >/dev/null
+echo "test: the quick recipe ran, its team ($red) flew" >&2
 # the allocation at 2v2, 8v8 and 16v16 (issue 9's bound), briefly: a figure, not a pass/fail
 build/bench/wingman_team_bench --benchmark_min_time=0.05 >&2
 echo "test: release suite passed; building with ASan+UBSan" >&2

@@ -91,9 +91,9 @@ if(WINGMAN_WITH_TORCH)
       add_test(NAME Mpi.Ranks${ranks} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:wingman_mpi_tests>)
       set_tests_properties(Mpi.Ranks${ranks} PROPERTIES TIMEOUT 120 ENVIRONMENT "${WINGMAN_MPI_ENV}")
     endforeach()
-    # distributed eval = one-process eval; data-parallel training; a failing and a killed rank
+    # distributed eval = one-process eval; data-parallel training; a failing and a killed rank; a recipe
     add_test(NAME Mpi.Cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/mpi_cli.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR} ${MPIEXEC_EXECUTABLE})
-    set_tests_properties(Mpi.Cli PROPERTIES TIMEOUT 300 ENVIRONMENT "${WINGMAN_MPI_ENV}")
+    set_tests_properties(Mpi.Cli PROPERTIES TIMEOUT 600 ENVIRONMENT "${WINGMAN_MPI_ENV}")
   endif()
   # SIGKILL at random points of a training run, then --resume, many times over
   add_test(NAME Trainer.KillAndResume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/kill_resume.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
@@ -142,4 +142,8 @@ if(TARGET wingman_python)
     set_tests_properties(Python.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WINGMAN_BINARY=$<TARGET_FILE:wingman>;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
+  # pip install . (pyproject.toml, setup.py) into a fresh venv, from this build
+  add_test(NAME Python.PipInstall COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/pip_install.sh ${PROJECT_SOURCE_DIR}
+    ${CMAKE_BINARY_DIR} ${Python3_EXECUTABLE})
+  set_tests_properties(Python.PipInstall PROPERTIES TIMEOUT 600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 endif()

@@ -28,6 +28,8 @@ declare -A sets=(
   [dagger]="--set teacher.anneal_fraction=0.75 --set teacher.shadow=true --set learner.margin_loss_weight=1"
   [anneal-half]="--set teacher.anneal_fraction=0.5"
   [anneal-half-extended]="--set teacher.anneal_fraction=0.5 --set learner.observation=extended"
+  [margin-small]="--set learner.margin_loss_weight=0.1"
+  [dagger-small]="--set teacher.anneal_fraction=0.75 --set teacher.shadow=true --set learner.margin_loss_weight=0.1"
   [all-extended]="--set teacher.lesson=true --set learner.margin_loss_weight=1 --set teacher.anneal_fraction=0.75 --set learner.observation=extended"
 )
 names=("$@")

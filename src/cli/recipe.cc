@@ -252,11 +252,12 @@ void FlyCandidates(const fs::path& out, const config::Settings& settings, std::v
       c.standoff += row.at("standoff").get<int>();
       c.lose += row.at("lose").get<int>();
     }
+    if (!root) continue;  // (the other ranks played their share of the episodes; rank 0 holds the rows)
     spdlog::info("recipe: candidate {} flown pure on seeds {}+: {} won, {} standoffs, {} lost", c.file.string(),
                  rc.validation_seed, c.win, c.standoff, c.lose);
     written["candidates"].push_back({{"file", c.file.string()}, {"digest", c.digest}, {"env_steps", c.env_steps},
                                      {"win", c.win}, {"standoff", c.standoff}, {"lose", c.lose}, {"rows", c.rows}});
-    if (root) io::WriteFileAtomically(cache_file, written.dump(2) + "\n");
+    io::WriteFileAtomically(cache_file, written.dump(2) + "\n");
   }
 }
 

@@ -8,7 +8,8 @@
 #  3. a rank that fails (a file only it cannot find) ends the job non-zero with
 #     one line naming the rank and the error;
 #  4. a rank killed with SIGKILL ends the job non-zero, the last checkpoint stays
-#     valid, and --resume finishes the stage.
+#     valid, and --resume finishes the stage;
+#  5. a tiny recipe (train --recipe team) of 2 ranks ends with its team and summary.
 # Usage: mpi_cli.sh WINGMAN_BINARY SOURCE_DIR MPIEXEC
 set -euo pipefail
 wingman=$1
@@ -99,3 +100,25 @@ rows = open(f"{run}/metrics.csv").read().splitlines()[1:]
 assert len(rows) == s["episodes"], (len(rows), s["episodes"])
 PY
 echo "mpi_cli: a killed rank ends the job (exit $code); --resume finishes the stage" >&2
+
+# --- 5. a tiny recipe of 2 ranks: every step data-parallel, the choice's episodes shared
+recipe=(train --recipe team --config "$src/configs/quick.toml" --set learner.threads=1 --set learner.environments=2
+        --set schedule.basic_straight_steps=1500 --set schedule.basic_circle_steps=1500
+        --set schedule.basic_random_steps=1500 --set schedule.basic_mixed_steps=1500 --set schedule.matrix_steps=1500
+        --set schedule.multi_steps=1500 --set recipe.teacher_steps=2000 --set recipe.candidate_every_steps=500
+        --set recipe.validation_episodes=2 --set recipe.validation_time_limit_s=30 --set learner.learning_starts=500
+        --set schedule.episode_time_limit_s=60 --seed 3)
+"$mpiexec" -np 2 "$wingman" "${recipe[@]}" --out "$work/recipe" >/dev/null 2>"$work/recipe.log" ||
+  { tail -5 "$work/recipe.log" >&2; fail "the 2-rank recipe failed"; }
+python3 - "$work/recipe" <<'PY' || fail "the 2-rank recipe's files disagree"
+import json, sys
+run = sys.argv[1]
+s = json.load(open(f"{run}/summary.json"))
+assert len(s["steps"]) == 15, s["steps"]
+assert open(f"{run}/team.pt", "rb").read() == open(s["chosen"]["file"], "rb").read()
+for step in s["steps"]:
+    assert json.load(open(f"{run}/{step['folder']}/summary.json"))["ranks"] == 2, step
+c = json.load(open(f"{run}/choice.json"))["candidates"]
+assert len(c) >= 3 and all(x["win"] + x["standoff"] + x["lose"] == 6 for x in c), c  # 2 episodes x 3 scenarios
+PY
+echo "mpi_cli: a 2-rank recipe ends with its team" >&2
