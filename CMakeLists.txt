@@ -19,6 +19,12 @@ option(WINGMAN_BUILD_PYTHON "Build the wingman Python module (pybind11, for Debi
 option(WINGMAN_WITH_MPI "Join MPI jobs that mpirun starts (OpenMPI from Debian): data-parallel train, distributed eval" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# PIC alone keeps GCC's semantic interposition, which stops it inlining calls between
+# exported functions: the simulator ran 1.3-1.4x slower (docs/speed.md, bench/compare.sh).
+# Nothing here is interposed at run time, so the promise costs nothing.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
 if(WINGMAN_SANITIZE)
   add_compile_options(-fsanitize=${WINGMAN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${WINGMAN_SANITIZE})

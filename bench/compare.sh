@@ -34,9 +34,10 @@ else
   git -C "$work/base-src" checkout --quiet --detach "$commit"
 fi
 build_one() {  # SOURCE BUILD
-  cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release -DWINGMAN_WITH_TORCH=$torch -DWINGMAN_BUILD_PYTHON=OFF \
-    -DWINGMAN_WITH_MPI=OFF -DWINGMAN_BUILD_TESTS=OFF "${cmake_args[@]}" >/dev/null
-  cmake --build "$2" -j"$(nproc)" --target "$target" >/dev/null
+  { cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release -DWINGMAN_WITH_TORCH=$torch -DWINGMAN_BUILD_PYTHON=OFF \
+      -DWINGMAN_WITH_MPI=OFF -DWINGMAN_BUILD_TESTS=OFF "${cmake_args[@]}" &&
+    cmake --build "$2" -j"$(nproc)" --target "$target"; } > "$2.log" 2>&1 ||
+    { tail -5 "$2.log" >&2; echo "compare: building $target in $2 failed (log: $2.log)" >&2; exit 1; }
 }
 echo "compare: building $target at $(git rev-parse --short "$commit") and at the working tree" >&2
 build_one "$work/base-src" "$work/base"
