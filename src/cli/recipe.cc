@@ -1,10 +1,8 @@
 #include "cli/recipe.h"
 
 #include <algorithm>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <utility>
 
 #include <fmt/format.h>
@@ -92,16 +90,9 @@ namespace {
 
 std::string FileDigest(const fs::path& file) { return rl::Digest(rl::ReadModelFile(file)); }
 
-std::string ReadText(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 ordered_json ReadJson(const fs::path& file) {
   try {
-    return ordered_json::parse(ReadText(file));
+    return ordered_json::parse(io::ReadFile(file));
   } catch (const nlohmann::json::exception& e) {
     throw rl::ModelError(fmt::format("{}: not valid JSON ({})", file.string(), e.what()));
   }

@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <cerrno>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -74,6 +76,14 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
     ::fsync(dir_fd);
     ::close(dir_fd);
   }
+}
+
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  if (in) text << in.rdbuf();
+  if (!in || in.bad()) throw std::runtime_error(fmt::format("{}: cannot be read", path.string()));
+  return text.str();
 }
 
 void EnsureDirectory(const std::filesystem::path& dir) {

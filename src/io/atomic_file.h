@@ -1,7 +1,8 @@
-// Crash-safe file output shared by every writer in src/io.
+// Crash-safe file output shared by every writer in src/io, and whole-file input.
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace wingman::io {
@@ -11,6 +12,10 @@ namespace wingman::io {
 /// see the old file or the complete new one. Throws std::runtime_error naming the
 /// path and the OS error on failure.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view contents);
+
+/// The whole file's bytes. Throws std::runtime_error naming the path when it
+/// cannot be opened or read.
+std::string ReadFile(const std::filesystem::path& path);
 
 /// Creates `dir` and its missing parents; does nothing if it already is a
 /// directory. Throws std::runtime_error if it exists as something else or

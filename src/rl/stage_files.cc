@@ -267,11 +267,8 @@ namespace {
 bool SameSettingsReread(const fs::path& file, const std::string& digest,
                         const std::function<std::string(const std::string&)>& reread_digest) {
   if (!reread_digest || !fs::exists(file)) return false;
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
   try {
-    return reread_digest(text.str()) == digest;
+    return reread_digest(io::ReadFile(file)) == digest;
   } catch (const std::exception&) {
     return false;  // a key this build does not know, or a value it refuses: other settings
   }

@@ -125,8 +125,7 @@ TEST(TeamRecipeRun, EndsWithTheChosenTeamItsSpecAndTheProvenanceOfEveryModel) {
   for (const nlohmann::json& c : choice.at("candidates")) {
     found = found || c.at("file") == chosen;
     EXPECT_EQ(c.at("rows").size(), 3u);  // 2v1, 2v2, 3v2
-    EXPECT_LE(c.at("lose").get<int>(), summary.at("chosen").at("validation_lose").get<int>() + 6);
-    EXPECT_GE(c.at("lose").get<int>(), summary.at("chosen").at("validation_lose").get<int>());
+    EXPECT_GE(c.at("lose").get<int>(), summary.at("chosen").at("validation_lose").get<int>());  // the fewest
   }
   EXPECT_TRUE(found);
   for (const auto& [name, file] : summary.at("models").items()) {

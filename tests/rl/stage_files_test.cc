@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "rl/model_file.h"
 
@@ -165,12 +166,17 @@ TEST(StageFiles, ReadSnapshotsRefusesAnotherFileOrABrokenRow) {
   }
 }
 
+// A checkpoint of pursuit-straight at 100 env steps and 7 updates, written under `digest`.
+void WritePursuitCheckpoint(const fs::path& out, const std::string& digest, const std::string& settings_toml) {
+  WriteCheckpoint(out, [](const fs::path& dir) { Write(dir / "weights", "w"); },
+                  R"({"stage": "pursuit-straight", "hidden": "64,64", "settings_digest": ")" + digest +
+                      R"(", "updates": 7, "env_steps": 100, "episodes": 0, "wall_s": 1.5})",
+                  settings_toml);
+}
+
 TEST(StageFiles, ResumeNamesAnotherStagesCheckpointAndLoadsAMatchingOne) {
   const fs::path out = TempDir("resume");
-  WriteCheckpoint(out, [](const fs::path& dir) { Write(dir / "weights", "w"); },
-                  R"({"stage": "pursuit-straight", "hidden": "64,64", "settings_digest": "d", "updates": 7,
-                      "env_steps": 100, "episodes": 0, "wall_s": 1.5})",
-                  "");
+  WritePursuitCheckpoint(out, "d", "");
   int loads = 0;
   const auto load = [&](const fs::path& dir, std::int64_t updates) {
     EXPECT_TRUE(fs::exists(dir / "weights"));
@@ -194,10 +200,7 @@ TEST(StageFiles, ResumeNamesAnotherStagesCheckpointAndLoadsAMatchingOne) {
 
 TEST(StageFiles, ACheckpointOfAnotherBuildResumesWhenItsSettingsReadTheSameHere) {
   const fs::path out = TempDir("resume_reread");
-  WriteCheckpoint(out, [](const fs::path& dir) { Write(dir / "weights", "w"); },
-                  R"({"stage": "pursuit-straight", "hidden": "64,64", "settings_digest": "older", "updates": 7,
-                      "env_steps": 100, "episodes": 0, "wall_s": 1.5})",
-                  "the settings as the older build wrote them");
+  WritePursuitCheckpoint(out, "older", "the settings as the older build wrote them");
   int loads = 0;
   const auto load = [&](const fs::path&, std::int64_t) { ++loads; };
   std::string seen;
