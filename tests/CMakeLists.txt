@@ -140,10 +140,13 @@ if(TARGET wingman_python)
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(Python.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
-      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WINGMAN_BINARY=$<TARGET_FILE:wingman>;PYTHONDONTWRITEBYTECODE=1")
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WINGMAN_BINARY=$<TARGET_FILE:wingman>;PYTHONDONTWRITEBYTECODE=1"
+      RESOURCE_LOCK wingman_build_python)
   endforeach()
-  # pip install . (pyproject.toml, setup.py) into a fresh venv, from this build
+  # pip install . (pyproject.toml, setup.py) into a fresh venv, from this build; it re-runs CMake
+  # in this build folder, so no test that imports build/python runs beside it
   add_test(NAME Python.PipInstall COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/pip_install.sh ${PROJECT_SOURCE_DIR}
     ${CMAKE_BINARY_DIR} ${Python3_EXECUTABLE})
-  set_tests_properties(Python.PipInstall PROPERTIES TIMEOUT 600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+  set_tests_properties(Python.PipInstall PROPERTIES TIMEOUT 600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1"
+    RESOURCE_LOCK wingman_build_python)
 endif()
