@@ -80,19 +80,42 @@ void BM_MatrixGameDecision(benchmark::State& state) {
 }
 BENCHMARK(BM_MatrixGameDecision)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 
-// One safety-shield decision of red0 in a close 1v1 (the blue 1 km off its wing,
-// inside the 3.2 km pruning distance, so the depth-2 look-ahead runs), at depth
-// 1 or 2: Prepare plus the threat counts.
-void BM_ShieldDecision(benchmark::State& state) {
-  Model model;
-  model.shield.depth = state.range(0);
+// A close 1v1 (the blue 1 km off red0's wing, inside the 3.2 km pruning
+// distance, so the shield's depth-2 look-ahead runs).
+Engagement CloseDuel(const Model& model) {
   UavState red, blue;
   red.z_m = blue.z_m = 7000.0;
   red.v_mps = blue.v_mps = 200.0;
   blue.x_m = 1000.0;
   blue.y_m = -300.0;
   blue.psi_rad = -1.2;
-  const Engagement engagement(model, Scenario{1, 1}, 300.0, std::vector<UavState>{red, blue});
+  return Engagement(model, Scenario{1, 1}, 300.0, std::vector<UavState>{red, blue});
+}
+
+// One safety-shield decision of red0 in the close 1v1 at depth 1 or 2: Prepare
+// plus Decide, for a preference that ranks the actions by index (the search
+// stops at the first safe one).
+void BM_ShieldDecision(benchmark::State& state) {
+  Model model;
+  model.shield.depth = static_cast<int>(state.range(0));
+  const Engagement engagement = CloseDuel(model);
+  std::vector<float> preference(kActionCount);
+  for (int i = 0; i < kActionCount; ++i) preference[i] = static_cast<float>(kActionCount - i);
+  SafetyShield shield;
+  for (auto _ : state) {
+    shield.Prepare(engagement);
+    benchmark::DoNotOptimize(shield.Decide(engagement, 0, preference));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ShieldDecision)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// Every action's threat counts in the same state (the full search, which a
+// decision needs only when no action is safe).
+void BM_ShieldThreatCounts(benchmark::State& state) {
+  Model model;
+  model.shield.depth = static_cast<int>(state.range(0));
+  const Engagement engagement = CloseDuel(model);
   SafetyShield shield;
   for (auto _ : state) {
     shield.Prepare(engagement);
@@ -100,7 +123,51 @@ void BM_ShieldDecision(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_ShieldDecision)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ShieldThreatCounts)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+// The decisions of a whole 2v2 episode (both sides flown by the matrix game, 300 s):
+// red0's shield decision at every state it flew through, for the matrix game's
+// own ranking as the preference, at depth 1 or 2 (the first argument). Per
+// decision, averaged over far, close and unsafe states as an episode meets them;
+// the second argument 1 times the full threat counts instead of the decision.
+void BM_ShieldDecisionEpisode(benchmark::State& state) {
+  Model model;
+  model.shield.depth = static_cast<int>(state.range(0));
+  Engagement engagement(model, ParseScenario("2v2"), 300.0, 7);
+  MatrixGamePolicy red, blue;
+  red.Reset(engagement, Team::kRed, 7);
+  blue.Reset(engagement, Team::kBlue, 8);
+  std::vector<Engagement> states;
+  std::vector<std::vector<float>> preferences;
+  std::vector<Controls> controls(engagement.uav_count());
+  const MatrixGame game(model);
+  std::vector<ActionRollouts> rollouts(engagement.uav_count());
+  std::vector<const ActionRollouts*> opponents;
+  while (!engagement.done() && engagement.uav(0).alive) {
+    for (int id = 0; id < engagement.uav_count(); ++id)
+      if (engagement.uav(id).alive) rollouts[id].Compute(engagement.uav(id).state, model);
+    LiveOpponentRollouts(engagement, 0, rollouts, opponents);
+    const Scores scores = game.Score(rollouts[0], opponents);
+    states.push_back(engagement);
+    preferences.emplace_back(scores.begin(), scores.end());
+    red.Decide(engagement, Team::kRed, controls);
+    blue.Decide(engagement, Team::kBlue, controls);
+    engagement.Step(controls);
+  }
+  SafetyShield shield;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    shield.Prepare(states[k]);
+    if (state.range(1) == 0) {
+      benchmark::DoNotOptimize(shield.Decide(states[k], 0, preferences[k]));
+    } else {
+      benchmark::DoNotOptimize(shield.Threats(states[k], 0));
+    }
+    k = (k + 1) % states.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["decisions"] = static_cast<double>(states.size());
+}
+BENCHMARK(BM_ShieldDecisionEpisode)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 // The role manoeuvres' scores for one red in the same close geometry (team-drag's
 // drag against one blue, team-bracket's bracket round it): each computes its own

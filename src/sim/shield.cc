@@ -23,6 +23,25 @@ std::pair<double, double> LoadRange() {
   return {low, high};
 }
 
+// Two UAVs at least this far apart at the start of a decision period hold no
+// threat for each other during it: the matrix game prunes pairs farther apart
+// than max(interception range, collision distance) + 2 v_max (period + collision
+// horizon) + 1 m without a look (FirstEvent gives kNone), and closing at 2 v_max
+// they end the period beyond the margin zone's range. One metre more than both,
+// so that rounding cannot make this test disagree with the matrix game's.
+double QuietDistance(const Model& m) {
+  const double v = m.flight.speed_max_mps, period = m.flight.decision_period_s;
+  const double pruned = std::max(m.interception.range_m, m.airspace.collision_distance_m) +
+                        2.0 * v * (period + m.matrix_game.collision_horizon_s) + 1.0;
+  const double margin = m.shield.margin_range_m > 0.0 ? m.shield.margin_range_m + 4.0 * v * period : 0.0;
+  return std::max(pruned, margin) + 1.0;
+}
+
+bool FartherThan(const UavState& a, const UavState& b, double distance_m) {
+  const double dx = b.x_m - a.x_m, dy = b.y_m - a.y_m, dz = b.z_m - a.z_m;
+  return dx * dx + dy * dy + dz * dz >= distance_m * distance_m;
+}
+
 }  // namespace
 
 bool SafetyShield::LevelsInside(const UavState& s) const {
@@ -80,6 +99,12 @@ bool SafetyShield::LastPeriodThreat(const ActionRollouts& own, int i, const Acti
 
 bool SafetyShield::Doomed(int id, int i, int k, int j, bool with_margin) {
   const ActionRollouts& own = Next(own_next_, own_ready_, i, rollouts_[id].End(i));
+  if (FartherThan(rollouts_[id].End(i), rollouts_[k].End(j), QuietDistance(model_))) {
+    // the opponent cannot threaten it next period: doomed only if every own action leaves the airspace
+    for (int i2 = 0; i2 < kActionCount; ++i2)
+      if (!own.LeavesAirspace(i2) && LevelsInside(own.End(i2))) return false;
+    return true;
+  }
   const ActionRollouts& opp = Next(opp_next_, opp_ready_, k * kActionCount + j, rollouts_[k].End(j));
   for (int i2 = 0; i2 < kActionCount; ++i2) {
     if (own.LeavesAirspace(i2) || !LevelsInside(own.End(i2))) continue;
@@ -114,15 +139,61 @@ ThreatCounts SafetyShield::Threats(const Engagement& e, int id, std::span<const 
     }
   }
   for (int i = 0; i < kActionCount; ++i) {
-    bool bad = own.LeavesAirspace(i) || !LevelsInside(own.End(i));
-    for (std::size_t mate = 0; mate < chosen.size() && !bad && model_.shield.teammates; ++mate) {
-      const int m = static_cast<int>(mate);
-      if (m == id || chosen[mate] < 0 || !e.uav(m).alive || e.uav(m).team != e.uav(id).team) continue;
-      bad = game_->FirstEvent(own, i, rollouts_[m], chosen[mate], false) == PeriodEvent::kCollision;
-    }
-    if (bad) threats[i] = pairs + 1;
+    if (own.LeavesAirspace(i) || !LevelsInside(own.End(i)) || HitsTeammate(e, id, i, chosen)) threats[i] = pairs + 1;
   }
   return threats;
+}
+
+bool SafetyShield::HitsTeammate(const Engagement& e, int id, int i, std::span<const int> chosen) const {
+  if (!model_.shield.teammates) return false;
+  for (std::size_t mate = 0; mate < chosen.size(); ++mate) {
+    const int m = static_cast<int>(mate);
+    if (m == id || chosen[mate] < 0 || !e.uav(m).alive || e.uav(m).team != e.uav(id).team) continue;
+    if (game_->FirstEvent(rollouts_[id], i, rollouts_[m], chosen[mate], false) == PeriodEvent::kCollision) return true;
+  }
+  return false;
+}
+
+bool SafetyShield::Safe(const Engagement& e, int id, int i, std::span<const int> chosen) {
+  const ActionRollouts& own = rollouts_[id];
+  if (own.LeavesAirspace(i) || !LevelsInside(own.End(i)) || HitsTeammate(e, id, i, chosen)) return false;
+  const auto opponent = [&](int k) { return e.uav(k).alive && e.uav(k).team != e.uav(id).team; };
+  // the period's own removals first: each is one comparison, where a depth-2 proof is a search
+  events_.resize(static_cast<std::size_t>(e.uav_count()) * kActionCount);
+  for (int k = 0; k < e.uav_count(); ++k) {
+    if (!opponent(k)) continue;
+    for (int j = 0; j < kActionCount; ++j) {
+      if (model_.shield.depth < 2) {
+        if (LastPeriodThreat(own, i, rollouts_[k], j)) return false;
+        continue;
+      }
+      const PeriodEvent event = game_->FirstEvent(own, i, rollouts_[k], j);
+      if (Removes(event)) return false;
+      events_[k * kActionCount + j] = event;
+    }
+  }
+  if (model_.shield.depth < 2) return true;
+  for (int k = 0; k < e.uav_count(); ++k) {
+    if (!opponent(k)) continue;
+    for (int j = 0; j < kActionCount; ++j) {
+      if (events_[k * kActionCount + j] == PeriodEvent::kNone && Doomed(id, i, k, j)) return false;
+    }
+  }
+  return true;
+}
+
+int SafetyShield::FirstSafeByPreference(const Engagement& e, int id, std::span<const float> preference,
+                                        std::span<const int> chosen) {
+  std::array<int, kActionCount> order{};
+  for (int i = 0; i < kActionCount; ++i) {
+    if (std::isnan(preference[i])) return -1;
+    order[i] = i;
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return preference[a] > preference[b]; });
+  own_ready_.assign(kActionCount, 0);
+  for (int i : order)
+    if (Safe(e, id, i, chosen)) return i;
+  return -1;
 }
 
 ThreatKind SafetyShield::Kind(const Engagement& e, int id, int action, std::span<const int> chosen) {
@@ -130,12 +201,7 @@ ThreatKind SafetyShield::Kind(const Engagement& e, int id, int action, std::span
   own_ready_.assign(kActionCount, 0);
   const ActionRollouts& own = rollouts_[id];
   if (own.LeavesAirspace(action)) return ThreatKind::kCrash;
-  for (std::size_t mate = 0; mate < chosen.size() && model_.shield.teammates; ++mate) {
-    const int m = static_cast<int>(mate);
-    if (m == id || chosen[mate] < 0 || !e.uav(m).alive || e.uav(m).team != e.uav(id).team) continue;
-    if (game_->FirstEvent(own, action, rollouts_[m], chosen[mate], false) == PeriodEvent::kCollision)
-      return ThreatKind::kCrash;
-  }
+  if (HitsTeammate(e, id, action, chosen)) return ThreatKind::kCrash;
   ThreatKind worst = LevelsInside(own.End(action)) ? ThreatKind::kNone : ThreatKind::kMargin;
   for (int k = 0; k < e.uav_count(); ++k) {
     if (!e.uav(k).alive || e.uav(k).team == e.uav(id).team) continue;
@@ -175,14 +241,17 @@ int SafetyShield::Choose(std::span<const float> preference, const ThreatCounts& 
 }
 
 int SafetyShield::Decide(const Engagement& e, int id, std::span<const float> preference, std::span<const int> chosen) {
-  const ThreatCounts threats = Threats(e, id, chosen);
-  const bool any_safe = *std::min_element(threats.begin(), threats.end()) == 0;
-  int action = 0;
-  if (any_safe || !model_.shield.matrix_game_when_unsafe) {
-    action = Choose(preference, threats);
-  } else {
-    LiveOpponentRollouts(e, id, rollouts_, opponents_);
-    action = FewestThreatsThenPreferred(game_->Score(rollouts_[id], opponents_), threats);
+  assert(preference.size() == static_cast<std::size_t>(kActionCount));
+  int action = FirstSafeByPreference(e, id, preference, chosen);
+  if (action < 0) {
+    const ThreatCounts threats = Threats(e, id, chosen);
+    const bool any_safe = *std::min_element(threats.begin(), threats.end()) == 0;
+    if (any_safe || !model_.shield.matrix_game_when_unsafe) {
+      action = Choose(preference, threats);
+    } else {
+      LiveOpponentRollouts(e, id, rollouts_, opponents_);
+      action = FewestThreatsThenPreferred(game_->Score(rollouts_[id], opponents_), threats);
+    }
   }
   ++tally_.decisions;
   const auto first = std::max_element(preference.begin(), preference.end()) - preference.begin();

@@ -44,6 +44,9 @@ class SafetyShield {
   /// The action UAV `id` flies: Choose over its threats and `preference`, except
   /// that with ShieldParams::matrix_game_when_unsafe, when no action is safe, the
   /// matrix game's scores against every live opponent rank the least threatened.
+  /// It searches the actions in `preference`'s order and stops at the first safe
+  /// one (each unsafe one at its first threat), counting every threat only when
+  /// none is safe: the same decision as Choose(preference, Threats(...)).
   int Decide(const Engagement& engagement, int id, std::span<const float> preference, std::span<const int> chosen = {});
   /// What the shield predicts for UAV `id` flying `action` (the worst threat of
   /// any opponent action, as Threats counts them; kNone: safe). Prepare must have
@@ -59,6 +62,15 @@ class SafetyShield {
   // which every own action of the next period is threatened
   // (`with_margin` false: the margin zone is no threat)
   bool Doomed(int id, int i, int k, int j, bool with_margin = true);
+  // whether Threats would count no threat for own action i: the search's test,
+  // stopping at the first threat it finds
+  bool Safe(const Engagement& engagement, int id, int i, std::span<const int> chosen);
+  // the safe action `preference` ranks highest (the lowest index on ties), or -1
+  // when none is safe or `preference` holds a NaN (which has no rank)
+  int FirstSafeByPreference(const Engagement& engagement, int id, std::span<const float> preference,
+                            std::span<const int> chosen);
+  // whether own action i collides with a teammate's chosen action (ShieldParams::teammates)
+  bool HitsTeammate(const Engagement& engagement, int id, int i, std::span<const int> chosen) const;
   // whether from `s` the UAV can level off inside the airspace's margin (ShieldParams::airspace_margin_m)
   bool LevelsInside(const UavState& s) const;
   // whether the look-ahead's last period, own action i against opp action j, threatens
@@ -76,6 +88,7 @@ class SafetyShield {
   // each opponent's (by id * 15 + action), computed when first needed
   std::vector<ActionRollouts> own_next_, opp_next_;
   std::vector<std::uint8_t> own_ready_, opp_ready_;
+  std::vector<PeriodEvent> events_;  // Safe's, by opponent id * 15 + opponent action
   std::vector<const ActionRollouts*> opponents_;  // Decide's, for the matrix game's scores
   ShieldTally tally_;
 };

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "sim/rng.h"
@@ -253,6 +255,145 @@ TEST(SafetyShield, DeeperLookAheadOnlyAddsThreats) {
   }
   EXPECT_GT(more_deep, 0);
   EXPECT_GT(more_margin, 0);
+}
+
+
+// Decide searches the actions in the preference's order and stops at the first
+// safe one; it must decide as the full threat counts do, on many close states
+// (depths 1 and 2, teammates that chose, ties, and states where nothing is safe).
+TEST(SafetyShield, TheSearchDecidesAsTheFullThreatCounts) {
+  Rng rng(2411);
+  int refused = 0, none_safe = 0, first_safe = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Model m;
+    m.shield.depth = 1 + trial % 2;
+    m.shield.matrix_game_when_unsafe = trial % 4 < 2;
+    const auto near = [&](double x, double y, double z) {
+      UavState s = Level(x + rng.Uniform(-1500, 1500), y + rng.Uniform(-1500, 1500), z, rng.Uniform(-kPi, kPi),
+                         rng.Uniform(120, 290));
+      s.gamma_rad = rng.Uniform(-0.6, 0.6);
+      return s;
+    };
+    const double z = rng.Uniform(1600, 12400);  // near the floor and the ceiling too
+    const Engagement e = Make(m, {2, 2}, {near(0, 0, z), near(0, 600, z), near(900, 0, z), near(0, -900, z)});
+    std::vector<float> preference(kActionCount);
+    for (float& p : preference) p = static_cast<float>(rng.UniformInt(4));  // ties
+    const std::vector<int> chosen = {-1, static_cast<int>(rng.UniformInt(kActionCount)), -1, -1};
+    SafetyShield search, counts;
+    search.Prepare(e);
+    counts.Prepare(e);
+    const ThreatCounts t = counts.Threats(e, 0, chosen);
+    const int fewest = *std::min_element(t.begin(), t.end());
+    const int decided = search.Decide(e, 0, preference, chosen);
+    if (fewest > 0 && m.shield.matrix_game_when_unsafe) {
+      EXPECT_EQ(t[decided], fewest) << "trial " << trial;  // the matrix game ranks among the least threatened
+    } else {
+      EXPECT_EQ(decided, SafetyShield::Choose(preference, t)) << "trial " << trial;
+    }
+    none_safe += fewest > 0 ? 1 : 0;
+    refused += static_cast<int>(search.tally().overrides);
+    first_safe += fewest == 0 && search.tally().overrides == 0 ? 1 : 0;
+  }
+  // the states cover every path
+  EXPECT_GT(none_safe, 20);
+  EXPECT_GT(refused, 40);
+  EXPECT_GT(first_safe, 40);
+}
+
+TEST(SafetyShield, APreferenceWithANaNIsDecidedByTheFullCounts) {
+  const Model m;
+  const Engagement e = Make(m, {1, 1}, {Level(0, 0, 7000, 0.0), Level(0, 20000, 7000, kPi)});
+  SafetyShield shield;
+  shield.Prepare(e);
+  std::vector<float> preference(kActionCount, 0.0f);
+  preference[3] = std::numeric_limits<float>::quiet_NaN();
+  preference[7] = 1.0f;
+  EXPECT_EQ(shield.Decide(e, 0, preference), SafetyShield::Choose(preference, shield.Threats(e, 0)));
+}
+
+
+// The depth-2 threat counts, written out from their definition with no shortcut
+// (no pruning of far pairs, no early exit), for airspace_margin_m = 0.
+ThreatCounts DepthTwoThreatsByDefinition(const Engagement& e, const Model& m) {
+  Model game_model = m;
+  game_model.matrix_game.plain = false;
+  const MatrixGame game(game_model);
+  InterceptionParams zone = m.interception;
+  zone.range_m = m.shield.margin_range_m;
+  zone.antenna_train_max_rad = m.shield.margin_antenna_train_rad;
+  const InterceptionTest margin(zone);
+  const auto threat_next_period = [&](const ActionRollouts& own, int i2, const ActionRollouts& opp, int j2) {
+    const PeriodEvent event = game.FirstEvent(own, i2, opp, j2);
+    if (event == PeriodEvent::kIntercepted || event == PeriodEvent::kCollision) return true;
+    return event == PeriodEvent::kNone && m.shield.margin_range_m > 0.0 && margin(opp.End(j2), own.End(i2));
+  };
+  ActionRollouts own;
+  own.Compute(e.uav(0).state, game_model);
+  ThreatCounts threats{};
+  int pairs = 0;
+  for (int k = 1; k < e.uav_count(); ++k) {
+    if (e.uav(k).team == Team::kRed || !e.uav(k).alive) continue;
+    pairs += kActionCount;
+    ActionRollouts opp;
+    opp.Compute(e.uav(k).state, game_model);
+    for (int i = 0; i < kActionCount; ++i) {
+      ActionRollouts own_next;
+      own_next.Compute(own.End(i), game_model);
+      for (int j = 0; j < kActionCount; ++j) {
+        const PeriodEvent event = game.FirstEvent(own, i, opp, j);
+        bool threat = event == PeriodEvent::kIntercepted || event == PeriodEvent::kCollision;
+        if (event == PeriodEvent::kNone) {
+          ActionRollouts opp_next;
+          opp_next.Compute(opp.End(j), game_model);
+          bool doomed = true;
+          for (int i2 = 0; i2 < kActionCount && doomed; ++i2) {
+            if (own_next.LeavesAirspace(i2)) continue;
+            bool threatened = false;
+            for (int j2 = 0; j2 < kActionCount; ++j2) threatened = threatened || threat_next_period(own_next, i2, opp_next, j2);
+            doomed = threatened;
+          }
+          threat = doomed;
+        }
+        if (!own.LeavesAirspace(i)) threats[i] += threat ? 1 : 0;
+      }
+    }
+  }
+  for (int i = 0; i < kActionCount; ++i)
+    if (own.LeavesAirspace(i)) threats[i] = pairs + 1;
+  return threats;
+}
+
+TEST(SafetyShield, DepthTwoCountsAreTheirDefinitionNearAndFar) {
+  Rng rng(7);
+  int far_pairs = 0, threatened = 0;
+  for (int trial = 0; trial < 32; ++trial) {
+    Model m;
+    m.shield.depth = 2;
+    m.shield.airspace_margin_m = 0.0;
+    m.shield.margin_range_m = trial % 3 == 0 ? 0.0 : 2000.0;
+    // one blue within 1 km, the other up to 6 km away: some pairs inside the matrix game's pruning distance, some beyond it
+    const auto at = [&](double range_m) {
+      // heading roughly at the red (at the origin), or anywhere
+      const double bearing = rng.Uniform(-kPi, kPi), off = rng.Uniform(-0.6, 0.6);
+      const double heading = rng.Uniform01() < 0.5 ? bearing + kPi + off : rng.Uniform(-kPi, kPi);
+      UavState s = Level(range_m * std::sin(bearing), range_m * std::cos(bearing), 7000.0 + rng.Uniform(-400, 400),
+                         heading, rng.Uniform(150, 290));
+      s.gamma_rad = rng.Uniform(-0.4, 0.4);
+      return s;
+    };
+    const UavState red = at(0.0);
+    const double r1 = rng.Uniform(300, 1000), r2 = rng.Uniform(1000, 6000);
+    far_pairs += (r1 > 3500 ? 1 : 0) + (r2 > 3500 ? 1 : 0);
+    const Engagement e = Make(m, {1, 2}, {red, at(r1), at(r2)});
+    SafetyShield shield;
+    shield.Prepare(e);
+    const ThreatCounts got = shield.Threats(e, 0);
+    const ThreatCounts want = DepthTwoThreatsByDefinition(e, m);
+    for (int i = 0; i < kActionCount; ++i) EXPECT_EQ(got[i], want[i]) << "trial " << trial << " " << ActionName(i);
+    threatened += *std::max_element(want.begin(), want.end()) > 0 ? 1 : 0;
+  }
+  EXPECT_GT(far_pairs, 8);
+  EXPECT_GT(threatened, 4);
 }
 
 }  // namespace
