@@ -47,7 +47,6 @@ find_package(Threads REQUIRED)
 # --- wingman::sim: the simulator core. No LibTorch, no I/O. --------------------
 add_library(wingman_sim
   src/sim/actions.cc
-  src/sim/bracket.cc
   src/sim/dynamics.cc
   src/sim/engagement.cc
   src/sim/evasion.cc

@@ -5,7 +5,6 @@
 #include <memory>
 #include <vector>
 
-#include "sim/bracket.h"
 #include "sim/engagement.h"
 #include "sim/evasion.h"
 #include "sim/matrix_game.h"
@@ -169,9 +168,8 @@ void BM_ShieldDecisionEpisode(benchmark::State& state) {
 }
 BENCHMARK(BM_ShieldDecisionEpisode)->ArgsProduct({{1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
-// The role manoeuvres' scores for one red in the same close geometry (team-drag's
-// drag against one blue, team-bracket's bracket round it): each computes its own
-// rollouts, beside the shield's of the same decision (BM_ShieldDecision).
+// The drag manoeuvre's scores (team-extend's free fighter) for one red in a close
+// 2v1: it computes its own rollouts, beside the shield's (BM_ShieldDecision).
 Engagement CloseTwoVersusOne(const Model& model) {
   UavState lead, red, blue;
   lead.z_m = red.z_m = blue.z_m = 7000.0;
@@ -190,15 +188,6 @@ void BM_DragScores(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_DragScores)->Unit(benchmark::kMicrosecond);
-
-void BM_BracketScores(benchmark::State& state) {
-  const Model model;
-  const Engagement engagement = CloseTwoVersusOne(model);
-  Bracket bracket;
-  for (auto _ : state) benchmark::DoNotOptimize(bracket.Score(engagement, 1, 2, 0, 1500.0));
-  state.SetItemsProcessed(state.iterations());
-}
-BENCHMARK(BM_BracketScores)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace wingman::sim

@@ -18,7 +18,7 @@ order=(ours decisions_only interceptions_only plain_matrix all_three)
 for name in "${order[@]}"; do
   # shellcheck disable=SC2086
   build/wingman eval --scenarios 2v1,2v2,3v2 --time-limits 60,180,300 --episodes 100 --seed 9001 \
-    --red team --blue matrix ${sets[$name]} "$@" --out "$out/$name" >/dev/null
+    --red team-paper --blue matrix ${sets[$name]} "$@" --out "$out/$name" >/dev/null
 done
 {
   echo "| switch | 2v1 60 s | 2v1 180 s | 2v1 300 s | 2v2 60 s | 2v2 180 s | 2v2 300 s | 3v2 60 s | 3v2 180 s | 3v2 300 s |"

@@ -1,25 +1,25 @@
 #!/usr/bin/env bash
 # Sets everything up, builds, and runs the main job: the paper's Tables II-IV.
-# The shipped red team (models/team-pursuit-shielded.pt, the pursuer trained behind the
-# safety shield, flown by every red UAV against its nearest live blue, behind the shield:
-# `team-no-roles:models/team-pursuit-shielded.pt+shield`, chosen on the validation seeds
-# and then against the team it replaced on seeds nothing else used, docs/MODEL.md
-# section 18) against the matrix-game blue team in 2v1, 2v2 and 3v2, 100 episodes at each
-# of 60, 180 and 300 s, on the report seeds 10001-10100 (never used to train or to choose
-# anything), written to out/report/ (report.md with the tables, loss causes and plots,
-# report.html with the tables and each scenario's first episode in the browser replay
-# viewer, winrates.json/.md, episodes.csv, per scenario replay.html and a Tacview replay).
-# Then the same table for the paper's design behind the same shield (`team+shield`,
-# Table I's roles flying models/team-pursuit.pt and models/team-bait.pt) into
-# out/report-roles/, for the shipped team without its shield into
-# out/report-no-roles-pure/, and for the paper's roles as the pure policy (no shield)
-# into out/report-pure/; then the ablations (a random-weights network behind the shield,
-# the matrix game flying red) and their table, out/ablations.md. Extra arguments go to every eval.
+# The shipped red team (`team+shield`: every red UAV flies models/team-pursuit-shielded.pt,
+# the pursuer trained behind the safety shield, against its nearest live blue, behind the
+# shield; chosen on the validation seeds and then against the team it replaced on seeds
+# nothing else used, docs/experiments/06-training-behind-the-shield.md) against the
+# matrix-game blue team in 2v1, 2v2 and 3v2, 100 episodes at each of 60, 180 and 300 s, on
+# the report seeds 10001-10100 (never used to train or to choose anything), written to
+# out/report/ (report.md with the tables, loss causes and plots, report.html with the
+# tables and each scenario's first episode in the browser replay viewer, winrates.json/.md,
+# episodes.csv, per scenario replay.html and a Tacview replay). Then the same table for the
+# paper's design behind the same shield (`team-paper+shield`, Table I's roles flying
+# models/team-pursuit.pt and models/team-bait.pt) into out/report-roles/, for the shipped
+# team without its shield into out/report-no-roles-pure/, and for the paper's roles as the
+# pure policy (no shield) into out/report-pure/; then the ablations (a random-weights network
+# behind the shield, the matrix game flying red) and their table, out/ablations.md. Extra
+# arguments go to every eval.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-scripts/build.sh
-# a model file is code to LibTorch's loader: fly only the bytes that were shipped
+WINGMAN_TARGETS=wingman scripts/build.sh  # only what the main job runs
+# fly only the bytes that were shipped (their provenance is inside each file)
 (cd models && sha256sum --check --quiet SHA256SUMS) || {
   echo "main: error: a shipped model differs from models/SHA256SUMS (expected the committed files)" >&2
   exit 1
@@ -28,16 +28,15 @@ main_table() {
   build/wingman eval --scenarios 2v1,2v2,3v2 --time-limits 60,180,300 --episodes 100 --seed 10001 \
     --blue matrix "$@"
 }
-shipped=models/team-pursuit-shielded.pt
-main_table --red "team-no-roles:$shipped+shield" --out out/report "$@"
-main_table --red team+shield --out out/report-roles "$@"
-main_table --red "team-no-roles:$shipped" --out out/report-no-roles-pure "$@"
-main_table --red team --out out/report-pure "$@"
+main_table --red team+shield --out out/report "$@"
+main_table --red team-paper+shield --out out/report-roles "$@"
+main_table --red team --out out/report-no-roles-pure "$@"
+main_table --red team-paper --out out/report-pure "$@"
 # The ablations (docs/experiments/shield-teacher.md): what the network adds to the shield
 # (a network with seeded random weights and no training, behind the same shield) and what
 # both add to the matrix game (the matrix game flying red), then one table of the four
 build/wingman model init --config configs/paper.toml --seed 1 --out out/random-weights.pt --force
-main_table --red "team-no-roles:out/random-weights.pt+shield" --out out/report-random-shielded "$@"
+main_table --red "team:out/random-weights.pt+shield" --out out/report-random-shielded "$@"
 main_table --red matrix --out out/report-matrix-red "$@"
 scripts/ablation_table.py out/report out/report-no-roles-pure out/report-random-shielded out/report-matrix-red \
   | tee out/ablations.md

@@ -55,7 +55,7 @@ start_eval() {  # start_eval NAME MODEL: the role-less team behind the shield on
   local dir=$out/eval/$1
   [ "$dir/report.md" -nt "$2" ] && return 0  # eval writes report.md last
   "$wingman" eval --scenarios 2v2 --time-limits 60,300 --episodes "$episodes" --seed "$eval_seed" --blue matrix \
-    --red "team-no-roles:$2+shield" --jobs 1 --out "$dir" > "$dir.log" 2>&1 &
+    --red "team:$2+shield" --jobs 1 --out "$dir" > "$dir.log" 2>&1 &
   pids+=($!) jobs_+=("evaluating $2 (see $dir.log)")
 }
 

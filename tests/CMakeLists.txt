@@ -4,7 +4,6 @@ include(GoogleTest)
 # One binary per module keeps the sanitizer and thread-sanitizer builds separable.
 add_executable(wingman_sim_tests
   sim/actions_test.cc
-  sim/bracket_test.cc
   sim/determinism_test.cc
   sim/dynamics_test.cc
   sim/engagement_test.cc

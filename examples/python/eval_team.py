@@ -1,7 +1,8 @@
-"""The Table I red team on the shipped models (allocation from the environment, models/team-pursuit.pt
-and models/team-bait.pt from load_policy) against the matrix game, evaluated from
-Python on the report seeds; the same episodes as
-`wingman eval --red team --blue matrix --seed 9001`.
+"""The shipped red team (every red pursues its nearest live blue, the environment's
+targets with roles=False, flying models/team-pursuit-shielded.pt from load_policy) against
+the matrix game, evaluated from Python; the same episodes as
+`wingman eval --red team --blue matrix --seed 9001`. `--paper` flies the paper's Table I
+roles instead (models/team-pursuit.pt and models/team-bait.pt; `--red team-paper`).
 
     PYTHONPATH=build/python python3 examples/python/eval_team.py [--scenario 2v2] [--episodes 20]
 """
@@ -19,10 +20,15 @@ parser.add_argument("--scenario", default="2v2")
 parser.add_argument("--episodes", type=int, default=20)
 parser.add_argument("--seed", type=int, default=9001)
 parser.add_argument("--time-limit", type=float, default=300)
+parser.add_argument("--paper", action="store_true", help="the paper's Table I roles (team-paper)")
 args = parser.parse_args()
 
-policies = {"pursuit": wingman.load_policy("models/team-pursuit.pt"), "bait": wingman.load_policy("models/team-bait.pt")}
-env = wingman.ParallelEnv(scenario=args.scenario, blue="matrix", time_limit_s=args.time_limit)
+if args.paper:
+    policies = {"pursuit": wingman.load_policy("models/team-pursuit.pt"),
+                "bait": wingman.load_policy("models/team-bait.pt")}
+else:
+    policies = {"pursuit": wingman.load_policy("models/team-pursuit-shielded.pt")}
+env = wingman.ParallelEnv(scenario=args.scenario, blue="matrix", time_limit_s=args.time_limit, roles=args.paper)
 outcomes = collections.Counter()
 started = time.perf_counter()
 for k in range(args.episodes):

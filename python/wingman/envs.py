@@ -101,7 +101,7 @@ class ParallelEnv(_Engagement):
     "team", ... An agent leaves `agents` once removed and takes no action after.
 
     Options: `roles=False` makes every red a pursuer of its nearest blue (as
-    `team-no-roles` flies); `observation="paper"` is the paper's 13 numbers (the only
+    the shipped `team` flies); `observation="paper"` is the paper's 13 numbers (the only
     preset the shipped models use); `time_limit_s`; `config` and `set` as the
     command's --config and --set; `record=True` keeps the episode for write_replay.
     """

@@ -50,7 +50,7 @@ train_one() {
 eval_one() {
   local n=$1 dir=$out/$1
   for side in pure shielded; do
-    local spec="team-no-roles:$dir/model.pt"
+    local spec="team:$dir/model.pt"
     [ "$side" = shielded ] && spec+="+shield"
     [ -f "$dir/eval-$side/winrates.json" ] && continue
     build/wingman eval --scenarios 2v1,2v2,3v2 --time-limits 300 --episodes "$episodes" --seed "$seed" \

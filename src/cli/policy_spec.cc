@@ -59,18 +59,22 @@ std::unique_ptr<sim::Policy> Make(const PolicySpec&, std::string_view) {
 
 void NoArgument(std::string_view, PolicySpec&) {}
 
-void TeamModels(std::string_view arg, PolicySpec& p) {
-  p.pursuit_model = "models/team-pursuit.pt";
-  p.bait_model = "models/team-bait.pt";
+void PaperTeamModels(std::string_view arg, PolicySpec& p) {
+  p.pursuit_model = kPaperPursuitModel;
+  p.bait_model = kPaperBaitModel;
   if (arg.empty()) return;
   const auto comma = arg.find(',');
   if (comma == std::string_view::npos || comma == 0 || comma + 1 == arg.size())
-    throw std::invalid_argument("expected team:PURSUIT_MODEL,BAIT_MODEL");
+    throw std::invalid_argument("expected team-paper:PURSUIT_MODEL,BAIT_MODEL");
   p.pursuit_model = std::string(arg.substr(0, comma));
   p.bait_model = std::string(arg.substr(comma + 1));
 }
 
-void NoRolesModel(std::string_view arg, PolicySpec& p) { p.pursuit_model = arg.empty() ? "models/team-pursuit.pt" : std::string(arg); }
+void TeamModel(std::string_view arg, PolicySpec& p) {
+  if (arg.find(',') != std::string_view::npos)
+    throw std::invalid_argument("expected one model, every red a pursuer (the paper's roles with a bait: team-paper:PURSUIT,BAIT)");
+  p.pursuit_model = arg.empty() ? kShippedTeamModel : std::string(arg);
+}
 void PursuitModel(std::string_view arg, PolicySpec& p) { p.pursuit_model = std::string(arg); }
 void BaitModel(std::string_view arg, PolicySpec& p) { p.bait_model = std::string(arg); }
 
@@ -83,34 +87,30 @@ const PolicyEntry kRegistry[] = {
      MakeModelPolicy},
     {"bait", PolicyKind::kBaitModel, "bait:PATH", "a trained model file", PolicyArgument::kRequired, true, BaitModel,
      MakeModelPolicy},
-    {"team", PolicyKind::kTeam, "team[:PURSUIT,BAIT]",
-     "allocator + models, default models/team-pursuit.pt,models/team-bait.pt", PolicyArgument::kOptional, true,
-     TeamModels, MakeTeam<team::AllocationMode::kTableI>},
-    {"team-lure", PolicyKind::kTeamLure, "team-lure[:PURSUIT,BAIT]",
-     "Table I's roles, the bait luring the pursuer's own target; models as team's", PolicyArgument::kOptional, true,
-     TeamModels, MakeTeam<team::AllocationMode::kLure>},
-    {"team-focus", PolicyKind::kTeamFocus, "team-focus[:PURSUIT]",
-     "every red on the blue where Table I's pursuit score sums highest; default models/team-pursuit.pt",
-     PolicyArgument::kOptional, true, NoRolesModel, MakeTeam<team::AllocationMode::kFocus>},
-    {"team-cover", PolicyKind::kTeamCover, "team-cover[:PURSUIT,BAIT]",
-     "roles by threat: the red a blue points at baits it, the others pursue it; models as team's",
-     PolicyArgument::kOptional, true,
-     TeamModels, MakeTeam<team::AllocationMode::kCover>},
-    {"team-drag", PolicyKind::kTeamDrag, "team-drag[:PURSUIT]",
-     "roles by threat as team-cover's, the red a blue points at dragging it away (no bait model); default models/team-pursuit.pt",
-     PolicyArgument::kOptional, true, NoRolesModel, MakeTeam<team::AllocationMode::kDrag>},
-    {"team-escort", PolicyKind::kTeamEscort, "team-escort[:PURSUIT]",
-     "every red on the blue that points at a red (team-cover's threat), else its nearest; default models/team-pursuit.pt",
-     PolicyArgument::kOptional, true, NoRolesModel, MakeTeam<team::AllocationMode::kEscort>},
-    {"team-bracket", PolicyKind::kTeamBracket, "team-bracket[:PURSUIT]",
-     "every red on its nearest blue, a second red on one blue bracketing it; default models/team-pursuit.pt",
-     PolicyArgument::kOptional, true, NoRolesModel, MakeTeam<team::AllocationMode::kBracket>},
+    {"team", PolicyKind::kTeam, "team[:PURSUIT]",
+     "the shipped team: every red pursues its nearest live blue; default models/team-pursuit-shielded.pt",
+     PolicyArgument::kOptional, true, TeamModel, MakeTeam<team::AllocationMode::kNearestPursuit>},
+    {"team-paper", PolicyKind::kTeamPaper, "team-paper[:PURSUIT,BAIT]",
+     "the paper's Table I roles and targets; default models/team-pursuit.pt,models/team-bait.pt",
+     PolicyArgument::kOptional, true, PaperTeamModels, MakeTeam<team::AllocationMode::kTableI>},
     {"team-extend", PolicyKind::kTeamExtend, "team-extend[:PURSUIT]",
-     "every red on its nearest blue, the red off a blue's nose in a slow fight of two on that blue leaving it for a while; default models/team-pursuit.pt",
-     PolicyArgument::kOptional, true, NoRolesModel, MakeTeam<team::AllocationMode::kExtend>},
-    {"team-no-roles", PolicyKind::kTeamNoRoles, "team-no-roles[:PURSUIT]", "default models/team-pursuit.pt",
-     PolicyArgument::kOptional, true, NoRolesModel,
-     MakeTeam<team::AllocationMode::kNearestPursuit>},
+     "team's, the red off a blue's nose in a slow fight of two on that blue leaving it for a while; model as team's",
+     PolicyArgument::kOptional, true, TeamModel, MakeTeam<team::AllocationMode::kExtend>},
+};
+
+// Names that no longer fly, with what to write instead (an old script fails with
+// one line that says where its policy went).
+struct RetiredName {
+  std::string_view name, instead;
+};
+constexpr RetiredName kRetired[] = {
+    {"team-no-roles", "renamed: team[:PURSUIT] flies every red on its nearest live blue"},
+    {"team-lure", "removed: measured worse than team (docs/experiments/, last in commit c12fb9f)"},
+    {"team-focus", "removed: measured worse than team (docs/experiments/, last in commit c12fb9f)"},
+    {"team-cover", "removed: measured worse than team (docs/experiments/, last in commit c12fb9f)"},
+    {"team-drag", "removed: measured worse than team (docs/experiments/, last in commit c12fb9f)"},
+    {"team-escort", "removed: measured worse than team (docs/experiments/, last in commit c12fb9f)"},
+    {"team-bracket", "removed: measured worse than team (docs/experiments/, last in commit c12fb9f)"},
 };
 
 // What this build can fly: the help lists only these.
@@ -172,6 +172,8 @@ PolicySpec ParsePolicySpec(std::string_view spec, std::string_view option) {
     }
     return p;
   }
+  for (const RetiredName& retired : kRetired)
+    if (retired.name == name) throw unknown(std::string(retired.instead));
   if (p.shield) {
     std::string flown;
     for (const PolicyEntry& entry : PolicyRegistry())

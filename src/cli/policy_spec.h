@@ -11,13 +11,20 @@
 
 namespace wingman::cli {
 
-enum class PolicyKind { kMatrix, kStraight, kCircle, kRandom, kPursuitModel, kBaitModel, kTeam, kTeamLure, kTeamFocus, kTeamCover,
-                        kTeamDrag, kTeamEscort, kTeamBracket, kTeamExtend, kTeamNoRoles };
+// kTeam: the shipped team (every red on its nearest live blue); kTeamPaper: the paper's
+// Table I roles; kTeamExtend: the free fighter (docs/MODEL.md §16).
+enum class PolicyKind { kMatrix, kStraight, kCircle, kRandom, kPursuitModel, kBaitModel, kTeam, kTeamPaper, kTeamExtend };
+
+/// The model a bare `team` (and `team-extend`) flies: the shipped team's pursuer.
+inline constexpr const char* kShippedTeamModel = "models/team-pursuit-shielded.pt";
+/// The models a bare `team-paper` flies: the paper's pursuer and bait, trained in its roles.
+inline constexpr const char* kPaperPursuitModel = "models/team-pursuit.pt";
+inline constexpr const char* kPaperBaitModel = "models/team-bait.pt";
 
 struct PolicySpec {
   PolicyKind kind = PolicyKind::kMatrix;
   std::string pursuit_model;  // kPursuitModel and every team kind
-  std::string bait_model;     // kBaitModel, kTeam, kTeamLure
+  std::string bait_model;     // kBaitModel, kTeamPaper
   bool shield = false;        // "+shield": the safety shield over a model-flown spec
   std::string text;           // the spec as written
 };
@@ -30,7 +37,7 @@ enum class PolicyArgument { kNone, kOptional, kRequired };
 struct PolicyEntry {
   std::string_view name;   // before the colon: "matrix", "pursuit", "team", ...
   PolicyKind kind;
-  std::string_view usage;  // "pursuit:PATH", "team[:PURSUIT,BAIT]"
+  std::string_view usage;  // "pursuit:PATH", "team-paper[:PURSUIT,BAIT]"
   std::string_view help;   // a short explanation for --help (may be empty)
   PolicyArgument argument;
   bool model_flown;        // flies trained models: may end in +shield, needs LibTorch

@@ -202,7 +202,7 @@ std::vector<Candidate> Candidates(const fs::path& out, const Recipe& recipe, con
   return candidates;
 }
 
-// Each candidate flown pure (team-no-roles) against the matrix game on the
+// Each candidate flown pure (`team`) against the matrix game on the
 // validation seeds; the rows of a candidate already flown (DIR/choice.json, by
 // digest) are reused.
 void FlyCandidates(const fs::path& out, const config::Settings& settings, std::vector<Candidate>& candidates,
@@ -228,7 +228,7 @@ void FlyCandidates(const fs::path& out, const config::Settings& settings, std::v
       EvalOptions e;
       e.scenarios.clear();
       for (const sim::Scenario& s : settings.schedule.multi_scenarios) e.scenarios.push_back(s.Name());
-      e.red = "team-no-roles:" + c.file.string();
+      e.red = "team:" + c.file.string();
       e.blue = "matrix";
       e.time_limits_s = {rc.validation_time_limit_s};
       e.episodes = static_cast<int>(rc.validation_episodes);
@@ -330,7 +330,7 @@ int RunRecipe(const TrainOptions& o) {
     const ordered_json summary = {
         {"recipe", o.recipe}, {"commit", rl::BuildCommit()}, {"seed", settings.learner.seed},
         {"settings_digest", rl::Digest(config::ToToml(settings))},
-        {"red", "team-no-roles:" + team.string() + "+shield"}, {"red_pure", "team-no-roles:" + team.string()},
+        {"red", "team:" + team.string() + "+shield"}, {"red_pure", "team:" + team.string()},
         {"chosen", {{"file", chosen.file.string()}, {"env_steps", chosen.env_steps}, {"digest", chosen.digest},
                     {"validation_win", chosen.win}, {"validation_standoff", chosen.standoff},
                     {"validation_lose", chosen.lose}}},

@@ -150,10 +150,6 @@ std::vector<Field> BuildFields() {
   f.push_back(Number("shield.airspace_margin_m", "safety shield: an action from whose end the UAV cannot level off (pull-up at the climb load, push-over at the dive load) this far inside the floor and ceiling counts as leaving the airspace; 0 disables, m", WINGMAN_REF(model.shield.airspace_margin_m), 0.0, 5000.0));
   // [allocation]
   f.push_back(Integer("allocation.period_decisions", "role and target allocation (model-flown teams, multi-UAV training) re-runs every this many decisions and after every removal; the paper's 10", WINGMAN_INT(model.allocation.period_decisions), 1, 100000));
-  f.push_back(Number("allocation.threat_range_m", "team-cover, team-drag, team-escort: a blue pointing at a red within this range threatens it, m", WINGMAN_REF(model.allocation.threat_range_m), 0.0, 100000.0));
-  f.push_back(Number("allocation.threat_antenna_train_deg", "team-cover, team-drag, team-escort: the threat zone's antenna train angle (of the blue on the red), degrees", WINGMAN_REF(model.allocation.threat_antenna_train_rad), 0.0, 180.0, kDegToRad));
-  f.push_back(Number("allocation.bracket_radius_m", "team-bracket: the second red on a blue flies round it at this radius, m", WINGMAN_REF(model.allocation.bracket_radius_m), 100.0, 100000.0));
-  f.push_back(Number("allocation.bracket_angle_deg", "team-bracket: the second red brackets until it is this far round the blue from the lead (horizontal angle at the blue), degrees", WINGMAN_REF(model.allocation.bracket_angle_rad), 0.0, 180.0, kDegToRad));
   f.push_back(Number("allocation.extend_after_s", "team-extend: a red leaves a slow fight with one blue only once it was slow at an allocation at least this long ago, s", WINGMAN_REF(model.allocation.extend_after_s), 0.0, 3600.0));
   f.push_back(Number("allocation.extend_speed_mps", "team-extend: a red leaves a fight with one blue only while that blue and every red on it are slower than this, m/s", WINGMAN_REF(model.allocation.extend_speed_mps), 0.0, 10000.0));
   f.push_back(Number("allocation.extend_fight_range_m", "team-extend: and every red on it is within this distance of it, m", WINGMAN_REF(model.allocation.extend_fight_range_m), 0.0, 100000.0));
@@ -216,7 +212,7 @@ std::vector<Field> BuildFields() {
                    {[](const Settings& s) { return sim::ScenarioListName(s.schedule.multi_scenarios); },
                     [](Settings& s, const std::string& v) { s.schedule.multi_scenarios = sim::ParseScenarioList(v); }}));
   f.push_back(Boolean("schedule.multi_reallocate_roles", "multi-UAV training: true re-allocates roles by Table I as evaluation does; false fixes them at the start (the paper)", WINGMAN_BOOL(schedule.multi_reallocate_roles)));
-  f.push_back(Boolean("schedule.multi_no_roles", "multi-UAV training: true, no roles: every red UAV pursues its nearest live blue as team-no-roles does in evaluation, and the multi-UAV schedule has pursuit turns only (no --bait needed); false, the paper's roles", WINGMAN_BOOL(schedule.multi_no_roles)));
+  f.push_back(Boolean("schedule.multi_no_roles", "multi-UAV training: true, no roles: every red UAV pursues its nearest live blue as the `team` spec does in evaluation, and the multi-UAV schedule has pursuit turns only (no --bait needed); false, the paper's roles", WINGMAN_BOOL(schedule.multi_no_roles)));
   f.push_back(Boolean("schedule.multi_single_learner", "multi-UAV training: true, only the trained role's lowest-id UAV learns in each episode and its fellows fly the turn's starting model frozen (the paper's literal one agent in training status)", WINGMAN_BOOL(schedule.multi_single_learner)));
   f.push_back(Boolean("schedule.shield", "training: true flies every red UAV behind the safety shield (shield.*) as a +shield spec does in evaluation, the transitions holding the action flown; false flies the networks' choice (the paper)", WINGMAN_BOOL(schedule.shield)));
   f.push_back(Number("schedule.episode_time_limit_s", "training episodes end in a standoff after this, s", WINGMAN_REF(schedule.episode_time_limit_s), 1.0, sim::kMaxTimeLimitS));
@@ -320,6 +316,35 @@ const char* ExpectedType(const Field& f) {
   return "a string";
 }
 
+// Keys that settled studies removed, each with the value it had to hold for the
+// behaviour that stayed: a stored settings dump (a checkpoint's, a recipe's step)
+// names every key of its build, so such a key still reads at that value, and only
+// there; at any other value it names what became of it.
+struct RetiredKey {
+  std::string_view key;
+  double value;
+  std::string_view why;
+};
+constexpr RetiredKey kRetiredKeys[] = {
+    {"allocation.threat_range_m", 2000.0, "team-cover, team-drag and team-escort were removed"},
+    {"allocation.threat_antenna_train_deg", 45.0, "team-cover, team-drag and team-escort were removed"},
+    {"allocation.bracket_radius_m", 1500.0, "team-bracket was removed"},
+    {"allocation.bracket_angle_deg", 120.0, "team-bracket was removed"},
+};
+
+// Whether `key` is retired and `node` holds the value it had to; throws when it is
+// retired and holds another.
+bool RetiredAtItsValue(const toml::node& node, const std::string& key, std::string_view origin) {
+  for (const RetiredKey& r : kRetiredKeys) {
+    if (r.key != key) continue;
+    const std::optional<double> v = node.is_boolean() || node.is_string() ? std::nullopt : node.value<double>();
+    if (v && *v == r.value) return true;
+    Fail(origin, key, fmt::format("was removed ({}; docs/experiments/): it reads only at {}, the value this build flies",
+                                  r.why, Describe(r.value)));
+  }
+  return false;
+}
+
 void ApplyNode(Settings& s, const toml::node& node, const std::string& key, std::string_view origin) {
   if (const toml::table* table = node.as_table()) {
     for (const auto& [k, child] : *table) {
@@ -328,6 +353,7 @@ void ApplyNode(Settings& s, const toml::node& node, const std::string& key, std:
     return;
   }
   const Field* f = FindField(key);
+  if (f == nullptr && RetiredAtItsValue(node, key, origin)) return;
   if (f == nullptr) Fail(origin, key, "is unknown: " + KnownKeysNear(key));
   if (IsNumberField(*f)) {
     std::optional<double> v = node.value<double>();  // ints convert too
@@ -392,6 +418,8 @@ void ApplyOverride(Settings& settings, std::string_view assignment) {
   const std::string key(assignment.substr(0, eq));
   const std::string value(assignment.substr(eq + 1));
   const Field* f = FindField(key);
+  for (const RetiredKey& r : kRetiredKeys)
+    if (f == nullptr && r.key == key) Fail(origin, key, fmt::format("was removed ({}; docs/experiments/)", r.why));
   if (f == nullptr) Fail(origin, key, "is unknown: " + KnownKeysNear(key));
   if (IsNumberField(*f)) {
     const bool integer = std::holds_alternative<std::function<std::int64_t&(Settings&)>>(f->ref);

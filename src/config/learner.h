@@ -96,7 +96,7 @@ struct RecipeConfig {
   // the teacher turn's snapshots weighed in the choice, every this many env steps
   // once the shield has left (and its last model)
   std::int64_t candidate_every_steps = 50000;
-  // the choice between candidates: each flown pure (team-no-roles) against the
+  // the choice between candidates: each flown pure (team) against the
   // matrix game on these seeds, in schedule.multi_scenarios at this time limit
   std::int64_t validation_seed = 5201;
   std::int64_t validation_episodes = 100;
@@ -128,7 +128,7 @@ struct ScheduleConfig {
   // training); true: roles re-allocated by Table I as in evaluation
   bool multi_reallocate_roles = false;
   // true: no roles in training: every red UAV pursues its nearest live blue (the
-  // team-no-roles allocation, re-allocated as evaluation does), and the multi-UAV
+  // `team` allocation, re-allocated as evaluation does), and the multi-UAV
   // schedule has pursuit turns only (beyond the paper: the ablation of its roles in training)
   bool multi_no_roles = false;
   // true: the paper's literal "only one agent in training status": in each episode

@@ -27,7 +27,7 @@ struct AgentEnvConfig {
   // Set: every red UAV has this role and observes its nearest live opponent (the duel,
   // and what `pursuit:PATH` / `bait:PATH` fly). Unset: roles and targets from the
   // allocator, re-allocated as in evaluation (paper Table I), or with `roles` false
-  // every red a pursuer of its nearest blue (what `team` and `team-no-roles` fly).
+  // every red a pursuer of its nearest blue (what `team` flies).
   std::optional<sim::Role> fixed_role;
   bool roles = true;
   bool record = false;  // keep a sim::Recording for the replay writers

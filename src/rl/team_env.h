@@ -26,7 +26,7 @@ namespace wingman::rl {
 struct TeamEnvOptions {
   /// Roles fixed at the first allocation, targets re-allocated (the paper's
   /// training); kTableI re-allocates the roles as evaluation does; kNearestPursuit
-  /// has no roles (every red pursues its nearest blue, as team-no-roles does).
+  /// has no roles (every red pursues its nearest blue, as `team` does).
   team::AllocationMode allocation = team::AllocationMode::kRolesFixedAtStart;
   /// Only the lowest-id UAV of the trained role at the episode's first
   /// allocation learns; the trained role's others are fellows (frozen).

@@ -21,7 +21,6 @@ TeamPolicy::TeamPolicy(const std::filesystem::path& pursuit_model, const std::fi
                        team::AllocationMode mode, std::string spec, bool shield)
     : spec_(std::move(spec)),
       pursuit_(pursuit_model, "pursuit"),
-      mode_(mode),
       allocator_(mode),
       shield_(shield ? std::make_unique<sim::SafetyShield>() : nullptr) {
   if (pursuit_.info().role != "pursuit")
@@ -60,10 +59,7 @@ std::vector<int> TeamPolicy::FlyManoeuvre(const sim::Engagement& e, std::span<co
   std::vector<int> actions(ids.size());
   for (std::size_t k = 0; k < ids.size(); ++k) {
     const int id = ids[k];
-    const sim::Scores& s = mode_ == team::AllocationMode::kBracket
-                               ? bracket_.Score(e, id, assignment_.target[id], team::BracketLead(e, assignment_, id),
-                                                e.model().allocation.bracket_radius_m)
-                               : evasion_.Score(e, id);
+    const sim::Scores& s = evasion_.Score(e, id);
     // the shield ranks the manoeuvre's scores as it ranks a network's Q-values
     actions[k] = shield_ ? shield_->Decide(e, id, ToFloat(s), chosen_)
                          : sim::BestAction(s);

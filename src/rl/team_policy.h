@@ -1,7 +1,7 @@
 // The red team policy of the paper's multi-role game: the allocator assigns
 // roles and targets, each UAV observes its assigned target and flies the
-// pursuit or the bait network (or a manoeuvre: under AllocationMode::kDrag and kExtend a
-// bait flies the drag of sim/evasion.h, under kBracket the bracket of sim/bracket.h).
+// pursuit or the bait network (or, under AllocationMode::kExtend, the free fighter flies
+// the drag manoeuvre of sim/evasion.h).
 #pragma once
 
 #include <filesystem>
@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "rl/network_policy.h"
-#include "sim/bracket.h"
 #include "sim/evasion.h"
 #include "team/allocation.h"
 
@@ -19,7 +18,7 @@ namespace wingman::rl {
 class TeamPolicy final : public sim::Policy {
  public:
   /// `mode`: how roles and targets are allocated (`bait_model` is read only when
-  /// team::NeedsBaitModel(mode); under kDrag, kBracket and kExtend the baits fly a manoeuvre).
+  /// team::NeedsBaitModel(mode); under kExtend the free fighter flies a manoeuvre).
   /// `shield`: every UAV flies the best action the safety shield allows.
   TeamPolicy(const std::filesystem::path& pursuit_model, const std::filesystem::path& bait_model,
              team::AllocationMode mode, std::string spec, bool shield = false);
@@ -40,15 +39,13 @@ class TeamPolicy final : public sim::Policy {
   const team::Assignment& assignment() const { return assignment_; }
 
  private:
-  // the manoeuvre's actions for the baits `ids` (through the shield when it is on)
+  // the drag manoeuvre's actions for the free fighters `ids` (through the shield when it is on)
   std::vector<int> FlyManoeuvre(const sim::Engagement& engagement, std::span<const int> ids);
 
   std::string spec_;
   NetworkPolicy pursuit_;
   std::unique_ptr<NetworkPolicy> bait_;  // absent unless team::NeedsBaitModel(mode)
-  team::AllocationMode mode_;            // kDrag, kBracket, kExtend: the baits fly a manoeuvre, not a network
-  sim::Evasion evasion_;
-  sim::Bracket bracket_;
+  sim::Evasion evasion_;                 // kExtend's free fighter
   team::Allocator allocator_;
   team::Assignment assignment_;
   team::ObservationsByRole observed_;

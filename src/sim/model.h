@@ -137,14 +137,6 @@ struct ShieldParams {
 struct AllocationParams {
   // re-allocate every this many decisions (and after every removal); the paper's 10
   std::int64_t period_decisions = 10;
-  // team-cover, team-drag, team-escort: a red is threatened by a blue that points at it (antenna train angle
-  // below this) from within this range; the shield's margin zone without its aspect
-  double threat_range_m = 2000.0;
-  double threat_antenna_train_rad = 45.0 * kDegToRad;
-  // team-bracket: a second red on a blue brackets it (flies round it at this radius)
-  // until it is at least this far round the blue from the lead (the horizontal angle at the blue)
-  double bracket_radius_m = 1500.0;
-  double bracket_angle_rad = 120.0 * kDegToRad;
   // team-extend: where two or more reds fight one blue slowly and closely (the blue and every
   // red on it below this speed, the reds within this distance of it), seen so at an
   // allocation at least extend_after_s ago and still so, the red the blue's nose is furthest

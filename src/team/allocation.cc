@@ -5,7 +5,6 @@
 #include <limits>
 #include <numeric>
 
-#include "sim/bracket.h"
 #include "team/assignment_solver.h"
 
 namespace wingman::team {
@@ -104,17 +103,6 @@ Assignment Allocate(const sim::Engagement& e, sim::Team team) {
   return a;
 }
 
-Assignment AllocateLure(const sim::Engagement& e, sim::Team team) {
-  Assignment a = Allocate(e, team);  // with no live blue, no baits either: nothing to lure
-  for (int r : LiveIds(e, team))
-    if (a.role[r] == sim::Role::kBait) a.target[r] = a.pursuit_target;
-  return a;
-}
-
-Assignment AllocateFocus(const sim::Engagement& e, sim::Team team) {
-  return AllocateTargets(e, team, std::vector<sim::Role>(e.uav_count(), sim::Role::kPursuit));
-}
-
 Assignment AllocateTargets(const sim::Engagement& e, sim::Team team, const std::vector<sim::Role>& roles) {
   Assignment a = Empty(e);
   const std::vector<int> blues = LiveIds(e, sim::Opponent(team));
@@ -157,82 +145,15 @@ void ObserveAssignedTargets(const sim::Engagement& e, sim::Team team, const Assi
   }
 }
 
-Assignment AllocateCover(const sim::Engagement& e, sim::Team team) {
-  Assignment a = NearestPursuit(e, team);
-  const std::vector<int> reds = LiveIds(e, team);
-  if (reds.size() < 2) return a;  // no one to cover a lone red
-  const sim::AllocationParams& zone = e.model().allocation;
-  const std::vector<int> blues = LiveIds(e, sim::Opponent(team));
-  int victim = -1, threat = -1;
-  double best = 0.0;
-  for (int r : reds)
-    for (int b : blues) {
-      const sim::RelativeGeometry g = sim::Relate(e.uav(b).state, e.uav(r).state);
-      if (g.distance_m >= zone.threat_range_m || g.antenna_train_rad >= zone.threat_antenna_train_rad) continue;
-      const double score = sim::ThreatScore(g);
-      if (victim < 0 || score < best) {
-        best = score;
-        victim = r;
-        threat = b;
-      }
-    }
-  if (victim < 0) return a;
-  for (int r : reds) a.target[r] = threat;
-  a.role[victim] = sim::Role::kBait;
-  a.pursuit_target = threat;
-  a.pursuers = static_cast<int>(reds.size()) - 1;
-  a.baits = 1;
-  return a;
-}
-
-Assignment AllocateEscort(const sim::Engagement& e, sim::Team team) {
-  Assignment a = AllocateCover(e, team);
-  for (sim::Role& role : a.role) role = sim::Role::kPursuit;
-  a.pursuers += a.baits;
-  a.baits = 0;
-  return a;
-}
-
 namespace {
 
-// Makes pursuer `red` of `a` a bait of blue `target` (the role manoeuvres' baits).
+// Makes pursuer `red` of `a` a bait of blue `target` (the free fighter).
 void MakeBait(Assignment& a, int red, int target) {
   a.target[red] = target;
   a.role[red] = sim::Role::kBait;
   --a.pursuers;
   ++a.baits;
 }
-
-// Of the live pursuers on blue `target` other than `except`, the one with the highest
-// pursuit score (the lower id on ties), or -1.
-int LeadOn(const sim::Engagement& e, const Assignment& a, int target, int except) {
-  int lead = -1;
-  for (int r = 0; r < e.uav_count(); ++r) {
-    if (r == except || a.target[r] != target || a.role[r] != sim::Role::kPursuit || !e.uav(r).alive) continue;
-    if (lead < 0 || PursuitScore(e, r, target) > PursuitScore(e, lead, target)) lead = r;
-  }
-  return lead;
-}
-
-}  // namespace
-
-int BracketLead(const sim::Engagement& e, const Assignment& a, int id) { return LeadOn(e, a, a.target[id], id); }
-
-Assignment AllocateBracket(const sim::Engagement& e, sim::Team team) {
-  Assignment a = NearestPursuit(e, team);
-  for (int b : LiveIds(e, sim::Opponent(team))) {
-    const int lead = LeadOn(e, a, b, -1);
-    for (int r : LiveIds(e, team)) {
-      if (r == lead || a.target[r] != b) continue;
-      if (sim::BracketAngle(e.uav(b).state, e.uav(lead).state, e.uav(r).state) >= e.model().allocation.bracket_angle_rad)
-        continue;  // already round the blue from the lead: both pursue
-      MakeBait(a, r, b);
-    }
-  }
-  return a;
-}
-
-namespace {
 
 int Decisions(const sim::Engagement& e, double seconds) {
   return static_cast<int>(std::llround(seconds / e.model().flight.decision_period_s));
@@ -358,12 +279,6 @@ const Assignment& Allocator::Update(const sim::Engagement& e, sim::Team team) {
     switch (mode_) {
       case AllocationMode::kTableI: current_ = Allocate(e, team); break;
       case AllocationMode::kNearestPursuit: current_ = NearestPursuit(e, team); break;
-      case AllocationMode::kLure: current_ = AllocateLure(e, team); break;
-      case AllocationMode::kFocus: current_ = AllocateFocus(e, team); break;
-      case AllocationMode::kCover:
-      case AllocationMode::kDrag: current_ = AllocateCover(e, team); break;
-      case AllocationMode::kEscort: current_ = AllocateEscort(e, team); break;
-      case AllocationMode::kBracket: current_ = AllocateBracket(e, team); break;
       case AllocationMode::kExtend: current_ = extend_.Allocate(e, team); break;
       case AllocationMode::kRolesFixedAtStart:
         if (fixed_roles_.empty()) fixed_roles_ = Allocate(e, team).role;

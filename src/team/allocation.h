@@ -42,34 +42,6 @@ Assignment Allocate(const sim::Engagement& engagement, sim::Team team);
 /// are left.
 Assignment AllocateTargets(const sim::Engagement& engagement, sim::Team team, const std::vector<sim::Role>& roles);
 
-/// Table I's roles with every bait luring the pursuit group's own blue ("drag and
-/// bag": the bait draws that blue's attention while the group closes on it),
-/// instead of a distinct other blue (beyond the paper; docs/MODEL.md §16).
-Assignment AllocateLure(const sim::Engagement& engagement, sim::Team team);
-
-/// Every live red one pursuit group on one blue, the blue where the group's summed
-/// pursuit score is highest (Table I's group rule with no baits; beyond the paper).
-Assignment AllocateFocus(const sim::Engagement& engagement, sim::Team team);
-
-/// Roles by threat (beyond the paper; docs/MODEL.md §16): every red pursues its nearest
-/// live blue, except when a blue points at a red (model().allocation's threat zone):
-/// then the red it threatens most (the smallest sim::ThreatScore of the blue on it)
-/// baits that blue and every other red pursues it ("drag and bag").
-Assignment AllocateCover(const sim::Engagement& engagement, sim::Team team);
-
-/// AllocateCover's targets, every red a pursuer: the threatened red too pursues the blue
-/// on it (beyond the paper; docs/MODEL.md §16).
-Assignment AllocateEscort(const sim::Engagement& engagement, sim::Team team);
-
-/// Every red a pursuer of its nearest live blue (NearestPursuit), except that where two or
-/// more reds are on one blue, the lead (the highest pursuit score) pursues and each other
-/// red that is not yet model().allocation.bracket_angle_rad round the blue from the lead
-/// baits it by bracketing (beyond the paper; docs/MODEL.md §16).
-Assignment AllocateBracket(const sim::Engagement& engagement, sim::Team team);
-/// The lead of bracketing red `id` in `assignment`: the pursuer on its target with the
-/// highest pursuit score, or -1.
-int BracketLead(const sim::Engagement& engagement, const Assignment& assignment, int id);
-
 /// team-extend's roles (beyond the paper; docs/MODEL.md §16): every red a pursuer of its
 /// nearest live blue, except that where two or more reds pursue one blue and all of them are
 /// in a slow, close fight with it (model().allocation's extend_speed_mps, extend_fight_range_m),
@@ -99,7 +71,7 @@ class ExtendRoles {
   std::vector<int> out_from_;     // by red id: the blue it left
 };
 
-/// Every red UAV a pursuer of its nearest live opponent (the ablation without roles).
+/// Every red UAV a pursuer of its nearest live opponent (the shipped team; no roles).
 Assignment NearestPursuit(const sim::Engagement& engagement, sim::Team team);
 
 /// The live UAVs of a team that have a live assigned target, split by role
@@ -118,30 +90,18 @@ void ObserveAssignedTargets(const sim::Engagement& engagement, sim::Team team, c
 
 enum class AllocationMode {
   kTableI,             // roles and targets re-allocated (evaluation, paper Table I)
-  kNearestPursuit,     // no roles: the ablation
-  kLure,               // Table I's roles, the baits on the pursuit group's blue (AllocateLure)
-  kFocus,              // no baits: every red in Table I's pursuit group (AllocateFocus)
-  kCover,              // roles by threat: the threatened red baits, the others pursue its threat (AllocateCover)
-  kDrag,               // AllocateCover's roles, the threatened red flying the drag (sim/evasion.h), not the bait network
-  kEscort,             // AllocateCover's targets with no bait: every red pursues the blue on a red (AllocateEscort)
-  kBracket,            // nearest pursuit, a second red on a blue bracketing it (AllocateBracket, sim/bracket.h)
+  kNearestPursuit,     // no roles: every red on its nearest live blue (the shipped team)
   kExtend,             // nearest pursuit, a red in a slow fight of two on one blue leaving it for a while (ExtendRoles)
   kRolesFixedAtStart,  // roles from the first allocation, then targets only (training)
 };
 
 /// Whether a team flying `mode` flies the bait network (so needs a bait model): every mode
-/// that makes baits, except kDrag, whose baits fly the drag manoeuvre.
+/// that makes baits, except kExtend, whose free fighter flies the drag manoeuvre.
 inline bool NeedsBaitModel(AllocationMode mode) {
   switch (mode) {  // no default: a new mode must say
     case AllocationMode::kTableI:
-    case AllocationMode::kLure:
-    case AllocationMode::kCover:
     case AllocationMode::kRolesFixedAtStart: return true;
     case AllocationMode::kNearestPursuit:
-    case AllocationMode::kFocus:
-    case AllocationMode::kDrag:
-    case AllocationMode::kEscort:
-    case AllocationMode::kBracket:
     case AllocationMode::kExtend: return false;
   }
   return true;  // unreachable

@@ -52,7 +52,7 @@ TEST(Golden, RandomVersusMatrix3v2) {
 #ifdef WINGMAN_WITH_TORCH
 TEST(Golden, ShippedTeamVersusMatrix2v2) {
   // the shipped models' forward passes (LibTorch's CPU kernels) decide every red action
-  ExpectGoldenTrajectory({"--scenario 2v2 --red team:" WINGMAN_SOURCE_DIR "/models/team-pursuit.pt," WINGMAN_SOURCE_DIR "/models/team-bait.pt --blue matrix --seed 5 --time-limit 120",
+  ExpectGoldenTrajectory({"--scenario 2v2 --red team-paper:" WINGMAN_SOURCE_DIR "/models/team-pursuit.pt," WINGMAN_SOURCE_DIR "/models/team-bait.pt --blue matrix --seed 5 --time-limit 120",
                           "8cf9365a97a9bb1cca5f9ce025a71fc10e070adf2e1a9438198de6920ea7772d"});
 }
 #endif

@@ -88,7 +88,7 @@ TEST(HostileInput, SpecialFilesAreRefusedNotRead) {
   cases.push_back({"simulate --red pursuit:/dev/zero", "/dev/zero: not a regular file"});
   cases.push_back({"simulate --red pursuit:" + fifo.string(), "not a regular file"});
   cases.push_back({"simulate --red pursuit:" + tiny.string(), "not a Wingman model file"});
-  cases.push_back({"eval --red team:" + tiny.string() + "," + tiny.string() + " --episodes 2", "not a Wingman model file"});
+  cases.push_back({"eval --red team-paper:" + tiny.string() + "," + tiny.string() + " --episodes 2", "not a Wingman model file"});
 #endif
   ExpectOneLineErrors(cases, out);
   fs::remove_all(dir);
@@ -118,7 +118,7 @@ TEST(HostileInput, SixteenVersusSixteenWithTheTeamFinishesInSeconds) {
   const fs::path out = TempDir("large");
   for (const char* scenario : {"8v16", "16v16"}) {
 #ifdef WINGMAN_WITH_TORCH
-    const std::string red = "team:" WINGMAN_SOURCE_DIR "/models/team-pursuit.pt," WINGMAN_SOURCE_DIR "/models/team-bait.pt";
+    const std::string red = "team-paper:" WINGMAN_SOURCE_DIR "/models/team-pursuit.pt," WINGMAN_SOURCE_DIR "/models/team-bait.pt";
 #else
     const std::string red = "matrix";  // no models without LibTorch: the matrix game at the same size
 #endif

@@ -12,7 +12,6 @@
 
 #include "cli/errors.h"
 #include "sim/actions.h"
-#include "sim/bracket.h"
 #include "sim/engagement.h"
 #include "sim/evasion.h"
 #include "sim/matrix_game.h"
@@ -22,30 +21,45 @@ namespace wingman::cli {
 namespace {
 
 TEST(PolicySpec, ParsingReadsNoFiles) {
-  const PolicySpec team = ParsePolicySpec("team:/p.pt,/b.pt+shield", "--red");
-  EXPECT_EQ(team.kind, PolicyKind::kTeam);
-  EXPECT_EQ(team.pursuit_model, "/p.pt");
-  EXPECT_EQ(team.bait_model, "/b.pt");
-  EXPECT_TRUE(team.shield);
-  EXPECT_EQ(ParsePolicySpec("team", "--red").pursuit_model, "models/team-pursuit.pt");
+  const PolicySpec paper = ParsePolicySpec("team-paper:/p.pt,/b.pt+shield", "--red");
+  EXPECT_EQ(paper.kind, PolicyKind::kTeamPaper);
+  EXPECT_EQ(paper.pursuit_model, "/p.pt");
+  EXPECT_EQ(paper.bait_model, "/b.pt");
+  EXPECT_TRUE(paper.shield);
+  EXPECT_EQ(ParsePolicySpec("team-paper", "--red").pursuit_model, "models/team-pursuit.pt");
+  EXPECT_EQ(ParsePolicySpec("team-paper", "--red").bait_model, "models/team-bait.pt");
   const PolicySpec bait = ParsePolicySpec("bait:/nonexistent.pt", "--red");
   EXPECT_EQ(bait.kind, PolicyKind::kBaitModel);
   EXPECT_EQ(bait.bait_model, "/nonexistent.pt");
   EXPECT_FALSE(bait.shield);
-  EXPECT_EQ(ParsePolicySpec("team-no-roles:/q.pt", "--red").pursuit_model, "/q.pt");
-  const PolicySpec lure = ParsePolicySpec("team-lure:/p.pt,/b.pt", "--red");
-  EXPECT_EQ(lure.kind, PolicyKind::kTeamLure);
-  EXPECT_EQ(lure.pursuit_model, "/p.pt");
-  EXPECT_EQ(lure.bait_model, "/b.pt");
-  const PolicySpec focus = ParsePolicySpec("team-focus+shield", "--red");
-  EXPECT_EQ(focus.kind, PolicyKind::kTeamFocus);
-  EXPECT_EQ(focus.pursuit_model, "models/team-pursuit.pt");
-  EXPECT_TRUE(focus.bait_model.empty());
-  EXPECT_TRUE(focus.shield);
+  // the shortest spec flies the shipped team
+  const PolicySpec team = ParsePolicySpec("team+shield", "--red");
+  EXPECT_EQ(team.kind, PolicyKind::kTeam);
+  EXPECT_EQ(team.pursuit_model, kShippedTeamModel);
+  EXPECT_TRUE(team.bait_model.empty());
+  EXPECT_TRUE(team.shield);
+  EXPECT_EQ(ParsePolicySpec("team:/q.pt", "--red").pursuit_model, "/q.pt");
+  EXPECT_EQ(ParsePolicySpec("team-extend", "--red").pursuit_model, kShippedTeamModel);
   EXPECT_EQ(ParsePolicySpec("random", "--blue").kind, PolicyKind::kRandom);
-  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,", "team-no-roles:", "team-lure:a", "team-focus:", "team-cover:a", "team-drag:",
-                          "team-escort:", "team-bracket:", "team-extend:", "Matrix"})
+  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,b", "team-paper:", "team-paper:a",
+                          "team-paper:a,", "team-extend:", "Matrix"})
     EXPECT_THROW(ParsePolicySpec(bad, "--red"), UsageError) << "'" << bad << "'";
+}
+
+TEST(PolicySpec, AnOldNameSaysWhereItsPolicyWent) {
+  const auto message = [](const char* spec) {
+    try {
+      ParsePolicySpec(spec, "--red");
+    } catch (const UsageError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("team-no-roles:/q.pt+shield"),
+            "unknown policy 'team-no-roles:/q.pt+shield' for --red: renamed: team[:PURSUIT] flies every red on its "
+            "nearest live blue");
+  for (const char* removed : {"team-lure", "team-focus", "team-cover", "team-drag", "team-escort", "team-bracket:x.pt"})
+    EXPECT_NE(message(removed).find("removed: measured worse than team"), std::string::npos) << removed;
 }
 
 TEST(PolicySpec, BuildsEveryNamedPolicy) {
@@ -66,17 +80,10 @@ TEST(PolicySpec, TeamSpecsLoadTheShippedModelsByDefault) {
   const std::filesystem::path cwd = std::filesystem::current_path();
   std::filesystem::current_path(WINGMAN_SOURCE_DIR);  // the defaults are relative to the repository root
   EXPECT_EQ(MakePolicy("team", "--red")->Name(), "team");
-  EXPECT_EQ(MakePolicy("team-no-roles", "--red")->Name(), "team-no-roles");
-  EXPECT_EQ(MakePolicy("team-lure", "--red")->Name(), "team-lure");
-  EXPECT_EQ(MakePolicy("team-focus+shield", "--red")->Name(), "team-focus+shield");
-  EXPECT_EQ(MakePolicy("team-cover+shield", "--red")->Name(), "team-cover+shield");
-  EXPECT_EQ(MakePolicy("team-drag+shield", "--red")->Name(), "team-drag+shield");
-  EXPECT_EQ(MakePolicy("team-escort", "--red")->Name(), "team-escort");
-  EXPECT_EQ(MakePolicy("team-bracket:models/team-pursuit-shielded.pt+shield", "--red")->Name(),
-            "team-bracket:models/team-pursuit-shielded.pt+shield");
-  EXPECT_EQ(MakePolicy("team-extend:models/team-pursuit-shielded.pt+shield", "--red")->Name(),
-            "team-extend:models/team-pursuit-shielded.pt+shield");
-  EXPECT_EQ(MakePolicy("team:models/pursuit.pt,models/bait.pt", "--red")->Name(), "team:models/pursuit.pt,models/bait.pt");
+  EXPECT_EQ(MakePolicy("team-paper", "--red")->Name(), "team-paper");
+  EXPECT_EQ(MakePolicy("team-extend+shield", "--red")->Name(), "team-extend+shield");
+  EXPECT_EQ(MakePolicy("team-paper:models/pursuit.pt,models/bait.pt", "--red")->Name(),
+            "team-paper:models/pursuit.pt,models/bait.pt");
   EXPECT_EQ(MakePolicy("pursuit:models/pursuit.pt", "--red")->Name(), "pursuit:models/pursuit.pt");
   std::filesystem::current_path(cwd);
 }
@@ -98,74 +105,12 @@ TEST(PolicySpec, EachTeamSpecFliesItsOwnAllocation) {
     p->Decide(e, sim::Team::kRed, controls);
     return Red2{p->AssignedTarget(2), p->AssignedRole(2)};
   };
-  const Red2 table = red2("team"), lure = red2("team-lure"), focus = red2("team-focus"), nearest = red2("team-no-roles");
+  const Red2 table = red2("team-paper"), nearest = red2("team");
   std::filesystem::current_path(cwd);
   EXPECT_EQ(table.target, 4);
   EXPECT_EQ(table.role, sim::Role::kBait);
-  EXPECT_EQ(lure.target, 3);
-  EXPECT_EQ(lure.role, sim::Role::kBait);
-  EXPECT_EQ(focus.target, 3);
-  EXPECT_EQ(focus.role, sim::Role::kPursuit);
   EXPECT_EQ(nearest.target, 4);
   EXPECT_EQ(nearest.role, sim::Role::kPursuit);
-}
-
-TEST(PolicySpec, TeamCoverBaitsTheBlueOnARedsTail) {
-  const std::filesystem::path cwd = std::filesystem::current_path();
-  std::filesystem::current_path(WINGMAN_SOURCE_DIR);
-  const sim::Model m;
-  const sim::Engagement e(m, sim::Scenario{2, 2}, 300.0, testing::BlueOnRedZerosTailStart());
-  auto decide = [&](const char* spec) {
-    std::unique_ptr<sim::Policy> p = MakePolicy(spec, "--red");
-    p->Reset(e, sim::Team::kRed, 1);
-    std::vector<sim::Controls> controls(4);
-    p->Decide(e, sim::Team::kRed, controls);
-    return p;
-  };
-  const std::unique_ptr<sim::Policy> cover = decide("team-cover"), nearest = decide("team-no-roles");
-  std::filesystem::current_path(cwd);
-  EXPECT_EQ(cover->AssignedRole(0), sim::Role::kBait);
-  EXPECT_EQ(cover->AssignedTarget(1), 2);  // red1 leaves blue3 to cover red0
-  EXPECT_EQ(nearest->AssignedRole(0), sim::Role::kPursuit);
-  EXPECT_EQ(nearest->AssignedTarget(1), 3);
-}
-
-TEST(PolicySpec, TeamDragAndTeamBracketFlyTheirManoeuvres) {
-  const std::filesystem::path cwd = std::filesystem::current_path();
-  std::filesystem::current_path(WINGMAN_SOURCE_DIR);
-  const sim::Model m;
-  auto fly = [&](const char* spec, const sim::Engagement& e, int id) {
-    std::unique_ptr<sim::Policy> p = MakePolicy(spec, "--red");
-    p->Reset(e, sim::Team::kRed, 1);
-    std::vector<sim::Controls> controls(e.uav_count());
-    p->Decide(e, sim::Team::kRed, controls);
-    return std::make_pair(p->AssignedRole(id), controls[id]);
-  };
-  auto same = [](const sim::Controls& a, const sim::Controls& b) {
-    return a.nx == b.nx && a.nz == b.nz && a.phi_rad == b.phi_rad;
-  };
-  // the threatened red drags: sim::Evasion's choice, not the bait network's (team-cover's, the same role here)
-  const sim::Engagement tail(m, sim::Scenario{2, 2}, 300.0, testing::BlueOnRedZerosTailStart());
-  const auto [drag_role, drag] = fly("team-drag", tail, 0);
-  const auto [cover_role, cover] = fly("team-cover", tail, 0);
-  sim::Evasion evasion;
-  EXPECT_EQ(drag_role, sim::Role::kBait);
-  EXPECT_EQ(cover_role, sim::Role::kBait);
-  EXPECT_TRUE(same(drag, sim::ActionControls(sim::BestAction(evasion.Score(tail, 0)))));
-  EXPECT_FALSE(same(drag, cover));  // so this start tells the drag from the bait network
-  // the second red on a blue brackets it: sim::Bracket's best action round blue2 against red0
-  const sim::Engagement two_on_one(m, sim::Scenario{2, 1}, 300.0,
-                                   {testing::Level(0, -2000, 7000, 0), testing::Level(600, -2100, 7000, 0),
-                                    testing::Level(0, 0, 7000, 0)});
-  const auto [bracket_role, bracket] = fly("team-bracket", two_on_one, 1);
-  const auto [pursuer_role, pursuer] = fly("team-no-roles", two_on_one, 1);
-  std::filesystem::current_path(cwd);
-  sim::Bracket rule;
-  EXPECT_EQ(bracket_role, sim::Role::kBait);
-  EXPECT_TRUE(same(bracket, sim::ActionControls(sim::BestAction(
-                                rule.Score(two_on_one, 1, 2, 0, m.allocation.bracket_radius_m)))));
-  EXPECT_EQ(pursuer_role, sim::Role::kPursuit);
-  EXPECT_FALSE(same(bracket, pursuer));  // so this start tells the bracket from the pursuit network
 }
 
 TEST(PolicySpec, TeamExtendsFreeFighterFliesTheDrag) {
@@ -184,7 +129,7 @@ TEST(PolicySpec, TeamExtendsFreeFighterFliesTheDrag) {
     return std::make_pair(p->AssignedRole(1), controls[1]);
   };
   const auto [free_role, free] = fly("team-extend");
-  const auto [pursuer_role, pursuer] = fly("team-no-roles");
+  const auto [pursuer_role, pursuer] = fly("team");
   std::filesystem::current_path(cwd);
   auto same = [](const sim::Controls& a, const sim::Controls& b) {
     return a.nx == b.nx && a.nz == b.nz && a.phi_rad == b.phi_rad;
@@ -200,7 +145,7 @@ TEST(PolicySpec, ModelFlownSpecsTakeTheShield) {
   const std::filesystem::path cwd = std::filesystem::current_path();
   std::filesystem::current_path(WINGMAN_SOURCE_DIR);
   EXPECT_EQ(MakePolicy("team+shield", "--red")->Name(), "team+shield");
-  EXPECT_EQ(MakePolicy("team-no-roles+shield", "--red")->Name(), "team-no-roles+shield");
+  EXPECT_EQ(MakePolicy("team-paper+shield", "--red")->Name(), "team-paper+shield");
   EXPECT_EQ(MakePolicy("pursuit:models/pursuit.pt+shield", "--red")->Name(), "pursuit:models/pursuit.pt+shield");
   std::filesystem::current_path(cwd);
   try {
@@ -212,14 +157,14 @@ TEST(PolicySpec, ModelFlownSpecsTakeTheShield) {
 }
 
 TEST(PolicySpec, BadTeamSpecsAreClearErrors) {
-  EXPECT_THROW(MakePolicy("team:only-one.pt", "--red"), UsageError);
+  EXPECT_THROW(MakePolicy("team-paper:only-one.pt", "--red"), UsageError);
   try {
-    MakePolicy("team:/nonexistent/p.pt,/nonexistent/b.pt", "--red");
+    MakePolicy("team-paper:/nonexistent/p.pt,/nonexistent/b.pt", "--red");
     FAIL();
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/p.pt"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(MakePolicy("team-no-roles:/nonexistent/p.pt", "--red"), std::exception);
+  EXPECT_THROW(MakePolicy("team:/nonexistent/p.pt", "--red"), std::exception);
 }
 #endif
 

@@ -113,7 +113,7 @@ TEST(TeamRecipeRun, EndsWithTheChosenTeamItsSpecAndTheProvenanceOfEveryModel) {
   const Result run = RunWingman(TinyRecipe(out));
   ASSERT_EQ(run.code, 0) << run.output;
   const nlohmann::json summary = nlohmann::json::parse(Slurp(out / "summary.json"));
-  EXPECT_EQ(summary.at("red"), "team-no-roles:" + (out / "team.pt").string() + "+shield");
+  EXPECT_EQ(summary.at("red"), "team:" + (out / "team.pt").string() + "+shield");
   EXPECT_EQ(summary.at("seed"), 3);
   EXPECT_EQ(summary.at("steps").size(), 15u);
   // team.pt is the chosen candidate's bytes, and that candidate was flown

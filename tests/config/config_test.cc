@@ -218,5 +218,20 @@ TEST(Config, ShippedPresetsLoadAndDefaultMatchesTheBuiltIns) {
   EXPECT_EQ(ToToml(LoadSettings(dir / "default.toml")), ToToml(Settings{}));
 }
 
+TEST(Config, ARemovedKeyReadsOnlyAtTheValueThisBuildFlies) {
+  // an older build's settings dump (a checkpoint's, a recipe step's) names every key it had
+  Settings s;
+  EXPECT_NO_THROW(ApplyToml(s, "[allocation]\nthreat_range_m = 2000.0\nbracket_angle_deg = 120\n", "old.toml"));
+  EXPECT_EQ(ToToml(s), ToToml(Settings{}));
+  const std::string other = ErrorOf([&] { ApplyToml(s, "[allocation]\nthreat_range_m = 1500.0\n", "old.toml"); });
+  EXPECT_EQ(other, "old.toml: key 'allocation.threat_range_m' was removed (team-cover, team-drag and team-escort were "
+                   "removed; docs/experiments/): it reads only at 2000, the value this build flies");
+  const std::string set = ErrorOf([&] { ApplyOverride(s, "allocation.bracket_radius_m=1500"); });
+  EXPECT_EQ(set, "--set allocation.bracket_radius_m=1500: key 'allocation.bracket_radius_m' was removed (team-bracket "
+                 "was removed; docs/experiments/)");
+  // and the file the built-ins are written to names it no more
+  EXPECT_FALSE(Contains(ToToml(Settings{}), "threat_range_m"));
+}
+
 }  // namespace
 }  // namespace wingman::config

@@ -88,4 +88,4 @@ def test_bad_input_raises():
     with pytest.raises(ValueError, match="role"):
         wingman.DuelEnv(role="wingman")
     with pytest.raises(ValueError, match="nothere.pt: model file not found"):
-        wingman.DuelEnv(opponent="team:nothere.pt,nothere.pt")
+        wingman.DuelEnv(opponent="team-paper:nothere.pt,nothere.pt")

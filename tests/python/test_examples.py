@@ -21,10 +21,11 @@ def test_random_3v2_writes_a_replay(root, tmp_path):
         assert (tmp_path / name).stat().st_size > 0
 
 
-def test_eval_team_gives_wingman_evals_table(root, wingman_binary, tmp_path):
-    out = run(root, "examples/python/eval_team.py", "--scenario", "2v2", "--episodes", "4", "--time-limit", "120")
+@pytest.mark.parametrize("extra,red", [((), "team"), (("--paper",), "team-paper")])
+def test_eval_team_gives_wingman_evals_table(root, wingman_binary, tmp_path, extra, red):
+    out = run(root, "examples/python/eval_team.py", "--scenario", "2v2", "--episodes", "4", "--time-limit", "120", *extra)
     subprocess.run([wingman_binary, "eval", "--scenarios", "2v2", "--time-limits", "120", "--episodes", "4",
-                    "--seed", "9001", "--red", "team", "--blue", "matrix", "--out", str(tmp_path)],
+                    "--seed", "9001", "--red", red, "--blue", "matrix", "--out", str(tmp_path)],
                    cwd=root, check=True, capture_output=True)
     import json
 

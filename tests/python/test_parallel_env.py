@@ -113,8 +113,8 @@ def test_truncation_at_the_time_limit():
 
 @pytest.mark.parametrize("scenario,seed", [("2v2", 9001), ("3v2", 9002)])
 def test_the_python_episode_equals_wingman_simulate(scenario, seed, simulate, root, tmp_path):
-    """The shipped team flown from Python (allocation from the environment, actions
-    from load_policy) gives simulate's trajectory, value by value."""
+    """The paper's Table I team flown from Python (allocation from the environment,
+    actions from load_policy) gives simulate's trajectory, value by value."""
     pursuit = wingman.load_policy(root / "models" / "team-pursuit.pt")
     bait = wingman.load_policy(root / "models" / "team-bait.pt")
     env = wingman.ParallelEnv(scenario=scenario, blue="matrix", time_limit_s=120, record=True)
@@ -127,9 +127,9 @@ def test_the_python_episode_equals_wingman_simulate(scenario, seed, simulate, ro
                 for a, act in zip(agents, policy(np.stack([obs[a] for a in agents]))):
                     actions[a] = int(act)
         obs, rewards, terms, truncs, infos = env.step(actions)
-    env.write_replay(tmp_path, red_name="team")
+    env.write_replay(tmp_path, red_name="team-paper")
     ours = read_trajectory(tmp_path / "trajectory.csv")
-    theirs = read_trajectory(simulate(scenario, "team", "matrix", seed, 120) / "trajectory.csv")
+    theirs = read_trajectory(simulate(scenario, "team-paper", "matrix", seed, 120) / "trajectory.csv")
     assert len(ours) == len(theirs) > 100
     for a, b in zip(ours, theirs):
         assert a.keys() == b.keys()

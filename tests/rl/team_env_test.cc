@@ -184,7 +184,7 @@ TEST(TeamEnv, RolesAreFixedOrReallocatedAsEvaluationDoes) {
 }
 
 // With no roles (schedule.multi_no_roles) every red learns as a pursuer of the blue
-// team-no-roles would give it, the nearest live one, and no red flies the partner.
+// the `team` spec would give it, the nearest live one, and no red flies the partner.
 TEST(TeamEnv, WithoutRolesEveryRedLearnsToPursueItsNearestBlue) {
   sim::Model m;
   m.allocation.period_decisions = 1;  // re-allocated at every decision, so always the nearest now

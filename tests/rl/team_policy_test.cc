@@ -40,7 +40,7 @@ TEST(TeamPolicy, EachUavFliesItsRolesNetworkAgainstItsAssignedTarget) {
   const sim::Model m;
   // 2v2: red1 sits behind blue3 (pursues it); red0 baits blue2
   const sim::Engagement e = TwoVersusTwo(m);
-  TeamPolicy team(models.pursuit, models.bait, team::AllocationMode::kTableI, "team");
+  TeamPolicy team(models.pursuit, models.bait, team::AllocationMode::kTableI, "team-paper");
   team.Reset(e, sim::Team::kRed, 1);
   std::vector<sim::Controls> controls(4);
   team.Decide(e, sim::Team::kRed, controls);
@@ -72,7 +72,7 @@ TEST(TeamPolicy, EachNetworkObservesItsOwnPreset) {
             extended);
   const sim::Model m;
   const sim::Engagement e = TwoVersusTwo(m);
-  TeamPolicy team(extended, models.bait, team::AllocationMode::kTableI, "team");  // an extended pursuer beside a paper bait
+  TeamPolicy team(extended, models.bait, team::AllocationMode::kTableI, "team-paper");  // an extended pursuer beside a paper bait
   team.Reset(e, sim::Team::kRed, 1);
   std::vector<sim::Controls> controls(4);
   team.Decide(e, sim::Team::kRed, controls);
@@ -88,7 +88,7 @@ TEST(TeamPolicy, EachNetworkObservesItsOwnPreset) {
   EXPECT_EQ(controls[1].nx, c1.nx);
 }
 
-TEST(TeamPolicy, TableIAndLureSendTheBaitToTheirOwnTargets) {
+TEST(TeamPolicy, TableISendsTheBaitToItsOwnTargetAndNoRolesSendNone) {
   const Models models;
   const sim::Model m;
   // as above: red1 pursues blue3, and Table I sends the bait red0 to blue2
@@ -103,26 +103,19 @@ TEST(TeamPolicy, TableIAndLureSendTheBaitToTheirOwnTargets) {
   const team::Assignment table = assign(team::AllocationMode::kTableI, models.bait);
   EXPECT_EQ(table.role[0], sim::Role::kBait);
   EXPECT_EQ(table.target[0], 2);
-  const team::Assignment lure = assign(team::AllocationMode::kLure, models.bait);
-  EXPECT_EQ(lure.role[0], sim::Role::kBait);
-  EXPECT_EQ(lure.target[0], 3);  // the bait on the pursuer's blue
-  // (focus and nearest pursuit agree on this start; tests/cli/policy_spec_test.cc
-  // tells all four modes apart on a 3v2 one)
+  const team::Assignment nearest = assign(team::AllocationMode::kNearestPursuit, "");
+  EXPECT_EQ(nearest.role[0], sim::Role::kPursuit);
+  EXPECT_EQ(nearest.baits, 0);
 }
 
 TEST(TeamPolicy, WrongRoleFilesAreClearErrors) {
   const Models models;
-  EXPECT_THROW(TeamPolicy(models.bait, models.bait, team::AllocationMode::kTableI, "team"), ModelError);
-  EXPECT_THROW(TeamPolicy(models.pursuit, models.pursuit, team::AllocationMode::kTableI, "team"), ModelError);
-  EXPECT_THROW(TeamPolicy(models.dir / "missing.pt", models.bait, team::AllocationMode::kTableI, "team"), ModelError);
-  EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kNearestPursuit, "team-no-roles"));
-  EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kFocus, "team-focus"));
-  EXPECT_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kLure, "team-lure"), ModelError);
-  EXPECT_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kCover, "team-cover"), ModelError);
-  // the drag, escort, bracket and extend baits fly manoeuvres, not the bait network
-  EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kDrag, "team-drag"));
-  EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kEscort, "team-escort"));
-  EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kBracket, "team-bracket"));
+  EXPECT_THROW(TeamPolicy(models.bait, models.bait, team::AllocationMode::kTableI, "team-paper"), ModelError);
+  EXPECT_THROW(TeamPolicy(models.pursuit, models.pursuit, team::AllocationMode::kTableI, "team-paper"), ModelError);
+  EXPECT_THROW(TeamPolicy(models.dir / "missing.pt", models.bait, team::AllocationMode::kTableI, "team-paper"), ModelError);
+  EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kNearestPursuit, "team"));
+  EXPECT_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kTableI, "team-paper"), ModelError);
+  // the free fighter flies a manoeuvre, not the bait network
   EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kExtend, "team-extend"));
 }
 

@@ -62,11 +62,11 @@ PY
 
 # real evals: the files wingman writes are read
 "$wingman" eval --scenarios 2v2 --time-limits 60,300 --episodes 3 --seed 5201 --blue matrix \
-  --red team-no-roles --out "$work/a" > /dev/null 2>&1
+  --red team --out "$work/a" > /dev/null 2>&1
 "$wingman" eval --scenarios 2v2 --time-limits 60,300 --episodes 3 --seed 5201 --blue matrix \
-  --red team-no-roles:models/pursuit.pt --out "$work/b" > /dev/null 2>&1
+  --red team:models/pursuit.pt --out "$work/b" > /dev/null 2>&1
 "$wingman" eval --scenarios 2v1 --time-limits 60 --episodes 2 --seed 5201 --blue matrix \
-  --red team-no-roles --out "$work/c" > /dev/null 2>&1
+  --red team --out "$work/c" > /dev/null 2>&1
 real=$(python3 scripts/compare_setups.py --cell 2v2@300 x="$work/a" y="$work/b")
 [ "$(echo "$real" | grep -c '^| [xy] | [ab] | [0-9]*/[0-9]*/[0-9]* | [0-9]*/[0-9]*/[0-9]* | [0-9]*, [0-9]* |$')" -eq 2 ] ||
   fail "expected two model rows of the real evals:

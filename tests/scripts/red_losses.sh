@@ -10,7 +10,7 @@ src=$2
 work=$(mktemp -d "${TMPDIR:-/tmp}/wingman_red_losses.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 cd "$src"  # the team's default models are relative to the repository root
-"$wingman" eval --scenarios 2v2 --time-limits 300 --episodes 12 --seed 5201 --red team-no-roles --blue matrix \
+"$wingman" eval --scenarios 2v2 --time-limits 300 --episodes 12 --seed 5201 --red team --blue matrix \
   --out "$work/eval" >/dev/null 2>&1
 lost=$(awk -F, 'NR > 1 && $7 ~ /^red/ { print $3 }' "$work/eval/episodes.csv" | sort -u | wc -l)
 [ "$lost" -gt 0 ] || { echo "red_losses.sh: expected some episode to lose a red UAV (seeds 5201-5212)"; exit 1; }
@@ -18,7 +18,7 @@ lost=$(awk -F, 'NR > 1 && $7 ~ /^red/ { print $3 }' "$work/eval/episodes.csv" | 
 table=$(python3 scripts/red_losses.py "$work/eval")
 echo "$table" | grep -q "^| 2v2 at 300 s | 12 | $((12 - lost)) | " || { echo "red_losses.sh: bad table:"; echo "$table"; exit 1; }
 
-replay=$(python3 scripts/red_losses.py "$work/eval" --replay team-no-roles --wingman "$wingman" -- --set allocation.period_decisions=10)
+replay=$(python3 scripts/red_losses.py "$work/eval" --replay team --wingman "$wingman" -- --set allocation.period_decisions=10)
 counted=$(echo "$replay" | awk -F'|' '/^\| (while|after)/ { n += $6 } END { print n + 0 }')
 [ "$counted" -eq "$lost" ] || { echo "red_losses.sh: replay counted $counted of $lost episodes:"; echo "$replay"; exit 1; }
 echo "$replay" | grep -q "| pursuit | " || { echo "red_losses.sh: no pursuit role in:"; echo "$replay"; exit 1; }

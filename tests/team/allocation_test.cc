@@ -47,33 +47,6 @@ TEST(Allocation, TwoVersusTwoThePairWithTheBestPursuitScorePursues) {
   EXPECT_EQ(a.target[0], 2);  // the bait takes the other blue
 }
 
-TEST(Allocation, LureSendsTheBaitToThePursuersTarget) {
-  const sim::Model m;
-  // as above: red1 pursues blue1 (id 3); Table I would send the bait red0 to blue0
-  auto e = TwoVersusTwo(m);
-  const Assignment lure = AllocateLure(e, sim::Team::kRed);
-  EXPECT_EQ(lure.role[0], Role::kBait);  // Table I's roles kept
-  EXPECT_EQ(lure.role[1], Role::kPursuit);
-  EXPECT_EQ(lure.pursuit_target, 3);
-  EXPECT_EQ(lure.target[1], 3);
-  EXPECT_EQ(lure.target[0], 3);  // the bait lures the pursuer's own blue
-  EXPECT_EQ(lure.target[2], -1);
-}
-
-TEST(Allocation, FocusPutsEveryRedInTheBestGroup) {
-  const sim::Model m;
-  // blue3 is right ahead of red0 and red1, blue4 near red2: Table I would make red2 bait blue4
-  auto e = ThreeVersusTwo(m);
-  const Assignment a = AllocateFocus(e, sim::Team::kRed);
-  EXPECT_EQ(a.pursuers, 3);
-  EXPECT_EQ(a.baits, 0);
-  EXPECT_EQ(a.pursuit_target, 3);
-  for (int r = 0; r < 3; ++r) {
-    EXPECT_EQ(a.role[r], Role::kPursuit);
-    EXPECT_EQ(a.target[r], 3);
-  }
-}
-
 TEST(Allocation, ThreeVersusTwoTheBestTwoOnOneGroupPursues) {
   const sim::Model m;
   auto e = ThreeVersusTwo(m);
@@ -187,72 +160,8 @@ TEST(Allocation, ReallocatesEveryTenDecisions) {
 TEST(Allocation, ReallocatesAtTheConfiguredPeriod) {
   sim::Model m;
   m.allocation.period_decisions = 4;
-  Allocator allocator(AllocationMode::kCover);
+  Allocator allocator(AllocationMode::kNearestPursuit);
   EXPECT_EQ(AllocationDecisions(m, allocator, 10), (std::vector<int>{0, 4, 8}));
-}
-
-TEST(Allocation, CoverMakesTheThreatenedRedBaitItsThreat) {
-  sim::Model m;
-  auto e = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart(1000, 0));
-  Assignment a = AllocateCover(e, sim::Team::kRed);
-  EXPECT_EQ(a.role[0], Role::kBait);
-  EXPECT_EQ(a.role[1], Role::kPursuit);
-  EXPECT_EQ(a.target[0], 2);
-  EXPECT_EQ(a.target[1], 2);  // red1 leaves its nearest blue to cover red0
-  EXPECT_EQ(a.pursuit_target, 2);
-  EXPECT_EQ(a.baits, 1);
-  EXPECT_EQ(a.pursuers, 1);
-
-  // the same start outside a narrower threat zone: every red pursues its nearest blue
-  m.allocation.threat_range_m = 1400;
-  const Assignment nearest = AllocateCover(e, sim::Team::kRed);
-  EXPECT_EQ(nearest.role[0], Role::kPursuit);
-  EXPECT_EQ(nearest.target[0], 2);
-  EXPECT_EQ(nearest.target[1], 3);
-  EXPECT_EQ(nearest.baits, 0);
-  m.allocation.threat_range_m = 2000;
-  m.allocation.threat_antenna_train_rad = 0.0;
-  EXPECT_EQ(AllocateCover(e, sim::Team::kRed).baits, 0);
-}
-
-TEST(Allocation, EscortSendsEveryRedAfterTheBlueOnARedWithNoBait) {
-  const sim::Model m;
-  auto e = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart(1000, 0));
-  const Assignment a = AllocateEscort(e, sim::Team::kRed);
-  EXPECT_EQ(a.role[0], Role::kPursuit);  // the threatened red pursues its threat, it does not bait it
-  EXPECT_EQ(a.role[1], Role::kPursuit);
-  EXPECT_EQ(a.target[0], 2);
-  EXPECT_EQ(a.target[1], 2);  // red1 leaves its nearest blue for red0's threat, as under team-cover
-  EXPECT_EQ(a.pursuers, 2);
-  EXPECT_EQ(a.baits, 0);
-  // with no threat it is the nearest pursuit
-  auto calm = TwoVersusTwo(m);
-  const Assignment b = AllocateEscort(calm, sim::Team::kRed), nearest = NearestPursuit(calm, sim::Team::kRed);
-  EXPECT_EQ(b.target, nearest.target);
-  EXPECT_EQ(b.role, nearest.role);
-}
-
-TEST(Allocation, BracketSendsTheSecondRedOnABlueRoundIt) {
-  const sim::Model m;
-  // blue2 flies north; red0 2 km behind it, red1 beside red0: both nearest to blue2
-  auto beside = Make(m, {2, 1}, {Level(0, -2000, 7000, 0), Level(600, -2100, 7000, 0), Level(0, 0, 7000, 0)});
-  const Assignment a = AllocateBracket(beside, sim::Team::kRed);
-  EXPECT_EQ(a.target[0], 2);
-  EXPECT_EQ(a.target[1], 2);
-  EXPECT_EQ(a.role[0], Role::kPursuit);  // the lead: the better pursuit score, right behind the blue
-  EXPECT_EQ(a.role[1], Role::kBait);
-  EXPECT_EQ(a.pursuers, 1);
-  EXPECT_EQ(a.baits, 1);
-  EXPECT_EQ(BracketLead(beside, a, 1), 0);
-  // red1 already on the far side of the blue: the bracket is made, both pursue
-  auto made = Make(m, {2, 1}, {Level(0, -2000, 7000, 0), Level(300, 2000, 7000, kPi), Level(0, 0, 7000, 0)});
-  const Assignment b = AllocateBracket(made, sim::Team::kRed);
-  EXPECT_EQ(b.role[0], Role::kPursuit);
-  EXPECT_EQ(b.role[1], Role::kPursuit);
-  EXPECT_EQ(b.baits, 0);
-  // each red nearest to another blue: nothing to bracket
-  auto duels = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart());
-  EXPECT_EQ(AllocateBracket(duels, sim::Team::kRed).baits, 0);
 }
 
 // A slow 2-on-1 (120 m/s, as the turning fights that bleed to the 100 m/s floor): blue2 at
@@ -368,60 +277,25 @@ TEST(Allocation, TheAllocatorRunsEachModesRule) {
   const sim::Model m;
   // each start tells the mode's rule apart from the others the allocator knows
   auto e = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart(1000, 0));
-  auto two_on_one = Make(m, {2, 1}, {Level(0, -2000, 7000, 0), Level(600, -2100, 7000, 0), Level(0, 0, 7000, 0)});
   auto expect_runs = [](AllocationMode mode, const sim::Engagement& at, const Assignment& rule) {
     Allocator allocator(mode);
     const Assignment a = allocator.Update(at, sim::Team::kRed);
     EXPECT_EQ(a.role, rule.role);
     EXPECT_EQ(a.target, rule.target);
   };
-  expect_runs(AllocationMode::kDrag, e, AllocateCover(e, sim::Team::kRed));  // the drag's roles are cover's
-  expect_runs(AllocationMode::kEscort, e, AllocateEscort(e, sim::Team::kRed));
-  expect_runs(AllocationMode::kBracket, two_on_one, AllocateBracket(two_on_one, sim::Team::kRed));
+  expect_runs(AllocationMode::kTableI, e, Allocate(e, sim::Team::kRed));
+  expect_runs(AllocationMode::kNearestPursuit, e, NearestPursuit(e, sim::Team::kRed));
+  EXPECT_NE(Allocate(e, sim::Team::kRed).role, NearestPursuit(e, sim::Team::kRed).role);
   auto slow = Make(m, {2, 1}, SlowTwoOnOne());
   expect_runs(AllocationMode::kExtend, slow, ExtendRoles().Allocate(slow, sim::Team::kRed));
   EXPECT_NE(ExtendRoles().Allocate(slow, sim::Team::kRed).role, NearestPursuit(slow, sim::Team::kRed).role);
-  EXPECT_NE(AllocateCover(e, sim::Team::kRed).role, AllocateEscort(e, sim::Team::kRed).role);
-  EXPECT_NE(AllocateCover(e, sim::Team::kRed).target, Allocate(e, sim::Team::kRed).target);
-  EXPECT_NE(AllocateEscort(e, sim::Team::kRed).target, NearestPursuit(e, sim::Team::kRed).target);
-  EXPECT_NE(AllocateBracket(two_on_one, sim::Team::kRed).role, NearestPursuit(two_on_one, sim::Team::kRed).role);
 }
 
 TEST(Allocation, OnlyTheNetworkBaitModesNeedABaitModel) {
   EXPECT_TRUE(NeedsBaitModel(AllocationMode::kTableI));
-  EXPECT_TRUE(NeedsBaitModel(AllocationMode::kCover));
-  EXPECT_TRUE(NeedsBaitModel(AllocationMode::kLure));
+  EXPECT_TRUE(NeedsBaitModel(AllocationMode::kRolesFixedAtStart));
   EXPECT_FALSE(NeedsBaitModel(AllocationMode::kNearestPursuit));
-  EXPECT_FALSE(NeedsBaitModel(AllocationMode::kFocus));
-  EXPECT_FALSE(NeedsBaitModel(AllocationMode::kDrag));  // its baits fly the drag manoeuvre
-  EXPECT_FALSE(NeedsBaitModel(AllocationMode::kEscort));
-  EXPECT_FALSE(NeedsBaitModel(AllocationMode::kBracket));
   EXPECT_FALSE(NeedsBaitModel(AllocationMode::kExtend));  // its free fighter flies the drag manoeuvre
-}
-
-TEST(Allocation, CoverAnswersTheGreatestThreat) {
-  const sim::Model m;
-  // blue3 1 km behind red1, nose on it: closer than blue2 is to red0
-  auto e = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart(-1000, 0));
-  const Assignment a = AllocateCover(e, sim::Team::kRed);
-  EXPECT_EQ(a.role[1], Role::kBait);
-  EXPECT_EQ(a.role[0], Role::kPursuit);
-  EXPECT_EQ(a.target[0], 3);
-  EXPECT_EQ(a.target[1], 3);
-  // blue3 turned away (flying south, its tail to red1): blue2's threat on red0 is the one answered
-  auto away = Make(m, {2, 2}, testing::BlueOnRedZerosTailStart(-1000, kPi));
-  const Assignment b = AllocateCover(away, sim::Team::kRed);
-  EXPECT_EQ(b.role[0], Role::kBait);
-  EXPECT_EQ(b.target[1], 2);
-}
-
-TEST(Allocation, CoverLeavesALoneRedPursuing) {
-  const sim::Model m;
-  auto e = Make(m, {1, 1}, {Level(0, 0, 7000, 0), Level(0, -1500, 7000, 0)});
-  const Assignment a = AllocateCover(e, sim::Team::kRed);
-  EXPECT_EQ(a.role[0], Role::kPursuit);
-  EXPECT_EQ(a.target[0], 1);
-  EXPECT_EQ(a.baits, 0);
 }
 
 TEST(Allocation, GeneralRuleForLargerTeams) {
