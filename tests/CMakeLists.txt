@@ -101,21 +101,21 @@ if(WINGMAN_WITH_TORCH)
   # a failing checkpoint write, SIGTERM/SIGINT/SIGKILL and --resume (docs/run-folders.md)
   add_test(NAME Cli.RunFolders COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_folders.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
   set_tests_properties(Cli.RunFolders PROPERTIES TIMEOUT 300)
-  # scripts/red_losses.py over a small eval, its replays, and a replay that does not match
-  add_test(NAME Scripts.RedLosses COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/red_losses.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Scripts.RedLosses PROPERTIES TIMEOUT 300)
-  # scripts/compare_setups.py over two small evals, its exact test, and its errors
-  add_test(NAME Scripts.CompareSetups COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/compare_setups.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Scripts.CompareSetups PROPERTIES TIMEOUT 300)
+  # research/red_losses.py over a small eval, its replays, and a replay that does not match
+  add_test(NAME Research.RedLosses COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/research/red_losses.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Research.RedLosses PROPERTIES TIMEOUT 300)
+  # research/compare_setups.py over two small evals, its exact test, and its errors
+  add_test(NAME Research.CompareSetups COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/research/compare_setups.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Research.CompareSetups PROPERTIES TIMEOUT 300)
   # scripts/ablation_table.py on hand-made winrates.json, and its errors
   add_test(NAME Scripts.AblationTable COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/ablation_table.sh ${PROJECT_SOURCE_DIR})
-  # scripts/endgames.py on hand-made records with known endgames, and its errors
-  add_test(NAME Scripts.Endgames COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/endgames.sh ${PROJECT_SOURCE_DIR})
-  # scripts/paired_cells.py on hand-made records, its exact sign test, and its errors
-  add_test(NAME Scripts.PairedCells COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/paired_cells.sh ${PROJECT_SOURCE_DIR})
-  # scripts/roles_in_training.sh on a tiny budget: both set-ups, their evals, the table, a rerun
-  add_test(NAME Scripts.RolesInTraining COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/roles_in_training.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Scripts.RolesInTraining PROPERTIES TIMEOUT 300)
+  # research/endgames.py on hand-made records with known endgames, and its errors
+  add_test(NAME Research.Endgames COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/research/endgames.sh ${PROJECT_SOURCE_DIR})
+  # research/paired_cells.py on hand-made records, its exact sign test, and its errors
+  add_test(NAME Research.PairedCells COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/research/paired_cells.sh ${PROJECT_SOURCE_DIR})
+  # research/roles_in_training.sh on a tiny budget: both set-ups, their evals, the table, a rerun
+  add_test(NAME Research.RolesInTraining COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/research/roles_in_training.sh $<TARGET_FILE:wingman> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Research.RolesInTraining PROPERTIES TIMEOUT 300)
 endif()
 
 add_executable(wingman_team_tests team/allocation_test.cc team/assignment_solver_test.cc)

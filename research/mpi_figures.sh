@@ -4,7 +4,7 @@
 # threads and as 2 MPI ranks x 1 thread (updates/s and env steps/s over the
 # whole stage, from its summary.json), then the allreduce of the paper network's
 # gradient and one data-parallel update at batch 1024 (build/bench/wingman_mpi_bench).
-# Usage: scripts/mpi_figures.sh [STEPS (default 40000)] [OUT (default out/mpi-figures)]
+# Usage: research/mpi_figures.sh [STEPS (default 40000)] [OUT (default out/mpi-figures)]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 steps=${1:-40000}

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scripts/paired_cells.py: on hand-made eval records with known pairs (a red lost in one
+# research/paired_cells.py: on hand-made eval records with known pairs (a red lost in one
 # team's episode only, an episode lost only by one, wins that differ), its exact sign test on
 # known values, and one clear error line for each bad input.
 # Usage: paired_cells.sh SOURCE_DIR
@@ -31,14 +31,14 @@ scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause
 2v2,60,4,win,50.0,50.0,blue1,red0,intercepted_by_target
 CSV
 # seed 1: both lose a red, only a loses the episode; seed 2: only a loses a red; seeds 2, 3 won only by b
-out=$(python3 scripts/paired_cells.py a="$work/a" b="$work/b")
+out=$(python3 research/paired_cells.py a="$work/a" b="$work/b")
 expect() { echo "$out" | grep -qxF -- "$1" || fail "expected the line '$1' in:
 $out"; }
 expect "| 2v2@60 | 1/2/1 | 3/1/0 | 2, 3 of 4 | 1 / 0 (0.5) | 1 / 0 (0.5) | 2 / 0 (0.25) |"
 
 python3 - <<'PY' || fail "the sign test gives wrong values"
 import sys
-sys.path.insert(0, "scripts")
+sys.path.insert(0, "research")
 from paired_cells import sign_p
 assert sign_p(0, 0) == 1.0
 assert sign_p(11, 0) == 1 / 2048
@@ -49,7 +49,7 @@ PY
 # bad input: one clear line, non-zero exit
 bad() {
   local want=$1; shift
-  if msg=$(python3 scripts/paired_cells.py "$@" 2>&1); then fail "accepted $*"; fi
+  if msg=$(python3 research/paired_cells.py "$@" 2>&1); then fail "accepted $*"; fi
   echo "$msg" | grep -qF -- "$want" || fail "for $*: expected '$want' in: $msg"
 }
 bad "expected NAME=OUT" a="$work/a" "$work/b"

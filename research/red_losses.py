@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Where a red team's UAVs are lost, read from an eval's episodes.csv (docs/MODEL.md §18).
 
-    scripts/red_losses.py OUT_DIR                       # per cell: episodes with every red alive,
+    research/red_losses.py OUT_DIR                       # per cell: episodes with every red alive,
                                                         # mean time of the first blue's removal
-    scripts/red_losses.py OUT_DIR --replay SPEC --cell 2v2@300
+    research/red_losses.py OUT_DIR --replay SPEC --cell 2v2@300
         # also flies again (build/wingman simulate) every episode of that cell that lost a
         # red, with SPEC as the red team against the matrix game, and counts the first red to
         # fall by its role and target at the last decision before its removal (from the

@@ -2,7 +2,7 @@
 """The two-on-one endgames of a red team's 2v2 episodes, read from an eval's episodes.csv
 (docs/MODEL.md §18, "The free fighter").
 
-    scripts/endgames.py OUT_DIR [--cell 2v2@300] [--long 60]
+    research/endgames.py OUT_DIR [--cell 2v2@300] [--long 60]
 
 The endgame of an episode starts when the first blue is removed with every red still alive and
 lasts until the second blue's removal (or the episode's end). Prints, for the cell: the

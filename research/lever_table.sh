@@ -2,8 +2,8 @@
 # One table of red teams against the matrix game, every cell of the main job
 # (2v1, 2v2, 3v2 at 60, 180, 300 s): red's win/standoff/lose per cell and the
 # worst cell's losses. How the levers of docs/MODEL.md §18 and §20 are compared.
-#   scripts/lever_table.sh SEED EPISODES OUT NAME=SPEC [NAME=SPEC ...]
-# e.g. scripts/lever_table.sh 5001 200 out/levers shipped=team shipped+shield=team+shield
+#   research/lever_table.sh SEED EPISODES OUT NAME=SPEC [NAME=SPEC ...]
+# e.g. research/lever_table.sh 5001 200 out/levers shipped=team shipped+shield=team+shield
 # evaluates each SPEC (a --red spec) on seeds SEED.. into OUT/NAME/ and writes OUT/table.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."

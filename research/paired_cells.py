@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Two red teams flown on the same seeds, compared episode by episode (docs/MODEL.md §18).
 
-    scripts/paired_cells.py A=OUT B=OUT
+    research/paired_cells.py A=OUT B=OUT
 
 Each OUT is a `wingman eval --out` directory; both must have flown the same cells on the same
 seeds. Per cell prints a markdown row: each team's win/standoff/lose and episodes with every

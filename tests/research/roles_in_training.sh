@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scripts/roles_in_training.sh end to end on a tiny budget, called from another directory with
+# research/roles_in_training.sh end to end on a tiny budget, called from another directory with
 # a relative OUT: both set-ups for two training seeds (the role-less runs name and fly no bait),
 # their evals, the comparison table; run again it keeps what is finished, resumes a run whose
 # model is gone from its checkpoint, and flies again an eval older than its model; a rerun with
@@ -12,7 +12,7 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/wingman_roles_in_training.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 cd "$work"
 fail() { echo "roles_in_training.sh: $*"; exit 1; }
-run() { "$src/scripts/roles_in_training.sh" r 1,2 5201 3 --set schedule.multi_steps=1200; }
+run() { "$src/research/roles_in_training.sh" r 1,2 5201 3 --set schedule.multi_steps=1200; }
 
 run > first.txt
 [ -f "$work/r/compare.md" ] || fail "OUT r was not made in the caller's directory"
@@ -52,13 +52,13 @@ run > third.txt
 [ r/eval/roles-s1/report.md -nt r/roles-s1/model.pt ] || fail "the eval of the resumed model was not flown again"
 
 # a rerun that would fly other episodes (or train with other arguments) is refused, not mixed in
-if err=$("$src/scripts/roles_in_training.sh" r 1,2 5201 4 --set schedule.multi_steps=1200 2>&1); then fail "accepted other episodes"; fi
+if err=$("$src/research/roles_in_training.sh" r 1,2 5201 4 --set schedule.multi_steps=1200 2>&1); then fail "accepted other episodes"; fi
 [ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] || fail "not one line: $err"
 echo "$err" | grep -q "was begun with eval_seed=5201 episodes=3 .*, not eval_seed=5201 episodes=4" || fail "bad error: $err"
-if err=$("$src/scripts/roles_in_training.sh" r 1,2 5201 3 2>&1); then fail "accepted other training arguments"; fi
+if err=$("$src/research/roles_in_training.sh" r 1,2 5201 3 2>&1); then fail "accepted other training arguments"; fi
 echo "$err" | grep -q "was begun with" || fail "bad error: $err"
 
-if err=$("$src/scripts/roles_in_training.sh" x 1 2>&1); then fail "accepted two arguments"; fi
+if err=$("$src/research/roles_in_training.sh" x 1 2>&1); then fail "accepted two arguments"; fi
 echo "$err" | grep -q "expected OUT SEEDS EVAL_SEED EPISODES" || fail "bad error: $err"
 [ ! -e x ] || fail "made OUT before refusing the arguments"
 echo "roles_in_training.sh: ok"

@@ -3,10 +3,10 @@
 # paper trains it (roles fixed, a bait beside it) and without roles (schedule.multi_no_roles),
 # once per training seed, both behind the shield; each pursuer then flown as the role-less team
 # behind the shield on 2v2 at 60 and 300 s, and the two set-ups compared by
-# scripts/compare_setups.py (per-model table, exact one-sided rank-sum tests of the 60 s wins
+# research/compare_setups.py (per-model table, exact one-sided rank-sum tests of the 60 s wins
 # and of each cell's losses).
-#   scripts/roles_in_training.sh OUT SEEDS EVAL_SEED EPISODES [--set KEY=VALUE ...]
-# e.g. scripts/roles_in_training.sh runs/roles-in-training 1,2,3,4,5 12101 500
+#   research/roles_in_training.sh OUT SEEDS EVAL_SEED EPISODES [--set KEY=VALUE ...]
+# e.g. research/roles_in_training.sh runs/roles-in-training 1,2,3,4,5 12101 500
 # Trains OUT/roles-sN and OUT/noroles-sN (the two of one seed side by side, sharing the cores;
 # about 17 min a pair here), evaluates into OUT/eval/ (about 5 min a pair), writes
 # OUT/compare.md. Run it again after a kill: finished runs and evals are kept (an eval older than
@@ -79,6 +79,6 @@ for seed in ${seeds//,/ }; do
   roles+=("$out/eval/roles-s$seed") noroles+=("$out/eval/noroles-s$seed")
 done
 join() { local IFS=,; echo "$*"; }
-python3 scripts/compare_setups.py --cell 2v2@60 "roles=$(join "${roles[@]}")" "no-roles=$(join "${noroles[@]}")" > "$out/compare.md.tmp"
+python3 research/compare_setups.py --cell 2v2@60 "roles=$(join "${roles[@]}")" "no-roles=$(join "${noroles[@]}")" > "$out/compare.md.tmp"
 mv "$out/compare.md.tmp" "$out/compare.md"
 cat "$out/compare.md"

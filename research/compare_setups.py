@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Two training set-ups compared over several training seeds each (docs/MODEL.md §18).
 
-    scripts/compare_setups.py --cell 2v2@60 roles=OUT,OUT,... no-roles=OUT,OUT,...
+    research/compare_setups.py --cell 2v2@60 roles=OUT,OUT,... no-roles=OUT,OUT,...
 
 Each OUT is a `wingman eval --out` directory of one trained model, all flown on the same
 seeds. Prints a markdown table (per model: w/s/l of every cell, and the episodes with every

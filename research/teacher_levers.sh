@@ -5,12 +5,12 @@
 # shield), two runs at a time; then every resulting team flown pure and behind the
 # shield on the validation seeds against the matrix game.
 #
-#   scripts/studies/teacher_levers.sh OUT [START_MODEL] [STEPS] [VALIDATION_SEED] [EPISODES] [LEVERS...]
+#   research/teacher_levers.sh OUT [START_MODEL] [STEPS] [VALIDATION_SEED] [EPISODES] [LEVERS...]
 #
 # LEVERS are names of the sets below (default: all of them). A finished run
 # (OUT/NAME/model.pt) is not trained again; an interrupted one resumes.
 set -euo pipefail
-cd "$(dirname "$0")/../.."
+cd "$(dirname "$0")/.."
 out=${1:?usage: teacher_levers.sh OUT [START_MODEL] [STEPS] [VALIDATION_SEED] [EPISODES] [LEVERS...]}
 start=${2:-models/team-pursuit-shielded.pt}
 steps=${3:-120000}

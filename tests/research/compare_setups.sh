@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scripts/compare_setups.py: on hand-made eval records with known counts (two red removals in
+# research/compare_setups.py: on hand-made eval records with known counts (two red removals in
 # one episode, a blue's removal, tied wins), on two real small evals (the files wingman
 # writes), its exact rank-sum test on known values, and one clear error line for each bad input
 # (argparse's own errors included).
@@ -36,7 +36,7 @@ fixture f3 2 4 0 7
 fixture g1 1 3 1 7
 fixture other-seed 1 3 1 8
 
-out=$(python3 scripts/compare_setups.py --cell 2v2@60 a="$work/f1,$work/f2" b="$work/f3,$work/g1")
+out=$(python3 research/compare_setups.py --cell 2v2@60 a="$work/f1,$work/f2" b="$work/f3,$work/g1")
 expect() { echo "$out" | grep -qxF -- "$1" || fail "expected the line '$1' in:
 $out"; }
 expect "| a | f1 | 3/1/0 | 4/0/0 | 2, 4 |"
@@ -50,7 +50,7 @@ expect "- 2v2@300: losses a [0, 1] (1), b [0, 1] (1); one-sided exact rank-sum p
 # the exact test: five above five is 1 of 252 splits; all tied is every split
 python3 - <<'PY' || fail "permutation test gives wrong values"
 import sys
-sys.path.insert(0, "scripts")
+sys.path.insert(0, "research")
 from compare_setups import permutation_p, mid_ranks
 assert abs(permutation_p([5, 6, 7, 8, 9], [0, 1, 2, 3, 4]) - 1 / 252) < 1e-12
 assert permutation_p([0, 1, 2, 3, 4], [5, 6, 7, 8, 9]) == 1.0
@@ -67,14 +67,14 @@ PY
   --red team:models/pursuit.pt --out "$work/b" > /dev/null 2>&1
 "$wingman" eval --scenarios 2v1 --time-limits 60 --episodes 2 --seed 5201 --blue matrix \
   --red team --out "$work/c" > /dev/null 2>&1
-real=$(python3 scripts/compare_setups.py --cell 2v2@300 x="$work/a" y="$work/b")
+real=$(python3 research/compare_setups.py --cell 2v2@300 x="$work/a" y="$work/b")
 [ "$(echo "$real" | grep -c '^| [xy] | [ab] | [0-9]*/[0-9]*/[0-9]* | [0-9]*/[0-9]*/[0-9]* | [0-9]*, [0-9]* |$')" -eq 2 ] ||
   fail "expected two model rows of the real evals:
 $real"
 
 bad() {  # bad EXPECTED ARGS...: refused with one line holding EXPECTED
   local err
-  if err=$(python3 scripts/compare_setups.py "${@:2}" 2>&1); then fail "accepted ${*:2}"; fi
+  if err=$(python3 research/compare_setups.py "${@:2}" 2>&1); then fail "accepted ${*:2}"; fi
   echo "$err" | grep -qF -- "$1" || fail "bad error for ${*:2}: $err"
   [ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] || fail "not one line for ${*:2}: $err"
 }

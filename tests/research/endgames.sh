@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scripts/endgames.py: on hand-made eval records with known endgames (one that loses a red,
+# research/endgames.py: on hand-made eval records with known endgames (one that loses a red,
 # one long, one never reached, a standoff with one blue down), and its bad-input errors.
 # Usage: endgames.sh SOURCE_DIR
 set -euo pipefail
@@ -21,14 +21,14 @@ scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause
 2v2,60,1,standoff,60.0,,,,
 CSV
 # seed 1: endgame 20 s, loses a red; seed 2: 100 s, long; seed 3: a red fell first; seed 4: 50 s, a standoff
-out=$(python3 scripts/endgames.py "$work" --cell 2v2@300)
+out=$(python3 research/endgames.py "$work" --cell 2v2@300)
 want="2v2@300: 4 episodes, 2 lost a red; 3 reach the endgame with every red alive, 1 of them lose a red in it; median endgame 50.0 s; 1 endgames longer than 60 s, 0 of them lose a red; 1 of 1 standoffs end with one blue down and every red alive"
 [ "$out" = "$want" ] || fail "expected '$want', got '$out'"
-out=$(python3 scripts/endgames.py "$work" --cell 2v2@300 --long 15)
+out=$(python3 research/endgames.py "$work" --cell 2v2@300 --long 15)
 echo "$out" | grep -qF "3 endgames longer than 15 s, 1 of them lose a red" || fail "--long 15: $out"
 bad() {
   local want=$1; shift
-  if msg=$(python3 scripts/endgames.py "$@" 2>&1); then fail "accepted $*"; fi
+  if msg=$(python3 research/endgames.py "$@" 2>&1); then fail "accepted $*"; fi
   echo "$msg" | grep -qF -- "$want" || fail "for $*: expected '$want' in: $msg"
 }
 bad "expected SCENARIO@TIME_LIMIT" "$work" --cell 2v2
