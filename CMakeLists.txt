@@ -126,6 +126,12 @@ add_library(wingman_team
 add_library(wingman::team ALIAS wingman_team)
 target_link_libraries(wingman_team PUBLIC wingman::sim)
 
+# --- wingman::ladder: ratings from cross-play results (Bradley-Terry / Elo with
+# bootstrap intervals). Plain numbers: no simulator, no LibTorch.
+add_library(wingman_ladder src/ladder/ratings.cc)
+add_library(wingman::ladder ALIAS wingman_ladder)
+target_include_directories(wingman_ladder PUBLIC src)
+
 # --- wingman::config: TOML presets, validation, --set overrides. ---------------
 add_library(wingman_config
   src/config/config.cc
@@ -196,12 +202,13 @@ add_library(wingman_cli
   src/cli/errors.cc
   src/cli/eval.cc
   src/cli/eval_report.cc
+  src/cli/ladder.cc
   src/cli/output_folder.cc
   src/cli/simulate.cc
   src/cli/policy_spec.cc
 )
 target_link_libraries(wingman_cli PUBLIC wingman::sim wingman::team wingman::config wingman::io wingman::dist
-  wingman::rl_core CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
+  wingman::ladder wingman::rl_core CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)
 if(WINGMAN_WITH_TORCH)
   target_sources(wingman_cli PRIVATE src/cli/compare.cc src/cli/recipe.cc src/cli/train.cc)
   target_link_libraries(wingman_cli PUBLIC wingman::rl)

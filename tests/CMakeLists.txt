@@ -21,6 +21,10 @@ target_link_libraries(wingman_sim_tests PRIVATE wingman::sim GTest::gtest_main)
 target_include_directories(wingman_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(wingman_sim_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(wingman_ladder_tests ladder/ratings_test.cc)
+target_link_libraries(wingman_ladder_tests PRIVATE wingman::ladder GTest::gtest_main)
+gtest_discover_tests(wingman_ladder_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(wingman_config_tests config/config_test.cc config/strict_number_test.cc)
 target_link_libraries(wingman_config_tests PRIVATE wingman::config GTest::gtest_main)
 target_compile_definitions(wingman_config_tests PRIVATE WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -39,7 +43,7 @@ add_executable(wingman_io_tests
 target_link_libraries(wingman_io_tests PRIVATE wingman::io nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(wingman_io_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(wingman_cli_tests cli/compare_test.cc cli/eval_test.cc cli/golden_test.cc cli/hostile_input_test.cc cli/output_folder_test.cc
+add_executable(wingman_cli_tests cli/compare_test.cc cli/eval_test.cc cli/golden_test.cc cli/hostile_input_test.cc cli/either_side_test.cc cli/ladder_test.cc cli/output_folder_test.cc
   cli/policy_spec_test.cc cli/simulate_test.cc)
 if(WINGMAN_WITH_TORCH)
   target_sources(wingman_cli_tests PRIVATE cli/recipe_test.cc cli/train_test.cc)  # training: LibTorch

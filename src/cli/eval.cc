@@ -157,7 +157,9 @@ void UnpackResults(const std::string& bytes, std::vector<EpisodeResult>& results
   }
 }
 
-void CheckOptions(const EvalOptions& o) {
+}  // namespace
+
+void CheckEvalOptions(const EvalOptions& o) {
   if (o.scenarios.empty()) throw UsageError("--scenarios: expected at least one NvM scenario");
   std::vector<std::string> names;
   for (const std::string& s : o.scenarios) {
@@ -188,11 +190,9 @@ void CheckOptions(const EvalOptions& o) {
   MakePolicy(o.blue, "--blue");
 }
 
-}  // namespace
-
 std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& settings,
                               std::vector<EpisodeRecord>* episodes) {
-  CheckOptions(o);
+  CheckEvalOptions(o);
   struct Cell {
     sim::Scenario scenario;
     double time_limit_s;
@@ -324,7 +324,7 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
 
 int Eval(const EvalOptions& o) {
   const config::Settings settings = ResolveSettings(o.config, o.overrides);
-  CheckOptions(o);
+  CheckEvalOptions(o);
   dist::Communicator& comm = o.comm != nullptr ? *o.comm : dist::Local();
   // rank 0 owns the folder and writes every file
   std::optional<io::RunFolder> folder;

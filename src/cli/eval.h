@@ -83,6 +83,10 @@ struct EvalRow {
   std::int64_t shield_decisions = -1, shield_overrides = -1;
 };
 
+/// Throws UsageError for options Evaluate cannot fly (scenarios, time limits,
+/// episodes, seed, jobs, and the red and blue specs, whose models it loads).
+void CheckEvalOptions(const EvalOptions& options);
+
 /// Plays every (scenario, time limit) cell; pure computation, no files. With
 /// `episodes`, also returns every episode's record (cell by cell, seeds in order).
 /// Under options.comm, every rank calls it and rank 0 gets the rows (the others: none).

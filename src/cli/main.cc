@@ -12,6 +12,7 @@
 
 #include "cli/errors.h"
 #include "cli/eval.h"
+#include "cli/ladder.h"
 #include "cli/number_options.h"
 #include "cli/policy_spec.h"
 #include "cli/simulate.h"
@@ -82,6 +83,9 @@ int main(int argc, char** argv) {
   eval->add_option("--config", eval_options.config, "TOML settings file");
   eval->add_option("--set", eval_options.overrides, "Override one setting: section.key=value (repeatable)");
   eval->add_flag("--force", eval_options.force, force_help);
+
+  wingman::cli::LadderOptions ladder_options;
+  CLI::App* ladder = wingman::cli::DeclareLadderCommand(app, ladder_options, force_help);
 
   std::filesystem::path config_file;
   std::vector<std::string> config_overrides;
@@ -161,17 +165,19 @@ int main(int argc, char** argv) {
     return e.get_exit_code() == 0 ? 2 : e.get_exit_code();
   }
 
-  bool distributable = eval->parsed();
+  bool distributable = eval->parsed() || ladder->parsed();
 #ifdef WINGMAN_WITH_TORCH
   distributable = distributable || train->parsed();
 #endif
   if (world->size() > 1 && !distributable) {
     if (!world->root()) return 2;  // rank 0 says it
-    std::fprintf(stderr, "wingman: error: only train and eval run as an MPI job of %d ranks (start %s without mpirun)\n",
+    std::fprintf(stderr, "wingman: error: only train, eval and ladder run as an MPI job of %d ranks (start %s without mpirun)\n",
                  world->size(), argv[1]);
     return 2;
   }
   eval_options.comm = world;
+  ladder_options.comm = world;
+  ladder_options.command_line = command_line;
   eval_options.command_line = command_line;
   sim_options.command_line = command_line;
   if (simulate->parsed())
@@ -201,5 +207,7 @@ int main(int argc, char** argv) {
 #endif
   if (eval->parsed())
     return wingman::cli::ReportErrors("eval", [&] { return wingman::cli::Eval(eval_options); }, *world);
+  if (ladder->parsed())
+    return wingman::cli::ReportErrors("ladder", [&] { return wingman::cli::Ladder(ladder_options); }, *world);
   return 2;
 }

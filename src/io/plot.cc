@@ -292,4 +292,35 @@ void PlotSeries(const std::filesystem::path& png_path, std::string_view title,
   RunGnuplot(dir, script, png_path);
 }
 
+void PlotHeatmap(const std::filesystem::path& png_path, std::string_view title, std::string_view row_axis,
+                 std::string_view column_axis, const std::vector<std::string>& row_labels,
+                 const std::vector<std::string>& column_labels, const std::vector<std::vector<double>>& values) {
+  assert(values.size() == row_labels.size());
+  const TempDir dir(png_path);
+  const int rows = static_cast<int>(row_labels.size()), columns = static_cast<int>(column_labels.size());
+  // one line per cell: column, row (the first at the top), value
+  std::string data;
+  for (int r = 0; r < rows; ++r) {
+    assert(values[r].size() == column_labels.size());
+    for (int c = 0; c < columns; ++c) data += fmt::format("{} {} {}\n", c, rows - 1 - r, Value(values[r][c]));
+  }
+  WriteFileAtomically(dir / "cells.dat", data);
+  std::vector<std::string> xtics, ytics;
+  for (int c = 0; c < columns; ++c) xtics.push_back(fmt::format("{} {}", Quoted(column_labels[c]), c));
+  for (int r = 0; r < rows; ++r) ytics.push_back(fmt::format("{} {}", Quoted(row_labels[r]), rows - 1 - r));
+  const int size = std::clamp(120 + 70 * std::max(rows, columns), 500, 1600);
+  std::string script = Preamble(dir, size + 200, size);
+  script += fmt::format(
+      "set title {}\nset xlabel {}\nset ylabel {}\nunset key\n"
+      "set xrange [-0.5:{}]\nset yrange [-0.5:{}]\nset xtics ({}) rotate by 35 right\nset ytics ({})\n"
+      "set cbrange [0:1]\nset palette defined (0 '#1f77b4', 0.5 '#f7f7f7', 1 '#d62728')\n"
+      "set datafile missing 'NaN'\n"
+      "set style fill solid 1.0 noborder\n"
+      "plot {} using 1:2:(0.5):(0.5):3 with boxxyerror fc palette, '' using 1:2:(sprintf('%.2f', $3)) with labels "
+      "font ',9'\n",
+      Quoted(title), Quoted(column_axis), Quoted(row_axis), columns - 0.5, rows - 0.5, fmt::join(xtics, ", "),
+      fmt::join(ytics, ", "), Quoted((dir / "cells.dat").string()));
+  RunGnuplot(dir, script, png_path);
+}
+
 }  // namespace wingman::io

@@ -27,4 +27,11 @@ void PlotSeries(const std::filesystem::path& png_path, std::string_view title,
                 const std::vector<std::string>& names,
                 const std::vector<std::vector<std::pair<double, double>>>& series);
 
+/// Draws `values` (rows by columns, each in [0, 1]; NaN: no data, left blank) as a
+/// heat map with each cell's value printed in it, the rows labelled top to bottom.
+/// Errors as for PlotTracks3d.
+void PlotHeatmap(const std::filesystem::path& png_path, std::string_view title, std::string_view row_axis,
+                 std::string_view column_axis, const std::vector<std::string>& row_labels,
+                 const std::vector<std::string>& column_labels, const std::vector<std::vector<double>>& values);
+
 }  // namespace wingman::io

@@ -81,7 +81,7 @@ bool HasTraining(const std::vector<std::string>& files) {
     const fs::path p(f);
     const std::string name = p.filename().string();
     const std::string parent = p.parent_path().filename().string();
-    if (name == "model.pt" || name == "metrics.csv" ||
+    if (name == "model.pt" || name == "metrics.csv" || name == "pairings.json" ||  // a ladder's progress too
         (name == "state.json" && (parent == "checkpoint" || parent == "checkpoint.old")))
       return true;
   }

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -143,6 +144,17 @@ TEST_F(PlotTest, SeriesPlotWritesAPng) {
   const std::string bytes = Read(png);
   ExpectPng(bytes);
   EXPECT_EQ(PngSize(bytes), std::make_pair(1000u, 600u));
+}
+
+TEST_F(PlotTest, HeatmapWritesAPngWithBlankCells) {
+  if (!GnuplotOnPath()) GTEST_SKIP() << "gnuplot is not installed";
+  const fs::path png = dir_ / "heatmap.png";
+  const double blank = std::nan("");
+  PlotHeatmap(png, "Red's mean score", "red", "blue", {"a", "it's b", "c"}, {"a", "it's b", "c"},
+              {{blank, 0.9, 1.0}, {0.1, blank, 0.5}, {0.0, 0.5, blank}});
+  const std::string bytes = Read(png);
+  ExpectPng(bytes);
+  EXPECT_EQ(PngSize(bytes), std::make_pair(700u, 500u));  // the smallest size, for three rows
 }
 
 TEST_F(PlotTest, MissingGnuplotIsAClearError) {

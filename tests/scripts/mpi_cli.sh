@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # wingman as the ranks of mpirun jobs, on loopback:
 #  1. a distributed eval (2 and 3 ranks) writes winrates.json and episodes.csv
-#     byte-identical to the one-process eval's;
+#     byte-identical to the one-process eval's, and a ladder of 3 ranks the
+#     one-process ladder's ladder.json, ladder.md and pairings.json;
 #  2. a data-parallel training stage (2 ranks) finishes with every update the
 #     ratio allows over the whole job, one metrics row per episode, a model that
 #     flies, and its --resume continues a stage the ranks checkpointed;
@@ -29,6 +30,17 @@ for ranks in 2 3; do
   cmp "$work/eval1/episodes.csv" "$work/eval$ranks/episodes.csv" || fail "episodes.csv of $ranks ranks differs"
 done
 echo "mpi_cli: eval of 2 and 3 ranks = one process, byte for byte" >&2
+
+# --- 1b. a distributed ladder = one-process ladder
+ladder_args=(ladder --policy matrix --policy straight --policy orbit=circle --scenarios 1v1 --time-limits 40
+  --episodes 5 --seed 91 --bootstrap 100 --jobs 1)
+"$wingman" "${ladder_args[@]}" --out "$work/ladder1" >/dev/null 2>&1 || fail "the one-process ladder failed"
+"$mpiexec" -np 3 "$wingman" "${ladder_args[@]}" --out "$work/ladder3" >/dev/null 2>"$work/ladder3.log" ||
+  { tail -5 "$work/ladder3.log" >&2; fail "the ladder of 3 ranks failed"; }
+for f in ladder.json ladder.md pairings.json; do
+  cmp "$work/ladder1/$f" "$work/ladder3/$f" || fail "$f of 3 ranks differs"
+done
+echo "mpi_cli: ladder of 3 ranks = one process, byte for byte" >&2
 
 # --- 2. data-parallel training
 train=(train --config "$src/configs/quick.toml" --stage pursuit-straight --set learner.threads=1
