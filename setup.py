@@ -36,6 +36,11 @@ class CMakeBuild(build_ext):
         target = pathlib.Path(self.get_ext_fullpath(ext.name))
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(built[-1], target)
+        # the shipped models travel with the package (wingman/models, found through $WINGMAN_MODELS)
+        models = target.parent / "models"
+        models.mkdir(exist_ok=True)
+        for f in sorted((SOURCE / "models").glob("*.pt")) + [SOURCE / "models" / "SHA256SUMS"]:
+            shutil.copyfile(f, models / f.name)
 
 
 # setuptools' own files go under build/ (git-ignored), not beside the sources

@@ -10,18 +10,49 @@ import numpy as np
 from . import _wingman
 from . import spaces
 
+# The APIs' own base classes when they are importable (neither is packaged in Debian
+# 12): isinstance checks and their wrappers then accept these environments.
+try:
+    from pettingzoo import ParallelEnv as _ParallelBase
+except ImportError:
+    _ParallelBase = object
+try:
+    from gymnasium import Env as _GymnasiumBase
+except ImportError:
+    _GymnasiumBase = object
+
 _OUTCOMES = np.array(_wingman.OUTCOMES, dtype=object)  # by the simulator's outcome code
 _MAX_SEED = 2**64 - 1
 
 
+def _setting_text(key, value):
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        if not np.isfinite(value):
+            raise ValueError(f"set: {key} = {value!r}, expected a finite number")
+        return repr(float(value))
+    if isinstance(value, str):
+        return value
+    raise TypeError(f"set: {key} = {value!r}, expected a number, a bool or a string")
+
+
 def _settings_args(config, set):
+    """config (a TOML file or None) and set (one 'section.key=value', a list of them, or a
+    dict {"section.key": value}) as the command's --config and --set."""
     if config is None:
         config = ""
     if isinstance(set, str):
         set = [set]
+    if isinstance(set, dict):
+        if not all(isinstance(k, str) for k in set):
+            raise TypeError("set: expected 'section.key' strings as the dict's keys")
+        set = [f"{k}={_setting_text(k, v)}" for k, v in set.items()]
     overrides = list(set or [])
     if not all(isinstance(s, str) for s in overrides):
-        raise TypeError("set: expected a list of 'section.key=value' strings")
+        raise TypeError("set: expected 'section.key=value' strings, or a dict {'section.key': value}")
     return os.fspath(config), overrides
 
 
@@ -89,7 +120,7 @@ class _Engagement:
         pass
 
 
-class ParallelEnv(_Engagement):
+class ParallelEnv(_Engagement, _ParallelBase):
     """An N v M engagement with the PettingZoo Parallel API.
 
     Every live red UAV is an agent ("red0", "red1", ...). Each observes its assigned
@@ -217,7 +248,7 @@ class ParallelEnv(_Engagement):
 
 
 
-class DuelEnv(_Engagement):
+class DuelEnv(_Engagement, _GymnasiumBase):
     """One red UAV (the agent) against one blue with the Gymnasium API.
 
     `role` "pursuit" or "bait" sets the reward; `opponent` is any policy spec of the

@@ -1,5 +1,7 @@
 #include "cli/policy_spec.h"
 
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -60,8 +62,8 @@ std::unique_ptr<sim::Policy> Make(const PolicySpec&, std::string_view) {
 void NoArgument(std::string_view, PolicySpec&) {}
 
 void PaperTeamModels(std::string_view arg, PolicySpec& p) {
-  p.pursuit_model = kPaperPursuitModel;
-  p.bait_model = kPaperBaitModel;
+  p.pursuit_model = ShippedModelPath(kPaperPursuitModel);
+  p.bait_model = ShippedModelPath(kPaperBaitModel);
   if (arg.empty()) return;
   const auto comma = arg.find(',');
   if (comma == std::string_view::npos || comma == 0 || comma + 1 == arg.size())
@@ -73,7 +75,7 @@ void PaperTeamModels(std::string_view arg, PolicySpec& p) {
 void TeamModel(std::string_view arg, PolicySpec& p) {
   if (arg.find(',') != std::string_view::npos)
     throw std::invalid_argument("expected one model, every red a pursuer (the paper's roles with a bait: team-paper:PURSUIT,BAIT)");
-  p.pursuit_model = arg.empty() ? kShippedTeamModel : std::string(arg);
+  p.pursuit_model = arg.empty() ? ShippedModelPath(kShippedTeamModel) : std::string(arg);
 }
 void PursuitModel(std::string_view arg, PolicySpec& p) { p.pursuit_model = std::string(arg); }
 void BaitModel(std::string_view arg, PolicySpec& p) { p.bait_model = std::string(arg); }
@@ -119,6 +121,11 @@ bool Available(const PolicyEntry& entry) { return !entry.model_flown || kWithTor
 }  // namespace
 
 std::span<const PolicyEntry> PolicyRegistry() { return kRegistry; }
+
+std::string ShippedModelPath(std::string_view file) {
+  const char* dir = std::getenv("WINGMAN_MODELS");
+  return ((dir != nullptr && *dir != '\0') ? std::filesystem::path(dir) : std::filesystem::path("models")) / file;
+}
 
 const char* PolicySpecHelp() {
   static const std::string help = [] {

@@ -16,10 +16,15 @@ namespace wingman::cli {
 enum class PolicyKind { kMatrix, kStraight, kCircle, kRandom, kPursuitModel, kBaitModel, kTeam, kTeamPaper, kTeamExtend };
 
 /// The model a bare `team` (and `team-extend`) flies: the shipped team's pursuer.
-inline constexpr const char* kShippedTeamModel = "models/team-pursuit-shielded.pt";
+inline constexpr const char* kShippedTeamModel = "team-pursuit-shielded.pt";
 /// The models a bare `team-paper` flies: the paper's pursuer and bait, trained in its roles.
-inline constexpr const char* kPaperPursuitModel = "models/team-pursuit.pt";
-inline constexpr const char* kPaperBaitModel = "models/team-bait.pt";
+inline constexpr const char* kPaperPursuitModel = "team-pursuit.pt";
+inline constexpr const char* kPaperBaitModel = "team-bait.pt";
+
+/// Where a bare spec's shipped model `file` is read from: under $WINGMAN_MODELS when it
+/// is set (the Python package sets it to the models it carries), else under models/ of
+/// the working directory (a checkout's root).
+std::string ShippedModelPath(std::string_view file);
 
 struct PolicySpec {
   PolicyKind kind = PolicyKind::kMatrix;

@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 
 #include "cli/errors.h"
+#include "cli/eval.h"
 #include "cli/policy_spec.h"
 #include "cli/simulate.h"
 #include "config/config.h"
@@ -364,6 +365,46 @@ class Policy {
   rl::NetworkPolicy net_;
 };
 
+// `wingman eval`'s table for Python: one dict per (scenario, time limit) cell.
+py::list Evaluate(const std::vector<std::string>& scenarios, const std::string& red, const std::string& blue,
+                  const std::vector<double>& time_limits_s, int episodes, std::uint64_t seed, int jobs,
+                  const std::filesystem::path& config, const std::vector<std::string>& overrides) {
+  cli::EvalOptions o;
+  o.scenarios = scenarios;
+  o.red = red;
+  o.blue = blue;
+  o.time_limits_s = time_limits_s;
+  o.episodes = episodes;
+  o.seed = seed;
+  o.jobs = jobs;
+  o.progress = false;
+  const config::Settings settings = cli::ResolveSettings(config, overrides);
+  std::vector<cli::EvalRow> rows;
+  {
+    py::gil_scoped_release release;
+    rows = cli::Evaluate(o, settings);
+  }
+  py::list out;
+  for (const cli::EvalRow& r : rows) {
+    py::dict row;
+    row["scenario"] = r.scenario;
+    row["time_limit_s"] = r.time_limit_s;
+    row["episodes"] = r.episodes;
+    row["win"] = r.win;
+    row["standoff"] = r.standoff;
+    row["lose"] = r.lose;
+    row["mean_win_time_s"] = r.mean_win_time_s;
+    row["mean_lose_time_s"] = r.mean_lose_time_s;
+    row["red_survival"] = r.red_survival;
+    row["mean_distance_m"] = r.mean_distance_m;
+    row["shield_overrides"] =
+        r.shield_decisions > 0 ? py::cast(static_cast<double>(r.shield_overrides) / static_cast<double>(r.shield_decisions))
+                               : py::none();
+    out.append(row);
+  }
+  return out;
+}
+
 }  // namespace
 }  // namespace wingman::python
 
@@ -379,6 +420,9 @@ PYBIND11_MODULE(_wingman, m) {
   m.attr("OUTCOMES") = py::make_tuple(sim::OutcomeName(sim::Outcome::kOngoing), sim::OutcomeName(sim::Outcome::kWin),
                                       sim::OutcomeName(sim::Outcome::kStandoff), sim::OutcomeName(sim::Outcome::kLose));
   m.def("derive_seed", &sim::DeriveSeed, "The seed stream wingman derives from a seed and an index");
+  m.def("evaluate", &Evaluate, "wingman eval's table: one dict per (scenario, time limit) cell", py::arg("scenarios"),
+        py::arg("red"), py::arg("blue"), py::arg("time_limits_s"), py::arg("episodes"), py::arg("seed"), py::arg("jobs"),
+        py::arg("config"), py::arg("overrides"));
 
   py::class_<Env>(m, "Env")
       .def(py::init<const std::string&, const std::string&, double, std::optional<std::string>, bool, bool,

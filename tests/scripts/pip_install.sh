@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `pip install .` (pyproject.toml, setup.py) as the README gives it: offline, into a fresh
 # virtual environment over Debian's packages, from the CMake build the tests ran on; then
-# the installed package, imported away from the source tree, steps an engagement.
+# the installed package, imported away from the source tree, steps an engagement and
+# evaluates the shipped team with the models it carries.
 # Usage: pip_install.sh SOURCE_DIR BUILD_DIR PYTHON
 set -euo pipefail
 src=$1
@@ -22,6 +23,11 @@ obs, infos = env.reset(seed=3)
 assert len(obs) == 2, obs
 for _ in range(5):
     obs, rewards, terminations, truncations, infos = env.step({a: 0 for a in env.agents})
+# the shipped team flies from any folder: its models travel with the package
+import os
+assert os.environ["WINGMAN_MODELS"].startswith(sys.argv[1]), os.environ["WINGMAN_MODELS"]
+rows = wingman.evaluate(red="team+shield", scenarios=["2v1"], time_limits_s=[30], episodes=2, seed=5, jobs=1)
+assert len(rows) == 1 and rows[0]["episodes"] == 2 and rows[0]["shield_overrides"] is not None, rows
 PY
 "$work/venv/bin/pip" uninstall -q -y wingman || fail "pip uninstall failed"
 echo "pip_install.sh: installed, imported, stepped, uninstalled"
