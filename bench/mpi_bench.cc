@@ -14,8 +14,8 @@
 #include <ATen/Parallel.h>
 #include <torch/torch.h>
 
-#include "random_batch.h"
 #include "dist/mpi.h"
+#include "random_batch.h"
 #include "rl/learner.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
@@ -63,8 +63,17 @@ void BM_DataParallelUpdatePaper(benchmark::State& state) {
   state.counters["updates_per_s"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-BENCHMARK(BM_AllreduceGradient)->Iterations(100)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_DataParallelUpdatePaper)->Iterations(20)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_AllreduceGradient)
+    ->Iterations(100)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DataParallelUpdatePaper)
+    ->Iterations(20)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 class Silent : public benchmark::BenchmarkReporter {
  public:
@@ -79,8 +88,10 @@ int main(int argc, char** argv) {
   wingman::rl::g_world = &wingman::dist::JoinJob(&argc, &argv);
   benchmark::Initialize(&argc, argv);
   wingman::rl::Silent silent;
-  if (wingman::rl::g_world->root()) benchmark::RunSpecifiedBenchmarks();
-  else benchmark::RunSpecifiedBenchmarks(&silent);
+  if (wingman::rl::g_world->root())
+    benchmark::RunSpecifiedBenchmarks();
+  else
+    benchmark::RunSpecifiedBenchmarks(&silent);
   benchmark::Shutdown();
   return 0;
 }

@@ -96,7 +96,13 @@ void BM_LearnerUpdateOfSgemm(benchmark::State& state) {
   state.counters["sgemm_GFLOPs"] = gemm_rate / 1e9;
   state.counters["of_sgemm"] = update_rate / gemm_rate;
 }
-BENCHMARK(BM_LearnerUpdateOfSgemm)->Arg(1)->Arg(2)->Iterations(30)->Repetitions(3)->Unit(benchmark::kMillisecond)->UseManualTime();
+BENCHMARK(BM_LearnerUpdateOfSgemm)
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(30)
+    ->Repetitions(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime();
 
 // The machine's sgemm at the network's largest layer shape (1024 x 512 by 512 x 1024).
 // The update at the batch a rank takes when batch 1024 is split over N ranks
@@ -109,7 +115,10 @@ void BM_LearnerUpdatePaperShare(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(learner->Update(b, td).loss);
   state.counters["batch"] = static_cast<double>(batch);
 }
-BENCHMARK(BM_LearnerUpdatePaperShare)->ArgsProduct({{8, 32, 128, 512, 1024}, {2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LearnerUpdatePaperShare)
+    ->ArgsProduct({{8, 32, 128, 512, 1024}, {2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Adam's step over the paper network's 1.06 M parameters: LibTorch's (arg 0)
 // against rl::FusedAdamStep (arg 1), at 1 and 2 threads, in one run.
@@ -122,8 +131,10 @@ void BM_AdamStepPaper(benchmark::State& state) {
   torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-4));
   for (auto& p : net->parameters()) p.mutable_grad() = torch::randn_like(p) * 1e-3;
   for (auto _ : state) {
-    if (fused) FusedAdamStep(adam);
-    else adam.step();
+    if (fused)
+      FusedAdamStep(adam);
+    else
+      adam.step();
   }
   state.SetLabel(fused ? "FusedAdamStep" : "torch::optim::Adam");
 }
@@ -158,7 +169,8 @@ void BM_ActorDecision(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(actions.data());
   }
-  state.counters["decisions_per_s"] = benchmark::Counter(static_cast<double>(n * state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["decisions_per_s"] =
+      benchmark::Counter(static_cast<double>(n * state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ActorDecision)->Arg(1)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
 
@@ -187,11 +199,13 @@ void BM_PolicyForward(benchmark::State& state) {
       mlp.Forward(obs, static_cast<std::size_t>(n), q);
       benchmark::DoNotOptimize(q.data());
     } else {
-      benchmark::DoNotOptimize(net->forward(torch::from_blob(obs.data(), {n, sim::kObservationSize})).contiguous().data_ptr<float>());
+      benchmark::DoNotOptimize(
+          net->forward(torch::from_blob(obs.data(), {n, sim::kObservationSize})).contiguous().data_ptr<float>());
     }
   }
-  state.counters["MFLOP_per_s"] = benchmark::Counter(2.0 * static_cast<double>(net->MacsPerSample() * n) * 1e-6 *
-                                                     static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["MFLOP_per_s"] = benchmark::Counter(
+      2.0 * static_cast<double>(net->MacsPerSample() * n) * 1e-6 * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
   state.SetLabel(dense ? std::string("DenseMlp ") + std::string(KernelName(kernel)) : std::string("LibTorch"));
 }
 BENCHMARK(BM_PolicyForward)->ArgsProduct({{0, 1, 2, 3}, {1, 3}})->Unit(benchmark::kMicrosecond);
@@ -239,7 +253,8 @@ void BM_StreamPaperWeights(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(wide ? XorAvx512(bits, n) : XorAvx2(bits, n));
   const double bytes = static_cast<double>(n * sizeof(float));
   state.counters["MB"] = bytes / 1e6;
-  state.counters["GB_per_s"] = benchmark::Counter(bytes * static_cast<double>(state.iterations()) / 1e9, benchmark::Counter::kIsRate);
+  state.counters["GB_per_s"] =
+      benchmark::Counter(bytes * static_cast<double>(state.iterations()) / 1e9, benchmark::Counter::kIsRate);
   state.SetLabel(wide ? "AVX-512 loads" : "AVX2 loads");
 #else
   state.SkipWithError("x86 only");
@@ -259,7 +274,8 @@ BENCHMARK(BM_ReplayInsert);
 // the matrix-game blue team deciding, allocation, observations), straight-ahead
 // red actions; arg: 0 = 2v1, 1 = 2v2, 2 = 3v2.
 void BM_TeamEnvStep(benchmark::State& state) {
-  const sim::Scenario scenario = std::array{sim::Scenario{2, 1}, sim::Scenario{2, 2}, sim::Scenario{3, 2}}[state.range(0)];
+  const sim::Scenario scenario =
+      std::array{sim::Scenario{2, 1}, sim::Scenario{2, 2}, sim::Scenario{3, 2}}[state.range(0)];
   const sim::Model model;
   TeamEnv env(model, Role::kPursuit, {scenario}, 300.0, 1);
   const int straight = sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold);

@@ -11,6 +11,7 @@ packages=(
   gnuplot-nox
   libtorch-dev libopenblas0-openmp
   clang libclang-rt-14-dev  # the libFuzzer targets (scripts/fuzz.sh)
+  clang-format git          # the house style's check (scripts/check_format.sh)
   python3                   # the kill-and-resume test's checks
   chromium                  # the replay viewer's browser tests (headless, software WebGL)
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python package and its tests

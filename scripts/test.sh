@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sets everything up, builds, and runs the whole test suite: the Release build
+# Sets everything up, checks the sources' format, builds, and runs the whole test suite: the Release build
 # (everything, LibTorch learner included); then the simulator, writers, CLI and
 # replay tests built with AddressSanitizer + UndefinedBehaviorSanitizer; then the
 # replay, environment and eval tests under ThreadSanitizer; both with assert()
@@ -8,6 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
+scripts/check_format.sh  # the sources follow .clang-format
 scripts/build.sh
 (cd build && ctest --output-on-failure -j"$(nproc)")
 # the recipe at the quick preset, random weights to its team (docs/recipe.md), and that team flown
@@ -32,8 +33,8 @@ cmake -S . -B build-tsan "${debug_flags[@]}" -DWINGMAN_WITH_TORCH=OFF -DWINGMAN_
 cmake --build build-tsan -j"$(nproc)" --target wingman_rl_core_tests wingman_cli_tests wingman
 export TSAN_OPTIONS=halt_on_error=1
 build-tsan/tests/wingman_rl_core_tests
-# eval's worker threads, in process and in the binary at 1, 2 and 8 jobs
-build-tsan/tests/wingman_cli_tests --gtest_filter='Eval.*:Golden.SmallEval*:HostileInput.ErrorsInsideEvalWorkers*'
+# eval's worker threads, in process and in the binary at 1, 2 and 8 jobs, and the ladder's
+build-tsan/tests/wingman_cli_tests --gtest_filter='Eval.*:Golden.SmallEval*:HostileInput.ErrorsInsideEvalWorkers*:Ladder.TheSameFilesAtOneAndTwoJobs'
 echo "test: thread-sanitizer suite passed; fuzzing each parser for 60 s" >&2
 scripts/fuzz.sh 60
 echo "test: all suites passed" >&2

@@ -46,8 +46,6 @@ inline std::vector<sim::UavState> ThreeVersusTwoStart() {
 }
 
 /// Specific energy: altitude plus kinetic height, m.
-inline double EnergyHeight(const sim::UavState& s, double g = 9.81) {
-  return s.z_m + s.v_mps * s.v_mps / (2.0 * g);
-}
+inline double EnergyHeight(const sim::UavState& s, double g = 9.81) { return s.z_m + s.v_mps * s.v_mps / (2.0 * g); }
 
 }  // namespace wingman::testing

@@ -6,8 +6,8 @@
 #include <optional>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "cli/errors.h"
 #include "cli/eval.h"
@@ -70,7 +70,8 @@ std::vector<GreedyPoint> GreedyCurve(const config::Settings& settings, const rl:
 
 std::string GreedyCsv(const std::vector<GreedyPoint>& curve) {
   std::string text = "env_steps,wall_s,win,standoff,lose\n";
-  for (const GreedyPoint& p : curve) text += fmt::format("{},{:.3f},{},{},{}\n", p.env_steps, p.wall_s, p.win, p.standoff, p.lose);
+  for (const GreedyPoint& p : curve)
+    text += fmt::format("{},{:.3f},{},{},{}\n", p.env_steps, p.wall_s, p.win, p.standoff, p.lose);
   return text;
 }
 
@@ -96,8 +97,8 @@ rl::StageResult FinishedResult(const fs::path& summary_json) {
 
 }  // namespace
 
-std::vector<std::pair<double, double>> MeanGreedyCurve(const std::vector<std::vector<GreedyPoint>>& curves, bool by_wall,
-                                                       int episodes, std::int64_t every) {
+std::vector<std::pair<double, double>> MeanGreedyCurve(const std::vector<std::vector<GreedyPoint>>& curves,
+                                                       bool by_wall, int episodes, std::int64_t every) {
   std::map<std::int64_t, std::vector<const GreedyPoint*>> periods;
   std::size_t seeds = 0;
   for (const auto& g : curves) {
@@ -119,7 +120,6 @@ std::vector<std::pair<double, double>> MeanGreedyCurve(const std::vector<std::ve
   return curve;
 }
 
-
 int Compare(const CompareOptions& o) {
   config::Settings base = ResolveSettings(o.config, o.overrides);
   rl::StageSpec stage;
@@ -131,16 +131,21 @@ int Compare(const CompareOptions& o) {
     throw UsageError(e.what());
   }
   if (o.steps < 0) throw UsageError(fmt::format("--steps {}: expected a positive number of env steps", o.steps));
-  if (o.seeds < 1 || o.seeds > 100) throw UsageError(fmt::format("--seeds {}: expected 1 to 100 training seeds", o.seeds));
+  if (o.seeds < 1 || o.seeds > 100)
+    throw UsageError(fmt::format("--seeds {}: expected 1 to 100 training seeds", o.seeds));
   if (o.eval_episodes < 0 || o.eval_episodes > kMaxEpisodes)
-    throw UsageError(fmt::format("--eval-episodes {}: expected 0 (no greedy curves) to {}", o.eval_episodes, kMaxEpisodes));
-  if (o.snapshots < 1 || o.snapshots > 1000) throw UsageError(fmt::format("--snapshots {}: expected 1 to 1000", o.snapshots));
+    throw UsageError(
+        fmt::format("--eval-episodes {}: expected 0 (no greedy curves) to {}", o.eval_episodes, kMaxEpisodes));
+  if (o.snapshots < 1 || o.snapshots > 1000)
+    throw UsageError(fmt::format("--snapshots {}: expected 1 to 1000", o.snapshots));
   const bool greedy = o.eval_episodes > 0;
   const std::int64_t steps = o.steps > 0 ? o.steps : stage.env_steps;
   const std::int64_t every = std::max<std::int64_t>(1, steps / o.snapshots);
   if (greedy && !stage.scenarios.empty())
-    throw UsageError(fmt::format("--stage {}: greedy curves are for the 1v1 stages (expected --eval-episodes 0 for a "
-                                 "multi-UAV stage)", stage.name));
+    throw UsageError(
+        fmt::format("--stage {}: greedy curves are for the 1v1 stages (expected --eval-episodes 0 for a "
+                    "multi-UAV stage)",
+                    stage.name));
   if (o.steps > 0) stage.env_steps = o.steps;
   if (!o.init.empty() && !fs::exists(o.init)) throw UsageError("--init " + o.init.string() + ": model file not found");
   io::RunFolder folder = ClaimOutputFolder(o.out, {"compare", o.command_line, /*trains=*/true, o.resume, o.force});
@@ -148,10 +153,13 @@ int Compare(const CompareOptions& o) {
 
   std::vector<AlgorithmRuns> all;
   nlohmann::ordered_json table = nlohmann::ordered_json::array();
-  std::string md = fmt::format("Task `{}`, {} env steps per run, training seeds {}..{}; reward = mean episode reward of "
-                               "the last 100 training episodes\n\n",
-                               stage.name, stage.env_steps, base.learner.seed, base.learner.seed + o.seeds - 1);
-  md += "| algorithm | seed | environments | env steps | updates | wall time | env steps/s | final mean reward | final win rate |\n";
+  std::string md = fmt::format(
+      "Task `{}`, {} env steps per run, training seeds {}..{}; reward = mean episode reward of "
+      "the last 100 training episodes\n\n",
+      stage.name, stage.env_steps, base.learner.seed, base.learner.seed + o.seeds - 1);
+  md +=
+      "| algorithm | seed | environments | env steps | updates | wall time | env steps/s | final mean reward | final "
+      "win rate |\n";
   md += "|---|---|---|---|---|---|---|---|---|\n";
   for (const config::Algorithm a : algorithms) {
     AlgorithmRuns runs{config::AlgorithmName(a), {}, {}};
@@ -179,22 +187,31 @@ int Compare(const CompareOptions& o) {
         }
       }
       const int envs = config::UsesManyEnvs(a) ? static_cast<int>(s.learner.environments) : 1;
-      nlohmann::ordered_json row = {{"algorithm", runs.name}, {"seed", s.learner.seed}, {"environments", envs},
-                                    {"env_steps", r.env_steps}, {"updates", r.updates}, {"wall_s", r.wall_s},
-                                    {"mean_reward_last100", r.mean_reward_last100}, {"win_rate_last100", r.win_rate_last100}};
+      nlohmann::ordered_json row = {{"algorithm", runs.name},
+                                    {"seed", s.learner.seed},
+                                    {"environments", envs},
+                                    {"env_steps", r.env_steps},
+                                    {"updates", r.updates},
+                                    {"wall_s", r.wall_s},
+                                    {"mean_reward_last100", r.mean_reward_last100},
+                                    {"win_rate_last100", r.win_rate_last100}};
       if (greedy) {
-        spdlog::info("compare: flying {}'s snapshots greedily, {} episodes each from seed {}", runs.name, o.eval_episodes,
-                     o.eval_seed);
+        spdlog::info("compare: flying {}'s snapshots greedily, {} episodes each from seed {}", runs.name,
+                     o.eval_episodes, o.eval_seed);
         runs.greedy.push_back(GreedyCurve(s, stage, so.out, o.eval_episodes, o.eval_seed));
         io::WriteFileAtomically(so.out / "greedy.csv", GreedyCsv(runs.greedy.back()));
         nlohmann::ordered_json points = nlohmann::ordered_json::array();
         for (const GreedyPoint& p : runs.greedy.back())
-          points.push_back({{"env_steps", p.env_steps}, {"wall_s", p.wall_s}, {"win", p.win}, {"standoff", p.standoff}, {"lose", p.lose}});
+          points.push_back({{"env_steps", p.env_steps},
+                            {"wall_s", p.wall_s},
+                            {"win", p.win},
+                            {"standoff", p.standoff},
+                            {"lose", p.lose}});
         row["greedy"] = points;
       }
-      md += fmt::format("| {} | {} | {} | {} | {} | {:.0f} s | {:.0f} | {:.2f} | {:.0f}% |\n", runs.name, s.learner.seed, envs,
-                        r.env_steps, r.updates, r.wall_s, r.env_steps / std::max(r.wall_s, 1e-9), r.mean_reward_last100,
-                        100.0 * r.win_rate_last100);
+      md += fmt::format("| {} | {} | {} | {} | {} | {:.0f} s | {:.0f} | {:.2f} | {:.0f}% |\n", runs.name,
+                        s.learner.seed, envs, r.env_steps, r.updates, r.wall_s, r.env_steps / std::max(r.wall_s, 1e-9),
+                        r.mean_reward_last100, 100.0 * r.win_rate_last100);
       table.push_back(row);
       runs.results.push_back(r);
     }
@@ -206,7 +223,8 @@ int Compare(const CompareOptions& o) {
   for (const AlgorithmRuns& runs : all) {
     names.push_back(runs.name);
     // the training reward of the first seed's run (as before several seeds)
-    const fs::path first = o.seeds == 1 ? o.out / runs.name : o.out / runs.name / fmt::format("seed-{}", base.learner.seed);
+    const fs::path first =
+        o.seeds == 1 ? o.out / runs.name : o.out / runs.name / fmt::format("seed-{}", base.learner.seed);
     const auto points = rl::ReadMetrics(first / "metrics.csv");
     by_steps.push_back(rl::MovingAverage(points, false, 100));
     by_wall.push_back(rl::MovingAverage(points, true, 100));
@@ -225,10 +243,11 @@ int Compare(const CompareOptions& o) {
     io::PlotSeries(o.out / "compare_greedy_steps.png", title, "environment steps", "win rate", names, greedy_steps);
     io::PlotSeries(o.out / "compare_greedy_wall.png", title, "wall-clock time (s)", "win rate", names, greedy_wall);
     const std::vector<std::string> blues = GreedyOpponents(stage.opponent);
-    md += fmt::format("\nGreedy policy at the end of each run, {} episodes against {} at {:.0f} s, seeds {}..{} (held out): "
-                      "red's win / standoff / lose per training seed, and the mean\n\n",
-                      o.eval_episodes, fmt::join(blues, ", "), base.schedule.episode_time_limit_s, o.eval_seed,
-                      o.eval_seed + static_cast<std::uint64_t>(o.eval_episodes) - 1);
+    md += fmt::format(
+        "\nGreedy policy at the end of each run, {} episodes against {} at {:.0f} s, seeds {}..{} (held out): "
+        "red's win / standoff / lose per training seed, and the mean\n\n",
+        o.eval_episodes, fmt::join(blues, ", "), base.schedule.episode_time_limit_s, o.eval_seed,
+        o.eval_seed + static_cast<std::uint64_t>(o.eval_episodes) - 1);
     md += "| algorithm | per seed | mean win |\n|---|---|---|\n";
     for (const AlgorithmRuns& runs : all) {
       std::vector<std::string> cells;
@@ -238,11 +257,14 @@ int Compare(const CompareOptions& o) {
         cells.push_back(fmt::format("{}/{}/{}", g.back().win, g.back().standoff, g.back().lose));
         wins += g.back().win;
       }
-      const std::string mean = cells.empty() ? "–" : fmt::format("{:.0f}%", 100.0 * wins / (static_cast<double>(cells.size()) * o.eval_episodes));
+      const std::string mean =
+          cells.empty() ? "–"
+                        : fmt::format("{:.0f}%", 100.0 * wins / (static_cast<double>(cells.size()) * o.eval_episodes));
       md += fmt::format("| {} | {} | {} |\n", runs.name, fmt::join(cells, ", "), mean);
     }
   }
-  io::WriteFileAtomically(o.out / "compare.json", nlohmann::ordered_json{{"stage", stage.name}, {"rows", table}}.dump(2) + "\n");
+  io::WriteFileAtomically(o.out / "compare.json",
+                          nlohmann::ordered_json{{"stage", stage.name}, {"rows", table}}.dump(2) + "\n");
   io::WriteFileAtomically(o.out / "compare.md", md);
   folder.Finish("finished");
   std::fputs(md.c_str(), stdout);

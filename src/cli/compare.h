@@ -18,15 +18,15 @@ struct CompareOptions {
   std::string stage = "pursuit-matrix";  // the task
   std::int64_t steps = 0;                // env steps per algorithm (0: the stage's budget)
   std::vector<std::string> algorithms = {"dqn", "double_dqn", "double_dqn_per", "meaddqn_per"};
-  std::filesystem::path init;            // start every algorithm from this model (default: random weights)
+  std::filesystem::path init;  // start every algorithm from this model (default: random weights)
   std::filesystem::path out = "runs/compare";
   bool resume = false;
-  bool force = false;                    // --force: move an earlier run's files aside (io::RunFolder)
+  bool force = false;                     // --force: move an earlier run's files aside (io::RunFolder)
   std::vector<std::string> command_line;  // the arguments after the program, for the run manifest
-  int seeds = 1;              // training seeds learner.seed, learner.seed + 1, ...
-  int eval_episodes = 100;    // greedy episodes per snapshot (0: no greedy curves)
-  std::uint64_t eval_seed = 40001;  // their seeds: eval_seed .. eval_seed + eval_episodes - 1
-  int snapshots = 10;         // greedy points per run (a model saved every steps / snapshots)
+  int seeds = 1;                          // training seeds learner.seed, learner.seed + 1, ...
+  int eval_episodes = 100;                // greedy episodes per snapshot (0: no greedy curves)
+  std::uint64_t eval_seed = 40001;        // their seeds: eval_seed .. eval_seed + eval_episodes - 1
+  int snapshots = 10;                     // greedy points per run (a model saved every steps / snapshots)
 };
 
 /// The greedy evaluation of one saved model: the stage's opponent, its time limit.
@@ -40,8 +40,8 @@ struct GreedyPoint {
 /// period (env steps / `every`: a snapshot taken a few steps late, or after a
 /// resume, stays in its period), against the period's steps or the seeds' mean
 /// wall time; only periods that every non-empty curve reached.
-std::vector<std::pair<double, double>> MeanGreedyCurve(const std::vector<std::vector<GreedyPoint>>& curves, bool by_wall,
-                                                       int episodes, std::int64_t every);
+std::vector<std::pair<double, double>> MeanGreedyCurve(const std::vector<std::vector<GreedyPoint>>& curves,
+                                                       bool by_wall, int episodes, std::int64_t every);
 
 int Compare(const CompareOptions& options);
 

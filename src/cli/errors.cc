@@ -23,16 +23,20 @@ int ReportErrors(const char* command, const std::function<int()>& body, dist::Co
   try {
     return body();
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "wingman %s: error: %s%s\n", command, dist::RankPrefix(comm).c_str(), OneLine(e.what()).c_str());
+    std::fprintf(stderr, "wingman %s: error: %s%s\n", command, dist::RankPrefix(comm).c_str(),
+                 OneLine(e.what()).c_str());
     code = 2;
   } catch (const io::FolderLockedError& e) {
-    std::fprintf(stderr, "wingman %s: error: %s%s\n", command, dist::RankPrefix(comm).c_str(), OneLine(e.what()).c_str());
+    std::fprintf(stderr, "wingman %s: error: %s%s\n", command, dist::RankPrefix(comm).c_str(),
+                 OneLine(e.what()).c_str());
     code = io::kExitFolderLocked;
   } catch (const io::FolderRefusedError& e) {
-    std::fprintf(stderr, "wingman %s: error: %s%s\n", command, dist::RankPrefix(comm).c_str(), OneLine(e.what()).c_str());
+    std::fprintf(stderr, "wingman %s: error: %s%s\n", command, dist::RankPrefix(comm).c_str(),
+                 OneLine(e.what()).c_str());
     code = 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "wingman %s: error: %s%s\n", command, dist::RankPrefix(comm).c_str(), OneLine(e.what()).c_str());
+    std::fprintf(stderr, "wingman %s: error: %s%s\n", command, dist::RankPrefix(comm).c_str(),
+                 OneLine(e.what()).c_str());
     code = 1;
   }
   if (comm.size() > 1) {

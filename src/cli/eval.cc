@@ -175,7 +175,8 @@ void CheckEvalOptions(const EvalOptions& o) {
   for (std::size_t k = 0; k < o.time_limits_s.size(); ++k) {
     const double t = o.time_limits_s[k];
     if (!(t > 0.0) || !(t <= sim::kMaxTimeLimitS))
-      throw UsageError(fmt::format("--time-limits: {} is not a positive number of seconds up to {:g}", t, sim::kMaxTimeLimitS));
+      throw UsageError(
+          fmt::format("--time-limits: {} is not a positive number of seconds up to {:g}", t, sim::kMaxTimeLimitS));
     if (std::find(o.time_limits_s.begin(), o.time_limits_s.begin() + static_cast<std::ptrdiff_t>(k), t) !=
         o.time_limits_s.begin() + static_cast<std::ptrdiff_t>(k))
       throw UsageError(fmt::format("--time-limits: {:g} is listed twice (expected each time limit once)", t));
@@ -205,7 +206,8 @@ std::vector<EvalRow> Evaluate(const EvalOptions& o, const config::Settings& sett
   // this rank's jobs: every one in one process, every N-th of a job of N ranks
   dist::Communicator& comm = o.comm != nullptr ? *o.comm : dist::Local();
   std::vector<std::size_t> mine;
-  for (std::size_t job = static_cast<std::size_t>(comm.rank()); job < total; job += static_cast<std::size_t>(comm.size()))
+  for (std::size_t job = static_cast<std::size_t>(comm.rank()); job < total;
+       job += static_cast<std::size_t>(comm.size()))
     mine.push_back(job);
   const std::size_t count = mine.size();
   std::atomic<std::size_t> next{0};
@@ -349,24 +351,30 @@ int Eval(const EvalOptions& o) {
     replays.push_back(
         RecordEngagement(settings, scenario, *red, *blue, o.seed, longest, o.out / scenario.Name(), false).replay_json);
   }
-  io::WriteFileAtomically(o.out / "report.html",
-                          io::ViewerPage("Wingman evaluation: " + o.red + " vs " + o.blue, ReportHtmlBody(o, rows), replays));
+  io::WriteFileAtomically(o.out / "report.html", io::ViewerPage("Wingman evaluation: " + o.red + " vs " + o.blue,
+                                                                ReportHtmlBody(o, rows), replays));
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::string report = "# Wingman evaluation\n\n" + md + "\n" + LossCausesMarkdown(rows);
-  report += fmt::format("\n{} episodes in {:.0f} s of wall time. Every episode replays with "
-                        "`wingman simulate --scenario S --red {} --blue {} --seed K --time-limit T`.\n",
-                        rows.size() * static_cast<std::size_t>(o.episodes), wall_s, o.red, o.blue);
+  report += fmt::format(
+      "\n{} episodes in {:.0f} s of wall time. Every episode replays with "
+      "`wingman simulate --scenario S --red {} --blue {} --seed K --time-limit T`.\n",
+      rows.size() * static_cast<std::size_t>(o.episodes), wall_s, o.red, o.blue);
   for (const std::string& name : o.scenarios) {
     const std::string s = sim::ParseScenario(name).Name();
-    report += fmt::format("\n## {}: first episode (seed {}, {:g} s)\n\n![{} tracks]({}/tracks.png)\n\n"
-                          "Browser replay: `{}/replay.html` (all of them in `report.html`); Tacview replay: `{}/replay.acmi`; trajectory: `{}/trajectory.csv`; summary: `{}/summary.json`.\n",
-                          s, o.seed, longest, s, s, s, s, s, s);
+    report += fmt::format(
+        "\n## {}: first episode (seed {}, {:g} s)\n\n![{} tracks]({}/tracks.png)\n\n"
+        "Browser replay: `{}/replay.html` (all of them in `report.html`); Tacview replay: `{}/replay.acmi`; "
+        "trajectory: `{}/trajectory.csv`; summary: `{}/summary.json`.\n",
+        s, o.seed, longest, s, s, s, s, s, s);
   }
   io::WriteFileAtomically(o.out / "report.md", report);
   folder->Finish("finished");
   std::fputs(md.c_str(), stdout);
-  spdlog::info("eval: wrote report.md, report.html, winrates.json, winrates.md, episodes.csv, config.toml and, per scenario, replay.html, replay.acmi and tracks.png "
-               "of its first episode (seed {}, {:g} s) to {}", o.seed, longest, o.out.string());
+  spdlog::info(
+      "eval: wrote report.md, report.html, winrates.json, winrates.md, episodes.csv, config.toml and, per scenario, "
+      "replay.html, replay.acmi and tracks.png "
+      "of its first episode (seed {}, {:g} s) to {}",
+      o.seed, longest, o.out.string());
   return 0;
 }
 

@@ -28,7 +28,7 @@ struct EvalOptions {
   std::uint64_t seed = 1;  // episode k flies seed + k (replay it with simulate --seed)
   int jobs = 0;            // worker threads; 0: one per core
   std::filesystem::path out = "out/eval";
-  bool force = false;                    // --force: move an earlier run's files aside (io::RunFolder)
+  bool force = false;                     // --force: move an earlier run's files aside (io::RunFolder)
   std::vector<std::string> command_line;  // the arguments after the program, for the run manifest
   std::filesystem::path config;
   std::vector<std::string> overrides;
@@ -45,7 +45,7 @@ struct Removal {
   double t_s = 0.0;
   int victim = -1;  // UAV id
   sim::Team team = sim::Team::kRed;
-  int by = -1;      // interceptor or other UAV of a collision; -1 for an airspace exit
+  int by = -1;  // interceptor or other UAV of a collision; -1 for an airspace exit
   sim::RemovalCause cause = sim::RemovalCause::kAirspaceExit;
 };
 
@@ -72,11 +72,11 @@ struct EvalRow {
   int episodes = 0;
   int win = 0, standoff = 0, lose = 0;
   double mean_duration_s = 0.0;
-  double mean_win_time_s = 0.0;   // over the won episodes (0 if none)
-  double mean_lose_time_s = 0.0;  // over the lost episodes (0 if none)
-  double red_survival = 0.0;      // fraction of episodes ending with every red UAV alive
-  double mean_distance_m = 0.0;   // live red UAVs to their nearest live blue, over all decisions
-  CauseCounts red_removals{};          // red UAVs removed, by cause, over every episode
+  double mean_win_time_s = 0.0;          // over the won episodes (0 if none)
+  double mean_lose_time_s = 0.0;         // over the lost episodes (0 if none)
+  double red_survival = 0.0;             // fraction of episodes ending with every red UAV alive
+  double mean_distance_m = 0.0;          // live red UAVs to their nearest live blue, over all decisions
+  CauseCounts red_removals{};            // red UAVs removed, by cause, over every episode
   CauseCounts red_removals_in_losses{};  // the same over the lost episodes
   /// A red `+shield` spec: its decisions behind the shield and the overrides, over
   /// every episode of the cell (-1, -1: red flies no shield).

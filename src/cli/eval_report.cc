@@ -68,9 +68,9 @@ const char* PaperCell(const std::string& scenario, double time_limit_s) {
     double t;
     const char* wsl;
   };
-  static const Cell kCells[] = {{"2v1", 60, "26/74/0"},  {"2v1", 180, "54/46/0"}, {"2v1", 300, "89/11/0"},
-                                {"2v2", 60, "11/89/0"},  {"2v2", 180, "27/73/0"}, {"2v2", 300, "65/35/0"},
-                                {"3v2", 60, "18/82/0"},  {"3v2", 180, "35/65/0"}, {"3v2", 300, "76/24/0"}};
+  static const Cell kCells[] = {{"2v1", 60, "26/74/0"}, {"2v1", 180, "54/46/0"}, {"2v1", 300, "89/11/0"},
+                                {"2v2", 60, "11/89/0"}, {"2v2", 180, "27/73/0"}, {"2v2", 300, "65/35/0"},
+                                {"3v2", 60, "18/82/0"}, {"3v2", 180, "35/65/0"}, {"3v2", 300, "76/24/0"}};
   for (const Cell& c : kCells)
     if (scenario == c.scenario && std::abs(time_limit_s - c.t) < 1e-9) return c.wsl;
   return nullptr;
@@ -87,15 +87,25 @@ std::string WinratesCaption(const EvalOptions& o, std::string_view quote) {
 }
 
 std::string LossCausesCaption(std::string_view quote) {
-  return fmt::format("Red UAVs removed, by cause: in the lost episodes, and (in brackets) in every episode of the "
-                     "cell ({0}episodes.csv{0} has each removal)",
-                     quote);
+  return fmt::format(
+      "Red UAVs removed, by cause: in the lost episodes, and (in brackets) in every episode of the "
+      "cell ({0}episodes.csv{0} has each removal)",
+      quote);
 }
 
 io::Table WinratesTable(const EvalOptions& o, const std::vector<EvalRow>& rows) {
   io::Table t;
-  t.header = {"scenario", "time limit", "episodes", "win", "standoff", "lose", "paper (w/s/l %)", "mean win time",
-              "mean lose time", "red survival", "mean red-blue distance"};
+  t.header = {"scenario",
+              "time limit",
+              "episodes",
+              "win",
+              "standoff",
+              "lose",
+              "paper (w/s/l %)",
+              "mean win time",
+              "mean lose time",
+              "red survival",
+              "mean red-blue distance"};
   const bool shielded = !rows.empty() && rows.front().shield_decisions >= 0;
   if (shielded) t.header.push_back("shield overrides");
   for (const EvalRow& r : rows) {
@@ -138,8 +148,14 @@ namespace {
 
 io::Table LossCausesTable(const std::vector<EvalRow>& rows) {
   io::Table t;
-  t.header = {"scenario", "time limit", "lost", "intercepted by its target", "intercepted by another blue",
-              "collided with a teammate", "collided with a blue", "left the airspace"};
+  t.header = {"scenario",
+              "time limit",
+              "lost",
+              "intercepted by its target",
+              "intercepted by another blue",
+              "collided with a teammate",
+              "collided with a blue",
+              "left the airspace"};
   for (const EvalRow& r : rows) {
     std::vector<std::string> cells = {r.scenario, fmt::format("{:g} s", r.time_limit_s), std::to_string(r.lose)};
     for (int c = 0; c < sim::kRemovalCauseCount; ++c)

@@ -8,10 +8,10 @@
 #include <optional>
 #include <set>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "cli/errors.h"
 #include "cli/eval.h"
@@ -105,7 +105,8 @@ std::string StateJson(const ordered_json& identity, const std::vector<LadderPoli
 }
 
 // The finished pairings held in a progress file's text (`origin` names it in errors).
-Progress ParseProgress(const std::string& text, const ordered_json& identity, std::size_t cells, const std::string& origin) {
+Progress ParseProgress(const std::string& text, const ordered_json& identity, std::size_t cells,
+                       const std::string& origin) {
   if (text.empty()) return {};
   ordered_json j;
   try {
@@ -116,9 +117,10 @@ Progress ParseProgress(const std::string& text, const ordered_json& identity, st
   // compared as unordered objects: the file's key order is not the ladder's identity
   if (!j.is_object() || !j.contains("identity") ||
       nlohmann::json::parse(j["identity"].dump()) != nlohmann::json::parse(identity.dump())) {
-    throw UsageError(fmt::format("{}: the ladder there flies other policies, cells, episodes, seed or settings: "
-                                 "resume with the same arguments, or start over with --force",
-                                 origin));
+    throw UsageError(
+        fmt::format("{}: the ladder there flies other policies, cells, episodes, seed or settings: "
+                    "resume with the same arguments, or start over with --force",
+                    origin));
   }
   Progress done;
   try {
@@ -219,8 +221,11 @@ std::string LadderJson(const Report& r, const LadderOptions& o) {
       for (std::size_t k = 0; k < r.policies.size(); ++k) {
         if (i == k) continue;
         const ladder::Tally& t = r.results[c].tally[i][k];
-        results.push_back({{"red", r.policies[i].name}, {"blue", r.policies[k].name}, {"win", t.win},
-                           {"standoff", t.standoff}, {"lose", t.lose}});
+        results.push_back({{"red", r.policies[i].name},
+                           {"blue", r.policies[k].name},
+                           {"win", t.win},
+                           {"standoff", t.standoff},
+                           {"lose", t.lose}});
       }
     j["cells"].push_back({{"scenario", r.cells[c].scenario},
                           {"time_limit_s", r.cells[c].time_limit_s},
@@ -255,20 +260,25 @@ std::string Tables(const Report& r, const LadderOptions& o, bool html) {
     for (const auto& row : rows) t += "| " + fmt::format("{}", fmt::join(row, " | ")) + " |\n";
     return t;
   };
-  const auto heading = [&](const std::string& text) { return html ? "<h2>" + io::EscapeHtml(text) + "</h2>\n" : "\n## " + text + "\n\n"; };
-  const auto paragraph = [&](const std::string& text) { return html ? "<p>" + io::EscapeHtml(text) + "</p>\n" : text + "\n\n"; };
+  const auto heading = [&](const std::string& text) {
+    return html ? "<h2>" + io::EscapeHtml(text) + "</h2>\n" : "\n## " + text + "\n\n";
+  };
+  const auto paragraph = [&](const std::string& text) {
+    return html ? "<p>" + io::EscapeHtml(text) + "</p>\n" : text + "\n\n";
+  };
   const std::vector<int> order = r.ByRating();
   std::string out = paragraph(fmt::format(
       "Ratings by maximum likelihood (Bradley–Terry / Elo, a standoff counting half, a side term per cell), "
       "anchored at `{}` = {:.0f}, with 95 % bootstrap intervals ({} resamples of the episodes). {} episodes per "
       "pairing and cell, seeds {}–{}; every pairing flown with each policy on both sides.",
-      kAnchorSpec, kAnchorRating, o.bootstrap, o.episodes, o.seed, o.seed + static_cast<std::uint64_t>(o.episodes) - 1));
+      kAnchorSpec, kAnchorRating, o.bootstrap, o.episodes, o.seed,
+      o.seed + static_cast<std::uint64_t>(o.episodes) - 1));
   out += heading("Pooled over the cells");
   std::vector<std::vector<std::string>> rows;
   for (std::size_t k = 0; k < order.size(); ++k) {
     const int i = order[k];
-    rows.push_back({std::to_string(k + 1), r.policies[i].name, "`" + r.policies[i].spec + "`", Elo(r.pooled.estimate.rating[i]),
-                    Span(r.pooled.rating[i]), fmt::format("{:.3f}", r.Score(i))});
+    rows.push_back({std::to_string(k + 1), r.policies[i].name, "`" + r.policies[i].spec + "`",
+                    Elo(r.pooled.estimate.rating[i]), Span(r.pooled.rating[i]), fmt::format("{:.3f}", r.Score(i))});
   }
   out += table({"rank", "policy", "spec", "rating", "95 % interval", "mean score"}, rows);
   std::vector<std::string> header = {"policy"};
@@ -282,7 +292,8 @@ std::string Tables(const Report& r, const LadderOptions& o, bool html) {
   }
   std::vector<std::string> side = {"red's side advantage"};
   for (std::size_t c = 0; c < r.cells.size(); ++c)
-    side.push_back(fmt::format("{} ({})", Elo(r.per_cell[c].estimate.red_advantage[0]), Span(r.per_cell[c].red_advantage[0])));
+    side.push_back(
+        fmt::format("{} ({})", Elo(r.per_cell[c].estimate.red_advantage[0]), Span(r.per_cell[c].red_advantage[0])));
   rows.push_back(side);
   out += heading("Per cell: rating (95 % interval)");
   out += table(header, rows);
@@ -317,7 +328,8 @@ std::string Base64(const std::string& bytes) {
   }
   if (k < bytes.size()) {
     const bool two = k + 1 < bytes.size();
-    const unsigned v = (static_cast<unsigned char>(bytes[k]) << 16) | (two ? static_cast<unsigned char>(bytes[k + 1]) << 8 : 0);
+    const unsigned v =
+        (static_cast<unsigned char>(bytes[k]) << 16) | (two ? static_cast<unsigned char>(bytes[k + 1]) << 8 : 0);
     out += {kDigits[v >> 18], kDigits[(v >> 12) & 63], two ? kDigits[(v >> 6) & 63] : '=', '='};
   }
   return out;
@@ -325,8 +337,9 @@ std::string Base64(const std::string& bytes) {
 
 void WriteReport(const Report& r, const LadderOptions& o) {
   io::WriteFileAtomically(o.out / "ladder.json", LadderJson(r, o));
-  const std::string md = "# Wingman ladder\n\n" + Tables(r, o, false) +
-                         "\nThe heat map (`heatmap.png`) shows red's mean score of each pairing pooled over the cells.\n";
+  const std::string md =
+      "# Wingman ladder\n\n" + Tables(r, o, false) +
+      "\nThe heat map (`heatmap.png`) shows red's mean score of each pairing pooled over the cells.\n";
   io::WriteFileAtomically(o.out / "ladder.md", md);
   // the plot last: without gnuplot the tables above are kept
   const std::vector<int> order = r.ByRating();
@@ -343,13 +356,14 @@ void WriteReport(const Report& r, const LadderOptions& o) {
   }
   io::PlotHeatmap(o.out / "heatmap.png", "Red's mean score, pooled over the cells (1: every episode won)", "red",
                   "blue", labels, labels, scores);
-  const std::string page = "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>Wingman ladder</title>\n"
-                           "<style>body{font-family:sans-serif;margin:2em;max-width:80em}table{border-collapse:collapse;"
-                           "margin:1em 0}td,th{border:1px solid #ccc;padding:.3em .6em;text-align:right}"
-                           "td:first-child,th:first-child{text-align:left}</style></head><body>\n"
-                           "<h1>Wingman ladder</h1>\n" +
-                           Tables(r, o, true) + "<h2>Heat map</h2>\n<img alt=\"red's mean score\" src=\"data:image/png;base64," +
-                           Base64(io::ReadFile(o.out / "heatmap.png")) + "\">\n</body></html>\n";
+  const std::string page =
+      "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>Wingman ladder</title>\n"
+      "<style>body{font-family:sans-serif;margin:2em;max-width:80em}table{border-collapse:collapse;"
+      "margin:1em 0}td,th{border:1px solid #ccc;padding:.3em .6em;text-align:right}"
+      "td:first-child,th:first-child{text-align:left}</style></head><body>\n"
+      "<h1>Wingman ladder</h1>\n" +
+      Tables(r, o, true) + "<h2>Heat map</h2>\n<img alt=\"red's mean score\" src=\"data:image/png;base64," +
+      Base64(io::ReadFile(o.out / "heatmap.png")) + "\">\n</body></html>\n";
   io::WriteFileAtomically(o.out / "ladder.html", page);
 }
 
@@ -357,25 +371,39 @@ void WriteReport(const Report& r, const LadderOptions& o) {
 
 CLI::App* DeclareLadderCommand(CLI::App& app, LadderOptions& o, const char* force_help) {
   CLI::App* ladder = app.add_subcommand(
-      "ladder", "Fly a round robin of policies on both sides; rate them by Elo with bootstrap intervals (ladder.md, "
-                "ladder.json, ladder.html, heatmap.png)");
-  ladder->add_option("--policy", o.policies,
-                     std::string("A policy of the ladder, SPEC or NAME=SPEC (repeat; one of them matrix, the anchor at "
-                                 "1000): ") + PolicySpecHelp())
+      "ladder",
+      "Fly a round robin of policies on both sides; rate them by Elo with bootstrap intervals (ladder.md, "
+      "ladder.json, ladder.html, heatmap.png)");
+  ladder
+      ->add_option("--policy", o.policies,
+                   std::string("A policy of the ladder, SPEC or NAME=SPEC (repeat; one of them matrix, the anchor at "
+                               "1000): ") +
+                       PolicySpecHelp())
       ->required();
-  ladder->add_option("--scenarios", o.scenarios, "Comma-separated NvM scenarios")->delimiter(',')->capture_default_str();
+  ladder->add_option("--scenarios", o.scenarios, "Comma-separated NvM scenarios")
+      ->delimiter(',')
+      ->capture_default_str();
   ladder->add_option("--time-limits", o.time_limits_s, "Comma-separated time limits, s (each at most 3600)")
       ->delimiter(',')
       ->transform(DecimalNumber())
       ->capture_default_str();
-  ladder->add_option("--episodes", o.episodes, "Episodes per pairing (red, blue) and cell")->transform(DecimalInteger())->capture_default_str();
-  ladder->add_option("--seed", o.seed, "Episode k of every pairing flies seed + k")->transform(DecimalUnsigned())->capture_default_str();
-  ladder->add_option("--bootstrap", o.bootstrap, "Bootstrap resamples of the 95 % intervals")->transform(DecimalInteger())->capture_default_str();
-  ladder->add_option("--jobs", o.jobs, "Worker threads (0: one per core; at most 256)")->transform(DecimalInteger())->capture_default_str();
+  ladder->add_option("--episodes", o.episodes, "Episodes per pairing (red, blue) and cell")
+      ->transform(DecimalInteger())
+      ->capture_default_str();
+  ladder->add_option("--seed", o.seed, "Episode k of every pairing flies seed + k")
+      ->transform(DecimalUnsigned())
+      ->capture_default_str();
+  ladder->add_option("--bootstrap", o.bootstrap, "Bootstrap resamples of the 95 % intervals")
+      ->transform(DecimalInteger())
+      ->capture_default_str();
+  ladder->add_option("--jobs", o.jobs, "Worker threads (0: one per core; at most 256)")
+      ->transform(DecimalInteger())
+      ->capture_default_str();
   ladder->add_option("--out", o.out, "Output directory")->capture_default_str();
   ladder->add_option("--config", o.config, "TOML settings file");
   ladder->add_option("--set", o.overrides, "Override one setting: section.key=value (repeatable)");
-  CLI::Option* resume = ladder->add_flag("--resume", o.resume, "Continue an interrupted ladder: finished pairings are not flown again");
+  CLI::Option* resume =
+      ladder->add_flag("--resume", o.resume, "Continue an interrupted ladder: finished pairings are not flown again");
   ladder->add_flag("--force", o.force, force_help)->excludes(resume);
   return ladder;
 }
@@ -389,7 +417,8 @@ std::vector<LadderPolicy> ParseLadderPolicies(const std::vector<std::string>& en
   bool anchored = false;
   for (const std::string& entry : entries) {
     const std::size_t eq = entry.find('=');
-    LadderPolicy p = eq == std::string::npos ? LadderPolicy{entry, entry} : LadderPolicy{entry.substr(0, eq), entry.substr(eq + 1)};
+    LadderPolicy p =
+        eq == std::string::npos ? LadderPolicy{entry, entry} : LadderPolicy{entry.substr(0, eq), entry.substr(eq + 1)};
     if (p.name.empty() || p.spec.empty())
       throw UsageError(fmt::format("--policy '{}': expected SPEC or NAME=SPEC, both non-empty", entry));
     if (p.name.find_first_of("\t\n|") != std::string::npos)
@@ -411,7 +440,8 @@ int Ladder(const LadderOptions& o) {
   CheckOptions(o);
   const std::vector<Cell> cells = Cells(o);
   const config::Settings settings = ResolveSettings(o.config, o.overrides);
-  for (const LadderPolicy& p : policies) MakePolicy(p.spec, "--policy");  // a missing or bad model file fails now, before the folder
+  for (const LadderPolicy& p : policies)
+    MakePolicy(p.spec, "--policy");  // a missing or bad model file fails now, before the folder
   dist::Communicator& comm = o.comm != nullptr ? *o.comm : dist::Local();
   const ordered_json identity = Identity(policies, cells, o, settings);
   std::optional<io::RunFolder> folder;
@@ -461,9 +491,9 @@ int Ladder(const LadderOptions& o) {
   r.cells = cells;
   r.results = Results(policies, cells.size(), done);
   ladder::FitOptions fit;
-  fit.anchor = static_cast<int>(std::find_if(policies.begin(), policies.end(),
-                                             [](const LadderPolicy& p) { return p.spec == kAnchorSpec; }) -
-                                policies.begin());
+  fit.anchor = static_cast<int>(
+      std::find_if(policies.begin(), policies.end(), [](const LadderPolicy& p) { return p.spec == kAnchorSpec; }) -
+      policies.begin());
   fit.anchor_rating = kAnchorRating;
   for (std::size_t c = 0; c < cells.size(); ++c)
     r.per_cell.push_back(ladder::FitWithIntervals(std::span(&r.results[c], 1), fit, o.bootstrap, o.seed + c));
@@ -472,7 +502,8 @@ int Ladder(const LadderOptions& o) {
   io::WriteFileAtomically(o.out / "config.toml", config::ToToml(settings));
   folder->Finish("finished");
   std::fputs(("# Wingman ladder\n\n" + Tables(r, o, false)).c_str(), stdout);
-  spdlog::info("ladder: wrote ladder.md, ladder.json, ladder.html, heatmap.png and pairings.json to {}", o.out.string());
+  spdlog::info("ladder: wrote ladder.md, ladder.json, ladder.html, heatmap.png and pairings.json to {}",
+               o.out.string());
   return 0;
 }
 

@@ -74,15 +74,18 @@ void PaperTeamModels(std::string_view arg, PolicySpec& p) {
 
 void TeamModel(std::string_view arg, PolicySpec& p) {
   if (arg.find(',') != std::string_view::npos)
-    throw std::invalid_argument("expected one model, every red a pursuer (the paper's roles with a bait: team-paper:PURSUIT,BAIT)");
+    throw std::invalid_argument(
+        "expected one model, every red a pursuer (the paper's roles with a bait: team-paper:PURSUIT,BAIT)");
   p.pursuit_model = arg.empty() ? ShippedModelPath(kShippedTeamModel) : std::string(arg);
 }
 void PursuitModel(std::string_view arg, PolicySpec& p) { p.pursuit_model = std::string(arg); }
 void BaitModel(std::string_view arg, PolicySpec& p) { p.bait_model = std::string(arg); }
 
 const PolicyEntry kRegistry[] = {
-    {"matrix", PolicyKind::kMatrix, "matrix", "", PolicyArgument::kNone, false, NoArgument, Make<sim::MatrixGamePolicy>},
-    {"straight", PolicyKind::kStraight, "straight", "", PolicyArgument::kNone, false, NoArgument, Make<sim::StraightPolicy>},
+    {"matrix", PolicyKind::kMatrix, "matrix", "", PolicyArgument::kNone, false, NoArgument,
+     Make<sim::MatrixGamePolicy>},
+    {"straight", PolicyKind::kStraight, "straight", "", PolicyArgument::kNone, false, NoArgument,
+     Make<sim::StraightPolicy>},
     {"circle", PolicyKind::kCircle, "circle", "", PolicyArgument::kNone, false, NoArgument, Make<sim::CirclePolicy>},
     {"random", PolicyKind::kRandom, "random", "", PolicyArgument::kNone, false, NoArgument, Make<sim::RandomPolicy>},
     {"pursuit", PolicyKind::kPursuitModel, "pursuit:PATH", "", PolicyArgument::kRequired, true, PursuitModel,

@@ -13,7 +13,17 @@ namespace wingman::cli {
 
 // kTeam: the shipped team (every red on its nearest live blue); kTeamPaper: the paper's
 // Table I roles; kTeamExtend: the free fighter (docs/MODEL.md §16).
-enum class PolicyKind { kMatrix, kStraight, kCircle, kRandom, kPursuitModel, kBaitModel, kTeam, kTeamPaper, kTeamExtend };
+enum class PolicyKind {
+  kMatrix,
+  kStraight,
+  kCircle,
+  kRandom,
+  kPursuitModel,
+  kBaitModel,
+  kTeam,
+  kTeamPaper,
+  kTeamExtend
+};
 
 /// The model a bare `team` (and `team-extend`) flies: the shipped team's pursuer.
 inline constexpr const char* kShippedTeamModel = "team-pursuit-shielded.pt";
@@ -40,12 +50,12 @@ enum class PolicyArgument { kNone, kOptional, kRequired };
 /// One kind of policy the command line names: what it is called, how it is written
 /// and explained, and how it is built. The registry is the one list of them.
 struct PolicyEntry {
-  std::string_view name;   // before the colon: "matrix", "pursuit", "team", ...
+  std::string_view name;  // before the colon: "matrix", "pursuit", "team", ...
   PolicyKind kind;
   std::string_view usage;  // "pursuit:PATH", "team-paper[:PURSUIT,BAIT]"
   std::string_view help;   // a short explanation for --help (may be empty)
   PolicyArgument argument;
-  bool model_flown;        // flies trained models: may end in +shield, needs LibTorch
+  bool model_flown;  // flies trained models: may end in +shield, needs LibTorch
   void (*parse_argument)(std::string_view argument, PolicySpec& spec);  // throws std::invalid_argument
   std::unique_ptr<sim::Policy> (*make)(const PolicySpec& spec, std::string_view option);
 };

@@ -6,8 +6,8 @@
 #include <utility>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "cli/errors.h"
 #include "cli/eval.h"
@@ -71,11 +71,11 @@ Recipe TeamRecipe(const config::Settings& settings) {
   teacher_schedule.multi_steps = rc.teacher_steps;
   rl::StageSpec teacher = rl::FindStage("multi-pursuit", teacher_schedule);
   teacher.name = "teacher";
-  recipe.teacher_step =
-      add(teacher, last[0], -1,
-          {"schedule.shield=true", "schedule.multi_no_roles=true", fmt::format("schedule.multi_steps={}", rc.teacher_steps),
-           fmt::format("teacher.anneal_fraction={}", rc.teacher_anneal_fraction),
-           fmt::format("schedule.snapshot_every_steps={}", rc.candidate_every_steps)});
+  recipe.teacher_step = add(
+      teacher, last[0], -1,
+      {"schedule.shield=true", "schedule.multi_no_roles=true", fmt::format("schedule.multi_steps={}", rc.teacher_steps),
+       fmt::format("teacher.anneal_fraction={}", rc.teacher_anneal_fraction),
+       fmt::format("schedule.snapshot_every_steps={}", rc.candidate_every_steps)});
   return recipe;
 }
 
@@ -117,7 +117,8 @@ class RecipeState {
       try {
         const std::string written = state_.at("recipe").get<std::string>();
         if (written != recipe_name)
-          throw UsageError(fmt::format("{}: the recipe '{}' runs here, not '{}'", file_.string(), written, recipe_name));
+          throw UsageError(
+              fmt::format("{}: the recipe '{}' runs here, not '{}'", file_.string(), written, recipe_name));
         for (const auto& [folder, step] : state_.at("steps").items()) {
           step.at("model").get<std::string>();
           step.at("settings_toml").get<std::string>();
@@ -139,24 +140,31 @@ class RecipeState {
     const ordered_json& step = state_.at("steps").at(folder);
     const fs::path model = dir / "model.pt";
     if (!fs::exists(model)) {
-      throw rl::ModelError(fmt::format("{}: missing, but the recipe finished this step (recipe.json) and its later "
-                                       "steps start from it: restore it, or start over with --force", model.string()));
+      throw rl::ModelError(
+          fmt::format("{}: missing, but the recipe finished this step (recipe.json) and its later "
+                      "steps start from it: restore it, or start over with --force",
+                      model.string()));
     }
     const std::string digest = FileDigest(model), recorded = step.at("model").get<std::string>();
     if (digest != recorded) {
-      throw rl::ModelError(fmt::format("{}: changed since the recipe wrote it (digest {}, recorded {}): restore it, or "
-                                       "start over with --force", model.string(), digest, recorded));
+      throw rl::ModelError(
+          fmt::format("{}: changed since the recipe wrote it (digest {}, recorded {}): restore it, or "
+                      "start over with --force",
+                      model.string(), digest, recorded));
     }
     std::string trained_under;
     try {
       trained_under = SettingsDigestOf(step.at("settings_toml").get<std::string>());
     } catch (const config::ConfigError& e) {
-      throw UsageError(fmt::format("{}: its settings do not read here ({}); start over with --force", dir.string(), e.what()));
+      throw UsageError(
+          fmt::format("{}: its settings do not read here ({}); start over with --force", dir.string(), e.what()));
     }
     const std::string now = rl::Digest(config::ToToml(settings));
     if (trained_under != now) {
-      throw UsageError(fmt::format("{}: trained under other settings (digest {}, now {}): resume with the same --config, "
-                                   "--set and --seed, or start over with --force", dir.string(), trained_under, now));
+      throw UsageError(
+          fmt::format("{}: trained under other settings (digest {}, now {}): resume with the same --config, "
+                      "--set and --seed, or start over with --force",
+                      dir.string(), trained_under, now));
     }
   }
 
@@ -210,8 +218,10 @@ void FlyCandidates(const fs::path& out, const config::Settings& settings, std::v
   const config::RecipeConfig& rc = settings.schedule.recipe;
   const bool root = comm == nullptr || comm->root();
   ordered_json written = {{"scenarios", sim::ScenarioListName(settings.schedule.multi_scenarios)},
-                          {"validation_seed", rc.validation_seed}, {"episodes", rc.validation_episodes},
-                          {"time_limit_s", rc.validation_time_limit_s}, {"candidates", ordered_json::array()}};
+                          {"validation_seed", rc.validation_seed},
+                          {"episodes", rc.validation_episodes},
+                          {"time_limit_s", rc.validation_time_limit_s},
+                          {"candidates", ordered_json::array()}};
   const fs::path cache_file = out / "choice.json";
   std::map<std::string, ordered_json> cache;  // by the candidate's digest, when flown the same way
   if (fs::exists(cache_file)) {
@@ -236,7 +246,8 @@ void FlyCandidates(const fs::path& out, const config::Settings& settings, std::v
       e.progress = false;
       e.comm = comm;
       for (const EvalRow& row : Evaluate(e, settings))
-        c.rows.push_back({{"scenario", row.scenario}, {"win", row.win}, {"standoff", row.standoff}, {"lose", row.lose}});
+        c.rows.push_back(
+            {{"scenario", row.scenario}, {"win", row.win}, {"standoff", row.standoff}, {"lose", row.lose}});
     }
     for (const ordered_json& row : c.rows) {
       c.win += row.at("win").get<int>();
@@ -246,8 +257,13 @@ void FlyCandidates(const fs::path& out, const config::Settings& settings, std::v
     if (!root) continue;  // (the other ranks played their share of the episodes; rank 0 holds the rows)
     spdlog::info("recipe: candidate {} flown pure on seeds {}+: {} won, {} standoffs, {} lost", c.file.string(),
                  rc.validation_seed, c.win, c.standoff, c.lose);
-    written["candidates"].push_back({{"file", c.file.string()}, {"digest", c.digest}, {"env_steps", c.env_steps},
-                                     {"win", c.win}, {"standoff", c.standoff}, {"lose", c.lose}, {"rows", c.rows}});
+    written["candidates"].push_back({{"file", c.file.string()},
+                                     {"digest", c.digest},
+                                     {"env_steps", c.env_steps},
+                                     {"win", c.win},
+                                     {"standoff", c.standoff},
+                                     {"lose", c.lose},
+                                     {"rows", c.rows}});
     io::WriteFileAtomically(cache_file, written.dump(2) + "\n");
   }
 }
@@ -323,21 +339,32 @@ int RunRecipe(const TrainOptions& o) {
   for (const RecipeStep& step : recipe.steps) {
     const double s = StepWallSeconds(o.out / step.folder);
     wall_s += s;
-    steps.push_back({{"folder", step.folder}, {"stage", step.stage.name}, {"env_steps", step.stage.env_steps}, {"wall_s", s}});
+    steps.push_back(
+        {{"folder", step.folder}, {"stage", step.stage.name}, {"env_steps", step.stage.env_steps}, {"wall_s", s}});
   }
   if (root) {
     io::WriteFileAtomically(team, rl::ReadModelFile(chosen.file));
-    const ordered_json summary = {
-        {"recipe", o.recipe}, {"commit", rl::BuildCommit()}, {"seed", settings.learner.seed},
-        {"settings_digest", rl::Digest(config::ToToml(settings))},
-        {"red", "team:" + team.string() + "+shield"}, {"red_pure", "team:" + team.string()},
-        {"chosen", {{"file", chosen.file.string()}, {"env_steps", chosen.env_steps}, {"digest", chosen.digest},
-                    {"validation_win", chosen.win}, {"validation_standoff", chosen.standoff},
-                    {"validation_lose", chosen.lose}}},
-        {"models", models}, {"steps", steps}, {"training_wall_s", wall_s}};
+    const ordered_json summary = {{"recipe", o.recipe},
+                                  {"commit", rl::BuildCommit()},
+                                  {"seed", settings.learner.seed},
+                                  {"settings_digest", rl::Digest(config::ToToml(settings))},
+                                  {"red", "team:" + team.string() + "+shield"},
+                                  {"red_pure", "team:" + team.string()},
+                                  {"chosen",
+                                   {{"file", chosen.file.string()},
+                                    {"env_steps", chosen.env_steps},
+                                    {"digest", chosen.digest},
+                                    {"validation_win", chosen.win},
+                                    {"validation_standoff", chosen.standoff},
+                                    {"validation_lose", chosen.lose}}},
+                                  {"models", models},
+                                  {"steps", steps},
+                                  {"training_wall_s", wall_s}};
     io::WriteFileAtomically(o.out / "summary.json", summary.dump(2) + "\n");
-    spdlog::info("recipe {}: done in {:.0f} s of training; the team {} ({} of its validation episodes lost pure); "
-                 "fly it as {}", o.recipe, wall_s, team.string(), chosen.lose, summary.at("red").get<std::string>());
+    spdlog::info(
+        "recipe {}: done in {:.0f} s of training; the team {} ({} of its validation episodes lost pure); "
+        "fly it as {}",
+        o.recipe, wall_s, team.string(), chosen.lose, summary.at("red").get<std::string>());
   }
   if (folder) folder->Finish("finished");
   return 0;

@@ -20,7 +20,7 @@ inline constexpr const char* kTeamRecipe = "team";
 
 /// One step of a recipe: a stage trained into DIR/folder.
 struct RecipeStep {
-  std::string folder;                  // "03-pursuit-random"
+  std::string folder;  // "03-pursuit-random"
   rl::StageSpec stage;
   std::vector<std::string> overrides;  // applied to the recipe's settings, as --set is
   int init_from = -1;                  // the step whose model it starts from (-1: random weights)

@@ -18,8 +18,7 @@
 
 namespace wingman::cli {
 
-config::Settings ResolveSettings(const std::filesystem::path& config_file,
-                                 const std::vector<std::string>& overrides) {
+config::Settings ResolveSettings(const std::filesystem::path& config_file, const std::vector<std::string>& overrides) {
   config::Settings settings = config_file.empty() ? config::Settings{} : config::LoadSettings(config_file);
   for (const std::string& o : overrides) config::ApplyOverride(settings, o);
   return settings;
@@ -84,14 +83,17 @@ RecordedEngagement RecordEngagement(const config::Settings& settings, const sim:
       next_progress_s += 60.0;
     }
   });
-  const io::ReplayInfo info{scenario.Name(), io::ReplayTitle(scenario.Name(), red.Name(), blue.Name(), seed, time_limit_s),
-                            red.Name(), blue.Name()};
+  const io::ReplayInfo info{scenario.Name(),
+                            io::ReplayTitle(scenario.Name(), red.Name(), blue.Name(), seed, time_limit_s), red.Name(),
+                            blue.Name()};
   const RecordedEngagement recorded{engagement.outcome(),
                                     io::WriteRecordingFiles(dir, recording, settings.model, info)};
   io::PlotTracks3d(recording, dir / "tracks.png");
   if (verbose) {
-    spdlog::info("outcome {} after {:.1f} s; wrote summary.json, trajectory.csv, replay.acmi, replay.html, tracks.png, config.toml to {}",
-                 sim::OutcomeName(engagement.outcome()), engagement.time_s(), dir.string());
+    spdlog::info(
+        "outcome {} after {:.1f} s; wrote summary.json, trajectory.csv, replay.acmi, replay.html, tracks.png, "
+        "config.toml to {}",
+        sim::OutcomeName(engagement.outcome()), engagement.time_s(), dir.string());
   }
   if (engagement.numerical_fault()) {
     throw std::runtime_error("numerical fault: " + engagement.fault_message() +
@@ -115,8 +117,8 @@ int Simulate(const SimulateOptions& o) {
   auto blue = MakePolicy(o.blue, "--blue");
   io::RunFolder folder = ClaimOutputFolder(o.out, {"simulate", o.command_line, false, false, o.force});
 
-  spdlog::info("simulate {}: red {} vs blue {}, seed {}, time limit {} s", scenario.Name(),
-               red->Name(), blue->Name(), o.seed, o.time_limit_s);
+  spdlog::info("simulate {}: red {} vs blue {}, seed {}, time limit {} s", scenario.Name(), red->Name(), blue->Name(),
+               o.seed, o.time_limit_s);
   io::WriteFileAtomically(o.out / "config.toml", config::ToToml(settings));
   RecordEngagement(settings, scenario, *red, *blue, o.seed, o.time_limit_s, o.out, true);
   folder.Finish("finished");

@@ -19,15 +19,14 @@ struct SimulateOptions {
   std::uint64_t seed = 7;
   double time_limit_s = 300.0;
   std::filesystem::path out = "out/simulate";
-  bool force = false;                    // --force: move an earlier run's files aside (io::RunFolder)
+  bool force = false;                     // --force: move an earlier run's files aside (io::RunFolder)
   std::vector<std::string> command_line;  // the arguments after the program, for the run manifest
-  std::filesystem::path config;     // empty: built-in defaults
-  std::vector<std::string> overrides;  // --set section.key=value
+  std::filesystem::path config;           // empty: built-in defaults
+  std::vector<std::string> overrides;     // --set section.key=value
 };
 
 /// Loads the settings a command runs with: defaults, then the file, then overrides.
-config::Settings ResolveSettings(const std::filesystem::path& config_file,
-                                 const std::vector<std::string>& overrides);
+config::Settings ResolveSettings(const std::filesystem::path& config_file, const std::vector<std::string>& overrides);
 
 /// One recorded engagement: how it ended, and its data for the browser viewer.
 struct RecordedEngagement {
@@ -39,8 +38,8 @@ struct RecordedEngagement {
 /// replay.acmi, replay.html and tracks.png (with each red UAV's real-time pursuit
 /// reward) into `dir`.
 RecordedEngagement RecordEngagement(const config::Settings& settings, const sim::Scenario& scenario, sim::Policy& red,
-                              sim::Policy& blue, std::uint64_t seed, double time_limit_s,
-                              const std::filesystem::path& dir, bool verbose);
+                                    sim::Policy& blue, std::uint64_t seed, double time_limit_s,
+                                    const std::filesystem::path& dir, bool verbose);
 
 /// Runs the engagement and writes summary.json, trajectory.csv, replay.acmi,
 /// replay.html, tracks.png and config.toml into options.out. Returns the exit code.

@@ -65,7 +65,8 @@ int InitModel(const InitModelOptions& o) {
     throw UsageError(std::string("--role: ") + e.what());
   }
   if (fs::exists(o.out) && !o.force)
-    throw UsageError(fmt::format("{}: exists (a model file is not overwritten; expected a new file, or --force)", o.out.string()));
+    throw UsageError(
+        fmt::format("{}: exists (a model file is not overwritten; expected a new file, or --force)", o.out.string()));
   rl::Learner learner(settings.learner);
   rl::StageProvenance provenance;
   provenance.stage = "init";
@@ -73,8 +74,8 @@ int InitModel(const InitModelOptions& o) {
   provenance.settings_digest = rl::Digest(provenance.settings_toml);
   provenance.seed = settings.learner.seed;
   rl::SaveModel(learner.online(), o.role, o.out, rl::ProvenanceJson(provenance));
-  spdlog::info("model init: {} policy with random weights (learner.seed {}) written to {}", o.role, settings.learner.seed,
-               o.out.string());
+  spdlog::info("model init: {} policy with random weights (learner.seed {}) written to {}", o.role,
+               settings.learner.seed, o.out.string());
   return 0;
 }
 
@@ -83,9 +84,12 @@ int Train(const TrainOptions& o) {
   const config::Settings settings = ResolveSettings(o.config, o.overrides);
   std::vector<rl::StageSpec> stages;
   try {
-    if (o.stage.empty()) stages = rl::OneVsOneSchedule(settings.schedule);
-    else if (o.stage == "multi") stages = rl::MultiSchedule(settings.schedule);
-    else stages.push_back(rl::FindStage(o.stage, settings.schedule));
+    if (o.stage.empty())
+      stages = rl::OneVsOneSchedule(settings.schedule);
+    else if (o.stage == "multi")
+      stages = rl::MultiSchedule(settings.schedule);
+    else
+      stages.push_back(rl::FindStage(o.stage, settings.schedule));
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--stage: ") + e.what());
   }
@@ -93,7 +97,8 @@ int Train(const TrainOptions& o) {
   const fs::path bait = o.bait.empty() ? fs::path(kDefaultBaitModel) : o.bait;
   auto require_model = [](const char* flag, const fs::path& p) {
     if (!fs::exists(p))
-      throw UsageError(std::string(flag) + " " + p.string() + ": model file not found (expected a .pt file written by wingman train)");
+      throw UsageError(std::string(flag) + " " + p.string() +
+                       ": model file not found (expected a .pt file written by wingman train)");
   };
   if (multi && !o.init.empty())
     throw UsageError("--init: multi-UAV stages start from --pursuit and --bait, not --init");
@@ -131,8 +136,9 @@ int Train(const TrainOptions& o) {
     const bool root = o.comm == nullptr || o.comm->root();
     if (root && o.resume && stages.size() == 1 && !fs::exists(dir / "checkpoint" / "state.json") &&
         !fs::exists(dir / "checkpoint.old" / "state.json")) {
-      throw UsageError(fmt::format("--resume: nothing to resume in {} (no checkpoint of {}; run without --resume to start it)",
-                                   dir.string(), stage.name));
+      throw UsageError(
+          fmt::format("--resume: nothing to resume in {} (no checkpoint of {}; run without --resume to start it)",
+                      dir.string(), stage.name));
     }
     if (note_unflown_bait) spdlog::info("--bait {}: not flown (schedule.multi_no_roles)", o.bait.string());
     note_unflown_bait = false;

@@ -16,7 +16,7 @@ inline constexpr const char* kDefaultBaitModel = "models/bait.pt";
 struct TrainOptions {
   std::filesystem::path config;
   std::vector<std::string> overrides;
-  std::string stage;  // empty: the whole 1v1 schedule; "multi": every multi-UAV turn
+  std::string stage;   // empty: the whole 1v1 schedule; "multi": every multi-UAV turn
   std::string recipe;  // non-empty: every stage of this recipe (cli/recipe.h), from random weights
   std::filesystem::path out = "runs/train";
   std::filesystem::path init;  // start the (first) stage from this model
@@ -24,9 +24,9 @@ struct TrainOptions {
   std::filesystem::path pursuit = "models/pursuit.pt";
   std::filesystem::path bait;  // empty: kDefaultBaitModel beside the roles; flown by no red without them
   bool resume = false;
-  bool force = false;                    // --force: move an earlier run's files aside (io::RunFolder)
+  bool force = false;                     // --force: move an earlier run's files aside (io::RunFolder)
   std::vector<std::string> command_line;  // the arguments after the program, for the run manifest
-  dist::Communicator* comm = nullptr;  // the ranks of an MPI job (null: one process)
+  dist::Communicator* comm = nullptr;     // the ranks of an MPI job (null: one process)
 };
 
 /// `wingman model init`: a network with the settings' seeded random weights and no

@@ -43,12 +43,12 @@ struct Field {
   };
   using Ref = std::variant<std::function<double&(Settings&)>, std::function<std::int64_t&(Settings&)>,
                            std::function<bool&(Settings&)>, Text>;
-  std::string key;    // dotted: "flight.gravity_mps2"
-  std::string doc;    // one line, with the unit
+  std::string key;  // dotted: "flight.gravity_mps2"
+  std::string doc;  // one line, with the unit
   Ref ref;
-  double min = 0.0;   // inclusive bounds on the value as written (numbers only)
+  double min = 0.0;  // inclusive bounds on the value as written (numbers only)
   double max = 0.0;
-  double scale = 1.0; // stored = written * scale (degrees in files, radians inside)
+  double scale = 1.0;                // stored = written * scale (degrees in files, radians inside)
   std::vector<std::string> choices;  // allowed strings (empty: any)
 };
 

@@ -10,10 +10,14 @@ namespace wingman::config {
 
 const char* AlgorithmName(Algorithm a) {
   switch (a) {
-    case Algorithm::kDqn: return "dqn";
-    case Algorithm::kDoubleDqn: return "double_dqn";
-    case Algorithm::kDoubleDqnPer: return "double_dqn_per";
-    case Algorithm::kMeaddqnPer: return "meaddqn_per";
+    case Algorithm::kDqn:
+      return "dqn";
+    case Algorithm::kDoubleDqn:
+      return "double_dqn";
+    case Algorithm::kDoubleDqnPer:
+      return "double_dqn_per";
+    case Algorithm::kMeaddqnPer:
+      return "meaddqn_per";
   }
   return "unknown";
 }
@@ -21,7 +25,8 @@ const char* AlgorithmName(Algorithm a) {
 Algorithm ParseAlgorithm(const std::string& name) {
   for (Algorithm a : {Algorithm::kDqn, Algorithm::kDoubleDqn, Algorithm::kDoubleDqnPer, Algorithm::kMeaddqnPer})
     if (name == AlgorithmName(a)) return a;
-  throw std::invalid_argument("unknown algorithm '" + name + "': expected dqn, double_dqn, double_dqn_per or meaddqn_per");
+  throw std::invalid_argument("unknown algorithm '" + name +
+                              "': expected dqn, double_dqn, double_dqn_per or meaddqn_per");
 }
 
 std::vector<std::int64_t> ParseHidden(const std::string& text) {
@@ -37,7 +42,8 @@ std::vector<std::int64_t> ParseHidden(const std::string& text) {
       used = 0;
     }
     if (used == 0 || used != item.size() || w < 1 || w > 65536)
-      throw std::invalid_argument("hidden layer widths '" + text + "': expected comma-separated integers in 1..65536, e.g. 512,1024,512");
+      throw std::invalid_argument("hidden layer widths '" + text +
+                                  "': expected comma-separated integers in 1..65536, e.g. 512,1024,512");
     widths.push_back(w);
   }
   if (widths.empty()) throw std::invalid_argument("hidden layer widths '" + text + "': expected at least one layer");

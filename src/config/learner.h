@@ -29,7 +29,7 @@ std::string FormatHidden(const std::vector<std::int64_t>& widths);
 
 struct LearnerConfig {
   Algorithm algorithm = Algorithm::kMeaddqnPer;
-  std::vector<std::int64_t> hidden = {512, 1024, 512};  // hidden layer widths of the Q-network MLP
+  std::vector<std::int64_t> hidden = {512, 1024, 512};                  // hidden layer widths of the Q-network MLP
   sim::ObservationPreset observation = sim::ObservationPreset::kPaper;  // the network's inputs
   double gamma = 0.95;
   double learning_rate = 1e-4;
@@ -48,16 +48,16 @@ struct LearnerConfig {
   double per_beta_start = 0.4;  // annealed linearly to 1 over the stage
   double per_epsilon = 1e-6;
   // collection
-  std::int64_t environments = 8;          // MEADDQN's parallel environments (1 for the others)
-  double epsilon_base = 0.4;              // Ape-X: eps_i = base^(1 + exponent i / (N - 1))
+  std::int64_t environments = 8;  // MEADDQN's parallel environments (1 for the others)
+  double epsilon_base = 0.4;      // Ape-X: eps_i = base^(1 + exponent i / (N - 1))
   double epsilon_exponent = 7.0;
   double single_env_epsilon_start = 1.0;  // single-environment algorithms: linear decay
   double single_env_epsilon_end = 0.05;
   double single_env_epsilon_decay_fraction = 0.3;  // of the stage's steps
-  double updates_per_env_step = 1.0 / 64.0;  // enforced ratio of learner updates to env steps
-  std::int64_t learning_starts = 5000;       // env steps before the first update
-  std::int64_t publish_every_updates = 20;   // actors' network refreshed this often
-  std::int64_t threads = 1;                  // torch threads of the learner
+  double updates_per_env_step = 1.0 / 64.0;        // enforced ratio of learner updates to env steps
+  std::int64_t learning_starts = 5000;             // env steps before the first update
+  std::int64_t publish_every_updates = 20;         // actors' network refreshed this often
+  std::int64_t threads = 1;                        // torch threads of the learner
   std::int64_t seed = 1;
 };
 
@@ -120,8 +120,8 @@ struct ScheduleConfig {
   std::vector<std::string> self_play_models;
   double self_play_share = 0.0;
   // multi-UAV training (paper V-C): turns of one role learning while the other is frozen
-  std::int64_t multi_steps = 200000;            // env steps per turn
-  std::int64_t multi_rounds = 1;                // each round: a pursuit turn, then a bait turn
+  std::int64_t multi_steps = 200000;  // env steps per turn
+  std::int64_t multi_rounds = 1;      // each round: a pursuit turn, then a bait turn
   // drawn per episode (bait turns skip those with no bait)
   std::vector<sim::Scenario> multi_scenarios = {{2, 1}, {2, 2}, {3, 2}};
   // false: roles fixed at the first allocation, targets re-allocated (the paper's

@@ -33,9 +33,7 @@ std::string RankPrefix(const Communicator& comm) {
   return comm.size() > 1 ? fmt::format("rank {} of {}: ", comm.rank(), comm.size()) : std::string();
 }
 
-std::int64_t ShareOf(std::int64_t total, int rank, int ranks) {
-  return total / ranks + (rank < total % ranks ? 1 : 0);
-}
+std::int64_t ShareOf(std::int64_t total, int rank, int ranks) { return total / ranks + (rank < total % ranks ? 1 : 0); }
 
 void Packer::Put(double v) {
   char raw[sizeof v];

@@ -63,7 +63,8 @@ class MpiCommunicator final : public Communicator {
 
   std::vector<std::string> GatherToRoot(const std::string& bytes) override {
     if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max() / size_))
-      throw std::runtime_error("dist: a gather of " + std::to_string(bytes.size()) + " bytes per rank is too large for MPI's int counts");
+      throw std::runtime_error("dist: a gather of " + std::to_string(bytes.size()) +
+                               " bytes per rank is too large for MPI's int counts");
     const int mine = static_cast<int>(bytes.size());
     std::vector<int> counts(size_), offsets(size_);
     MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -115,8 +116,9 @@ bool MpiAvailable() { return false; }
 
 Communicator& JoinJob(int*, char***) {
   if (LaunchedByMpi())
-    throw std::runtime_error("started by mpirun, but this wingman was built without MPI (install libopenmpi-dev "
-                             "with scripts/setup.sh and rebuild)");
+    throw std::runtime_error(
+        "started by mpirun, but this wingman was built without MPI (install libopenmpi-dev "
+        "with scripts/setup.sh and rebuild)");
   return Local();
 }
 

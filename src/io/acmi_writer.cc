@@ -45,9 +45,8 @@ std::string Transform(const sim::UavState& s, const sim::Controls& c) {
   const LonLatOffset offset = LocalToLonLatOffset(s.x_m, s.y_m);
   double yaw_deg = std::fmod(s.psi_rad * kRadToDeg, 360.0);
   if (yaw_deg < 0.0) yaw_deg += 360.0;
-  return fmt::format("T={}|{}|{}|{}|{}|{}", Number(offset.lon_deg, 7), Number(offset.lat_deg, 7),
-                     Number(s.z_m, 2), Number(c.phi_rad * kRadToDeg, 3),
-                     Number(s.gamma_rad * kRadToDeg, 3), Number(yaw_deg, 3));
+  return fmt::format("T={}|{}|{}|{}|{}|{}", Number(offset.lon_deg, 7), Number(offset.lat_deg, 7), Number(s.z_m, 2),
+                     Number(c.phi_rad * kRadToDeg, 3), Number(s.gamma_rad * kRadToDeg, 3), Number(yaw_deg, 3));
 }
 
 // Event text of the removal of `uav`, from the first event that names it.
@@ -55,8 +54,7 @@ std::string RemovalText(const sim::Recording& recording, std::size_t uav) {
   const std::string& name = recording.uavs[uav].name;
   for (const sim::Event& event : recording.events) {
     if (event.target != static_cast<int>(uav)) continue;
-    const std::string other =
-        event.by >= 0 ? recording.uavs[static_cast<std::size_t>(event.by)].name : "?";
+    const std::string other = event.by >= 0 ? recording.uavs[static_cast<std::size_t>(event.by)].name : "?";
     switch (event.kind) {
       case sim::EventKind::kInterception:
         return fmt::format("{} intercepted by {}", name, other);
@@ -73,8 +71,7 @@ std::string RemovalText(const sim::Recording& recording, std::size_t uav) {
 
 LonLatOffset LocalToLonLatOffset(double x_m, double y_m) {
   const double cos_lat = std::cos(kAcmiReferenceLatitudeDeg / kRadToDeg);
-  return {.lon_deg = x_m / (kEarthRadiusM * cos_lat) * kRadToDeg,
-          .lat_deg = y_m / kEarthRadiusM * kRadToDeg};
+  return {.lon_deg = x_m / (kEarthRadiusM * cos_lat) * kRadToDeg, .lat_deg = y_m / kEarthRadiusM * kRadToDeg};
 }
 
 std::string AcmiReplay(const sim::Recording& recording) {
@@ -105,8 +102,8 @@ std::string AcmiReplay(const sim::Recording& recording) {
       if (shown[i] == Shown::kNotYet) {
         const sim::RecordedUav& uav = recording.uavs[i];
         const std::string_view color = uav.team == sim::Team::kRed ? "Red" : "Blue";
-        line("{},{},Name={},Type=Air+FixedWing,Color={},Coalition={},CallSign={}", id, transform,
-             Text(uav.name), color, color, Text(uav.name));
+        line("{},{},Name={},Type=Air+FixedWing,Color={},Coalition={},CallSign={}", id, transform, Text(uav.name), color,
+             color, Text(uav.name));
         shown[i] = Shown::kLive;
       } else {
         line("{},{}", id, transform);

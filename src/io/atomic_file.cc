@@ -27,8 +27,7 @@ int OpenTemporary(const std::filesystem::path& path, std::filesystem::path* temp
   static std::atomic<unsigned> counter{0};
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
   for (int attempt = 0;; ++attempt) {
-    *temp = dir / fmt::format(".{}.tmp-{}-{}", path.filename().string(),
-                              static_cast<long>(::getpid()), counter++);
+    *temp = dir / fmt::format(".{}.tmp-{}-{}", path.filename().string(), static_cast<long>(::getpid()), counter++);
     const int fd = ::open(temp->c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0) return fd;
     if (errno != EEXIST || attempt == 100) ThrowWriteError(path, errno);
@@ -90,13 +89,11 @@ void EnsureDirectory(const std::filesystem::path& dir) {
   std::error_code ec;
   if (std::filesystem::is_directory(dir, ec)) return;
   if (std::filesystem::exists(dir, ec)) {
-    throw std::runtime_error(
-        fmt::format("cannot create directory {}: it exists and is not a directory", dir.string()));
+    throw std::runtime_error(fmt::format("cannot create directory {}: it exists and is not a directory", dir.string()));
   }
   std::filesystem::create_directories(dir, ec);
   if (ec) {
-    throw std::runtime_error(
-        fmt::format("cannot create directory {}: {}", dir.string(), ec.message()));
+    throw std::runtime_error(fmt::format("cannot create directory {}: {}", dir.string(), ec.message()));
   }
 }
 

@@ -39,8 +39,7 @@ class TempDir {
   explicit TempDir(const std::filesystem::path& png) {
     std::error_code ec;
     const std::filesystem::path base = std::filesystem::temp_directory_path(ec);
-    std::string pattern =
-        ((ec ? std::filesystem::path("/tmp") : base) / "wingman-plot-XXXXXX").string();
+    std::string pattern = ((ec ? std::filesystem::path("/tmp") : base) / "wingman-plot-XXXXXX").string();
     if (::mkdtemp(pattern.data()) == nullptr) {
       Fail(png, "cannot create a temporary directory: " + std::system_category().message(errno));
     }
@@ -70,9 +69,7 @@ std::string Quoted(std::string_view text) {
 }
 
 // A number for a data file; gnuplot skips NaN points.
-std::string Value(double value) {
-  return std::isfinite(value) ? fmt::format("{:.9g}", value) : std::string("NaN");
-}
+std::string Value(double value) { return std::isfinite(value) ? fmt::format("{:.9g}", value) : std::string("NaN"); }
 
 // Terminal and output: pngcairo (antialiased) where this gnuplot has it, else png (libgd).
 std::string Preamble(const TempDir& dir, int width, int height) {
@@ -104,8 +101,7 @@ void RunGnuplot(const TempDir& dir, const std::string& script, const std::filesy
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
+  posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   std::string program = "gnuplot";
   std::string script_arg = script_path.string();
@@ -156,8 +152,7 @@ std::size_t RemovalFrame(const sim::Recording& recording, std::size_t uav) {
 }
 
 std::string KmPoint(const sim::UavState& s) {
-  return fmt::format("{} {} {}", Value(s.x_m / 1000.0), Value(s.y_m / 1000.0),
-                     Value(s.z_m / 1000.0));
+  return fmt::format("{} {} {}", Value(s.x_m / 1000.0), Value(s.y_m / 1000.0), Value(s.z_m / 1000.0));
 }
 
 }  // namespace
@@ -184,47 +179,40 @@ void PlotTracks3d(const sim::Recording& recording, const std::filesystem::path& 
     const sim::RecordedUav& uav = recording.uavs[i];
     const bool red = uav.team == sim::Team::kRed;
     tracks += points + "\n\n";
-    starts += fmt::format("{} 0x{}\n", points.substr(0, points.find('\n')),
-                          (red ? kRedRgb : kBlueRgb).substr(1));
-    plots.push_back(
-        fmt::format("{} index {} using 1:2:3 with lines lw 2 dt {} lc rgb '{}' title {}",
-                    Quoted((dir / "tracks.dat").string()), block++,
-                    1 + teammates[red ? 0 : 1]++ % 4, red ? kRedRgb : kBlueRgb, Quoted(uav.name)));
+    starts += fmt::format("{} 0x{}\n", points.substr(0, points.find('\n')), (red ? kRedRgb : kBlueRgb).substr(1));
+    plots.push_back(fmt::format("{} index {} using 1:2:3 with lines lw 2 dt {} lc rgb '{}' title {}",
+                                Quoted((dir / "tracks.dat").string()), block++, 1 + teammates[red ? 0 : 1]++ % 4,
+                                red ? kRedRgb : kBlueRgb, Quoted(uav.name)));
   }
   // interceptions: where the target was when it was removed.
   for (const sim::Event& event : recording.events) {
     if (event.kind != sim::EventKind::kInterception || event.target < 0) continue;
     const auto target = static_cast<std::size_t>(event.target);
     const std::size_t f = std::min(RemovalFrame(recording, target), recording.frames.size() - 1);
-    const std::string by =
-        event.by >= 0 ? recording.uavs[static_cast<std::size_t>(event.by)].name : "?";
-    hits += fmt::format("{} \"{} > {}\"\n", KmPoint(recording.frames[f].states[target]), by,
-                        recording.uavs[target].name);
+    const std::string by = event.by >= 0 ? recording.uavs[static_cast<std::size_t>(event.by)].name : "?";
+    hits +=
+        fmt::format("{} \"{} > {}\"\n", KmPoint(recording.frames[f].states[target]), by, recording.uavs[target].name);
   }
   if (plots.empty()) Fail(png_path, "no UAV is ever alive in the recording");
   WriteFileAtomically(dir / "tracks.dat", tracks);
   WriteFileAtomically(dir / "starts.dat", starts);
   // start points: a dot in the team colour inside a black ring (the legend entry).
   const std::string starts_file = Quoted((dir / "starts.dat").string());
+  plots.push_back(fmt::format("{} using 1:2:3:4 with points pt 7 ps 1.5 lc rgb variable notitle", starts_file));
   plots.push_back(
-      fmt::format("{} using 1:2:3:4 with points pt 7 ps 1.5 lc rgb variable notitle", starts_file));
-  plots.push_back(fmt::format(
-      "{} using 1:2:3 with points pt 6 ps 1.8 lw 1.5 lc rgb 'black' title 'start'", starts_file));
+      fmt::format("{} using 1:2:3 with points pt 6 ps 1.8 lw 1.5 lc rgb 'black' title 'start'", starts_file));
   if (!hits.empty()) {
     WriteFileAtomically(dir / "hits.dat", hits);
     const std::string file = Quoted((dir / "hits.dat").string());
-    plots.push_back(fmt::format(
-        "{} using 1:2:3 with points pt 3 ps 3 lw 2 lc rgb 'black' title 'interception'", file));
+    plots.push_back(fmt::format("{} using 1:2:3 with points pt 3 ps 3 lw 2 lc rgb 'black' title 'interception'", file));
     plots.push_back(fmt::format("{} using 1:2:3:4 with labels offset char 1,1 notitle", file));
   }
 
   const bool has_series = !recording.series_names.empty() && !recording.series_values.empty();
   std::string script = Preamble(dir, 1000, has_series ? 1150 : 800);
-  script +=
-      fmt::format("set title {}\n",
-                  Quoted(fmt::format("Wingman {}, seed {}: {} after {:.1f} s", recording.scenario,
-                                     recording.seed, sim::OutcomeName(recording.outcome),
-                                     recording.duration_s)));
+  script += fmt::format("set title {}\n",
+                        Quoted(fmt::format("Wingman {}, seed {}: {} after {:.1f} s", recording.scenario, recording.seed,
+                                           sim::OutcomeName(recording.outcome), recording.duration_s)));
   script +=
       "set xlabel 'x east (km)'\n"
       "set ylabel 'y north (km)'\n"
@@ -251,9 +239,8 @@ void PlotTracks3d(const sim::Recording& recording, const std::filesystem::path& 
     WriteFileAtomically(dir / "series.dat", rows);
     std::vector<std::string> lines;
     for (std::size_t s = 0; s < recording.series_names.size(); ++s) {
-      lines.push_back(fmt::format("{} using 1:{} with lines lw 2 title {}",
-                                  Quoted((dir / "series.dat").string()), s + 2,
-                                  Quoted(recording.series_names[s])));
+      lines.push_back(fmt::format("{} using 1:{} with lines lw 2 title {}", Quoted((dir / "series.dat").string()),
+                                  s + 2, Quoted(recording.series_names[s])));
     }
     script += fmt::format(
         "set origin 0,0\nset size 1,0.35\nunset title\nset xlabel 'time (s)'\nset ylabel 'reward'\n"
@@ -263,9 +250,8 @@ void PlotTracks3d(const sim::Recording& recording, const std::filesystem::path& 
   RunGnuplot(dir, script, png_path);
 }
 
-void PlotSeries(const std::filesystem::path& png_path, std::string_view title,
-                std::string_view xlabel, std::string_view ylabel,
-                const std::vector<std::string>& names,
+void PlotSeries(const std::filesystem::path& png_path, std::string_view title, std::string_view xlabel,
+                std::string_view ylabel, const std::vector<std::string>& names,
                 const std::vector<std::vector<std::pair<double, double>>>& series) {
   assert(names.size() == series.size());
   const TempDir dir(png_path);
@@ -275,14 +261,12 @@ void PlotSeries(const std::filesystem::path& png_path, std::string_view title,
     if (series[s].empty()) continue;  // gnuplot rejects an empty block
     for (const auto& [x, y] : series[s]) data += Value(x) + " " + Value(y) + "\n";
     data += "\n\n";
-    lines.push_back(fmt::format("{} index {} using 1:2 with lines lw 2 title {}",
-                                Quoted((dir / "series.dat").string()), lines.size(),
-                                Quoted(names[s])));
+    lines.push_back(fmt::format("{} index {} using 1:2 with lines lw 2 title {}", Quoted((dir / "series.dat").string()),
+                                lines.size(), Quoted(names[s])));
   }
   std::string script = Preamble(dir, 1000, 600);
-  script += fmt::format(
-      "set title {}\nset xlabel {}\nset ylabel {}\nset grid\nset key outside right top\n",
-      Quoted(title), Quoted(xlabel), Quoted(ylabel));
+  script += fmt::format("set title {}\nset xlabel {}\nset ylabel {}\nset grid\nset key outside right top\n",
+                        Quoted(title), Quoted(xlabel), Quoted(ylabel));
   if (lines.empty()) {
     script += "set label 'no data' at graph 0.5,0.5 center\nplot [0:1][0:1] NaN notitle\n";
   } else {

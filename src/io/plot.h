@@ -22,9 +22,8 @@ void PlotTracks3d(const sim::Recording& recording, const std::filesystem::path& 
 /// Draws one line per named series of (x, y) points into `png_path` (e.g.
 /// training reward curves); `names` and `series` have the same length. Errors
 /// as for PlotTracks3d.
-void PlotSeries(const std::filesystem::path& png_path, std::string_view title,
-                std::string_view xlabel, std::string_view ylabel,
-                const std::vector<std::string>& names,
+void PlotSeries(const std::filesystem::path& png_path, std::string_view title, std::string_view xlabel,
+                std::string_view ylabel, const std::vector<std::string>& names,
                 const std::vector<std::vector<std::pair<double, double>>>& series);
 
 /// Draws `values` (rows by columns, each in [0, 1]; NaN: no data, left blank) as a

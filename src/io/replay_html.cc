@@ -69,7 +69,8 @@ std::string LabelsJson(const sim::Recording& rec) {
     target.push_back(l.target);
     nlohmann::ordered_json roles = nlohmann::ordered_json::array();
     for (const std::optional<sim::Role>& r : l.role)
-      roles.push_back(r ? nlohmann::ordered_json(*r == sim::Role::kBait ? "bait" : "pursuit") : nlohmann::ordered_json());
+      roles.push_back(r ? nlohmann::ordered_json(*r == sim::Role::kBait ? "bait" : "pursuit")
+                        : nlohmann::ordered_json());
     role.push_back(std::move(roles));
   }
   return fmt::format("{{\"t\":{},\"target\":{},\"role\":{}}}", Json(t), Json(target), Json(role));
@@ -103,8 +104,10 @@ std::string SeriesJson(const sim::Recording& rec) {
 std::string EventsJson(const sim::Recording& rec) {
   nlohmann::ordered_json events = nlohmann::ordered_json::array();
   for (const sim::Event& e : rec.events)
-    events.push_back({{"t_s", std::round(e.t_s * 1000.0) / 1000.0}, {"kind", std::string(sim::EventKindName(e.kind))},
-                      {"by", e.by}, {"target", e.target}});
+    events.push_back({{"t_s", std::round(e.t_s * 1000.0) / 1000.0},
+                      {"kind", std::string(sim::EventKindName(e.kind))},
+                      {"by", e.by},
+                      {"target", e.target}});
   return Json(events);
 }
 
@@ -113,8 +116,10 @@ std::string EscapeForScript(std::string json) {
   std::string out;
   out.reserve(json.size());
   for (char c : json) {
-    if (c == '<') out += "\\u003c";
-    else out += c;
+    if (c == '<')
+      out += "\\u003c";
+    else
+      out += c;
   }
   return out;
 }
@@ -151,7 +156,8 @@ std::string ReplayDataJson(const sim::Recording& rec, const sim::Model& model, c
   return EscapeForScript(std::move(doc));
 }
 
-std::string ViewerPage(std::string_view title, std::string_view report_html, const std::vector<std::string>& replays_json) {
+std::string ViewerPage(std::string_view title, std::string_view report_html,
+                       const std::vector<std::string>& replays_json) {
   std::string page = fmt::format(
       "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"

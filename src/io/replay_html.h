@@ -13,9 +13,9 @@ namespace wingman::io {
 
 /// What a replay shows beside the recording itself.
 struct ReplayInfo {
-  std::string name;         // identifies the replay within a page, e.g. "3v2"
-  std::string title;        // e.g. "3v2: team+shield vs matrix, seed 9001, 300 s"
-  std::string red_policy;   // the specs that flew, as given
+  std::string name;        // identifies the replay within a page, e.g. "3v2"
+  std::string title;       // e.g. "3v2: team+shield vs matrix, seed 9001, 300 s"
+  std::string red_policy;  // the specs that flew, as given
   std::string blue_policy;
 };
 

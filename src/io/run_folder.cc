@@ -217,14 +217,16 @@ std::string HolderPid(int fd) {
 void CheckUnrecorded(const fs::path& dir, const std::vector<std::string>& files, const RunRequest& request) {
   if (request.trains && request.resume && HasTraining(files)) return;
   if (request.trains && HasTraining(files)) {
-    throw FolderRefusedError(fmt::format("{} holds a training with no run manifest ({}), written before manifests: "
-                                         "continue it with --resume, or move it away yourself (--force replaces only "
-                                         "what a manifest lists)",
-                                         dir.string(), kManifestFileName));
+    throw FolderRefusedError(
+        fmt::format("{} holds a training with no run manifest ({}), written before manifests: "
+                    "continue it with --resume, or move it away yourself (--force replaces only "
+                    "what a manifest lists)",
+                    dir.string(), kManifestFileName));
   }
-  throw FolderRefusedError(fmt::format("{} holds {} file(s) that no Wingman run recorded (no {}): refusing to write "
-                                       "there, nothing was changed; choose an empty or new --out",
-                                       dir.string(), files.size(), kManifestFileName));
+  throw FolderRefusedError(
+      fmt::format("{} holds {} file(s) that no Wingman run recorded (no {}): refusing to write "
+                  "there, nothing was changed; choose an empty or new --out",
+                  dir.string(), files.size(), kManifestFileName));
 }
 
 int TakeLock(const fs::path& dir) {
@@ -236,9 +238,10 @@ int TakeLock(const fs::path& dir) {
     if (error == EWOULDBLOCK) {
       const std::string pid = HolderPid(fd);
       ::close(fd);
-      throw FolderLockedError(fmt::format("{} is in use by another Wingman run (pid {}, lock {}): wait for it to end, "
-                                          "or choose another --out",
-                                          dir.string(), pid, lock.string()));
+      throw FolderLockedError(
+          fmt::format("{} is in use by another Wingman run (pid {}, lock {}): wait for it to end, "
+                      "or choose another --out",
+                      dir.string(), pid, lock.string()));
     }
     ::close(fd);
     throw std::runtime_error(fmt::format("cannot lock {}: {}", lock.string(), OsError(error)));
@@ -284,14 +287,16 @@ RunFolder RunFolder::Claim(const fs::path& dir, const RunRequest& request) {
     const bool same = earlier->command == request.command;
     const bool training = same && request.trains && HasTraining(files);
     if (!same && request.resume) {
-      throw FolderRefusedError(fmt::format("{} holds the output of `{}`, which --resume cannot continue: choose another "
-                                           "--out, or {}",
-                                           dir.string(), CommandLine(*earlier), force_hint));
+      throw FolderRefusedError(
+          fmt::format("{} holds the output of `{}`, which --resume cannot continue: choose another "
+                      "--out, or {}",
+                      dir.string(), CommandLine(*earlier), force_hint));
     }
     if (!same && !request.force) {
-      throw FolderRefusedError(fmt::format("{} holds the output of another command, `{}` (started {}): choose another "
-                                           "--out, or {}",
-                                           dir.string(), CommandLine(*earlier), earlier->started, force_hint));
+      throw FolderRefusedError(
+          fmt::format("{} holds the output of another command, `{}` (started {}): choose another "
+                      "--out, or {}",
+                      dir.string(), CommandLine(*earlier), earlier->started, force_hint));
     }
     if (request.force) {
       folder.moved_aside_ = MakeAsideFolder(dir);
@@ -302,9 +307,10 @@ RunFolder RunFolder::Claim(const fs::path& dir, const RunRequest& request) {
       folder.kept_ = earlier->kept;
     } else if (training) {
       const std::string what = earlier->outcome == "finished" ? "a finished training" : "a started training";
-      throw FolderRefusedError(fmt::format("{} holds {} (`{}`, started {}): continue it with --resume, or start over "
-                                           "with --force, which moves its files aside to a sibling {}.old-<time>",
-                                           dir.string(), what, CommandLine(*earlier), earlier->started, dir.string()));
+      throw FolderRefusedError(
+          fmt::format("{} holds {} (`{}`, started {}): continue it with --resume, or start over "
+                      "with --force, which moves its files aside to a sibling {}.old-<time>",
+                      dir.string(), what, CommandLine(*earlier), earlier->started, dir.string()));
     } else if (request.trains) {
       folder.kept_ = earlier->kept;  // a training that never reached its first checkpoint: taken over
     } else {
@@ -351,8 +357,10 @@ void RunFolder::WriteManifest(const std::string& ended, const std::string& outco
   j["command"] = request_.command;
   j["arguments"] = request_.arguments;
   j["version"] = WINGMAN_VERSION;
-  if (std::string(WINGMAN_GIT_COMMIT) == "unknown") j["commit"] = nullptr;
-  else j["commit"] = WINGMAN_GIT_COMMIT;
+  if (std::string(WINGMAN_GIT_COMMIT) == "unknown")
+    j["commit"] = nullptr;
+  else
+    j["commit"] = WINGMAN_GIT_COMMIT;
   j["pid"] = static_cast<long>(::getpid());
   j["started"] = started_;
   j["resumed"] = continued_;

@@ -77,14 +77,13 @@ class RunFolder {
 
  private:
   RunFolder() = default;
-  void WriteManifest(const std::string& ended, const std::string& outcome,
-                     const std::vector<std::string>* files) const;
+  void WriteManifest(const std::string& ended, const std::string& outcome, const std::vector<std::string>* files) const;
 
   std::filesystem::path dir_;
   int lock_fd_ = -1;
   RunRequest request_;
-  std::string started_;                // UTC, ISO 8601
-  std::vector<std::string> kept_;      // files found in the folder that are not this run's
+  std::string started_;            // UTC, ISO 8601
+  std::vector<std::string> kept_;  // files found in the folder that are not this run's
   std::filesystem::path moved_aside_;
   std::size_t replaced_ = 0;
   bool continued_ = false;

@@ -16,8 +16,7 @@ std::string SummaryJson(const sim::Recording& recording) {
     nlohmann::ordered_json entry;
     entry["t_s"] = event.t_s;
     entry["kind"] = std::string(sim::EventKindName(event.kind));
-    entry["by"] =
-        event.by < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(uav_name(event.by));
+    entry["by"] = event.by < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(uav_name(event.by));
     entry["target"] = uav_name(event.target);
     events.push_back(std::move(entry));
   }

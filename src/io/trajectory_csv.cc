@@ -26,11 +26,10 @@ std::string TrajectoryCsv(const sim::Recording& recording) {
       }
       const sim::UavState& s = frame.states[i];
       const sim::Controls& c = frame.controls[i];
-      fmt::format_to(
-          std::back_inserter(out),
-          "{:.6f},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n",
-          frame.t_s, recording.uavs[i].name, sim::TeamName(recording.uavs[i].team), s.x_m, s.y_m,
-          s.z_m, s.v_mps, s.gamma_rad, s.psi_rad, c.nx, c.nz, c.phi_rad, alive ? 1 : 0);
+      fmt::format_to(std::back_inserter(out),
+                     "{:.6f},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", frame.t_s,
+                     recording.uavs[i].name, sim::TeamName(recording.uavs[i].team), s.x_m, s.y_m, s.z_m, s.v_mps,
+                     s.gamma_rad, s.psi_rad, c.nx, c.nz, c.phi_rad, alive ? 1 : 0);
     }
   }
   return out;

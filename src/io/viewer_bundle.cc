@@ -13,7 +13,8 @@ asm(".section .rodata\n"
     ".globl wingman_viewer_bundle_end\n"
     ".hidden wingman_viewer_bundle_end\n"
     "wingman_viewer_bundle_begin:\n"
-    ".incbin \"" WINGMAN_VIEWER_BUNDLE "\"\n"
+    ".incbin \"" WINGMAN_VIEWER_BUNDLE
+    "\"\n"
     "wingman_viewer_bundle_end:\n"
     ".byte 0\n"
     ".previous\n");
@@ -24,7 +25,8 @@ extern "C" const char wingman_viewer_bundle_end[];
 namespace wingman::io {
 
 std::string_view ViewerBundle() {
-  return {wingman_viewer_bundle_begin, static_cast<std::size_t>(wingman_viewer_bundle_end - wingman_viewer_bundle_begin)};
+  return {wingman_viewer_bundle_begin,
+          static_cast<std::size_t>(wingman_viewer_bundle_end - wingman_viewer_bundle_begin)};
 }
 
 }  // namespace wingman::io

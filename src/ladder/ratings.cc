@@ -40,7 +40,8 @@ class Objective {
     layout_.cells = static_cast<int>(cells.size());
     layout_.anchor = o.anchor;
     if (layout_.policies < 2) throw std::invalid_argument("a ladder needs at least two policies");
-    if (o.anchor < 0 || o.anchor >= layout_.policies) throw std::invalid_argument("the anchor is not one of the policies");
+    if (o.anchor < 0 || o.anchor >= layout_.policies)
+      throw std::invalid_argument("the anchor is not one of the policies");
     for (const CellResults& c : cells)
       if (c.policies() != layout_.policies) throw std::invalid_argument("the cells hold different numbers of policies");
     const double anchor_logit = kEloScale * o.anchor_rating;
@@ -49,8 +50,8 @@ class Objective {
         for (int j = 0; j < layout_.policies; ++j) {
           const Tally& t = cells[c].tally[i][j];
           if (i == j || t.episodes() == 0) continue;
-          Term term{t.win + 0.5 * t.standoff, t.lose + 0.5 * t.standoff, layout_.Rating(i), layout_.Rating(j),
-                    layout_.Side(c), 0.0};
+          Term term{t.win + 0.5 * t.standoff, t.lose + 0.5 * t.standoff, layout_.Rating(i),
+                    layout_.Rating(j),        layout_.Side(c),           0.0};
           if (i == o.anchor) term.offset += anchor_logit;
           if (j == o.anchor) term.offset -= anchor_logit;
           terms_.push_back(term);
@@ -167,7 +168,8 @@ std::vector<double> Maximise(const Objective& f, std::vector<double> p) {
 
 Ratings Unpack(const Layout& layout, const std::vector<double>& p, double anchor_rating) {
   Ratings r;
-  for (int i = 0; i < layout.policies; ++i) r.rating.push_back(i == layout.anchor ? anchor_rating : p[layout.Rating(i)]);
+  for (int i = 0; i < layout.policies; ++i)
+    r.rating.push_back(i == layout.anchor ? anchor_rating : p[layout.Rating(i)]);
   for (int c = 0; c < layout.cells; ++c) r.red_advantage.push_back(p[layout.Side(c)]);
   return r;
 }

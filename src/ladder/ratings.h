@@ -34,9 +34,9 @@ struct CellResults {
 };
 
 struct FitOptions {
-  int anchor = 0;                // the policy whose rating is fixed
+  int anchor = 0;  // the policy whose rating is fixed
   double anchor_rating = 1000.0;
-  double prior_draws = 1.0;      // virtual drawn games of every other policy against the anchor, per side
+  double prior_draws = 1.0;  // virtual drawn games of every other policy against the anchor, per side
 };
 
 struct Ratings {

@@ -202,8 +202,9 @@ class Env {
   void WriteReplay(const std::filesystem::path& dir, const std::string& red_name) const {
     if (!env_->config().record) throw std::logic_error("write_replay needs an environment made with record=True");
     const sim::Recording& rec = env_->recording();
-    const io::ReplayInfo info{rec.scenario, io::ReplayTitle(rec.scenario, red_name, blue_spec_, rec.seed, rec.time_limit_s),
-                              red_name, blue_spec_};
+    const io::ReplayInfo info{rec.scenario,
+                              io::ReplayTitle(rec.scenario, red_name, blue_spec_, rec.seed, rec.time_limit_s), red_name,
+                              blue_spec_};
     io::WriteRecordingFiles(dir, rec, env_->model(), info);
   }
 
@@ -343,8 +344,8 @@ class Policy {
       py::gil_scoped_release release;
       q = net_.QValues(x);
     }
-    py::array_t<float> out({static_cast<py::ssize_t>(x.size() / net_.info().inputs),
-                            static_cast<py::ssize_t>(sim::kActionCount)});
+    py::array_t<float> out(
+        {static_cast<py::ssize_t>(x.size() / net_.info().inputs), static_cast<py::ssize_t>(sim::kActionCount)});
     std::copy(q.begin(), q.end(), out.mutable_data());
     return out;
   }
@@ -398,8 +399,9 @@ py::list Evaluate(const std::vector<std::string>& scenarios, const std::string& 
     row["red_survival"] = r.red_survival;
     row["mean_distance_m"] = r.mean_distance_m;
     row["shield_overrides"] =
-        r.shield_decisions > 0 ? py::cast(static_cast<double>(r.shield_overrides) / static_cast<double>(r.shield_decisions))
-                               : py::none();
+        r.shield_decisions > 0
+            ? py::cast(static_cast<double>(r.shield_overrides) / static_cast<double>(r.shield_decisions))
+            : py::none();
     out.append(row);
   }
   return out;
@@ -421,8 +423,8 @@ PYBIND11_MODULE(_wingman, m) {
                                       sim::OutcomeName(sim::Outcome::kStandoff), sim::OutcomeName(sim::Outcome::kLose));
   m.def("derive_seed", &sim::DeriveSeed, "The seed stream wingman derives from a seed and an index");
   m.def("evaluate", &Evaluate, "wingman eval's table: one dict per (scenario, time limit) cell", py::arg("scenarios"),
-        py::arg("red"), py::arg("blue"), py::arg("time_limits_s"), py::arg("episodes"), py::arg("seed"), py::arg("jobs"),
-        py::arg("config"), py::arg("overrides"));
+        py::arg("red"), py::arg("blue"), py::arg("time_limits_s"), py::arg("episodes"), py::arg("seed"),
+        py::arg("jobs"), py::arg("config"), py::arg("overrides"));
 
   py::class_<Env>(m, "Env")
       .def(py::init<const std::string&, const std::string&, double, std::optional<std::string>, bool, bool,

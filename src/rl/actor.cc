@@ -6,10 +6,10 @@
 #include <ATen/Parallel.h>
 #include <torch/torch.h>
 
+#include "config/learner.h"
 #include "rl/dense_mlp.h"
 #include "rl/duel_env.h"
 #include "rl/learner.h"
-#include "config/learner.h"
 #include "rl/team_env.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
@@ -96,8 +96,8 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
       envs_.push_back(std::make_unique<TeamEnv>(settings.model, stage.role, stage.scenarios, sc.episode_time_limit_s,
                                                 env_seed, team));
     else
-      envs_.push_back(
-          std::make_unique<DuelEnv>(settings.model, stage.role, stage.opponent, sc.episode_time_limit_s, env_seed, duel));
+      envs_.push_back(std::make_unique<DuelEnv>(settings.model, stage.role, stage.opponent, sc.episode_time_limit_s,
+                                                env_seed, duel));
     ladder_.push_back(EnvironmentEpsilon(*config_, i, slice.total));
   }
 }
@@ -108,8 +108,8 @@ double Actor::Epsilon(int env, std::int64_t steps) const {
   if (config::UsesManyEnvs(config_->algorithm) && slice_.total > 1) return ladder_[env];
   // single-environment algorithms: linear decay over the stage's first fraction
   const config::LearnerConfig& c = *config_;
-  const double frac = std::min(1.0, static_cast<double>(steps) /
-                                        (c.single_env_epsilon_decay_fraction * static_cast<double>(stage_steps_)));
+  const double frac = std::min(
+      1.0, static_cast<double>(steps) / (c.single_env_epsilon_decay_fraction * static_cast<double>(stage_steps_)));
   return c.single_env_epsilon_start + frac * (c.single_env_epsilon_end - c.single_env_epsilon_start);
 }
 
@@ -149,7 +149,8 @@ void Actor::Step(std::int64_t steps, TransitionSink& sink, std::vector<EpisodeRe
     f0 = fellow_end_[i];
     const int global = slice_.first + i;
     if (r.done)
-      finished.push_back({steps + global + 1, global, r.episode_reward, r.outcome, e, r.shield_decisions, r.shield_overrides});
+      finished.push_back(
+          {steps + global + 1, global, r.episode_reward, r.outcome, e, r.shield_decisions, r.shield_overrides});
   }
   sink.Add(transitions_);
 }

@@ -91,8 +91,8 @@ const AgentEnv::StepResult& AgentEnv::Step(std::span<const int> actions) {
     const bool acts = std::find(agents_.begin(), agents_.end(), r) != agents_.end();
     const int a = actions[Index(r)];
     if (acts && (a < 0 || a >= sim::kActionCount))
-      throw std::invalid_argument(fmt::format("{}: action {}, expected an integer in [0, {})", e.UavName(r), a,
-                                              sim::kActionCount));
+      throw std::invalid_argument(
+          fmt::format("{}: action {}, expected an integer in [0, {})", e.UavName(r), a, sim::kActionCount));
     if (!acts && a != -1)
       throw std::invalid_argument(fmt::format("{}: was removed and takes no action (got {})", e.UavName(r), a));
   }

@@ -59,10 +59,10 @@ class AgentEnv {
   int target(int id) const { return views_.at(Index(id)).target; }
 
   struct StepResult {
-    std::vector<float> reward;               // by red index (possible_agents order)
-    std::vector<std::uint8_t> terminated;    // removed this step, or the game ended by elimination
-    std::vector<std::uint8_t> truncated;     // the time limit ended the game with it alive
-    bool done = false;                       // the engagement is over: Reset before the next Step
+    std::vector<float> reward;             // by red index (possible_agents order)
+    std::vector<std::uint8_t> terminated;  // removed this step, or the game ended by elimination
+    std::vector<std::uint8_t> truncated;   // the time limit ended the game with it alive
+    bool done = false;                     // the engagement is over: Reset before the next Step
   };
   /// One decision period: `actions[k]` for red possible_agents()[k], an action index
   /// in [0, 15) for every agent and -1 for every other. Throws std::invalid_argument

@@ -51,10 +51,11 @@ std::vector<EpisodeRecord> GatherEpisodes(dist::Communicator& comm, std::vector<
   return all;
 }
 
-UpdateRound AgreeOnUpdate(dist::Communicator& comm, bool interrupted, const ReplayBuffer& replay,
-                          double batch_fraction, std::vector<EpisodeRecord>& pending) {
+UpdateRound AgreeOnUpdate(dist::Communicator& comm, bool interrupted, const ReplayBuffer& replay, double batch_fraction,
+                          std::vector<EpisodeRecord>& pending) {
   const double mine[] = {interrupted ? 1.0 : 0.0, static_cast<double>(replay.size()),
-                         batch_fraction * replay.MinProbability(), static_cast<double>(pending.size())};  // size: empty shards have no P_min
+                         batch_fraction * replay.MinProbability(),
+                         static_cast<double>(pending.size())};  // size: empty shards have no P_min
   constexpr std::size_t kFields = std::size(mine);
   const std::vector<double> all = comm.Allgather(mine);
   UpdateRound round;
@@ -77,9 +78,10 @@ void CheckInStep(dist::Communicator& comm, std::uint64_t checksum, std::int64_t 
   const std::vector<double> all = comm.Allgather(mine);
   for (int r = 1; r < comm.size(); ++r) {
     if (all[2 * r] != all[0] || all[2 * r + 1] != all[1])
-      throw std::runtime_error(fmt::format("after {} updates rank {}'s weights differ from rank 0's (the data-parallel "
-                                           "learners left step; expected identical weights on every rank)",
-                                           updates, r));
+      throw std::runtime_error(
+          fmt::format("after {} updates rank {}'s weights differ from rank 0's (the data-parallel "
+                      "learners left step; expected identical weights on every rank)",
+                      updates, r));
   }
 }
 

@@ -17,16 +17,16 @@
 namespace wingman::rl {
 
 struct UpdateRound {
-  bool stop = false;      // some rank was interrupted: every rank stops before this update
-  ShardedReplay shards;   // this rank's shard within the job's replay
+  bool stop = false;                    // some rank was interrupted: every rank stops before this update
+  ShardedReplay shards;                 // this rank's shard within the job's replay
   std::vector<EpisodeRecord> episodes;  // rank 0: every rank's episodes since the last round, by step
 };
 
 /// One round (a collective: every rank calls it before each update). `pending`
 /// (this rank's finished episodes) is handed over and cleared; `batch_fraction`
 /// is this rank's share of the batch.
-UpdateRound AgreeOnUpdate(dist::Communicator& comm, bool interrupted, const ReplayBuffer& replay,
-                          double batch_fraction, std::vector<EpisodeRecord>& pending);
+UpdateRound AgreeOnUpdate(dist::Communicator& comm, bool interrupted, const ReplayBuffer& replay, double batch_fraction,
+                          std::vector<EpisodeRecord>& pending);
 
 /// Every rank's `pending` episodes on rank 0, ordered by step (a collective).
 std::vector<EpisodeRecord> GatherEpisodes(dist::Communicator& comm, std::vector<EpisodeRecord>& pending);

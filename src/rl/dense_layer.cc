@@ -11,7 +11,6 @@
 
 namespace wingman::rl {
 
-
 namespace {
 
 // y[r][o] = bias[o] + sum_i W[o][i] x[r][i] for rows r < kRows, then ReLU when `relu`.
@@ -40,10 +39,12 @@ __attribute__((target("avx2,fma"))) inline float HorizontalSum(__m256 v) {
 // kOut output rows at a time against kRows inputs: every weight is read once per
 // call, kOut x kRows independent accumulators in registers (enough to hide the
 // FMA latency at one input).
-template <int kRows, int kOut = (kRows == 1 ? 4 : kRows == 2 ? 4 : 2)>
-__attribute__((target("avx2,fma"))) void LayerAvx2(const float* w, const float* bias, std::size_t in,
-                                                   std::size_t out, const float* x, float* y, std::size_t x_stride,
-                                                   std::size_t y_stride, bool relu) {
+template <int kRows, int kOut = (kRows == 1   ? 4
+                                 : kRows == 2 ? 4
+                                              : 2)>
+__attribute__((target("avx2,fma"))) void LayerAvx2(const float* w, const float* bias, std::size_t in, std::size_t out,
+                                                   const float* x, float* y, std::size_t x_stride, std::size_t y_stride,
+                                                   bool relu) {
   const std::size_t vec = in / 8 * 8;
   auto finish = [&](std::size_t o, int r, float sum) {
     const float v = sum + bias[o];
@@ -76,7 +77,8 @@ __attribute__((target("avx2,fma"))) void LayerAvx2(const float* w, const float* 
     const float* w0 = w + o * in;
     for (int r = 0; r < kRows; ++r) {
       __m256 acc = _mm256_setzero_ps();
-      for (std::size_t i = 0; i < vec; i += 8) acc = _mm256_fmadd_ps(_mm256_loadu_ps(w0 + i), _mm256_loadu_ps(x + r * x_stride + i), acc);
+      for (std::size_t i = 0; i < vec; i += 8)
+        acc = _mm256_fmadd_ps(_mm256_loadu_ps(w0 + i), _mm256_loadu_ps(x + r * x_stride + i), acc);
       float sum = HorizontalSum(acc);
       for (std::size_t i = vec; i < in; ++i) sum += w0[i] * x[r * x_stride + i];
       finish(o, r, sum);
@@ -93,20 +95,28 @@ LayerFn Kernel(int rows, bool vectorised) {
 #ifdef WINGMAN_X86
   if (vectorised) {
     switch (rows) {
-      case 1: return LayerAvx2<1>;
-      case 2: return LayerAvx2<2>;
-      case 3: return LayerAvx2<3>;
-      default: return LayerAvx2<4>;
+      case 1:
+        return LayerAvx2<1>;
+      case 2:
+        return LayerAvx2<2>;
+      case 3:
+        return LayerAvx2<3>;
+      default:
+        return LayerAvx2<4>;
     }
   }
 #else
   (void)vectorised;
 #endif
   switch (rows) {
-    case 1: return LayerPortable<1>;
-    case 2: return LayerPortable<2>;
-    case 3: return LayerPortable<3>;
-    default: return LayerPortable<4>;
+    case 1:
+      return LayerPortable<1>;
+    case 2:
+      return LayerPortable<2>;
+    case 3:
+      return LayerPortable<3>;
+    default:
+      return LayerPortable<4>;
   }
 }
 

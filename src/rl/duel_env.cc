@@ -20,11 +20,16 @@ Role ParseRole(const std::string& name) {
 
 const char* OpponentName(Opponent o) {
   switch (o) {
-    case Opponent::kStraight: return "straight";
-    case Opponent::kCircle: return "circle";
-    case Opponent::kRandom: return "random";
-    case Opponent::kMixed: return "mixed";
-    case Opponent::kMatrix: return "matrix";
+    case Opponent::kStraight:
+      return "straight";
+    case Opponent::kCircle:
+      return "circle";
+    case Opponent::kRandom:
+      return "random";
+    case Opponent::kMixed:
+      return "mixed";
+    case Opponent::kMatrix:
+      return "matrix";
   }
   return "unknown";
 }

@@ -102,7 +102,7 @@ class DuelEnv final : public TrainingEnv {
   std::int64_t episode_ = 0;
   double episode_reward_ = 0.0;
   std::unique_ptr<sim::Engagement> engagement_;
-  std::unique_ptr<sim::Policy> blue_[4];  // straight, circle, random, matrix
+  std::unique_ptr<sim::Policy> blue_[4];                 // straight, circle, random, matrix
   std::vector<std::unique_ptr<sim::Policy>> self_play_;  // options_.self_play_models, loaded
   sim::Policy* blue_now_ = nullptr;
   std::vector<sim::Controls> controls_;

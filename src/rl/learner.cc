@@ -33,12 +33,9 @@ QNetwork SeededNetwork(const config::LearnerConfig& config) {
 }  // namespace
 
 Learner::Learner(const config::LearnerConfig& config)
-    : config_(config),
-      algorithm_(config.algorithm),
-      online_(SeededNetwork(config)),
-      target_(SeededNetwork(config)) {
-  optimizer_ = std::make_unique<torch::optim::Adam>(online_->parameters(),
-                                                    torch::optim::AdamOptions(config.learning_rate));
+    : config_(config), algorithm_(config.algorithm), online_(SeededNetwork(config)), target_(SeededNetwork(config)) {
+  optimizer_ =
+      std::make_unique<torch::optim::Adam>(online_->parameters(), torch::optim::AdamOptions(config.learning_rate));
 }
 
 void Learner::SyncTarget() { CopyParameters(online_, target_); }
@@ -93,18 +90,20 @@ double Learner::Backward(const Batch& batch, std::vector<float>& td_errors) {
   // the mean over the whole batch: over this rank's share of it, each share's sum
   // over the whole batch's size, so that the ranks' gradients add up to its mean
   torch::Tensor sample_loss = weights * per_sample;
-  if (config_.margin_loss_weight > 0.0 && batch.refused.size() == batch.size() && batch.preferred.size() == batch.size())
+  if (config_.margin_loss_weight > 0.0 && batch.refused.size() == batch.size() &&
+      batch.preferred.size() == batch.size())
     sample_loss = sample_loss + MarginLoss(q_all, batch);
-  const torch::Tensor loss = comm_->size() == 1 ? sample_loss.mean()
-                                                : sample_loss.sum() / static_cast<double>(config_.batch_size);
+  const torch::Tensor loss =
+      comm_->size() == 1 ? sample_loss.mean() : sample_loss.sum() / static_cast<double>(config_.batch_size);
   // a non-finite number stops training before it reaches the weights or the
   // replay priorities (a NaN priority would collapse sampling onto one slot)
   const double loss_value = loss.item<double>();
   const torch::Tensor td = (y - q.detach()).contiguous();
   if (!std::isfinite(loss_value) || !torch::isfinite(td).all().item<bool>()) {
-    throw NumericalError(fmt::format("update {}: the loss is {} and {} of {} TD errors are not finite (the weights are "
-                                     "left as they were)", updates_ + 1, loss_value,
-                                     (~torch::isfinite(td)).sum().item<std::int64_t>(), n));
+    throw NumericalError(
+        fmt::format("update {}: the loss is {} and {} of {} TD errors are not finite (the weights are "
+                    "left as they were)",
+                    updates_ + 1, loss_value, (~torch::isfinite(td)).sum().item<std::int64_t>(), n));
   }
   loss.backward();
   pass_.Backward(*online_, q_all.grad());
@@ -175,7 +174,8 @@ __attribute__((target("avx2,fma"))) void AdamRangeAvx2(const AdamScalars& s, flo
   for (; i + 8 <= n; i += 8) {
     const __m256 gi = _mm256_mul_ps(_mm256_loadu_ps(g + i), scale);
     const __m256 mi = _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(m + i), b1), _mm256_mul_ps(gi, c1));
-    const __m256 vi = _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(v + i), b2), _mm256_mul_ps(_mm256_mul_ps(c2, gi), gi));
+    const __m256 vi =
+        _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(v + i), b2), _mm256_mul_ps(_mm256_mul_ps(c2, gi), gi));
     const __m256 denom = _mm256_add_ps(_mm256_div_ps(_mm256_sqrt_ps(vi), bc), eps);
     _mm256_storeu_ps(m + i, mi);
     _mm256_storeu_ps(v + i, vi);
@@ -194,7 +194,8 @@ void FusedAdamStep(torch::optim::Adam& adam, float grad_scale) {
   torch::NoGradGuard no_grad;
   for (auto& group : adam.param_groups()) {
     const auto& options = static_cast<const torch::optim::AdamOptions&>(group.options());
-    TORCH_CHECK(!options.amsgrad() && options.weight_decay() == 0.0, "FusedAdamStep: AMSGrad and weight decay are not fused");
+    TORCH_CHECK(!options.amsgrad() && options.weight_decay() == 0.0,
+                "FusedAdamStep: AMSGrad and weight decay are not fused");
     const auto [beta1, beta2] = options.betas();
     for (auto& p : group.params()) {
       if (!p.grad().defined()) continue;
@@ -212,11 +213,16 @@ void FusedAdamStep(torch::optim::Adam& adam, float grad_scale) {
       state.step(state.step() + 1);
       const double bias_correction1 = 1 - std::pow(beta1, static_cast<double>(state.step()));
       const double bias_correction2 = 1 - std::pow(beta2, static_cast<double>(state.step()));
-      const AdamScalars s{static_cast<float>(beta1), static_cast<float>(1 - beta1), static_cast<float>(beta2),
-                          static_cast<float>(1 - beta2), static_cast<float>(std::sqrt(bias_correction2)),
-                          static_cast<float>(options.eps()), static_cast<float>(options.lr() / bias_correction1),
+      const AdamScalars s{static_cast<float>(beta1),
+                          static_cast<float>(1 - beta1),
+                          static_cast<float>(beta2),
+                          static_cast<float>(1 - beta2),
+                          static_cast<float>(std::sqrt(bias_correction2)),
+                          static_cast<float>(options.eps()),
+                          static_cast<float>(options.lr() / bias_correction1),
                           grad_scale};
-      TORCH_CHECK(p.is_contiguous() && p.scalar_type() == torch::kFloat32, "FusedAdamStep: a parameter that is not contiguous float32");
+      TORCH_CHECK(p.is_contiguous() && p.scalar_type() == torch::kFloat32,
+                  "FusedAdamStep: a parameter that is not contiguous float32");
       const torch::Tensor grad = p.grad().contiguous();
       float* pd = p.data_ptr<float>();
       const float* g = grad.data_ptr<float>();
@@ -255,7 +261,8 @@ UpdateResult Learner::Update(const Batch& batch, std::vector<float>& td_errors) 
   const double loss_value = Backward(batch, td_errors);
   const double grad_norm = GradientNorm(online_);
   if (!std::isfinite(grad_norm))
-    throw NumericalError(fmt::format("update {}: the gradient norm is {} (the weights are left as they were)", updates_ + 1, grad_norm));
+    throw NumericalError(
+        fmt::format("update {}: the gradient norm is {} (the weights are left as they were)", updates_ + 1, grad_norm));
   // clip_grad_norm_'s rule (scale by max / (norm + 1e-6) when that is below 1),
   // applied inside Adam's pass instead of a pass of its own
   const double clip = config_.grad_clip_norm / (grad_norm + 1e-6);
@@ -327,7 +334,8 @@ void CheckWeights(const QNetwork& net, const fs::path& origin) {
     const std::size_t i = layer / 2;
     const std::int64_t out = i < net->hidden().size() ? net->hidden()[i] : net->actions();
     const bool weight = layer % 2 == 0;
-    const std::vector<std::int64_t> expected = weight ? std::vector<std::int64_t>{out, width} : std::vector<std::int64_t>{out};
+    const std::vector<std::int64_t> expected =
+        weight ? std::vector<std::int64_t>{out, width} : std::vector<std::int64_t>{out};
     if (t.sizes().vec() != expected) {
       throw ModelError(fmt::format("{}: tensor {} has shape [{}] but the network the file declares needs [{}]",
                                    origin.string(), name, fmt::join(t.sizes().vec(), ","), fmt::join(expected, ",")));
@@ -340,7 +348,8 @@ void CheckWeights(const QNetwork& net, const fs::path& origin) {
     ++layer;
   }
   if (layer != 2 * (net->hidden().size() + 1))
-    throw ModelError(fmt::format("{}: {} tensors where the network needs {}", origin.string(), layer, 2 * (net->hidden().size() + 1)));
+    throw ModelError(fmt::format("{}: {} tensors where the network needs {}", origin.string(), layer,
+                                 2 * (net->hidden().size() + 1)));
 }
 
 }  // namespace

@@ -10,8 +10,8 @@
 
 #include <torch/torch.h>
 
-#include "dist/communicator.h"
 #include "config/learner.h"
+#include "dist/communicator.h"
 #include "rl/mlp_pass.h"
 #include "rl/model_file.h"
 #include "rl/q_network.h"
@@ -48,8 +48,7 @@ class Learner {
   std::vector<float> Gradient(const Batch& batch);
   /// The bootstrap targets y = r + gamma (1 - terminal) Q'(s', a*): a* from the
   /// online network (Double DQN) or the target network's max (DQN).
-  torch::Tensor Targets(const torch::Tensor& rewards, const torch::Tensor& next_obs,
-                        const torch::Tensor& terminals);
+  torch::Tensor Targets(const torch::Tensor& rewards, const torch::Tensor& next_obs, const torch::Tensor& terminals);
   void SyncTarget();
 
   QNetwork& online() { return online_; }

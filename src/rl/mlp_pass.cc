@@ -22,16 +22,17 @@ void AddBias(torch::Tensor& out, const torch::Tensor& bias, bool relu) {
   float* o = out.data_ptr<float>();
   const float* b = bias.data_ptr<float>();
   const std::int64_t cols = out.size(1);
-  at::parallel_for(0, out.size(0), std::max<std::int64_t>(1, (1 << 16) / cols), [&](std::int64_t begin, std::int64_t end) {
-    for (std::int64_t r = begin; r < end; ++r) {
-      float* row = o + r * cols;
-      if (relu) {
-        for (std::int64_t c = 0; c < cols; ++c) row[c] = std::max(row[c] + b[c], 0.0f);
-      } else {
-        for (std::int64_t c = 0; c < cols; ++c) row[c] += b[c];
-      }
-    }
-  });
+  at::parallel_for(0, out.size(0), std::max<std::int64_t>(1, (1 << 16) / cols),
+                   [&](std::int64_t begin, std::int64_t end) {
+                     for (std::int64_t r = begin; r < end; ++r) {
+                       float* row = o + r * cols;
+                       if (relu) {
+                         for (std::int64_t c = 0; c < cols; ++c) row[c] = std::max(row[c] + b[c], 0.0f);
+                       } else {
+                         for (std::int64_t c = 0; c < cols; ++c) row[c] += b[c];
+                       }
+                     }
+                   });
 }
 
 // A layer this narrow (the 15 action values) runs rl::DenseLayer, which reads

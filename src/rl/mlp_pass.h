@@ -30,10 +30,10 @@ class MlpPass {
   void Backward(QNetworkImpl& net, const torch::Tensor& grad_q);
 
  private:
-  torch::Tensor input_;                      // the last Forward's observations
-  std::vector<torch::Tensor> activations_;   // each layer's output, ReLU applied (not on the last)
-  std::vector<torch::Tensor> scratch_[2];    // Evaluate's, per slot
-  std::vector<torch::Tensor> deltas_;        // dL/d(layer i's input), per layer
+  torch::Tensor input_;                     // the last Forward's observations
+  std::vector<torch::Tensor> activations_;  // each layer's output, ReLU applied (not on the last)
+  std::vector<torch::Tensor> scratch_[2];   // Evaluate's, per slot
+  std::vector<torch::Tensor> deltas_;       // dL/d(layer i's input), per layer
 
   void RunLayers(QNetworkImpl& net, const torch::Tensor& observations, std::vector<torch::Tensor>& outputs);
 };

@@ -24,8 +24,8 @@ std::uint32_t U32(std::string_view b, std::size_t at) { return U16(b, at) | U16(
 
 void CheckModelArchive(std::string_view b, const std::string& origin) {
   auto fail = [&](const std::string& what) {
-    return ModelError(fmt::format("{}: not a Wingman model file ({}; expected a .pt file written by wingman train)",
-                                  origin, what));
+    return ModelError(
+        fmt::format("{}: not a Wingman model file ({}; expected a .pt file written by wingman train)", origin, what));
   };
   if (b.size() < kEndSize) throw fail("too short for a zip archive");
   // the end-of-directory record: within the last 22 + 65535 (comment) bytes
@@ -48,7 +48,8 @@ void CheckModelArchive(std::string_view b, const std::string& origin) {
   bool pickle = false;
   std::uintmax_t unpacked = 0;
   for (std::size_t r = 0; r < records; ++r) {
-    if (at + kEntrySize > dir_end || U32(b, at) != kDirectoryEntry) throw fail(fmt::format("record {} is malformed", r));
+    if (at + kEntrySize > dir_end || U32(b, at) != kDirectoryEntry)
+      throw fail(fmt::format("record {} is malformed", r));
     const std::uint32_t method = U16(b, at + 10), packed = U32(b, at + 20), size = U32(b, at + 24);
     const std::size_t name_len = U16(b, at + 28), extra_len = U16(b, at + 30), comment_len = U16(b, at + 32);
     const std::size_t local = U32(b, at + 42);
@@ -65,7 +66,8 @@ void CheckModelArchive(std::string_view b, const std::string& origin) {
     if (local + kLocalSize > dir_offset || U32(b, local) != kLocalHeader)
       throw fail(fmt::format("record {} points outside the file", r));
     const std::size_t data = local + kLocalSize + U16(b, local + 26) + U16(b, local + 28);
-    if (data > dir_offset || packed > dir_offset - data) throw fail(fmt::format("record {}'s data lies outside the file", r));
+    if (data > dir_offset || packed > dir_offset - data)
+      throw fail(fmt::format("record {}'s data lies outside the file", r));
     constexpr std::string_view kPickle = "/data.pkl";
     pickle = pickle || name == kPickle.substr(1) ||
              (name.size() > kPickle.size() && name.substr(name.size() - kPickle.size()) == kPickle);

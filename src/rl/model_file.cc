@@ -16,9 +16,11 @@ void CheckModelFile(const fs::path& file, const char* what) {
   std::error_code ec;
   const fs::file_status status = fs::status(file, ec);
   if (ec || !fs::exists(status))
-    throw ModelError(fmt::format("{}: {} not found (expected a .pt file written by wingman train)", file.string(), what));
+    throw ModelError(
+        fmt::format("{}: {} not found (expected a .pt file written by wingman train)", file.string(), what));
   if (!fs::is_regular_file(status))
-    throw ModelError(fmt::format("{}: not a regular file (expected a .pt {} written by wingman train)", file.string(), what));
+    throw ModelError(
+        fmt::format("{}: not a regular file (expected a .pt {} written by wingman train)", file.string(), what));
   const std::uintmax_t size = fs::file_size(file, ec);
   if (ec || size > kMaxModelFileBytes) {
     throw ModelError(fmt::format("{}: {} bytes is too large for a {} (expected at most {})", file.string(), size, what,
@@ -41,17 +43,17 @@ void CheckModelInfo(const ModelInfo& info, std::int64_t inputs, std::int64_t act
     throw ModelError(fmt::format("{}: declares the role '{}' (expected pursuit or bait)", origin.string(), info.role));
   if (inputs == kAnyObservationPreset) {
     if (!sim::PresetOfSize(info.inputs).has_value() || info.actions != actions) {
-      throw ModelError(fmt::format("{}: the model maps {} observations to {} actions; expected {} (paper) or {} (extended) to {}",
-                                   origin.string(), info.inputs, info.actions, sim::kObservationSize,
-                                   sim::kExtendedObservationSize, actions));
+      throw ModelError(fmt::format(
+          "{}: the model maps {} observations to {} actions; expected {} (paper) or {} (extended) to {}",
+          origin.string(), info.inputs, info.actions, sim::kObservationSize, sim::kExtendedObservationSize, actions));
     }
   } else if (info.inputs != inputs || info.actions != actions) {
     throw ModelError(fmt::format("{}: the model maps {} observations to {} actions; expected {} to {}", origin.string(),
                                  info.inputs, info.actions, inputs, actions));
   }
   if (info.hidden.empty() || info.hidden.size() > kMaxHiddenLayers) {
-    throw ModelError(fmt::format("{}: declares {} hidden layers (expected 1 to {})", origin.string(), info.hidden.size(),
-                                 kMaxHiddenLayers));
+    throw ModelError(fmt::format("{}: declares {} hidden layers (expected 1 to {})", origin.string(),
+                                 info.hidden.size(), kMaxHiddenLayers));
   }
   for (std::int64_t width : info.hidden) {
     if (width < 1 || width > kMaxLayerWidth) {

@@ -47,6 +47,7 @@ inline constexpr std::int64_t kAnyObservationPreset = -1;
 /// Throws ModelError unless the declared role is pursuit or bait, the inputs and
 /// outputs are `inputs` (or kAnyObservationPreset) and `actions`, and the hidden
 /// layers are within the limits.
-void CheckModelInfo(const ModelInfo& info, std::int64_t inputs, std::int64_t actions, const std::filesystem::path& origin);
+void CheckModelInfo(const ModelInfo& info, std::int64_t inputs, std::int64_t actions,
+                    const std::filesystem::path& origin);
 
 }  // namespace wingman::rl

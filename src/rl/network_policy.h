@@ -35,8 +35,7 @@ class NetworkPolicy final : public sim::Policy {
   /// `shield` (prepared on `engagement`) the best action it allows, deciding in
   /// order and writing each choice into `chosen` (by UAV id) for the teammates after it.
   std::vector<int> ActFor(const sim::Engagement& engagement, std::span<const int> ids,
-                          const std::vector<float>& observations, sim::SafetyShield* shield,
-                          std::span<int> chosen);
+                          const std::vector<float>& observations, sim::SafetyShield* shield, std::span<int> chosen);
   const ModelInfo& info() const { return info_; }
   /// What the network observes (its model file's input width says).
   sim::ObservationPreset preset() const { return preset_; }

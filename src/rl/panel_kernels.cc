@@ -138,10 +138,13 @@ using PanelFn = void (*)(const PanelLayer&, const float*, std::size_t, float*, s
 std::array<PanelFn, 4> Table(MlpKernel kernel) {
   switch (kernel) {
 #ifdef WINGMAN_X86
-    case MlpKernel::kAvx2: return {PanelsAvx2<1>, PanelsAvx2<2>, PanelsAvx2<3>, PanelsAvx2<4>};
-    case MlpKernel::kAvx512: return {PanelsAvx512<1>, PanelsAvx512<2>, PanelsAvx512<3>, PanelsAvx512<4>};
+    case MlpKernel::kAvx2:
+      return {PanelsAvx2<1>, PanelsAvx2<2>, PanelsAvx2<3>, PanelsAvx2<4>};
+    case MlpKernel::kAvx512:
+      return {PanelsAvx512<1>, PanelsAvx512<2>, PanelsAvx512<3>, PanelsAvx512<4>};
 #endif
-    default: return {PanelsPortable<1>, PanelsPortable<2>, PanelsPortable<3>, PanelsPortable<4>};
+    default:
+      return {PanelsPortable<1>, PanelsPortable<2>, PanelsPortable<3>, PanelsPortable<4>};
   }
 }
 
@@ -150,12 +153,16 @@ std::array<PanelFn, 4> Table(MlpKernel kernel) {
 bool KernelSupported(MlpKernel kernel) {
   switch (kernel) {
     case MlpKernel::kBest:
-    case MlpKernel::kPortable: return true;
+    case MlpKernel::kPortable:
+      return true;
 #ifdef WINGMAN_X86
-    case MlpKernel::kAvx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-    case MlpKernel::kAvx512: return __builtin_cpu_supports("avx512f");
+    case MlpKernel::kAvx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case MlpKernel::kAvx512:
+      return __builtin_cpu_supports("avx512f");
 #endif
-    default: return false;
+    default:
+      return false;
   }
 }
 
@@ -168,10 +175,14 @@ MlpKernel ResolveKernel(MlpKernel kernel) {
 
 std::string_view KernelName(MlpKernel kernel) {
   switch (kernel) {
-    case MlpKernel::kBest: return "best";
-    case MlpKernel::kPortable: return "portable";
-    case MlpKernel::kAvx2: return "avx2";
-    case MlpKernel::kAvx512: return "avx512";
+    case MlpKernel::kBest:
+      return "best";
+    case MlpKernel::kPortable:
+      return "portable";
+    case MlpKernel::kAvx2:
+      return "avx2";
+    case MlpKernel::kAvx512:
+      return "avx512";
   }
   return "?";
 }
@@ -196,7 +207,8 @@ void ForwardPanels(MlpKernel kernel, const PanelLayer& layer, const float* x, st
                    float* y, std::size_t y_stride, bool relu) {
   if (rows < 1 || rows > 4) throw std::invalid_argument("ForwardPanels: 1 to 4 rows at a time");
   if (!KernelSupported(kernel))
-    throw std::invalid_argument("ForwardPanels: this CPU does not run the " + std::string(KernelName(kernel)) + " kernel");
+    throw std::invalid_argument("ForwardPanels: this CPU does not run the " + std::string(KernelName(kernel)) +
+                                " kernel");
   assert(layer.panels.size() == layer.panel_count() * layer.in * kW && layer.bias.size() == layer.panel_count() * kW);
   Table(ResolveKernel(kernel))[rows - 1](layer, x, x_stride, y, y_stride, relu);
 }

@@ -27,8 +27,8 @@ nlohmann::ordered_json Parent(const std::filesystem::path& file) {
   const std::string bytes = ReadModelFile(file);
   nlohmann::ordered_json parent = {{"file", file.string()}, {"digest", Digest(bytes)}};
   const Weights w = LoadAny(file);
-  parent["provenance"] = w.provenance.empty() ? nlohmann::ordered_json(nullptr)
-                                              : nlohmann::ordered_json::parse(w.provenance);
+  parent["provenance"] =
+      w.provenance.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json::parse(w.provenance);
   return parent;
 }
 
@@ -76,8 +76,8 @@ void DescribeChain(const nlohmann::json& p, const std::string& name, std::vector
       "{}: stage {}, commit {}, seed {}, settings digest {}, {} env steps, {} updates, {} episodes, {:.0f} s on {} "
       "rank(s); from {}",
       name, p.value("stage", "?"), p.value("commit", "?"), p.value("seed", 0), p.value("settings_digest", "?"),
-      p.value("env_steps", 0), p.value("updates", 0), p.value("episodes", 0), p.value("wall_s", 0.0), p.value("ranks", 1),
-      from);
+      p.value("env_steps", 0), p.value("updates", 0), p.value("episodes", 0), p.value("wall_s", 0.0),
+      p.value("ranks", 1), from);
   const nlohmann::json& partner = p.value("partner_model", nlohmann::json());
   if (!partner.is_null())
     line += fmt::format("; partner {} (digest {})", partner.value("file", "?"), partner.value("digest", "?"));

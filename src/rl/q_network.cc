@@ -1,6 +1,5 @@
 #include "rl/q_network.h"
 
-
 namespace wingman::rl {
 
 QNetworkImpl::QNetworkImpl(std::int64_t inputs, std::vector<std::int64_t> hidden, std::int64_t actions)

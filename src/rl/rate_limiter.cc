@@ -48,7 +48,8 @@ RateLimiter::Progress RateLimiter::WaitToLearn(const std::atomic<bool>* interrup
   std::unique_lock lock(mutex_);
   const auto started = std::chrono::steady_clock::now();
   changed_.wait(lock, [&] {
-    return actor_done_ || AllowedUpdates(env_steps_) > updates_ || !episodes_.empty() || (interrupt && interrupt->load());
+    return actor_done_ || AllowedUpdates(env_steps_) > updates_ || !episodes_.empty() ||
+           (interrupt && interrupt->load());
   });
   Progress p;
   p.waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -52,7 +52,9 @@ void ReplayBuffer::Sample(std::size_t batch_size, double beta, sim::Rng& rng, Ba
     const double n = static_cast<double>(size_);
     const double max_weight = std::pow(n * tree_.Min() / total, -beta);
     const double p_min = shards != nullptr ? std::min(shards->min_probability, fraction * tree_.Min() / total) : 0.0;
-    auto weight = [&](double p) { return shards != nullptr ? std::pow(p / p_min, -beta) : std::pow(n * p, -beta) / max_weight; };
+    auto weight = [&](double p) {
+      return shards != nullptr ? std::pow(p / p_min, -beta) : std::pow(n * p, -beta) / max_weight;
+    };
     for (std::size_t b = 0; b < batch_size; ++b) {
       const double mass = std::min((static_cast<double>(b) + rng.Uniform01()) * segment, std::nextafter(total, 0.0));
       const std::size_t i = tree_.Find(mass);
@@ -84,7 +86,8 @@ void ReplayBuffer::UpdatePriorities(const Batch& batch, std::span<const float> t
     const std::size_t i = batch.indices[b];
     if (generation_[i] != batch.generations[b]) continue;  // overwritten meanwhile
     const double p = std::pow(std::abs(static_cast<double>(td_errors[b])) + config_.epsilon, config_.alpha);
-    if (!std::isfinite(p)) throw std::invalid_argument("replay: a non-finite priority from TD error " + std::to_string(td_errors[b]));
+    if (!std::isfinite(p))
+      throw std::invalid_argument("replay: a non-finite priority from TD error " + std::to_string(td_errors[b]));
     tree_.Set(i, p);
     max_priority_ = std::max(max_priority_, p);
   }

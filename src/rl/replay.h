@@ -43,8 +43,8 @@ struct Transition {
 struct ReplayConfig {
   std::size_t capacity = 100000;
   bool prioritized = true;
-  double alpha = 0.6;     // priority exponent
-  double epsilon = 1e-6;  // added to |TD error| before ^alpha
+  double alpha = 0.6;                            // priority exponent
+  double epsilon = 1e-6;                         // added to |TD error| before ^alpha
   int observation_size = sim::kObservationSize;  // numbers per observation in a Batch
 };
 

@@ -42,10 +42,14 @@ ShieldTeacher::Decision ShieldTeacher::Watch(sim::SafetyShield& shield, const si
 
 float ShieldTeacher::LessonReward(sim::ThreatKind kind) const {
   switch (kind) {
-    case sim::ThreatKind::kIntercepted: return static_cast<float>(r_intercepted_);
-    case sim::ThreatKind::kCrash: return static_cast<float>(r_punish_);
-    case sim::ThreatKind::kMargin: return static_cast<float>(config_.margin_refusal_reward);
-    case sim::ThreatKind::kNone: break;
+    case sim::ThreatKind::kIntercepted:
+      return static_cast<float>(r_intercepted_);
+    case sim::ThreatKind::kCrash:
+      return static_cast<float>(r_punish_);
+    case sim::ThreatKind::kMargin:
+      return static_cast<float>(config_.margin_refusal_reward);
+    case sim::ThreatKind::kNone:
+      break;
   }
   return 0.0f;
 }

@@ -44,9 +44,9 @@ class ShieldTeacher {
   /// state; `q` ranks the alternatives, may be empty).
   struct Decision {
     int flown = 0;
-    int refused = -1;  // the proposal, when the shield refused (or would have refused) it
+    int refused = -1;                               // the proposal, when the shield refused (or would have refused) it
     sim::ThreatKind kind = sim::ThreatKind::kNone;  // what the shield predicted for it
-    int preferred = -1;  // the shield's choice where it refused
+    int preferred = -1;                             // the shield's choice where it refused
   };
   Decision Decide(sim::SafetyShield& shield, const sim::Engagement& engagement, int id, int proposed,
                   std::span<const float> q, std::span<const int> chosen);

@@ -14,8 +14,8 @@
 #include <thread>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
 #include "rl/model_file.h"
@@ -80,7 +80,8 @@ void TruncateMetrics(const fs::path& csv, std::int64_t episodes) {
     // a kill right after the stage began can leave the header unwritten or cut
     const bool header_cut = in.eof() && kMetricsHeader.substr(0, line.size()) == line;
     if (!(header_cut && episodes == 0))
-      throw std::runtime_error(csv.string() + ": not a Wingman metrics file (expected the header " + std::string(kMetricsHeader) + ")");
+      throw std::runtime_error(csv.string() + ": not a Wingman metrics file (expected the header " +
+                               std::string(kMetricsHeader) + ")");
   }
   std::int64_t rows = 0;
   while (rows < episodes && std::getline(in, line)) {
@@ -89,8 +90,10 @@ void TruncateMetrics(const fs::path& csv, std::int64_t episodes) {
     ++rows;
   }
   if (rows < episodes) {
-    throw std::runtime_error(fmt::format("{}: {} whole rows but the checkpoint counts {} episodes (the metrics and the "
-                                         "checkpoint disagree)", csv.string(), rows, episodes));
+    throw std::runtime_error(
+        fmt::format("{}: {} whole rows but the checkpoint counts {} episodes (the metrics and the "
+                    "checkpoint disagree)",
+                    csv.string(), rows, episodes));
   }
   const fs::path tmp = csv.string() + ".tmp";
   {
@@ -178,7 +181,8 @@ std::vector<SnapshotRow> ReadSnapshots(const fs::path& csv) {
                   r.updates = std::stoll(f[1], &used);
                   if (used != f[1].size() || r.updates < 0) throw std::invalid_argument("updates");
                   r.wall_s = std::stod(f[2], &used);
-                  if (used != f[2].size() || !std::isfinite(r.wall_s) || r.wall_s < 0) throw std::invalid_argument("wall");
+                  if (used != f[2].size() || !std::isfinite(r.wall_s) || r.wall_s < 0)
+                    throw std::invalid_argument("wall");
                   r.file = csv.parent_path() / f[3];
                   rows.push_back(r);
                 });
@@ -216,11 +220,13 @@ void SnapshotLog::Take(std::int64_t env_steps, std::int64_t updates, double wall
 void SnapshotLog::WriteCsv() const {
   std::string text = std::string(kSnapshotsHeader) + "\n";
   for (const SnapshotRow& r : rows_)
-    text += fmt::format("{},{},{:.3f},{}\n", r.env_steps, r.updates, r.wall_s, r.file.lexically_relative(out_).string());
+    text +=
+        fmt::format("{},{},{:.3f},{}\n", r.env_steps, r.updates, r.wall_s, r.file.lexically_relative(out_).string());
   io::WriteFileAtomically(out_ / "snapshots.csv", text);
 }
 
-std::vector<std::pair<double, double>> MovingAverage(const std::vector<EpisodePoint>& points, bool by_wall, int window) {
+std::vector<std::pair<double, double>> MovingAverage(const std::vector<EpisodePoint>& points, bool by_wall,
+                                                     int window) {
   std::vector<std::pair<double, double>> curve;
   double sum = 0.0;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -250,7 +256,8 @@ void WriteCheckpoint(const fs::path& out, const std::function<void(const fs::pat
     // a write that failed (disk full, quota, I/O) leaves the last checkpoint as it was
     std::error_code ignored;
     fs::remove_all(tmp, ignored);
-    throw std::runtime_error(fmt::format("checkpoint not saved (the previous one in {} is kept): {}", dir.string(), e.what()));
+    throw std::runtime_error(
+        fmt::format("checkpoint not saved (the previous one in {} is kept): {}", dir.string(), e.what()));
   }
   RecoverCheckpoint(out);  // a swap a kill left half done is finished first
   fs::remove_all(old);
@@ -284,8 +291,10 @@ ResumePoint Resume(const fs::path& out, const std::string& stage_name, std::int6
   const fs::path state_file = checkpoint / "state.json", metrics = out / "metrics.csv";
   if (!fs::exists(state_file)) {
     if (fs::exists(metrics)) {
-      throw ModelError(fmt::format("{}: the stage has metrics but no checkpoint to resume from (expected {}; "
-                                   "start over without --resume)", out.string(), state_file.string()));
+      throw ModelError(
+          fmt::format("{}: the stage has metrics but no checkpoint to resume from (expected {}; "
+                      "start over without --resume)",
+                      out.string(), state_file.string()));
     }
     spdlog::info("{}: nothing to resume in {}: starting the stage", stage_name, out.string());
     return {};
@@ -307,7 +316,8 @@ ResumePoint Resume(const fs::path& out, const std::string& stage_name, std::int6
     throw ModelError(fmt::format("{}: not a Wingman checkpoint state ({})", state_file.string(), e.what()));
   }
   if (written_stage != stage_name)
-    throw ModelError(fmt::format("{}: the checkpoint is of stage '{}', not '{}'", checkpoint.string(), written_stage, stage_name));
+    throw ModelError(
+        fmt::format("{}: the checkpoint is of stage '{}', not '{}'", checkpoint.string(), written_stage, stage_name));
   if (hidden != expected_hidden)
     throw ModelError(fmt::format("{}: the checkpoint has hidden layers {} but the config expects {} (learner.hidden)",
                                  checkpoint.string(), hidden, expected_hidden));
@@ -316,14 +326,17 @@ ResumePoint Resume(const fs::path& out, const std::string& stage_name, std::int6
   } else if (written_digest != digest && SameSettingsReread(checkpoint / "config.toml", digest, reread_digest)) {
     spdlog::info("{}: written by another build; its settings read the same here", checkpoint.string());
   } else if (written_digest != digest) {
-    throw ModelError(fmt::format("{}: the checkpoint was written under other settings (digest {}, now {}): resume with "
-                                 "the same --config, --set, --pursuit and --bait, or start over without --resume",
-                                 checkpoint.string(), written_digest, digest));
+    throw ModelError(
+        fmt::format("{}: the checkpoint was written under other settings (digest {}, now {}): resume with "
+                    "the same --config, --set, --pursuit and --bait, or start over without --resume",
+                    checkpoint.string(), written_digest, digest));
   }
   if (p.env_steps < 0 || p.episodes < 0 || updates < 0 || !std::isfinite(p.wall_s) || p.env_steps > stage_env_steps)
-    throw ModelError(fmt::format("{}: the checkpoint's counters are out of range for stage {}", state_file.string(), stage_name));
+    throw ModelError(
+        fmt::format("{}: the checkpoint's counters are out of range for stage {}", state_file.string(), stage_name));
   load(checkpoint, updates);
-  if (fs::exists(metrics)) TruncateMetrics(metrics, p.episodes);
+  if (fs::exists(metrics))
+    TruncateMetrics(metrics, p.episodes);
   else if (p.episodes > 0)
     throw ModelError(fmt::format("{}: missing, but the checkpoint counts {} episodes", metrics.string(), p.episodes));
   p.resumed = true;

@@ -7,9 +7,9 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <string>
 #include <fstream>
 #include <functional>
+#include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -101,7 +101,8 @@ std::filesystem::path RecoverCheckpoint(const std::filesystem::path& out);
 /// out/checkpoint.tmp (the weights by `save_weights`, state.json, config.toml) is
 /// swapped in by two renames, and RecoverCheckpoint repairs a kill between them.
 /// A write that fails throws std::runtime_error and leaves out/checkpoint as it was.
-void WriteCheckpoint(const std::filesystem::path& out, const std::function<void(const std::filesystem::path&)>& save_weights,
+void WriteCheckpoint(const std::filesystem::path& out,
+                     const std::function<void(const std::filesystem::path&)>& save_weights,
                      const std::string& state_json, const std::string& settings_toml);
 
 /// Where a stage continues from: nothing (a fresh start) or its checkpoint.

@@ -86,9 +86,9 @@ void TeamEnv::Shield(const Proposals& p) {
         const auto at = std::find(ids[g]->begin(), ids[g]->end(), id);
         if (at == ids[g]->end()) continue;
         const auto k = static_cast<std::size_t>(at - ids[g]->begin());
-        const std::span<const float> row =
-            q[g].size() >= (k + 1) * sim::kActionCount ? q[g].subspan(k * sim::kActionCount, sim::kActionCount)
-                                                       : std::span<const float>{};
+        const std::span<const float> row = q[g].size() >= (k + 1) * sim::kActionCount
+                                               ? q[g].subspan(k * sim::kActionCount, sim::kActionCount)
+                                               : std::span<const float>{};
         // a red flying this episode alone (annealing) flies its proposal, which
         // the shielded teammates after it avoid
         ShieldTeacher::Decision d{proposed[g][k]};
@@ -119,9 +119,12 @@ EpisodeStep TeamEnv::Step(const Proposals& proposals, std::vector<Transition>& t
   const std::span<const int> partner_actions = shield_ ? std::span<const int>(flown_[1]) : proposals.partner;
   const std::span<const int> fellow_actions = shield_ ? std::span<const int>(flown_[2]) : proposals.fellow;
   std::fill(controls_.begin(), controls_.end(), sim::Controls{});
-  for (std::size_t k = 0; k < learner_ids.size(); ++k) controls_[learner_ids[k]] = sim::ActionControls(learner_actions[k]);
-  for (std::size_t k = 0; k < partner_ids.size(); ++k) controls_[partner_ids[k]] = sim::ActionControls(partner_actions[k]);
-  for (std::size_t k = 0; k < fellow_ids_.size(); ++k) controls_[fellow_ids_[k]] = sim::ActionControls(fellow_actions[k]);
+  for (std::size_t k = 0; k < learner_ids.size(); ++k)
+    controls_[learner_ids[k]] = sim::ActionControls(learner_actions[k]);
+  for (std::size_t k = 0; k < partner_ids.size(); ++k)
+    controls_[partner_ids[k]] = sim::ActionControls(partner_actions[k]);
+  for (std::size_t k = 0; k < fellow_ids_.size(); ++k)
+    controls_[fellow_ids_[k]] = sim::ActionControls(fellow_actions[k]);
   blue_->Decide(e, sim::Team::kBlue, controls_);
   e.Step(controls_);
 

@@ -15,10 +15,10 @@
 #include "rl/duel_env.h"
 #include "rl/shield_teacher.h"
 #include "rl/training_env.h"
-#include "sim/shield.h"
 #include "sim/engagement.h"
 #include "sim/policy.h"
 #include "sim/scenario.h"
+#include "sim/shield.h"
 #include "team/allocation.h"
 
 namespace wingman::rl {
@@ -66,7 +66,7 @@ class TeamEnv final : public TrainingEnv {
 
  private:
   void Reset();
-  void Allocate();  // the assignment, and who observes what, for this decision
+  void Allocate();                          // the assignment, and who observes what, for this decision
   void Shield(const Proposals& proposals);  // flown_ from the proposals, behind shield_ (set)
 
   const sim::Model* model_;
@@ -87,10 +87,10 @@ class TeamEnv final : public TrainingEnv {
   std::vector<int> learner_ids_, fellow_ids_;  // the trained role's, split
   std::vector<float> learner_obs_, fellow_obs_;
   std::vector<sim::Controls> controls_;
-  std::unique_ptr<sim::SafetyShield> shield_;  // null: unshielded
-  std::vector<int> chosen_;                    // by UAV id, this decision (the shield's teammates)
-  std::vector<int> flown_[3];                  // the actions flown: learners, partners, fellows
-  std::optional<ShieldTeacher> teacher_;       // with shield_
+  std::unique_ptr<sim::SafetyShield> shield_;               // null: unshielded
+  std::vector<int> chosen_;                                 // by UAV id, this decision (the shield's teammates)
+  std::vector<int> flown_[3];                               // the actions flown: learners, partners, fellows
+  std::optional<ShieldTeacher> teacher_;                    // with shield_
   std::vector<ShieldTeacher::Decision> learner_decisions_;  // this decision's, by learner
 };
 

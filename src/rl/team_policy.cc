@@ -48,8 +48,9 @@ void TeamPolicy::Decide(const sim::Engagement& e, sim::Team team, std::span<sim:
   for (int r = 0; r < 2; ++r) {  // pursuers decide first, so the shield's baits give way to them
     if (observed_.ids[r].empty()) continue;
     const std::vector<int> actions =
-        r == 1 && !bait_ ? FlyManoeuvre(e, observed_.ids[r])
-                        : (r == 0 ? pursuit_ : *bait_).ActFor(e, observed_.ids[r], observed_.obs[r], shield_.get(), chosen_);
+        r == 1 && !bait_
+            ? FlyManoeuvre(e, observed_.ids[r])
+            : (r == 0 ? pursuit_ : *bait_).ActFor(e, observed_.ids[r], observed_.obs[r], shield_.get(), chosen_);
     for (std::size_t k = 0; k < observed_.ids[r].size(); ++k)
       controls[observed_.ids[r][k]] = sim::ActionControls(actions[k]);
   }
@@ -61,8 +62,7 @@ std::vector<int> TeamPolicy::FlyManoeuvre(const sim::Engagement& e, std::span<co
     const int id = ids[k];
     const sim::Scores& s = evasion_.Score(e, id);
     // the shield ranks the manoeuvre's scores as it ranks a network's Q-values
-    actions[k] = shield_ ? shield_->Decide(e, id, ToFloat(s), chosen_)
-                         : sim::BestAction(s);
+    actions[k] = shield_ ? shield_->Decide(e, id, ToFloat(s), chosen_) : sim::BestAction(s);
     chosen_[id] = actions[k];
   }
   return actions;

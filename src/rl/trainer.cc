@@ -14,9 +14,9 @@
 #include <ATen/Parallel.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <torch/torch.h>
+#include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
 #include "io/plot.h"
@@ -152,12 +152,13 @@ ResumePoint StartLearner(dist::Communicator& comm, const config::Settings& setti
       config::ApplyToml(written, toml, "the checkpoint's config.toml");
       return SettingsDigest(written, stage, options);
     };
-    start = Resume(options.out, stage.name, stage.env_steps, digest, config::FormatHidden(settings.learner.hidden),
-                   [&](const fs::path& dir, std::int64_t updates) {
-                     learner.LoadCheckpoint(dir);
-                     learner.set_updates(updates);
-                   },
-                   reread_digest);
+    start = Resume(
+        options.out, stage.name, stage.env_steps, digest, config::FormatHidden(settings.learner.hidden),
+        [&](const fs::path& dir, std::int64_t updates) {
+          learner.LoadCheckpoint(dir);
+          learner.set_updates(updates);
+        },
+        reread_digest);
   }
   if (comm.size() > 1 && options.resume) ShareResumePoint(comm, options.out, start, learner);
   if (!start.resumed && !options.init_model.empty()) {
@@ -175,7 +176,8 @@ void CheckLevers(const config::Settings& settings, const StageSpec& stage) {
   if (sc.self_play_models.empty() != (sc.self_play_share == 0.0)) {
     throw std::invalid_argument(fmt::format(
         "schedule.self_play_models and schedule.self_play_share: expected both set (a pool and a share above 0) or "
-        "neither, got {} models and a share of {}", sc.self_play_models.size(), sc.self_play_share));
+        "neither, got {} models and a share of {}",
+        sc.self_play_models.size(), sc.self_play_share));
   }
   if (sc.multi_single_learner && sc.multi_reallocate_roles) {
     throw std::invalid_argument(
@@ -192,8 +194,8 @@ void CheckLevers(const config::Settings& settings, const StageSpec& stage) {
         "{}: schedule.multi_no_roles leaves no bait to train; expected a pursuit turn (multi-pursuit)", stage.name));
   }
   const config::TeacherConfig& teacher = sc.teacher;
-  const bool teaches = teacher.lesson || teacher.anneal_fraction > 0.0 || teacher.shadow ||
-                       settings.learner.margin_loss_weight > 0.0;
+  const bool teaches =
+      teacher.lesson || teacher.anneal_fraction > 0.0 || teacher.shadow || settings.learner.margin_loss_weight > 0.0;
   if (teaches && !sc.shield) {
     throw std::invalid_argument(
         "teacher.lesson, teacher.anneal_fraction, teacher.shadow and learner.margin_loss_weight: expected "
@@ -208,7 +210,8 @@ void CheckLevers(const config::Settings& settings, const StageSpec& stage) {
   for (const std::string& file : sc.self_play_models) {
     const Weights w = LoadWeights(file, kAnyObservationPreset, sim::kActionCount);
     if (w.info.role != "pursuit")
-      throw ModelError(fmt::format("schedule.self_play_models: {} holds a {} policy, expected a pursuit one", file, w.info.role));
+      throw ModelError(
+          fmt::format("schedule.self_play_models: {} holds a {} policy, expected a pursuit one", file, w.info.role));
   }
 }
 
@@ -221,7 +224,8 @@ FrozenNetworks LoadFrozen(const config::Settings& settings, const StageSpec& sta
   if (!settings.schedule.multi_no_roles) {  // with no roles TrainStage names no partner
     const std::string expected = stage.role == Role::kPursuit ? "bait" : "pursuit";
     if (options.partner_model.empty())
-      throw ModelError(fmt::format("{}: a multi-UAV stage needs the {} model the other role flies", stage.name, expected));
+      throw ModelError(
+          fmt::format("{}: a multi-UAV stage needs the {} model the other role flies", stage.name, expected));
     ModelInfo info;
     frozen.partner = LoadModel(options.partner_model, &info);
     if (info.role != expected)
@@ -230,7 +234,8 @@ FrozenNetworks LoadFrozen(const config::Settings& settings, const StageSpec& sta
   }
   if (settings.schedule.multi_single_learner) {
     if (options.init_model.empty())
-      throw ModelError(fmt::format("{}: schedule.multi_single_learner needs the model the stage starts from", stage.name));
+      throw ModelError(
+          fmt::format("{}: schedule.multi_single_learner needs the model the stage starts from", stage.name));
     frozen.fellow = LoadModel(options.init_model);
     const std::int64_t inputs = sim::ObservationSize(settings.learner.observation);
     if (frozen.fellow->inputs() > inputs) {
@@ -247,7 +252,10 @@ FrozenNetworks LoadFrozen(const config::Settings& settings, const StageSpec& sta
 class ProgressLog {
  public:
   ProgressLog(const StageSpec& stage, std::int64_t every_steps, std::int64_t start_steps, std::int64_t start_updates)
-      : stage_(stage), every_(every_steps), next_(start_steps + every_steps), last_steps_(start_steps),
+      : stage_(stage),
+        every_(every_steps),
+        next_(start_steps + every_steps),
+        last_steps_(start_steps),
         last_updates_(start_updates) {}
 
   /// Time the learner waited for the actor (counted once learning has started).
@@ -266,13 +274,14 @@ class ProgressLog {
     const double steps_per_s = (steps - last_steps_) / dt, updates_per_s = (updates - last_updates_) / dt;
     const auto [mean, wins] = RecentMeans(recent);
     const double eta = (stage_.env_steps - steps) / std::max(steps_per_s, 1e-9);
-    spdlog::info("{}: {}/{} steps, {} episodes, mean reward {:.2f}, win rate {:.0f}% (last {}), "
-                 "{:.1f} updates/s, {:.0f} env steps/s, learner waited {:.0f}%, loss {:.4f}, ETA {:.0f} s",
-                 stage_.name, steps, stage_.env_steps, episodes, mean, 100.0 * wins, recent.size(), updates_per_s,
-                 steps_per_s, 100.0 * waited_s_ / dt, loss, eta);
+    spdlog::info(
+        "{}: {}/{} steps, {} episodes, mean reward {:.2f}, win rate {:.0f}% (last {}), "
+        "{:.1f} updates/s, {:.0f} env steps/s, learner waited {:.0f}%, loss {:.4f}, ETA {:.0f} s",
+        stage_.name, steps, stage_.env_steps, episodes, mean, 100.0 * wins, recent.size(), updates_per_s, steps_per_s,
+        100.0 * waited_s_ / dt, loss, eta);
     if (shield_decisions_ > 0)
-      spdlog::info("{}: the shield overrode {:.1f}% of {} learner decisions (episodes since the last line)", stage_.name,
-                   100.0 * static_cast<double>(shield_overrides_) / static_cast<double>(shield_decisions_),
+      spdlog::info("{}: the shield overrode {:.1f}% of {} learner decisions (episodes since the last line)",
+                   stage_.name, 100.0 * static_cast<double>(shield_overrides_) / static_cast<double>(shield_decisions_),
                    shield_decisions_);
     shield_decisions_ = shield_overrides_ = 0;
     waited_s_ = 0.0;
@@ -314,14 +323,20 @@ void WriteStageFiles(const config::Settings& settings, const StageSpec& stage, c
   PlotRewardCurve(options.out / "metrics.csv", options.out / "reward_curve.png", stage.name);
   SaveModel(online, RoleName(stage.role), result.model, StageProvenanceJson(settings, stage, options, result, ranks));
   io::WriteFileAtomically(options.out / "config.toml", config::ToToml(settings));
-  nlohmann::ordered_json summary = {
-      {"stage", stage.name}, {"role", RoleName(stage.role)}, {"opponent", OpponentName(stage.opponent)},
-      {"algorithm", config::AlgorithmName(lc.algorithm)}, {"hidden", config::FormatHidden(lc.hidden)},
-      {"env_steps", result.env_steps},
-      {"updates", result.updates}, {"episodes", result.episodes}, {"wall_s", result.wall_s},
-      {"mean_reward_last100", result.mean_reward_last100}, {"win_rate_last100", result.win_rate_last100},
-      {"init_model", options.init_model.string()}, {"partner_model", options.partner_model.string()},
-      {"ranks", ranks}};
+  nlohmann::ordered_json summary = {{"stage", stage.name},
+                                    {"role", RoleName(stage.role)},
+                                    {"opponent", OpponentName(stage.opponent)},
+                                    {"algorithm", config::AlgorithmName(lc.algorithm)},
+                                    {"hidden", config::FormatHidden(lc.hidden)},
+                                    {"env_steps", result.env_steps},
+                                    {"updates", result.updates},
+                                    {"episodes", result.episodes},
+                                    {"wall_s", result.wall_s},
+                                    {"mean_reward_last100", result.mean_reward_last100},
+                                    {"win_rate_last100", result.win_rate_last100},
+                                    {"init_model", options.init_model.string()},
+                                    {"partner_model", options.partner_model.string()},
+                                    {"ranks", ranks}};
   if (!stage.scenarios.empty()) summary["scenarios"] = sim::ScenarioListName(stage.scenarios);
   io::WriteFileAtomically(options.out / "summary.json", summary.dump(2) + "\n");
 }
@@ -348,8 +363,10 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   const int ranks = comm.size();
   const bool parallel = ranks > 1;
   if (lc.batch_size < ranks)
-    throw std::invalid_argument(fmt::format("learner.batch_size {} does not split over {} ranks (expected at least one "
-                                            "sample per rank)", lc.batch_size, ranks));
+    throw std::invalid_argument(
+        fmt::format("learner.batch_size {} does not split over {} ranks (expected at least one "
+                    "sample per rank)",
+                    lc.batch_size, ranks));
   const std::int64_t batch_share = dist::ShareOf(lc.batch_size, comm.rank(), ranks);
   CheckLevers(settings, stage);
   if (comm.root()) io::EnsureDirectory(options.out);
@@ -367,7 +384,8 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   ReplayConfig rc;
   // a rank's share of the capacity: the job's replay holds the last buffer_capacity
   // transitions, as one process's does
-  rc.capacity = static_cast<std::size_t>(std::max<std::int64_t>(1, dist::ShareOf(lc.buffer_capacity, comm.rank(), ranks)));
+  rc.capacity =
+      static_cast<std::size_t>(std::max<std::int64_t>(1, dist::ShareOf(lc.buffer_capacity, comm.rank(), ranks)));
   rc.prioritized = config::UsesPer(algorithm);
   rc.alpha = lc.per_alpha;
   rc.epsilon = lc.per_epsilon;
@@ -384,13 +402,19 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   // a fresh stage's first checkpoint comes before its metrics, so that a started
   // stage always has a checkpoint to resume from
   auto state_json = [&](std::int64_t steps, std::int64_t episodes_done, double wall_s) {
-    return nlohmann::json{{"stage", stage.name}, {"algorithm", config::AlgorithmName(lc.algorithm)},
-                          {"hidden", config::FormatHidden(lc.hidden)}, {"settings_digest", digest}, {"env_steps", steps}, {"updates", learner.updates()},
-                          {"episodes", episodes_done}, {"wall_s", wall_s}};
+    return nlohmann::json{{"stage", stage.name},
+                          {"algorithm", config::AlgorithmName(lc.algorithm)},
+                          {"hidden", config::FormatHidden(lc.hidden)},
+                          {"settings_digest", digest},
+                          {"env_steps", steps},
+                          {"updates", learner.updates()},
+                          {"episodes", episodes_done},
+                          {"wall_s", wall_s}};
   };
   auto write_checkpoint = [&](const nlohmann::json& state) {
-    WriteCheckpoint(options.out, [&](const fs::path& dir) { learner.SaveCheckpoint(dir); }, state.dump(2) + "\n",
-                    config::ToToml(settings));
+    WriteCheckpoint(
+        options.out, [&](const fs::path& dir) { learner.SaveCheckpoint(dir); }, state.dump(2) + "\n",
+        config::ToToml(settings));
   };
   if (!start.resumed && comm.root()) write_checkpoint(state_json(0, 0, 0.0));
   std::optional<MetricsWriter> metrics;
@@ -451,8 +475,10 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   // one process writes its episodes as they come; data-parallel ranks hand theirs
   // to rank 0 at the next update round
   auto take_episodes = [&](std::deque<EpisodeRecord>& records) {
-    if (parallel) pending.insert(pending.end(), records.begin(), records.end());
-    else record_episodes(records);
+    if (parallel)
+      pending.insert(pending.end(), records.begin(), records.end());
+    else
+      record_episodes(records);
     records.clear();
   };
   auto checkpoint_now = [&](std::int64_t steps) {
@@ -474,7 +500,8 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
     if (steps >= start_steps + lc.learning_starts) progress_log.Waited(progress.waited_s);
     take_episodes(progress.episodes);
     // checked on every round, so that a resumed stage's warm-up (no updates) keeps its periods
-    if (comm.root() && snapshots->Due(steps) && steps < stage.env_steps) snapshot(steps, wall());  // the last: the model
+    if (comm.root() && snapshots->Due(steps) && steps < stage.env_steps)
+      snapshot(steps, wall());  // the last: the model
     if (progress.interrupted) {
       interrupted = true;
       break;

@@ -41,10 +41,10 @@ std::vector<StageSpec> MultiSchedule(const config::ScheduleConfig& schedule);
 StageSpec FindStage(const std::string& name, const config::ScheduleConfig& schedule);
 
 struct StageOptions {
-  std::filesystem::path out;          // the stage's directory
-  std::filesystem::path init_model;   // start from these weights (empty: random)
-  std::filesystem::path partner_model;  // multi-UAV stages: the frozen policy of the other role
-  bool resume = false;                // continue from out/checkpoint
+  std::filesystem::path out;                     // the stage's directory
+  std::filesystem::path init_model;              // start from these weights (empty: random)
+  std::filesystem::path partner_model;           // multi-UAV stages: the frozen policy of the other role
+  bool resume = false;                           // continue from out/checkpoint
   const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by Ctrl-C) to save and stop
   /// The ranks of a data-parallel job (null: one process). Each rank runs its
   /// actor (its slice of learner.environments per rank) and replay shard, takes
@@ -70,7 +70,8 @@ struct StageResult {
 StageResult TrainStage(const config::Settings& settings, const StageSpec& stage, const StageOptions& options);
 
 /// The stage's reward curve (paper Figs. 6-8) from its metrics.csv.
-void PlotRewardCurve(const std::filesystem::path& metrics_csv, const std::filesystem::path& png, const std::string& title);
+void PlotRewardCurve(const std::filesystem::path& metrics_csv, const std::filesystem::path& png,
+                     const std::string& title);
 
 /// Ape-X exploration of environment i of n: base^(1 + exponent i / (n - 1)).
 double EnvironmentEpsilon(const config::LearnerConfig& config, int i, int n);

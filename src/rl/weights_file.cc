@@ -13,7 +13,7 @@ namespace wingman::rl {
 
 namespace {
 
-constexpr std::uint32_t kVersion = 1;                 // no provenance
+constexpr std::uint32_t kVersion = 1;  // no provenance
 constexpr std::uint32_t kVersionWithProvenance = 2;
 
 // The file is little-endian; memcpy of native values is only right on such a machine.
@@ -88,7 +88,8 @@ std::string EncodeWeights(const Weights& w) {
   Put(out, w.info.actions);
   Put(out, static_cast<std::uint32_t>(w.info.hidden.size()));
   for (std::int64_t width : w.info.hidden) Put(out, width);
-  for (const std::vector<float>& t : w.tensors) out.append(reinterpret_cast<const char*>(t.data()), t.size() * sizeof(float));
+  for (const std::vector<float>& t : w.tensors)
+    out.append(reinterpret_cast<const char*>(t.data()), t.size() * sizeof(float));
   if (!w.provenance.empty()) {
     Put(out, static_cast<std::uint32_t>(w.provenance.size()));
     out += w.provenance;
@@ -111,7 +112,8 @@ Weights DecodeWeights(std::string_view bytes, std::int64_t inputs, std::int64_t 
   w.info.inputs = r.Get<std::int64_t>("the inputs");
   w.info.actions = r.Get<std::int64_t>("the actions");
   const auto layers = r.Get<std::uint32_t>("the hidden layers");
-  if (layers == 0 || layers > kMaxHiddenLayers) throw r.Fail(fmt::format("{} hidden layers (expected 1 to {})", layers, kMaxHiddenLayers));
+  if (layers == 0 || layers > kMaxHiddenLayers)
+    throw r.Fail(fmt::format("{} hidden layers (expected 1 to {})", layers, kMaxHiddenLayers));
   for (std::uint32_t i = 0; i < layers; ++i) w.info.hidden.push_back(r.Get<std::int64_t>("the hidden widths"));
   CheckModelInfo(w.info, inputs, actions, origin);  // bounds every size below
   for (std::size_t n : TensorSizes(w.info)) {
@@ -124,7 +126,8 @@ Weights DecodeWeights(std::string_view bytes, std::int64_t inputs, std::int64_t 
   }
   if (version == kVersionWithProvenance) {
     const auto length = r.Get<std::uint32_t>("the provenance");
-    if (length > kMaxProvenanceBytes) throw r.Fail(fmt::format("a {}-byte provenance (at most {})", length, kMaxProvenanceBytes));
+    if (length > kMaxProvenanceBytes)
+      throw r.Fail(fmt::format("a {}-byte provenance (at most {})", length, kMaxProvenanceBytes));
     w.provenance = std::string(r.Take(length, "the provenance"));
   }
   const std::size_t body = r.at();
@@ -137,7 +140,8 @@ Weights DecodeWeights(std::string_view bytes, std::int64_t inputs, std::int64_t 
 Weights LoadWeights(const std::filesystem::path& file, std::int64_t inputs, std::int64_t actions) {
   const std::string bytes = ReadModelFile(file);
   if (!LooksLikeWeights(bytes)) {
-    throw ModelError(file.string() + ": not a Wingman model file (expected a weights file written by wingman train; "
+    throw ModelError(file.string() +
+                     ": not a Wingman model file (expected a weights file written by wingman train; "
                      "it does not start with WINGMANW)");
   }
   return DecodeWeights(bytes, inputs, actions, file.string());

@@ -17,11 +17,11 @@ struct Table {
     // a level turn at n_z needs cos(phi) = 1/n_z so the lift's vertical part is 1 g
     const double level_bank = std::acos(1.0 / kTurnLoad);
     const std::array<Controls, 5> directions = {{
-        {0.0, 1.0, 0.0},                  // straight
-        {0.0, kTurnLoad, 0.0},            // climb
-        {0.0, kDiveLoad, 0.0},            // dive
-        {0.0, kTurnLoad, -level_bank},    // left: negative roll turns counter-clockwise
-        {0.0, kTurnLoad, level_bank},     // right
+        {0.0, 1.0, 0.0},                // straight
+        {0.0, kTurnLoad, 0.0},          // climb
+        {0.0, kDiveLoad, 0.0},          // dive
+        {0.0, kTurnLoad, -level_bank},  // left: negative roll turns counter-clockwise
+        {0.0, kTurnLoad, level_bank},   // right
     }};
     for (int d = 0; d < 5; ++d) {
       for (int t = 0; t < 3; ++t) {
@@ -39,11 +39,9 @@ const Table& ActionTable() {
 }
 
 constexpr std::array<std::string_view, kActionCount> kNames = {
-    "straight/decelerate", "straight/hold", "straight/accelerate",
-    "climb/decelerate",    "climb/hold",    "climb/accelerate",
-    "dive/decelerate",     "dive/hold",     "dive/accelerate",
-    "left/decelerate",     "left/hold",     "left/accelerate",
-    "right/decelerate",    "right/hold",    "right/accelerate",
+    "straight/decelerate", "straight/hold",   "straight/accelerate", "climb/decelerate", "climb/hold",
+    "climb/accelerate",    "dive/decelerate", "dive/hold",           "dive/accelerate",  "left/decelerate",
+    "left/hold",           "left/accelerate", "right/decelerate",    "right/hold",       "right/accelerate",
 };
 
 }  // namespace

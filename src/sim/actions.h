@@ -14,9 +14,7 @@ inline constexpr int kActionCount = 15;
 enum class Direction { kStraight = 0, kClimb = 1, kDive = 2, kLeft = 3, kRight = 4 };
 enum class Throttle { kDecelerate = 0, kHold = 1, kAccelerate = 2 };
 
-inline constexpr int ActionIndex(Direction d, Throttle t) {
-  return 3 * static_cast<int>(d) + static_cast<int>(t);
-}
+inline constexpr int ActionIndex(Direction d, Throttle t) { return 3 * static_cast<int>(d) + static_cast<int>(t); }
 
 /// The (n_x, n_z, phi) of action `a`, 0 <= a < kActionCount.
 Controls ActionControls(int a);

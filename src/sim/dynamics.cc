@@ -7,8 +7,7 @@
 namespace wingman::sim {
 
 HeldControls Hold(const Controls& controls) {
-  return {controls.nx, controls.nz * std::cos(controls.phi_rad),
-          controls.nz * std::sin(controls.phi_rad)};
+  return {controls.nx, controls.nz * std::cos(controls.phi_rad), controls.nz * std::sin(controls.phi_rad)};
 }
 
 StateRate Derivative(const UavState& s, const HeldControls& held, double g) {
@@ -28,9 +27,12 @@ StateRate Derivative(const UavState& s, const HeldControls& held, double g) {
 namespace {
 
 UavState Advance(const UavState& s, const StateRate& r, double dt) {
-  return {s.x_m + dt * r.dx_mps,        s.y_m + dt * r.dy_mps,
-          s.z_m + dt * r.dz_mps,        s.v_mps + dt * r.dv_mps2,
-          s.gamma_rad + dt * r.dgamma_radps, s.psi_rad + dt * r.dpsi_radps};
+  return {s.x_m + dt * r.dx_mps,
+          s.y_m + dt * r.dy_mps,
+          s.z_m + dt * r.dz_mps,
+          s.v_mps + dt * r.dv_mps2,
+          s.gamma_rad + dt * r.dgamma_radps,
+          s.psi_rad + dt * r.dpsi_radps};
 }
 
 }  // namespace

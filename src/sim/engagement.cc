@@ -1,8 +1,8 @@
 #include "sim/engagement.h"
 
+#include <fmt/format.h>
 #include <cassert>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "sim/dynamics.h"
 #include "sim/initialisation.h"
@@ -13,13 +13,11 @@ namespace wingman::sim {
 namespace {
 
 bool Finite(const UavState& s) {
-  return std::isfinite(s.x_m) && std::isfinite(s.y_m) && std::isfinite(s.z_m) &&
-         std::isfinite(s.v_mps) && std::isfinite(s.gamma_rad) && std::isfinite(s.psi_rad);
+  return std::isfinite(s.x_m) && std::isfinite(s.y_m) && std::isfinite(s.z_m) && std::isfinite(s.v_mps) &&
+         std::isfinite(s.gamma_rad) && std::isfinite(s.psi_rad);
 }
 
-bool Finite(const Controls& c) {
-  return std::isfinite(c.nx) && std::isfinite(c.nz) && std::isfinite(c.phi_rad);
-}
+bool Finite(const Controls& c) { return std::isfinite(c.nx) && std::isfinite(c.nz) && std::isfinite(c.phi_rad); }
 
 std::vector<UavState> DrawStarts(const Model& model, const Scenario& scenario, std::uint64_t seed) {
   Rng rng(DeriveSeed(seed, 0));
@@ -28,14 +26,14 @@ std::vector<UavState> DrawStarts(const Model& model, const Scenario& scenario, s
 
 }  // namespace
 
-Engagement::Engagement(const Model& model, const Scenario& scenario, double time_limit_s,
-                       std::uint64_t seed, Recording* recording)
+Engagement::Engagement(const Model& model, const Scenario& scenario, double time_limit_s, std::uint64_t seed,
+                       Recording* recording)
     : Engagement(model, scenario, time_limit_s, DrawStarts(model, scenario, seed), recording) {
   if (recording_ != nullptr) recording_->seed = seed;
 }
 
-Engagement::Engagement(const Model& model, const Scenario& scenario, double time_limit_s,
-                       std::vector<UavState> starts, Recording* recording)
+Engagement::Engagement(const Model& model, const Scenario& scenario, double time_limit_s, std::vector<UavState> starts,
+                       Recording* recording)
     : model_(&model),
       scenario_(scenario),
       time_limit_s_(time_limit_s),
@@ -102,9 +100,10 @@ void Engagement::Step(std::span<const Controls> controls) {
     Uav& u = uavs_[i];
     if (!u.alive) continue;
     if (!Finite(controls[i])) {
-      Fault(fmt::format("controls of {} are not finite at t={:.1f} s (nx={}, nz={}, phi={}): "
-                        "expected finite numbers", UavName(i), time_s_, controls[i].nx,
-                        controls[i].nz, controls[i].phi_rad));
+      Fault(
+          fmt::format("controls of {} are not finite at t={:.1f} s (nx={}, nz={}, phi={}): "
+                      "expected finite numbers",
+                      UavName(i), time_s_, controls[i].nx, controls[i].nz, controls[i].phi_rad));
       RecordFrame(true);
       return;
     }
@@ -122,9 +121,10 @@ void Engagement::Step(std::span<const Controls> controls) {
       previous_position_m_[i] = Position(u.state);
       Rk4Step(u.state, held[i], dt_s_, model_->flight);
       if (!Finite(u.state)) {
-        Fault(fmt::format("the state of {} became non-finite at t={:.1f} s: expected finite "
-                          "numbers (check the [flight] parameters and the controls)",
-                          UavName(i), start_s + k * dt_s_));
+        Fault(
+            fmt::format("the state of {} became non-finite at t={:.1f} s: expected finite "
+                        "numbers (check the [flight] parameters and the controls)",
+                        UavName(i), start_s + k * dt_s_));
       }
     }
     // the time is computed, not accumulated, so it stays exact at decisions
@@ -147,8 +147,7 @@ void Engagement::Judge(bool decision_instant) {
     if (!uavs_[a].alive) continue;
     for (int b = 0; b < n; ++b) {
       if (b == a || !uavs_[b].alive || uavs_[b].team == uavs_[a].team) continue;
-      if (intercepts_(uavs_[a].state, uavs_[b].state))
-        events_.push_back({time_s_, EventKind::kInterception, a, b});
+      if (intercepts_(uavs_[a].state, uavs_[b].state)) events_.push_back({time_s_, EventKind::kInterception, a, b});
     }
   }
   const double collision_sq = model_->airspace.collision_distance_m * model_->airspace.collision_distance_m;
@@ -218,8 +217,9 @@ RemovalCause CauseOf(const Engagement& e, const Event& event, int victim_target)
       return event.by == victim_target ? RemovalCause::kInterceptedByTarget : RemovalCause::kInterceptedByOther;
     case EventKind::kCollision:
       return e.uav(event.by).team == e.uav(event.target).team ? RemovalCause::kCollisionTeammate
-                                                               : RemovalCause::kCollisionOpponent;
-    case EventKind::kOutOfBounds: return RemovalCause::kAirspaceExit;
+                                                              : RemovalCause::kCollisionOpponent;
+    case EventKind::kOutOfBounds:
+      return RemovalCause::kAirspaceExit;
   }
   return RemovalCause::kAirspaceExit;
 }

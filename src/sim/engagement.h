@@ -41,11 +41,11 @@ inline constexpr double kMaxTimeLimitS = 3600.0;
 class Engagement {
  public:
   /// A fresh engagement with the paper's initialisation drawn from `seed`.
-  Engagement(const Model& model, const Scenario& scenario, double time_limit_s,
-             std::uint64_t seed, Recording* recording = nullptr);
+  Engagement(const Model& model, const Scenario& scenario, double time_limit_s, std::uint64_t seed,
+             Recording* recording = nullptr);
   /// An engagement from given starts (reds first, then blues).
-  Engagement(const Model& model, const Scenario& scenario, double time_limit_s,
-             std::vector<UavState> starts, Recording* recording = nullptr);
+  Engagement(const Model& model, const Scenario& scenario, double time_limit_s, std::vector<UavState> starts,
+             Recording* recording = nullptr);
 
   /// Advances one decision period; controls[i] is held by UAV i (ignored if removed).
   void Step(std::span<const Controls> controls);

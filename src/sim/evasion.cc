@@ -19,8 +19,10 @@ const Scores& Evasion::Score(const Engagement& e, int id) {
         scores_[i] = std::min(scores_[i], ThreatScore(Relate(opponent_.End(j), own_.End(i))));
   }
   for (int i = 0; i < kActionCount; ++i) {
-    if (own_.LeavesAirspace(i)) scores_[i] = -std::numeric_limits<double>::infinity();
-    else if (scores_[i] == std::numeric_limits<double>::infinity()) scores_[i] = 0.0;  // no opponent left
+    if (own_.LeavesAirspace(i))
+      scores_[i] = -std::numeric_limits<double>::infinity();
+    else if (scores_[i] == std::numeric_limits<double>::infinity())
+      scores_[i] = 0.0;  // no opponent left
   }
   return scores_;
 }

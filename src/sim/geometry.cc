@@ -8,8 +8,7 @@ namespace wingman::sim {
 
 Vec3 Velocity(const UavState& s) {
   const double horizontal = s.v_mps * std::cos(s.gamma_rad);
-  return {horizontal * std::sin(s.psi_rad), horizontal * std::cos(s.psi_rad),
-          s.v_mps * std::sin(s.gamma_rad)};
+  return {horizontal * std::sin(s.psi_rad), horizontal * std::cos(s.psi_rad), s.v_mps * std::sin(s.gamma_rad)};
 }
 
 namespace {

@@ -8,7 +8,7 @@ namespace wingman::sim {
 
 UavState RedStart(const InitParams& init, int index) {
   UavState s;
-  const int rank = (index + 1) / 2;            // 0, 1, 1, 2, 2, ...
+  const int rank = (index + 1) / 2;  // 0, 1, 1, 2, 2, ...
   const double side = (index % 2 == 1) ? 1.0 : -1.0;
   s.x_m = side * rank * init.red_spacing_m;
   s.y_m = 0.0;
@@ -42,8 +42,9 @@ UavState DrawBlueStart(const InitParams& init, const std::vector<UavState>& plac
     }
     if (clear) return s;
   }
-  throw std::runtime_error("could not place a blue UAV outside the vacuum zone: "
-                           "the spawn box leaves no room (check the [init] box and vacuum sizes)");
+  throw std::runtime_error(
+      "could not place a blue UAV outside the vacuum zone: "
+      "the spawn box leaves no room (check the [init] box and vacuum sizes)");
 }
 
 std::vector<UavState> InitialStates(const InitParams& init, const Scenario& scenario, Rng& rng) {

@@ -50,8 +50,7 @@ void ActionRollouts::Compute(const UavState& start, const Model& model) {
     end_position_m[a] = {s.x_m, s.y_m, s.z_m};
     end_velocity_mps[a] = Velocity(s);
     const double inv_v = 1.0 / s.v_mps;
-    end_direction[a] = {end_velocity_mps[a].x * inv_v, end_velocity_mps[a].y * inv_v,
-                        end_velocity_mps[a].z * inv_v};
+    end_direction[a] = {end_velocity_mps[a].x * inv_v, end_velocity_mps[a].y * inv_v, end_velocity_mps[a].z * inv_v};
   }
 }
 
@@ -72,8 +71,7 @@ bool MatrixGame::MayMeet(const ActionRollouts& own, const ActionRollouts& opp) c
 
 double MatrixGame::Shaping(const UavState& own_end, const UavState& opp_end) const {
   const MatrixGameParams& p = model_->matrix_game;
-  const PursuitTerms t =
-      PursuitShapingTerms(own_end, opp_end, p.d_opt_m, p.d0_m, model_->flight.speed_max_mps);
+  const PursuitTerms t = PursuitShapingTerms(own_end, opp_end, p.d_opt_m, p.d0_m, model_->flight.speed_max_mps);
   return p.w_angle * t.angle + p.w_distance * t.distance + p.w_velocity * t.velocity;
 }
 
@@ -117,11 +115,16 @@ PeriodEvent MatrixGame::FirstEvent(const ActionRollouts& own, int i, const Actio
 double MatrixGame::Payoff(const ActionRollouts& own, int i, const ActionRollouts& opp, int j) const {
   const MatrixGameParams& p = model_->matrix_game;
   switch (FirstEvent(own, i, opp, j)) {
-    case PeriodEvent::kOwnExit: return p.out_of_bounds_payoff;
-    case PeriodEvent::kCollision: return p.collision_payoff;
-    case PeriodEvent::kIntercepts: return p.interception_payoff;
-    case PeriodEvent::kIntercepted: return -p.interception_payoff;
-    case PeriodEvent::kNone: break;
+    case PeriodEvent::kOwnExit:
+      return p.out_of_bounds_payoff;
+    case PeriodEvent::kCollision:
+      return p.collision_payoff;
+    case PeriodEvent::kIntercepts:
+      return p.interception_payoff;
+    case PeriodEvent::kIntercepted:
+      return -p.interception_payoff;
+    case PeriodEvent::kNone:
+      break;
   }
   // the pursuit shaping from the pre-computed end kinematics (same terms as
   // PursuitShapingTerms, without re-deriving velocities 225 times)
@@ -148,8 +151,7 @@ PayoffMatrix MatrixGame::Matrix(const ActionRollouts& own, const ActionRollouts&
   return g;
 }
 
-Scores MatrixGame::Score(const ActionRollouts& own,
-                         std::span<const ActionRollouts* const> opponents) const {
+Scores MatrixGame::Score(const ActionRollouts& own, std::span<const ActionRollouts* const> opponents) const {
   Scores scores{};
   for (const ActionRollouts* opp : opponents) {
     for (int i = 0; i < kActionCount; ++i) {

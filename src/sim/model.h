@@ -14,10 +14,10 @@ inline constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 struct FlightParams {
   double gravity_mps2 = 9.81;
-  double substep_s = 0.1;           // RK4 step; interception is judged after each
-  double decision_period_s = 1.0;   // controls are held this long
-  double speed_min_mps = 100.0;     // clamped
-  double speed_max_mps = 300.0;     // clamped; also V_max of the velocity reward
+  double substep_s = 0.1;                     // RK4 step; interception is judged after each
+  double decision_period_s = 1.0;             // controls are held this long
+  double speed_min_mps = 100.0;               // clamped
+  double speed_max_mps = 300.0;               // clamped; also V_max of the velocity reward
   double pitch_limit_rad = 80.0 * kDegToRad;  // |gamma| clamp; psi-dot is singular at 90 deg
 };
 
@@ -48,7 +48,7 @@ struct InitParams {
   double box_x_m = 20000.0;        // blue spawn box, centred on red UAV 0
   double box_y_m = 20000.0;
   double box_z_m = 6000.0;
-  double vacuum_x_m = 4000.0;      // no blue spawns inside this central box
+  double vacuum_x_m = 4000.0;  // no blue spawns inside this central box
   double vacuum_y_m = 4000.0;
   double vacuum_z_m = 6000.0;
   double speed_mps = 200.0;
@@ -94,9 +94,9 @@ struct MatrixGameParams {
   double w_velocity = 0.3;
   double d_opt_m = 800.0;
   double d0_m = 2000.0;
-  double interception_payoff = 2.0;     // +this if blue intercepts, -this if intercepted
-  double out_of_bounds_payoff = -2.0;   // blue's own predicted exit from the airspace
-  double collision_payoff = -2.0;       // a predicted collision with the opponent
+  double interception_payoff = 2.0;    // +this if blue intercepts, -this if intercepted
+  double out_of_bounds_payoff = -2.0;  // blue's own predicted exit from the airspace
+  double collision_payoff = -2.0;      // a predicted collision with the opponent
   // Collisions are also predicted this long past the period, flying straight on:
   // a 1 s look-ahead sees a head-on merge too late to dodge 50 m at 500 m/s.
   double collision_horizon_s = 3.0;
@@ -151,9 +151,9 @@ struct AllocationParams {
 };
 
 struct ScriptedParams {
-  double circle_radius_min_m = 830.0;   // circling target: radius uniform in [min, max]
+  double circle_radius_min_m = 830.0;  // circling target: radius uniform in [min, max]
   double circle_radius_max_m = 3000.0;
-  double random_hold_s = 5.0;           // random target: re-draws its manoeuvre this often
+  double random_hold_s = 5.0;  // random target: re-draws its manoeuvre this often
 };
 
 /// Everything static about an engagement.

@@ -7,8 +7,7 @@
 
 namespace wingman::sim {
 
-PursuitTerms PursuitShapingTerms(const UavState& u, const UavState& t, double d_opt_m,
-                                 double d0_m, double v_max_mps) {
+PursuitTerms PursuitShapingTerms(const UavState& u, const UavState& t, double d_opt_m, double d0_m, double v_max_mps) {
   const RelativeGeometry g = Relate(u, t);
   PursuitTerms terms;
   terms.angle = 1.0 - (g.antenna_train_rad + g.aspect_rad) / (2.0 * std::numbers::pi);
@@ -17,19 +16,21 @@ PursuitTerms PursuitShapingTerms(const UavState& u, const UavState& t, double d_
   return terms;
 }
 
-double PursuitShaping(const UavState& u, const UavState& t, const PursuitRewardParams& p,
-                      double v_max_mps) {
+double PursuitShaping(const UavState& u, const UavState& t, const PursuitRewardParams& p, double v_max_mps) {
   const PursuitTerms terms = PursuitShapingTerms(u, t, p.d_opt_m, p.d0_m, v_max_mps);
   return p.w_angle * terms.angle + p.w_distance * terms.distance + p.w_velocity * terms.velocity;
 }
 
-double PursuitReward(const UavState& u, const UavState& t, Fate fate,
-                     const PursuitRewardParams& p, double v_max_mps) {
+double PursuitReward(const UavState& u, const UavState& t, Fate fate, const PursuitRewardParams& p, double v_max_mps) {
   switch (fate) {
-    case Fate::kIntercepted: return p.r_intercepted;
-    case Fate::kScored: return p.r_intercept;
-    case Fate::kCrashed: return p.r_punish;
-    case Fate::kFlying: break;
+    case Fate::kIntercepted:
+      return p.r_intercepted;
+    case Fate::kScored:
+      return p.r_intercept;
+    case Fate::kCrashed:
+      return p.r_punish;
+    case Fate::kFlying:
+      break;
   }
   return PursuitShaping(u, t, p, v_max_mps);
 }
@@ -47,10 +48,13 @@ BaitTerms BaitShapingTerms(const UavState& u, const UavState& t, const BaitRewar
 double BaitReward(const UavState& u, const UavState& t, Fate fate, const BaitRewardParams& p,
                   double interception_range_m) {
   switch (fate) {
-    case Fate::kIntercepted: return p.r_intercepted;
-    case Fate::kCrashed: return p.r_punish;
+    case Fate::kIntercepted:
+      return p.r_intercepted;
+    case Fate::kCrashed:
+      return p.r_punish;
     case Fate::kScored:
-    case Fate::kFlying: break;
+    case Fate::kFlying:
+      break;
   }
   const BaitTerms terms = BaitShapingTerms(u, t, p, interception_range_m);
   return p.w_angle * terms.angle + p.w_distance * terms.distance - (terms.in_cone ? p.cone_penalty : 0.0);

@@ -18,16 +18,15 @@ struct PursuitTerms {
   double velocity = 0.0;  // r_v = v_U . P / (V_max |P|)
 };
 
-PursuitTerms PursuitShapingTerms(const UavState& uav, const UavState& target,
-                                 double d_opt_m, double d0_m, double v_max_mps);
+PursuitTerms PursuitShapingTerms(const UavState& uav, const UavState& target, double d_opt_m, double d0_m,
+                                 double v_max_mps);
 
 /// w1 r_p + w2 r_d + w3 r_v.
-double PursuitShaping(const UavState& uav, const UavState& target,
-                      const PursuitRewardParams& params, double v_max_mps);
+double PursuitShaping(const UavState& uav, const UavState& target, const PursuitRewardParams& params, double v_max_mps);
 
 /// Pursuit reward for one decision (paper eq. 13).
-double PursuitReward(const UavState& uav, const UavState& target, Fate fate,
-                     const PursuitRewardParams& params, double v_max_mps);
+double PursuitReward(const UavState& uav, const UavState& target, Fate fate, const PursuitRewardParams& params,
+                     double v_max_mps);
 
 /// The two dense bait terms: r_p = 2 exp(-|alpha_T - alpha_opt| / alpha0) - 1 in
 /// [-1, 1] and r_d = exp(-|d - d_opt| / d0) in [0, 1].

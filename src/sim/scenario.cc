@@ -7,9 +7,7 @@
 
 namespace wingman::sim {
 
-std::string Scenario::Name() const {
-  return std::to_string(red_count) + "v" + std::to_string(blue_count);
-}
+std::string Scenario::Name() const { return std::to_string(red_count) + "v" + std::to_string(blue_count); }
 
 namespace {
 

@@ -36,8 +36,7 @@ void CirclePolicy::Decide(const Engagement& e, Team team, std::span<Controls> co
     // level turn of radius R at speed v: tan(phi) = v^2 / (g R), n_z = 1 / cos(phi);
     // the pitch terms hold the flight-path angle while turning
     const double bank = std::atan(u.state.v_mps * u.state.v_mps / (g * radius));
-    controls[id] = {std::sin(u.state.gamma_rad), std::cos(u.state.gamma_rad) / std::cos(bank),
-                    side * bank};
+    controls[id] = {std::sin(u.state.gamma_rad), std::cos(u.state.gamma_rad) / std::cos(bank), side * bank};
   }
 }
 
@@ -60,10 +59,8 @@ void RandomPolicy::Decide(const Engagement& e, Team team, std::span<Controls> co
       int a;
       do {
         a = static_cast<int>(rng_.UniformInt(kActionCount));
-      } while ((a / 3 == static_cast<int>(Direction::kDive) &&
-                u.state.z_m < air.altitude_min_m + kFloorMargin_m) ||
-               (a / 3 == static_cast<int>(Direction::kClimb) &&
-                u.state.z_m > air.altitude_max_m - kCeilingMargin_m));
+      } while ((a / 3 == static_cast<int>(Direction::kDive) && u.state.z_m < air.altitude_min_m + kFloorMargin_m) ||
+               (a / 3 == static_cast<int>(Direction::kClimb) && u.state.z_m > air.altitude_max_m - kCeilingMargin_m));
       action_[id] = a;
     }
     // envelope protection: pointing out of a margin, it recovers first

@@ -81,8 +81,8 @@ void SafetyShield::Prepare(const Engagement& e) {
   own_next_.resize(kActionCount);
 }
 
-const ActionRollouts& SafetyShield::Next(std::vector<ActionRollouts>& cache, std::vector<std::uint8_t>& ready,
-                                         int slot, const UavState& from) {
+const ActionRollouts& SafetyShield::Next(std::vector<ActionRollouts>& cache, std::vector<std::uint8_t>& ready, int slot,
+                                         const UavState& from) {
   if (ready[slot] == 0) {
     cache[slot].Compute(from, model_);
     ready[slot] = 1;
@@ -109,7 +109,8 @@ bool SafetyShield::Doomed(int id, int i, int k, int j, bool with_margin) {
   for (int i2 = 0; i2 < kActionCount; ++i2) {
     if (own.LeavesAirspace(i2) || !LevelsInside(own.End(i2))) continue;
     bool threatened = false;
-    for (int j2 = 0; j2 < kActionCount && !threatened; ++j2) threatened = LastPeriodThreat(own, i2, opp, j2, with_margin);
+    for (int j2 = 0; j2 < kActionCount && !threatened; ++j2)
+      threatened = LastPeriodThreat(own, i2, opp, j2, with_margin);
     if (!threatened) return false;  // i2 escapes whatever opp does
   }
   return true;

@@ -88,7 +88,7 @@ class SafetyShield {
   // each opponent's (by id * 15 + action), computed when first needed
   std::vector<ActionRollouts> own_next_, opp_next_;
   std::vector<std::uint8_t> own_ready_, opp_ready_;
-  std::vector<PeriodEvent> events_;  // Safe's, by opponent id * 15 + opponent action
+  std::vector<PeriodEvent> events_;               // Safe's, by opponent id * 15 + opponent action
   std::vector<const ActionRollouts*> opponents_;  // Decide's, for the matrix game's scores
   ShieldTally tally_;
 };

@@ -36,7 +36,8 @@ Assignment Empty(const sim::Engagement& e) {
 
 // Each bait a distinct blue, maximising the summed bait score (exactly, by the
 // Hungarian method: 16 v 16 costs microseconds; bench BM_Allocate).
-void AssignBaits(const sim::Engagement& e, const std::vector<int>& baits, const std::vector<int>& blues, Assignment& a) {
+void AssignBaits(const sim::Engagement& e, const std::vector<int>& baits, const std::vector<int>& blues,
+                 Assignment& a) {
   if (baits.empty()) return;
   std::vector<std::vector<double>> score(baits.size(), std::vector<double>(blues.size()));
   for (std::size_t k = 0; k < baits.size(); ++k)
@@ -168,8 +169,10 @@ OnBlue On(const sim::Engagement& e, const Assignment& a, sim::Team team, int blu
   OnBlue on;
   for (int r : LiveIds(e, team)) {
     if (a.target[r] != blue) continue;
-    if (a.role[r] == sim::Role::kPursuit) on.pursuers.push_back(r);
-    else on.someone_out = true;
+    if (a.role[r] == sim::Role::kPursuit)
+      on.pursuers.push_back(r);
+    else
+      on.someone_out = true;
   }
   return on;
 }
@@ -277,9 +280,15 @@ const Assignment& Allocator::Update(const sim::Engagement& e, sim::Team team) {
                    alive != last_alive_ || (mode_ == AllocationMode::kExtend && extend_.ChangeDue(e, current_, team));
   if (due) {
     switch (mode_) {
-      case AllocationMode::kTableI: current_ = Allocate(e, team); break;
-      case AllocationMode::kNearestPursuit: current_ = NearestPursuit(e, team); break;
-      case AllocationMode::kExtend: current_ = extend_.Allocate(e, team); break;
+      case AllocationMode::kTableI:
+        current_ = Allocate(e, team);
+        break;
+      case AllocationMode::kNearestPursuit:
+        current_ = NearestPursuit(e, team);
+        break;
+      case AllocationMode::kExtend:
+        current_ = extend_.Allocate(e, team);
+        break;
       case AllocationMode::kRolesFixedAtStart:
         if (fixed_roles_.empty()) fixed_roles_ = Allocate(e, team).role;
         current_ = AllocateTargets(e, team, fixed_roles_);

@@ -23,9 +23,9 @@
 namespace wingman::team {
 
 struct Assignment {
-  std::vector<int> target;          // by UAV id: the assigned opponent id, -1 if none
-  std::vector<sim::Role> role;      // by UAV id (meaningful for the allocating team)
-  int pursuit_target = -1;          // the pursuit group's blue
+  std::vector<int> target;      // by UAV id: the assigned opponent id, -1 if none
+  std::vector<sim::Role> role;  // by UAV id (meaningful for the allocating team)
+  int pursuit_target = -1;      // the pursuit group's blue
   int pursuers = 0, baits = 0;
 };
 
@@ -100,9 +100,11 @@ enum class AllocationMode {
 inline bool NeedsBaitModel(AllocationMode mode) {
   switch (mode) {  // no default: a new mode must say
     case AllocationMode::kTableI:
-    case AllocationMode::kRolesFixedAtStart: return true;
+    case AllocationMode::kRolesFixedAtStart:
+      return true;
     case AllocationMode::kNearestPursuit:
-    case AllocationMode::kExtend: return false;
+    case AllocationMode::kExtend:
+      return false;
   }
   return true;  // unreachable
 }

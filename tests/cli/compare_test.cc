@@ -45,8 +45,10 @@ const std::string kQuick = std::string(WINGMAN_SOURCE_DIR) + "/configs/quick.tom
 
 TEST(CompareCommand, GreedyCurvesOverTwoSeeds) {
   const fs::path out = TempDir("compare_greedy");
-  const Result r = RunWingman("compare --config " + kQuick + " --stage pursuit-straight --steps 3000 --algorithms "
-                              "double_dqn --seeds 2 --eval-episodes 4 --eval-seed 40001 --snapshots 2 --out " + out.string());
+  const Result r = RunWingman("compare --config " + kQuick +
+                              " --stage pursuit-straight --steps 3000 --algorithms "
+                              "double_dqn --seeds 2 --eval-episodes 4 --eval-seed 40001 --snapshots 2 --out " +
+                              out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* seed : {"seed-1", "seed-2"}) {
     const fs::path run = out / "double_dqn" / seed;
@@ -70,7 +72,8 @@ TEST(CompareCommand, GreedyCurvesOverTwoSeeds) {
   EXPECT_EQ(last["win"].get<int>() + last["standoff"].get<int>() + last["lose"].get<int>(), 4);
   const std::string md = Slurp(out / "compare.md");
   EXPECT_NE(md.find("seeds 40001..40004 (held out)"), std::string::npos) << md;
-  for (const char* png : {"compare_steps.png", "compare_wall.png", "compare_greedy_steps.png", "compare_greedy_wall.png"})
+  for (const char* png :
+       {"compare_steps.png", "compare_wall.png", "compare_greedy_steps.png", "compare_greedy_wall.png"})
     EXPECT_GT(fs::file_size(out / png), 1000u) << png;
   fs::remove_all(out);
 }

@@ -56,11 +56,16 @@ std::vector<sim::UavState> Blues() { return {Level(600, 5000, 6800, 3.0), Level(
 TEST(EitherSide, SwappingTheSidesMirrorsTheEpisodeForEveryPolicyKind) {
   const std::filesystem::path cwd = std::filesystem::current_path();
   std::filesystem::current_path(WINGMAN_SOURCE_DIR);  // the shipped models' default paths
-  const std::vector<std::string> specs = {"matrix",          "straight", "pursuit:models/pursuit.pt",
-                                          "team",            "team+shield", "team-paper",
-                                          "team-extend+shield"};
+#ifdef WINGMAN_WITH_TORCH
+  const std::vector<std::string> specs = {"matrix",      "straight",   "pursuit:models/pursuit.pt", "team",
+                                          "team+shield", "team-paper", "team-extend+shield"};
+  const std::vector<std::string> opponents = {"matrix", "team+shield"};
+#else  // the model-flown specs need LibTorch
+  const std::vector<std::string> specs = {"matrix", "straight"};
+  const std::vector<std::string> opponents = {"matrix", "straight"};
+#endif
   for (const std::string& p : specs) {
-    for (const std::string& q : {std::string("matrix"), std::string("team+shield")}) {
+    for (const std::string& q : opponents) {
       if (p == q) continue;
       for (int n : {1, 2}) {
         std::vector<sim::UavState> reds = Reds(), blues = Blues();

@@ -123,7 +123,10 @@ TEST(Eval, EpisodeRecordsAgreeWithTheTable) {
     EXPECT_EQ(table_in_losses, red_removed_in_losses);
   }
   const std::string csv = EpisodesCsv(episodes);
-  EXPECT_EQ(csv.rfind("scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause,shield_decisions,shield_overrides\n", 0), 0u);
+  EXPECT_EQ(csv.rfind("scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause,shield_decisions,"
+                      "shield_overrides\n",
+                      0),
+            0u);
   EXPECT_NE(csv.find(",red0,blue0,intercepted_by_target,,\n"), std::string::npos) << csv;
   const std::string md = LossCausesMarkdown(rows);
   EXPECT_NE(md.find("| 1v1 | 120 s | " + std::to_string(rows[1].lose) + " | " +
@@ -134,8 +137,10 @@ TEST(Eval, EpisodeRecordsAgreeWithTheTable) {
 
 TEST(Eval, AnEpisodeWithoutRemovalsIsOneRow) {
   EpisodeRecord e{"1v1", 60.0, 3, sim::Outcome::kStandoff, 60.0, {"red0", "blue0"}, {}};
-  EXPECT_EQ(EpisodesCsv({e}), "scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause,shield_decisions,shield_overrides\n"
-                              "1v1,60,3,standoff,60.0,,,,,,\n");
+  EXPECT_EQ(
+      EpisodesCsv({e}),
+      "scenario,time_limit_s,seed,outcome,duration_s,removal_t_s,victim,by,cause,shield_decisions,shield_overrides\n"
+      "1v1,60,3,standoff,60.0,,,,,,\n");
   e.outcome = sim::Outcome::kLose;
   e.removals = {{12.34, 0, sim::Team::kRed, -1, sim::RemovalCause::kAirspaceExit}};
   EXPECT_NE(EpisodesCsv({e}).find("1v1,60,3,lose,60.0,12.3,red0,,airspace_exit,,\n"), std::string::npos);

@@ -52,7 +52,9 @@ TEST(Golden, RandomVersusMatrix3v2) {
 #ifdef WINGMAN_WITH_TORCH
 TEST(Golden, ShippedTeamVersusMatrix2v2) {
   // the shipped models' forward passes (LibTorch's CPU kernels) decide every red action
-  ExpectGoldenTrajectory({"--scenario 2v2 --red team-paper:" WINGMAN_SOURCE_DIR "/models/team-pursuit.pt," WINGMAN_SOURCE_DIR "/models/team-bait.pt --blue matrix --seed 5 --time-limit 120",
+  ExpectGoldenTrajectory({"--scenario 2v2 --red team-paper:" WINGMAN_SOURCE_DIR
+                          "/models/team-pursuit.pt," WINGMAN_SOURCE_DIR
+                          "/models/team-bait.pt --blue matrix --seed 5 --time-limit 120",
                           "8cf9365a97a9bb1cca5f9ce025a71fc10e070adf2e1a9438198de6920ea7772d"});
 }
 #endif
@@ -60,8 +62,10 @@ TEST(Golden, ShippedTeamVersusMatrix2v2) {
 TEST(Golden, SmallEvalAtOneTwoAndEightJobs) {
   for (int jobs : {1, 2, 8}) {
     const fs::path out = TempDir("golden_eval");
-    const Result r = RunWingman("eval --scenarios 1v1,2v2 --time-limits 30,60 --episodes 6 --seed 41 --red random "
-                                "--blue matrix --jobs " + std::to_string(jobs) + " --out " + out.string());
+    const Result r = RunWingman(
+        "eval --scenarios 1v1,2v2 --time-limits 30,60 --episodes 6 --seed 41 --red random "
+        "--blue matrix --jobs " +
+        std::to_string(jobs) + " --out " + out.string());
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_EQ(Sha256(out / "winrates.json"), "e6c9ea66d0302cea231e0120558d416d6b39ca11e1158665b44b1fc364aed2ed")
         << jobs << " jobs";

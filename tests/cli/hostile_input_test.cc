@@ -88,7 +88,8 @@ TEST(HostileInput, SpecialFilesAreRefusedNotRead) {
   cases.push_back({"simulate --red pursuit:/dev/zero", "/dev/zero: not a regular file"});
   cases.push_back({"simulate --red pursuit:" + fifo.string(), "not a regular file"});
   cases.push_back({"simulate --red pursuit:" + tiny.string(), "not a Wingman model file"});
-  cases.push_back({"eval --red team-paper:" + tiny.string() + "," + tiny.string() + " --episodes 2", "not a Wingman model file"});
+  cases.push_back(
+      {"eval --red team-paper:" + tiny.string() + "," + tiny.string() + " --episodes 2", "not a Wingman model file"});
 #endif
   ExpectOneLineErrors(cases, out);
   fs::remove_all(dir);
@@ -97,10 +98,12 @@ TEST(HostileInput, SpecialFilesAreRefusedNotRead) {
 TEST(HostileInput, ErrorsInsideEvalWorkersEndTheRunWithOneLine) {
   // two blues cannot be placed 9 km apart in a 10 m box: every worker's first episode throws
   const fs::path out = TempDir("workers");
-  const Result r = RunWingman("eval --scenarios 2v2 --time-limits 5 --episodes 4 --jobs 3 --red matrix --blue matrix "
-                              "--set init.vacuum_x_m=1 --set init.vacuum_y_m=1 --set init.vacuum_z_m=1 --set init.box_x_m=10 "
-                              "--set init.box_y_m=10 --set init.box_z_m=10 --set init.min_separation_m=9000 --out " +
-                              out.string(), kTimeout);
+  const Result r = RunWingman(
+      "eval --scenarios 2v2 --time-limits 5 --episodes 4 --jobs 3 --red matrix --blue matrix "
+      "--set init.vacuum_x_m=1 --set init.vacuum_y_m=1 --set init.vacuum_z_m=1 --set init.box_x_m=10 "
+      "--set init.box_y_m=10 --set init.box_z_m=10 --set init.min_separation_m=9000 --out " +
+          out.string(),
+      kTimeout);
   EXPECT_EQ(r.output.find("terminate called"), std::string::npos) << r.output;
   EXPECT_NE(r.code, 0) << r.output;
   EXPECT_NE(r.code, 124) << "timed out";
@@ -118,12 +121,14 @@ TEST(HostileInput, SixteenVersusSixteenWithTheTeamFinishesInSeconds) {
   const fs::path out = TempDir("large");
   for (const char* scenario : {"8v16", "16v16"}) {
 #ifdef WINGMAN_WITH_TORCH
-    const std::string red = "team-paper:" WINGMAN_SOURCE_DIR "/models/team-pursuit.pt," WINGMAN_SOURCE_DIR "/models/team-bait.pt";
+    const std::string red =
+        "team-paper:" WINGMAN_SOURCE_DIR "/models/team-pursuit.pt," WINGMAN_SOURCE_DIR "/models/team-bait.pt";
 #else
     const std::string red = "matrix";  // no models without LibTorch: the matrix game at the same size
 #endif
-    const Result r = RunWingman(std::string("simulate --scenario ") + scenario + " --red " + red + " --time-limit 20 --out " +
-                                out.string(), "timeout -s KILL 20 ");
+    const Result r = RunWingman(
+        std::string("simulate --scenario ") + scenario + " --red " + red + " --time-limit 20 --out " + out.string(),
+        "timeout -s KILL 20 ");
     EXPECT_EQ(r.code, 0) << scenario << ": " << r.output;
   }
   fs::remove_all(out);

@@ -26,7 +26,8 @@ TEST(OutputFolder, AnotherCommandsFolderIsRefusedInOneLineUnlessForced) {
   const Result refused = RunWingman(kEval + out.string());
   EXPECT_EQ(refused.code, 2) << refused.output;
   EXPECT_EQ(CountLines(refused.output), 1) << refused.output;
-  EXPECT_NE(refused.output.find("wingman eval: error: " + out.string() + " holds the output of another command, "
+  EXPECT_NE(refused.output.find("wingman eval: error: " + out.string() +
+                                " holds the output of another command, "
                                 "`wingman simulate"),
             std::string::npos)
       << refused.output;

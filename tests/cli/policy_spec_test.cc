@@ -48,8 +48,8 @@ TEST(PolicySpec, ParsingReadsNoFiles) {
   EXPECT_EQ(ParsePolicySpec("team:/q.pt", "--red").pursuit_model, "/q.pt");
   ::unsetenv("WINGMAN_MODELS");
   EXPECT_EQ(ParsePolicySpec("random", "--blue").kind, PolicyKind::kRandom);
-  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,b", "team-paper:", "team-paper:a",
-                          "team-paper:a,", "team-extend:", "Matrix"})
+  for (const char* bad : {"", "+shield", "matrix+shield", "pursuit:", "team:", "team:a,b",
+                          "team-paper:", "team-paper:a", "team-paper:a,", "team-extend:", "Matrix"})
     EXPECT_THROW(ParsePolicySpec(bad, "--red"), UsageError) << "'" << bad << "'";
 }
 
@@ -70,7 +70,8 @@ TEST(PolicySpec, AnOldNameSaysWhereItsPolicyWent) {
 }
 
 TEST(PolicySpec, BuildsEveryNamedPolicy) {
-  for (const char* spec : {"matrix", "straight", "circle", "random"}) EXPECT_EQ(MakePolicy(spec, "--red")->Name(), spec);
+  for (const char* spec : {"matrix", "straight", "circle", "random"})
+    EXPECT_EQ(MakePolicy(spec, "--red")->Name(), spec);
 }
 
 TEST(PolicySpec, UnknownSpecNamesTheOptionAndTheChoices) {

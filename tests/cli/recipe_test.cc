@@ -36,7 +36,8 @@ TEST(TeamRecipe, ChainsEveryStageFromRandomWeightsToTheTeacherTurn) {
             matrix2 = StepNamed(recipe, "pursuit-matrix-2"), bait_straight = StepNamed(recipe, "bait-straight"),
             bait_matrix2 = StepNamed(recipe, "bait-matrix-2"), multi_pursuit = StepNamed(recipe, "multi-pursuit-1"),
             multi_bait = StepNamed(recipe, "multi-bait-1"), teacher = StepNamed(recipe, "teacher");
-  for (int i : {straight, matrix, matrix2, bait_straight, bait_matrix2, multi_pursuit, multi_bait, teacher}) ASSERT_GE(i, 0);
+  for (int i : {straight, matrix, matrix2, bait_straight, bait_matrix2, multi_pursuit, multi_bait, teacher})
+    ASSERT_GE(i, 0);
   EXPECT_EQ(recipe.steps[straight].init_from, -1);
   EXPECT_EQ(recipe.steps[bait_straight].init_from, -1);
   EXPECT_EQ(recipe.steps[matrix2].init_from, matrix);
@@ -57,8 +58,9 @@ TEST(TeamRecipe, ChainsEveryStageFromRandomWeightsToTheTeacherTurn) {
   }
   std::string products;
   for (const cli::RecipeProduct& p : recipe.products) products += p.name + "=" + recipe.steps[p.step].stage.name + " ";
-  EXPECT_EQ(products, "pursuit-basic=pursuit-mixed pursuit=pursuit-matrix-2 bait=bait-matrix-2 "
-                      "team-pursuit=multi-pursuit-1 team-bait=multi-bait-1 ");
+  EXPECT_EQ(products,
+            "pursuit-basic=pursuit-mixed pursuit=pursuit-matrix-2 bait=bait-matrix-2 "
+            "team-pursuit=multi-pursuit-1 team-bait=multi-bait-1 ");
 }
 
 TEST(TeamRecipe, FollowsTheSchedulesBudgetsAndRounds) {
@@ -101,11 +103,14 @@ TEST(TeamRecipe, TheShieldFliesInTheTeacherTurnOnlyWhateverTheSettingsSay) {
 std::string TinyRecipe(const fs::path& out, int teacher_steps = 2000) {
   return "train --recipe team --config " + std::string(WINGMAN_SOURCE_DIR) +
          "/configs/quick.toml --set schedule.basic_straight_steps=1500 --set schedule.basic_circle_steps=1500 "
-         "--set schedule.basic_random_steps=1500 --set schedule.basic_mixed_steps=1500 --set schedule.matrix_steps=1500 "
-         "--set schedule.multi_steps=1500 --set recipe.teacher_steps=" + std::to_string(teacher_steps) +
+         "--set schedule.basic_random_steps=1500 --set schedule.basic_mixed_steps=1500 --set "
+         "schedule.matrix_steps=1500 "
+         "--set schedule.multi_steps=1500 --set recipe.teacher_steps=" +
+         std::to_string(teacher_steps) +
          " --set recipe.candidate_every_steps=500 --set recipe.validation_episodes=2 "
          "--set recipe.validation_time_limit_s=30 --set learner.learning_starts=500 "
-         "--set schedule.episode_time_limit_s=60 --seed 3 --out " + out.string();
+         "--set schedule.episode_time_limit_s=60 --seed 3 --out " +
+         out.string();
 }
 
 TEST(TeamRecipeRun, EndsWithTheChosenTeamItsSpecAndTheProvenanceOfEveryModel) {
@@ -124,7 +129,7 @@ TEST(TeamRecipeRun, EndsWithTheChosenTeamItsSpecAndTheProvenanceOfEveryModel) {
   bool found = false;
   for (const nlohmann::json& c : choice.at("candidates")) {
     found = found || c.at("file") == chosen;
-    EXPECT_EQ(c.at("rows").size(), 3u);  // 2v1, 2v2, 3v2
+    EXPECT_EQ(c.at("rows").size(), 3u);                                                         // 2v1, 2v2, 3v2
     EXPECT_GE(c.at("lose").get<int>(), summary.at("chosen").at("validation_lose").get<int>());  // the fewest
   }
   EXPECT_TRUE(found);
@@ -167,7 +172,8 @@ TEST(TeamRecipeRun, BadInputIsOneLineAndLosesNothing) {
   const Result corrupt = RunWingman(TinyRecipe(out) + " --resume");
   EXPECT_EQ(corrupt.code, 1) << corrupt.output;
   EXPECT_EQ(CountLines(corrupt.output), 1) << corrupt.output;
-  EXPECT_NE(corrupt.output.find(model.string() + ": changed since the recipe wrote it"), std::string::npos) << corrupt.output;
+  EXPECT_NE(corrupt.output.find(model.string() + ": changed since the recipe wrote it"), std::string::npos)
+      << corrupt.output;
   EXPECT_EQ(Slurp(out / "team.pt"), team);
 
   // a missing one
@@ -204,7 +210,8 @@ TEST(TeamRecipeRun, AnInterruptedRecipeResumesWhereItStopped) {
   EXPECT_NE(resumed.output.find("steps finished earlier, skipped"), std::string::npos) << resumed.output;
   const nlohmann::json summary = nlohmann::json::parse(Slurp(out / "summary.json"));
   EXPECT_EQ(summary.at("steps").size(), 15u);
-  for (const nlohmann::json& step : summary.at("steps")) EXPECT_TRUE(fs::exists(out / step.at("folder").get<std::string>() / "model.pt"));
+  for (const nlohmann::json& step : summary.at("steps"))
+    EXPECT_TRUE(fs::exists(out / step.at("folder").get<std::string>() / "model.pt"));
 }
 
 }  // namespace

@@ -24,7 +24,8 @@ using wingman::testing::TempDir;
 
 TEST(Simulate, WritesAllFourOutputs) {
   const fs::path out = TempDir("outputs");
-  const Result r = RunWingman("simulate --scenario 2v2 --red matrix --blue matrix --seed 7 --time-limit 120 --out " + out.string());
+  const Result r =
+      RunWingman("simulate --scenario 2v2 --red matrix --blue matrix --seed 7 --time-limit 120 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"summary.json", "trajectory.csv", "replay.acmi", "tracks.png", "config.toml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
@@ -61,7 +62,7 @@ TEST(Simulate, EveryPolicyPairAndScenarioRuns) {
     for (const char* red : {"matrix", "straight", "circle", "random"}) {
       for (const char* blue : {"matrix", "straight", "circle", "random"}) {
         const Result r = RunWingman(std::string("simulate --time-limit 20 --scenario ") + scenario + " --red " + red +
-                             " --blue " + blue + " --out " + out.string());
+                                    " --blue " + blue + " --out " + out.string());
         ASSERT_EQ(r.code, 0) << scenario << " " << red << " " << blue << ": " << r.output;
         const auto summary = nlohmann::json::parse(Slurp(out / "summary.json"));
         EXPECT_EQ(summary["scenario"], scenario);
@@ -99,14 +100,18 @@ TEST(Simulate, BadArgumentsGetOneLineAndANonZeroExit) {
 
 TEST(Simulate, ConfigOverridesReachTheModel) {
   const fs::path out = TempDir("override");
-  ASSERT_EQ(RunWingman("simulate --scenario 1v1 --time-limit 10 --set interception.range_m=900 --out " + out.string()).code, 0);
+  ASSERT_EQ(
+      RunWingman("simulate --scenario 1v1 --time-limit 10 --set interception.range_m=900 --out " + out.string()).code,
+      0);
   EXPECT_NE(Slurp(out / "config.toml").find("range_m = 900"), std::string::npos);
   fs::remove_all(out);
 }
 
 TEST(EvalCommand, WritesTablesAndOneReplayPerScenario) {
   const fs::path out = TempDir("eval");
-  const Result r = RunWingman("eval --scenarios 1v1,2v1 --red straight --blue matrix --time-limits 20,40 --episodes 3 --seed 5 --out " + out.string());
+  const Result r = RunWingman(
+      "eval --scenarios 1v1,2v1 --red straight --blue matrix --time-limits 20,40 --episodes 3 --seed 5 --out " +
+      out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const auto doc = nlohmann::json::parse(Slurp(out / "winrates.json"));
   EXPECT_EQ(doc["rows"].size(), 4u);
@@ -146,7 +151,8 @@ TEST(TrainCommand, BadInputIsOneLine) {
       {"compare --config " + quick + " --stage multi-pursuit", "greedy curves are for the 1v1 stages"},
       {"train --config " + quick + " --stage pursuit-straight --resume", "--resume: nothing to resume in"},
       {"train --config " + quick + " --stage multi-pursuit --pursuit " + std::string(WINGMAN_SOURCE_DIR) +
-           "/models/team-pursuit.pt --bait /nonexistent.pt", "--bait /nonexistent.pt: model file not found"},
+           "/models/team-pursuit.pt --bait /nonexistent.pt",
+       "--bait /nonexistent.pt: model file not found"},
       // the note that no red flies the --bait comes after the usage checks, not before their error
       {"train --config " + quick + " --stage multi-pursuit --pursuit " + std::string(WINGMAN_SOURCE_DIR) +
            "/models/team-pursuit.pt --bait /nonexistent.pt --set schedule.multi_no_roles=true --resume",
@@ -164,13 +170,15 @@ TEST(TrainCommand, BadInputIsOneLine) {
 TEST(TrainCommand, AQuickStageRunsAndItsModelFlies) {
   const fs::path out = TempDir("train_quick");
   const std::string quick = std::string(WINGMAN_SOURCE_DIR) + "/configs/quick.toml";
-  const Result r = RunWingman("train --config " + quick + " --stage bait-straight --set schedule.basic_straight_steps=3000 --out " + out.string());
+  const Result r = RunWingman("train --config " + quick +
+                              " --stage bait-straight --set schedule.basic_straight_steps=3000 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("bait-straight: done"), std::string::npos) << r.output;
   const Result fly = RunWingman("simulate --scenario 1v1 --red bait:" + (out / "model.pt").string() +
                                 " --blue straight --time-limit 30 --out " + (out / "sim").string());
   EXPECT_EQ(fly.code, 0) << fly.output;
-  const Result wrong = RunWingman("simulate --red pursuit:" + (out / "model.pt").string() + " --out " + (out / "sim").string());
+  const Result wrong =
+      RunWingman("simulate --red pursuit:" + (out / "model.pt").string() + " --out " + (out / "sim").string());
   EXPECT_NE(wrong.code, 0);
   EXPECT_NE(wrong.output.find("holds a bait policy"), std::string::npos) << wrong.output;
   fs::remove_all(out);
@@ -183,11 +191,13 @@ TEST(TrainCommand, AMultiUavTurnWithoutRolesNeedsNoBait) {
   const fs::path out = TempDir("train_no_roles");
   const std::string paper = std::string(WINGMAN_SOURCE_DIR) + "/configs/paper.toml";
   const std::string pursuit = std::string(WINGMAN_SOURCE_DIR) + "/models/team-pursuit.pt";
-  const Result r = RunWingman("train --config " + paper + " --stage multi-pursuit --pursuit " + pursuit +
-                              " --bait /nonexistent.pt --set schedule.multi_no_roles=true --set schedule.multi_steps=1200 --out " +
-                              out.string());
+  const Result r =
+      RunWingman("train --config " + paper + " --stage multi-pursuit --pursuit " + pursuit +
+                 " --bait /nonexistent.pt --set schedule.multi_no_roles=true --set schedule.multi_steps=1200 --out " +
+                 out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("--bait /nonexistent.pt: not flown (schedule.multi_no_roles)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--bait /nonexistent.pt: not flown (schedule.multi_no_roles)"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("multi-pursuit: done"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(out / "model.pt"));
   fs::remove_all(out);

@@ -31,7 +31,8 @@ TEST(ModelInit, WritesSeededRandomWeightsWithTheirProvenanceAndKeepsAnExistingFi
   const Result exists = RunWingman("model init" + quick + " --seed 5 --out " + a.string());
   EXPECT_EQ(exists.code, 2);
   EXPECT_EQ(CountLines(exists.output), 1) << exists.output;
-  EXPECT_NE(exists.output.find(a.string() + ": exists (a model file is not overwritten"), std::string::npos) << exists.output;
+  EXPECT_NE(exists.output.find(a.string() + ": exists (a model file is not overwritten"), std::string::npos)
+      << exists.output;
   EXPECT_EQ(Slurp(a), Slurp(b));
   EXPECT_EQ(RunWingman("model init" + quick + " --seed 5 --force --out " + a.string()).code, 0);
   EXPECT_EQ(Slurp(a), Slurp(c));

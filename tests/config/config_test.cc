@@ -42,7 +42,8 @@ substep_s = 0.05
 pitch_limit_deg = 60
 [reward.pursuit]
 w_angle = 0.5
-)", "test.toml");
+)",
+            "test.toml");
   EXPECT_EQ(s.model.flight.substep_s, 0.05);
   EXPECT_NEAR(s.model.flight.pitch_limit_rad, M_PI / 3.0, 1e-15);
   EXPECT_EQ(s.model.pursuit.w_angle, 0.5);
@@ -102,7 +103,8 @@ TEST(Config, BadOverridesAreClear) {
                        "--set flight.substep_s=abc: key 'flight.substep_s' = 'abc': expected a number"));
   EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "flight.substep_s=0.1x"); }), "expected a number"));
   EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "nope.key=1"); }), "is unknown"));
-  EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "flight.speed_min_mps=400"); }), "speed_min_mps < speed_max_mps"));
+  EXPECT_TRUE(
+      Contains(ErrorOf([&] { ApplyOverride(s, "flight.speed_min_mps=400"); }), "speed_min_mps < speed_max_mps"));
 }
 
 TEST(Config, RelationsAreValidated) {
@@ -120,7 +122,9 @@ TEST(Config, MultiScenariosAreValidatedAsTheyAreRead) {
 
 TEST(Config, TypedSettingsAreParsedOnceAndWrittenBackAsRead) {
   Settings s;
-  ApplyToml(s, "[learner]\nalgorithm = \"double_dqn\"\nhidden = \"64,32\"\nobservation = \"extended\"\n[schedule]\nmulti_scenarios = \"3v1,2v2\"\n",
+  ApplyToml(s,
+            "[learner]\nalgorithm = \"double_dqn\"\nhidden = \"64,32\"\nobservation = "
+            "\"extended\"\n[schedule]\nmulti_scenarios = \"3v1,2v2\"\n",
             "t.toml");
   EXPECT_EQ(s.learner.algorithm, Algorithm::kDoubleDqn);
   EXPECT_EQ(s.learner.hidden, (std::vector<std::int64_t>{64, 32}));
@@ -158,7 +162,8 @@ TEST(Config, OnlySmallRegularFilesAreRead) {
   // /dev/zero would fill memory and a FIFO block: neither is opened
   EXPECT_TRUE(Contains(ErrorOf([] { LoadSettings("/dev/zero"); }), "/dev/zero: not a regular file"));
   EXPECT_TRUE(Contains(ErrorOf([] { LoadSettings("/tmp"); }), "/tmp: not a regular file"));
-  const std::filesystem::path big = std::filesystem::temp_directory_path() / ("wingman_big_" + std::to_string(::getpid()) + ".toml");
+  const std::filesystem::path big =
+      std::filesystem::temp_directory_path() / ("wingman_big_" + std::to_string(::getpid()) + ".toml");
   {
     std::ofstream out(big);
     out << std::string(kMaxConfigBytes + 1, '#');
@@ -171,7 +176,8 @@ TEST(Config, OverridesTakeBaseTenIntegersAndDecimalNumbersOnly) {
   Settings s;
   ApplyOverride(s, "learner.batch_size=010");
   EXPECT_EQ(s.learner.batch_size, 10);
-  EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "learner.batch_size=0x10"); }), "expected an integer in base 10"));
+  EXPECT_TRUE(
+      Contains(ErrorOf([&] { ApplyOverride(s, "learner.batch_size=0x10"); }), "expected an integer in base 10"));
   EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "learner.batch_size=1e3"); }), "expected an integer in base 10"));
   EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "flight.substep_s=0x1p-3"); }), "expected a number"));
   EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "flight.substep_s= 0.05"); }), "expected a number"));
@@ -224,11 +230,13 @@ TEST(Config, ARemovedKeyReadsOnlyAtTheValueThisBuildFlies) {
   EXPECT_NO_THROW(ApplyToml(s, "[allocation]\nthreat_range_m = 2000.0\nbracket_angle_deg = 120\n", "old.toml"));
   EXPECT_EQ(ToToml(s), ToToml(Settings{}));
   const std::string other = ErrorOf([&] { ApplyToml(s, "[allocation]\nthreat_range_m = 1500.0\n", "old.toml"); });
-  EXPECT_EQ(other, "old.toml: key 'allocation.threat_range_m' was removed (team-cover, team-drag and team-escort were "
-                   "removed; docs/experiments/): it reads only at 2000, the value this build flies");
+  EXPECT_EQ(other,
+            "old.toml: key 'allocation.threat_range_m' was removed (team-cover, team-drag and team-escort were "
+            "removed; docs/experiments/): it reads only at 2000, the value this build flies");
   const std::string set = ErrorOf([&] { ApplyOverride(s, "allocation.bracket_radius_m=1500"); });
-  EXPECT_EQ(set, "--set allocation.bracket_radius_m=1500: key 'allocation.bracket_radius_m' was removed (team-bracket "
-                 "was removed; docs/experiments/)");
+  EXPECT_EQ(set,
+            "--set allocation.bracket_radius_m=1500: key 'allocation.bracket_radius_m' was removed (team-bracket "
+            "was removed; docs/experiments/)");
   // and the file the built-ins are written to names it no more
   EXPECT_FALSE(Contains(ToToml(Settings{}), "threat_range_m"));
 }

@@ -30,7 +30,8 @@ TEST(StrictNumber, NumbersAreFiniteDecimals) {
   EXPECT_DOUBLE_EQ(*ParseDecimalNumber("-.5"), -0.5);
   EXPECT_DOUBLE_EQ(*ParseDecimalNumber("+3."), 3.0);
   EXPECT_DOUBLE_EQ(*ParseDecimalNumber("300"), 300.0);
-  for (const char* bad : {"", ".", "e5", "1e", "1e+", "0x1p3", "inf", "nan", "-inf", "1e999", "3 ", "3s", "1..2", "1e5.5"})
+  for (const char* bad :
+       {"", ".", "e5", "1e", "1e+", "0x1p3", "inf", "nan", "-inf", "1e999", "3 ", "3s", "1..2", "1e5.5"})
     EXPECT_FALSE(ParseDecimalNumber(bad).has_value()) << "'" << bad << "'";
 }
 

@@ -66,7 +66,8 @@ Batch Rows(const Batch& b, std::size_t first, std::size_t n) {
 // This rank's share of `whole`, rank by rank as dist::ShareOf splits it.
 Batch Share(const Batch& whole) {
   std::size_t first = 0;
-  for (int r = 0; r < World().rank(); ++r) first += static_cast<std::size_t>(dist::ShareOf(whole.size(), r, World().size()));
+  for (int r = 0; r < World().rank(); ++r)
+    first += static_cast<std::size_t>(dist::ShareOf(whole.size(), r, World().size()));
   return Rows(whole, first, static_cast<std::size_t>(dist::ShareOf(whole.size(), World().rank(), World().size())));
 }
 
@@ -99,7 +100,8 @@ TEST(DataParallelLearner, AllreducedGradientIsTheGradientOfTheWholeBatch) {
   Learner alone(Config());
   const std::vector<float> own = alone.Gradient(Share(whole));
   double apart = 0.0;
-  for (std::size_t i = 0; i < own.size(); ++i) apart = std::max(apart, std::abs(static_cast<double>(own[i]) - expected[i]));
+  for (std::size_t i = 0; i < own.size(); ++i)
+    apart = std::max(apart, std::abs(static_cast<double>(own[i]) - expected[i]));
   EXPECT_GT(apart, 1e-4);
 }
 

@@ -88,9 +88,7 @@ TEST(AcmiWriterTest, HeaderAndGlobalObject) {
   EXPECT_TRUE(title);
 }
 
-TEST(AcmiWriterTest, OutputIsDeterministic) {
-  EXPECT_EQ(AcmiReplay(TwoUavRecording()), AcmiReplay(TwoUavRecording()));
-}
+TEST(AcmiWriterTest, OutputIsDeterministic) { EXPECT_EQ(AcmiReplay(TwoUavRecording()), AcmiReplay(TwoUavRecording())); }
 
 TEST(AcmiWriterTest, OneTimeFramePerRecordedFrame) {
   std::vector<double> times;
@@ -160,8 +158,7 @@ TEST(AcmiWriterTest, ThousandMetresNorthIsAbout0008993DegreesOfLatitude) {
   EXPECT_NEAR(offset.lat_deg, 0.008993, 1e-6);
   EXPECT_DOUBLE_EQ(offset.lon_deg, 0.0);
   // east metres shrink with the reference parallel: 1000 m / (R cos 30 deg)
-  EXPECT_NEAR(LocalToLonLatOffset(1000.0, 0.0).lon_deg, 0.008993 / std::cos(std::numbers::pi / 6),
-              1e-6);
+  EXPECT_NEAR(LocalToLonLatOffset(1000.0, 0.0).lon_deg, 0.008993 / std::cos(std::numbers::pi / 6), 1e-6);
 }
 
 TEST(AcmiWriterTest, TransformIsOffsetFromReferenceWithAnglesInDegrees) {

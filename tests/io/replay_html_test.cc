@@ -50,8 +50,8 @@ TEST(ReplayHtmlTest, EmbeddedDataRoundTripsToTheRecording) {
   const sim::Model model;
   const sim::Recording rec = RecordedEngagement(model);
   ASSERT_FALSE(rec.events.empty());
-  const std::vector<nlohmann::json> docs =
-      EmbeddedReplays(ViewerPage("t", "", {ReplayDataJson(rec, model, {"2v2", "2v2: matrix vs matrix", "matrix", "matrix"})}));
+  const std::vector<nlohmann::json> docs = EmbeddedReplays(
+      ViewerPage("t", "", {ReplayDataJson(rec, model, {"2v2", "2v2: matrix vs matrix", "matrix", "matrix"})}));
   ASSERT_EQ(docs.size(), 1u);
   const nlohmann::json& d = docs[0];
   EXPECT_EQ(d.at("format"), "wingman-replay");

@@ -21,7 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("wingman_run_folder_test_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("wingman_run_folder_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   for (const auto& entry : fs::directory_iterator(fs::temp_directory_path()))
     if (entry.path().filename().string().rfind(dir.filename().string() + ".old-", 0) == 0) fs::remove_all(entry.path());
@@ -61,7 +62,8 @@ std::string ErrorOf(F claim) {
 std::vector<fs::path> Asides(const fs::path& dir) {
   std::vector<fs::path> found;
   for (const auto& entry : fs::directory_iterator(dir.parent_path()))
-    if (entry.path().filename().string().rfind(dir.filename().string() + ".old-", 0) == 0) found.push_back(entry.path());
+    if (entry.path().filename().string().rfind(dir.filename().string() + ".old-", 0) == 0)
+      found.push_back(entry.path());
   return found;
 }
 
@@ -153,7 +155,8 @@ TEST(RunFolder, FilesNoRunRecordedAreRefusedAndLeftAlone) {
   const fs::path dir = FreshDir("foreign");
   Write(dir / "notes.txt", "mine");
   for (const bool force : {false, true}) {
-    const std::string error = ErrorOf<FolderRefusedError>([&] { RunFolder::Claim(dir, Request("eval", false, force)); });
+    const std::string error =
+        ErrorOf<FolderRefusedError>([&] { RunFolder::Claim(dir, Request("eval", false, force)); });
     EXPECT_NE(error.find("that no Wingman run recorded"), std::string::npos) << error;
   }
   EXPECT_EQ(Read(dir / "notes.txt"), "mine");
@@ -278,8 +281,9 @@ TEST(RunFolder, AManifestNamingFilesOutsideItsFolderIsRefused) {
   EXPECT_NE(error.find("not a Wingman run manifest"), std::string::npos) << error;
   EXPECT_EQ(Read(victim), "keep");
   Write(dir / kManifestFileName, "{ not json");
-  EXPECT_NE(ErrorOf<FolderRefusedError>([&] { RunFolder::Claim(dir, Request("eval")); }).find("not a Wingman run manifest"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf<FolderRefusedError>([&] { RunFolder::Claim(dir, Request("eval")); }).find("not a Wingman run manifest"),
+      std::string::npos);
   fs::remove_all(dir);
   fs::remove(victim);
 }
@@ -291,8 +295,9 @@ TEST(RunFolder, ATrainingFromBeforeManifestsResumesButIsNotReplaced) {
   EXPECT_NE(error.find("written before manifests: continue it with --resume"), std::string::npos) << error;
   error = ErrorOf<FolderRefusedError>([&] { RunFolder::Claim(dir, Request("train", false, true)); });
   EXPECT_NE(error.find("written before manifests"), std::string::npos) << error;
-  EXPECT_NE(ErrorOf<FolderRefusedError>([&] { RunFolder::Claim(dir, Request("eval")); }).find("no Wingman run recorded"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf<FolderRefusedError>([&] { RunFolder::Claim(dir, Request("eval")); }).find("no Wingman run recorded"),
+      std::string::npos);
   EXPECT_TRUE(RunFolder::Claim(dir, Request("train", true)).continued());
   EXPECT_TRUE(fs::exists(dir / "checkpoint" / "state.json"));
   fs::remove_all(dir);

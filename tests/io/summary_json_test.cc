@@ -13,10 +13,8 @@ sim::Recording RecordingWithEvents() {
   recording.scenario = "2v2";
   recording.seed = 18446744073709551615ull;  // the largest seed must survive
   recording.time_limit_s = 300.0;
-  recording.uavs = {{"red0", sim::Team::kRed},
-                    {"red1", sim::Team::kRed},
-                    {"blue0", sim::Team::kBlue},
-                    {"blue1", sim::Team::kBlue}};
+  recording.uavs = {
+      {"red0", sim::Team::kRed}, {"red1", sim::Team::kRed}, {"blue0", sim::Team::kBlue}, {"blue1", sim::Team::kBlue}};
   recording.events = {{.t_s = 12.3, .kind = sim::EventKind::kInterception, .by = 0, .target = 2},
                       {.t_s = 40.0, .kind = sim::EventKind::kOutOfBounds, .by = -1, .target = 3},
                       {.t_s = 41.5, .kind = sim::EventKind::kCollision, .by = 3, .target = 1}};
@@ -36,8 +34,7 @@ TEST(SummaryJsonTest, TopLevelFieldsParseBack) {
 }
 
 TEST(SummaryJsonTest, EventsUseNamesAndNullForNoActor) {
-  const nlohmann::json events =
-      nlohmann::json::parse(SummaryJson(RecordingWithEvents())).at("events");
+  const nlohmann::json events = nlohmann::json::parse(SummaryJson(RecordingWithEvents())).at("events");
   ASSERT_EQ(events.size(), 3u);
   EXPECT_DOUBLE_EQ(events[0].at("t_s").get<double>(), 12.3);
   EXPECT_EQ(events[0].at("kind"), "interception");

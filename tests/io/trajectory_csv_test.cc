@@ -21,12 +21,7 @@ sim::Recording TwoUavRecording() {
     frame.t_s = t;
     frame.decision = k % 2 == 0;
     const double blue_t = t < 1.5 ? t : 1.5;
-    frame.states = {{.x_m = 100.0 * t,
-                     .y_m = 0.0,
-                     .z_m = 7000.0,
-                     .v_mps = 200.0,
-                     .gamma_rad = 0.1,
-                     .psi_rad = 1.0},
+    frame.states = {{.x_m = 100.0 * t, .y_m = 0.0, .z_m = 7000.0, .v_mps = 200.0, .gamma_rad = 0.1, .psi_rad = 1.0},
                     {.x_m = 5000.0 - 100.0 * blue_t, .y_m = 20.0, .z_m = 6500.0, .v_mps = 180.0}};
     frame.controls = {{.nx = 0.5, .nz = 1.0, .phi_rad = 0.25}, {}};
     frame.alive = {1, static_cast<std::uint8_t>(t < 1.5 ? 1 : 0)};
@@ -77,8 +72,7 @@ TEST(TrajectoryCsvTest, OneRowPerDecisionFrameWhileAliveThenOneRemovalRow) {
 TEST(TrajectoryCsvTest, RowHoldsStateControlsAndTeam) {
   const std::vector<std::string> red = RowsOf(Lines(TrajectoryCsv(TwoUavRecording())), "red0");
   ASSERT_GE(red.size(), 2u);
-  EXPECT_EQ(red[1],
-            "1.000000,red0,red,100.000000,0.000000,7000.000000,200.000000,0.1,1,0.5,1,0.25,1");
+  EXPECT_EQ(red[1], "1.000000,red0,red,100.000000,0.000000,7000.000000,200.000000,0.1,1,0.5,1,0.25,1");
   const std::vector<std::string> blue = RowsOf(Lines(TrajectoryCsv(TwoUavRecording())), "blue0");
   ASSERT_FALSE(blue.empty());
   EXPECT_NE(blue[0].find(",blue0,blue,"), std::string::npos) << blue[0];

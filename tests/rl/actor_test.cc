@@ -91,7 +91,8 @@ TEST(Actor, ATrainingShieldOverridesTheGreedyChoiceAndTheTransitionsHoldWhatWasF
     Recorder sink;
     std::vector<EpisodeRecord> finished;
     for (int step = 0; step < 300; ++step) actor.Step(step, sink, finished);
-    return static_cast<int>(std::count_if(sink.actions.begin(), sink.actions.end(), [&](int a) { return a != straight; }));
+    return static_cast<int>(
+        std::count_if(sink.actions.begin(), sink.actions.end(), [&](int a) { return a != straight; }));
   };
   EXPECT_EQ(overridden(false), 0);
   EXPECT_GT(overridden(true), 0);

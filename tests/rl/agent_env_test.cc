@@ -75,8 +75,8 @@ TEST(AgentEnv, RolesAndTargetsAreTheAllocatorsAndObservationsMatch) {
   for (int r : env.agents()) {
     EXPECT_EQ(env.role(r), a.role[r]);
     EXPECT_EQ(env.target(r), a.target[r]);
-    const sim::Observation expected = sim::Observe(env.engagement().uav(r).state,
-                                                   env.engagement().uav(a.target[r]).state, m);
+    const sim::Observation expected =
+        sim::Observe(env.engagement().uav(r).state, env.engagement().uav(a.target[r]).state, m);
     EXPECT_EQ(env.observation(r), expected);
     baits += a.role[r] == sim::Role::kBait;
   }

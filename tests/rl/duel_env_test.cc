@@ -7,9 +7,9 @@
 #include <set>
 
 #include "rl/network_policy.h"
+#include "shield_checks.h"
 #include "sim/actions.h"
 #include "sim/reward.h"
-#include "shield_checks.h"
 
 namespace wingman::rl {
 namespace {
@@ -48,7 +48,9 @@ TEST(DuelEnv, BaitRewardForTheBaitRole) {
   sim::Observation next{};
   const DuelEnv::StepResult r = env.Act(0, next);
   const sim::Engagement& e = env.engagement();
-  EXPECT_NEAR(r.reward, sim::BaitReward(e.uav(0).state, e.uav(1).state, sim::Fate::kFlying, m.bait, m.interception.range_m), 1e-6);
+  EXPECT_NEAR(r.reward,
+              sim::BaitReward(e.uav(0).state, e.uav(1).state, sim::Fate::kFlying, m.bait, m.interception.range_m),
+              1e-6);
 }
 
 TEST(DuelEnv, TimeLimitIsNotTerminalAndResets) {

@@ -53,9 +53,11 @@ TEST(Learner, DoubleDqnTargetUsesTheOnlineArgmaxAndTheTargetValue) {
   int differs_from_dqn = 0;
   for (int i = 0; i < 8; ++i) {
     const auto a = q_online[i].argmax().item<std::int64_t>();
-    const float expected = rewards[i].item<float>() + 0.95f * (1.0f - terminals[i].item<float>()) * q_target[i][a].item<float>();
+    const float expected =
+        rewards[i].item<float>() + 0.95f * (1.0f - terminals[i].item<float>()) * q_target[i][a].item<float>();
     EXPECT_NEAR(y[i].item<float>(), expected, 1e-5) << i;
-    const float dqn = rewards[i].item<float>() + 0.95f * (1.0f - terminals[i].item<float>()) * q_target[i].max().item<float>();
+    const float dqn =
+        rewards[i].item<float>() + 0.95f * (1.0f - terminals[i].item<float>()) * q_target[i].max().item<float>();
     differs_from_dqn += std::abs(dqn - expected) > 1e-6 ? 1 : 0;
   }
   EXPECT_GT(differs_from_dqn, 0);  // the batch tells Double DQN from DQN
@@ -70,7 +72,8 @@ TEST(Learner, DqnTargetUsesTheTargetMax) {
   torch::NoGradGuard g;
   const torch::Tensor max_q = std::get<0>(learner.target()->forward(next).max(1));
   for (int i = 0; i < 4; ++i)
-    EXPECT_NEAR(y[i].item<float>(), rewards[i].item<float>() + 0.95f * (1.f - terminals[i].item<float>()) * max_q[i].item<float>(), 1e-5);
+    EXPECT_NEAR(y[i].item<float>(),
+                rewards[i].item<float>() + 0.95f * (1.f - terminals[i].item<float>()) * max_q[i].item<float>(), 1e-5);
 }
 
 TEST(Learner, FusedAdamStepIsLibTorchsAdamToFloatRounding) {
@@ -130,7 +133,8 @@ TEST(Learner, ClippingFoldedIntoAdamIsClipGradNormThenAdam) {
     FusedAdamStep(fused, static_cast<float>(max_norm / (norm + 1e-6)));
   }
   const auto pa = a->parameters(), pb = b->parameters();
-  for (std::size_t k = 0; k < pa.size(); ++k) EXPECT_TRUE(torch::allclose(pa[k], pb[k], 1e-5, 1e-6)) << "parameter " << k;
+  for (std::size_t k = 0; k < pa.size(); ++k)
+    EXPECT_TRUE(torch::allclose(pa[k], pb[k], 1e-5, 1e-6)) << "parameter " << k;
 }
 
 // A random batch of n transitions (importance weights in (0.5, 1]).
@@ -174,8 +178,7 @@ TEST(Learner, TheLargeMarginLossRanksTheFlownActionAboveTheRefusedOne) {
     const torch::Tensor obs = torch::from_blob(b.obs.data(), {8, sim::kObservationSize}).clone();
     const torch::Tensor q = l.online()->forward(obs);
     double sum = 0.0;
-    for (std::int64_t i = 0; i < 8; ++i)
-      sum += q[i][b.actions[i]].item<double>() - q[i][b.refused[i]].item<double>();
+    for (std::int64_t i = 0; i < 8; ++i) sum += q[i][b.actions[i]].item<double>() - q[i][b.refused[i]].item<double>();
     return sum / 8.0;
   };
   const double before = gap(taught);
@@ -196,7 +199,9 @@ TEST(Learner, TheLargeMarginLossRanksTheFlownActionAboveTheRefusedOne) {
 class AutogradLearner {
  public:
   AutogradLearner(Learner& learner, const config::LearnerConfig& c)
-      : c_(c), online_(sim::kObservationSize, c.hidden, sim::kActionCount), target_(sim::kObservationSize, c.hidden, sim::kActionCount) {
+      : c_(c),
+        online_(sim::kObservationSize, c.hidden, sim::kActionCount),
+        target_(sim::kObservationSize, c.hidden, sim::kActionCount) {
     CopyParameters(learner.online(), online_);
     CopyParameters(learner.target(), target_);
     adam_ = std::make_unique<torch::optim::Adam>(online_->parameters(), torch::optim::AdamOptions(c.learning_rate));
@@ -208,7 +213,8 @@ class AutogradLearner {
       return torch::from_blob(const_cast<float*>(v.data()), {rows, cols}).clone();
     };
     const torch::Tensor obs = f(b.obs, n, sim::kObservationSize), next = f(b.next_obs, n, sim::kObservationSize);
-    const torch::Tensor r = f(b.rewards, n, 1).squeeze(1), done = f(b.terminals, n, 1).squeeze(1), w = f(b.weights, n, 1).squeeze(1);
+    const torch::Tensor r = f(b.rewards, n, 1).squeeze(1), done = f(b.terminals, n, 1).squeeze(1),
+                        w = f(b.weights, n, 1).squeeze(1);
     const torch::Tensor a = torch::tensor(b.actions, torch::kInt64).unsqueeze(1);
     torch::Tensor y;
     {
@@ -219,7 +225,9 @@ class AutogradLearner {
     adam_->zero_grad();
     const torch::Tensor q = online_->forward(obs).gather(1, a).squeeze(1);
     namespace F = torch::nn::functional;
-    (w * F::huber_loss(q, y, F::HuberLossFuncOptions().reduction(torch::kNone).delta(c_.huber_delta))).mean().backward();
+    (w * F::huber_loss(q, y, F::HuberLossFuncOptions().reduction(torch::kNone).delta(c_.huber_delta)))
+        .mean()
+        .backward();
     clip_norms_.push_back(torch::nn::utils::clip_grad_norm_(online_->parameters(), c_.grad_clip_norm));
     adam_->step();
   }
@@ -320,7 +328,8 @@ TEST(Learner, ModelFileRoundTripAndItsErrors) {
     CheckArchitecture(loaded, {512, 1024, 512}, dir / "m.pt");
     FAIL();
   } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("hidden layers 16,16 but the config expects 512,1024,512"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("hidden layers 16,16 but the config expects 512,1024,512"), std::string::npos)
+        << e.what();
   }
   config::LearnerConfig big = Small("meaddqn_per");
   big.hidden = {32};
@@ -388,7 +397,8 @@ TEST(Learner, APaperModelStartsAnExtendedLearnerFlyingAsBefore) {
     FAIL();
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("observes 33 numbers but learner.observation = paper observes 13"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
   ModelInfo info;
   EXPECT_EQ(LoadModel(dir / "extended.pt", &info)->inputs(), 33);

@@ -53,7 +53,8 @@ void ExpectPassMatchesAutograd(const std::vector<std::int64_t>& hidden, std::int
   const auto params = net->parameters();
   for (std::size_t i = 0; i < params.size(); ++i) {
     const double scale = expected2[i].abs().max().item<double>();
-    EXPECT_LE((params[i].grad() - expected2[i]).abs().max().item<double>(), 1e-5 * scale + 1e-7) << "resized, parameter " << i;
+    EXPECT_LE((params[i].grad() - expected2[i]).abs().max().item<double>(), 1e-5 * scale + 1e-7)
+        << "resized, parameter " << i;
   }
 }
 

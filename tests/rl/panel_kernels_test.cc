@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -23,9 +23,9 @@ TEST(PanelKernels, PackPanelsPutsEachOutputsWeightsInItsPanelColumnAndPadsWithZe
   ASSERT_EQ(l.panel_count(), 2u);
   ASSERT_EQ(l.panels.size(), 2 * in * kPanelWidth);
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(l.panels.data()) % 64, 0u);
-  EXPECT_EQ(l.panels[(0 * in + 2) * kPanelWidth + 5], 502.0f);             // output 5, input 2
+  EXPECT_EQ(l.panels[(0 * in + 2) * kPanelWidth + 5], 502.0f);              // output 5, input 2
   EXPECT_EQ(l.panels[(1 * in + 1) * kPanelWidth + 3], 100.0f * 67 + 1.0f);  // output 67, input 1
-  EXPECT_EQ(l.panels[(1 * in + 0) * kPanelWidth + 6], 0.0f);               // past the last output
+  EXPECT_EQ(l.panels[(1 * in + 0) * kPanelWidth + 6], 0.0f);                // past the last output
   EXPECT_EQ(l.bias[69], 69.0f);
   EXPECT_EQ(l.bias[70], 0.0f);
   EXPECT_THROW(PackPanels(weight, bias, in, out + 1), std::invalid_argument);
@@ -57,7 +57,8 @@ TEST(PanelKernels, EveryKernelComputesTheLayerAndWritesOnlyItsOutputs) {
               for (std::size_t i = 0; i < in; ++i) want += weight[o * in + i] * x[r * x_stride + i];
               if (relu) want = std::max(want, 0.0f);
             }
-            EXPECT_EQ(y[r * y_stride + o], want) << KernelName(kernel) << " rows " << rows << " row " << r << " output " << o;
+            EXPECT_EQ(y[r * y_stride + o], want)
+                << KernelName(kernel) << " rows " << rows << " row " << r << " output " << o;
           }
       }
   }

@@ -16,7 +16,8 @@ namespace fs = std::filesystem;
 void WriteModel(const fs::path& file, const std::string& provenance) {
   Weights w;
   w.info = ModelInfo{"pursuit", {4}, 13, 15};
-  w.tensors = {std::vector<float>(4 * 13, 0.5f), std::vector<float>(4), std::vector<float>(15 * 4), std::vector<float>(15)};
+  w.tensors = {std::vector<float>(4 * 13, 0.5f), std::vector<float>(4), std::vector<float>(15 * 4),
+               std::vector<float>(15)};
   w.provenance = provenance;
   std::ofstream(file, std::ios::binary) << EncodeWeights(w);
 }

@@ -19,8 +19,7 @@ namespace wingman::rl::testing {
 /// `q` is given and the proposal is threatened, the safe action `q` ranks highest.
 /// Returns how many decisions the shield overrode.
 inline int CheckShieldedSteps(TrainingEnv& env, const std::function<const sim::Engagement&()>& engagement,
-                              const std::function<int()>& learner, int proposed, std::span<const float> q,
-                              int steps) {
+                              const std::function<int()>& learner, int proposed, std::span<const float> q, int steps) {
   sim::SafetyShield judge;
   int overridden = 0;
   std::vector<Transition> t;

@@ -45,7 +45,8 @@ TEST(StageFiles, DigestIsStableAndSensitive) {
 
 TEST(StageFiles, MetricsAreCutBackToTheCheckpointAndAHalfRowIsDropped) {
   const fs::path d = TempDir("truncate");
-  Write(d / "metrics.csv", kHeader + "10,1,0,1.0,win,0.1,0.0,1.0\n20,2,1,2.0,lose,0.1,0.0,2.0\n30,3,0,3.0,win,0.1,0.0,3");
+  Write(d / "metrics.csv",
+        kHeader + "10,1,0,1.0,win,0.1,0.0,1.0\n20,2,1,2.0,lose,0.1,0.0,2.0\n30,3,0,3.0,win,0.1,0.0,3");
   TruncateMetrics(d / "metrics.csv", 1);
   EXPECT_EQ(Slurp(d / "metrics.csv"), kHeader + "10,1,0,1.0,win,0.1,0.0,1.0\n");
   TruncateMetrics(d / "metrics.csv", 0);
@@ -82,7 +83,8 @@ TEST(StageFiles, MetricsWrittenAreReadBackAndAResumeAppends) {
     MetricsWriter w(csv, true);
     w.Write({240, 1, -4.0, sim::Outcome::kLose, 0.5}, 2, 0.25, 20.0);
   }
-  EXPECT_EQ(Slurp(csv), kHeader + "120,1,3,12.5000,win,0.25000,0.500000,10.00\n240,2,1,-4.0000,lose,0.50000,0.250000,20.00\n");
+  EXPECT_EQ(Slurp(csv),
+            kHeader + "120,1,3,12.5000,win,0.25000,0.500000,10.00\n240,2,1,-4.0000,lose,0.50000,0.250000,20.00\n");
   const std::vector<EpisodePoint> points = ReadMetrics(csv);
   ASSERT_EQ(points.size(), 2u);
   EXPECT_EQ(points[0].step, 120.0);
@@ -137,7 +139,8 @@ TEST(StageFiles, AResumedStageKeepsTheSnapshotsUpToItsCheckpoint) {
   const fs::path d = TempDir("snapshots_resume");
   {
     SnapshotLog log(d, 100, 0, false);
-    for (std::int64_t steps : {100, 200, 300}) log.Take(steps, steps / 10, 0.1 * static_cast<double>(steps), [](const fs::path& f) { std::ofstream(f) << "w"; });
+    for (std::int64_t steps : {100, 200, 300})
+      log.Take(steps, steps / 10, 0.1 * static_cast<double>(steps), [](const fs::path& f) { std::ofstream(f) << "w"; });
   }
   SnapshotLog resumed(d, 100, 250, true);  // the checkpoint was at 250 steps
   EXPECT_EQ(resumed.last(), 200);
@@ -155,7 +158,8 @@ TEST(StageFiles, ReadSnapshotsRefusesAnotherFileOrABrokenRow) {
   EXPECT_THROW(ReadSnapshots(d / "missing.csv"), std::runtime_error);
   std::ofstream(d / "other.csv") << "step,episode\n";
   EXPECT_THROW(ReadSnapshots(d / "other.csv"), std::runtime_error);
-  for (const char* row : {"10,1,0.5", "10,1,0.5,f.pt,x", "-1,1,0.5,f.pt", "10,1,nan,f.pt", "10x,1,0.5,f.pt", "10,1,0.5,"}) {
+  for (const char* row :
+       {"10,1,0.5", "10,1,0.5,f.pt,x", "-1,1,0.5,f.pt", "10,1,nan,f.pt", "10x,1,0.5,f.pt", "10,1,0.5,"}) {
     std::ofstream(d / "bad.csv") << "env_steps,updates,wall_s,file\n" << row << "\n";
     try {
       ReadSnapshots(d / "bad.csv");
@@ -168,10 +172,11 @@ TEST(StageFiles, ReadSnapshotsRefusesAnotherFileOrABrokenRow) {
 
 // A checkpoint of pursuit-straight at 100 env steps and 7 updates, written under `digest`.
 void WritePursuitCheckpoint(const fs::path& out, const std::string& digest, const std::string& settings_toml) {
-  WriteCheckpoint(out, [](const fs::path& dir) { Write(dir / "weights", "w"); },
-                  R"({"stage": "pursuit-straight", "hidden": "64,64", "settings_digest": ")" + digest +
-                      R"(", "updates": 7, "env_steps": 100, "episodes": 0, "wall_s": 1.5})",
-                  settings_toml);
+  WriteCheckpoint(
+      out, [](const fs::path& dir) { Write(dir / "weights", "w"); },
+      R"({"stage": "pursuit-straight", "hidden": "64,64", "settings_digest": ")" + digest +
+          R"(", "updates": 7, "env_steps": 100, "episodes": 0, "wall_s": 1.5})",
+      settings_toml);
 }
 
 TEST(StageFiles, ResumeNamesAnotherStagesCheckpointAndLoadsAMatchingOne) {

@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <set>
 
+#include "shield_checks.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
 #include "sim/reward.h"
-#include "shield_checks.h"
 
 namespace wingman::rl {
 namespace {
@@ -28,9 +28,9 @@ TEST(TeamEnv, LearnersAreTheTrainedRoleObservingTheirTargets) {
     sim::Scenario scenario;
     std::size_t learners, partners;
   };
-  for (const Case& c : {Case{Role::kPursuit, {2, 1}, 2, 0}, Case{Role::kPursuit, {2, 2}, 1, 1},
-                        Case{Role::kPursuit, {3, 2}, 2, 1}, Case{Role::kBait, {3, 2}, 1, 2},
-                        Case{Role::kBait, {2, 2}, 1, 1}}) {
+  for (const Case& c :
+       {Case{Role::kPursuit, {2, 1}, 2, 0}, Case{Role::kPursuit, {2, 2}, 1, 1}, Case{Role::kPursuit, {3, 2}, 2, 1},
+        Case{Role::kBait, {3, 2}, 1, 2}, Case{Role::kBait, {2, 2}, 1, 1}}) {
     const TeamEnv env(m, c.role, {c.scenario}, 300.0, 5);
     SCOPED_TRACE(c.scenario.Name());
     ASSERT_EQ(env.learners().size(), c.learners);
@@ -73,7 +73,8 @@ TEST(TeamEnv, EachRoleObservesItsPresetAndTransitionsKeepTheLearnersRows) {
   env.Step(std::vector<int>(2, 0), std::vector<int>(1, 0), {}, t);
   ASSERT_EQ(t.size(), 2u);
   for (std::size_t k = 0; k < t.size(); ++k) {
-    EXPECT_TRUE(std::equal(t[k].obs.begin(), t[k].obs.begin() + wide, lo.begin() + static_cast<std::ptrdiff_t>(k * wide)));
+    EXPECT_TRUE(
+        std::equal(t[k].obs.begin(), t[k].obs.begin() + wide, lo.begin() + static_cast<std::ptrdiff_t>(k * wide)));
     sim::ObserveInto(env.engagement(), learners[k], before.target[learners[k]], presets[0], expected);
     EXPECT_TRUE(std::equal(expected.begin(), expected.end(), t[k].next_obs.begin()));
   }

@@ -72,7 +72,8 @@ TEST(TeamPolicy, EachNetworkObservesItsOwnPreset) {
             extended);
   const sim::Model m;
   const sim::Engagement e = TwoVersusTwo(m);
-  TeamPolicy team(extended, models.bait, team::AllocationMode::kTableI, "team-paper");  // an extended pursuer beside a paper bait
+  TeamPolicy team(extended, models.bait, team::AllocationMode::kTableI,
+                  "team-paper");  // an extended pursuer beside a paper bait
   team.Reset(e, sim::Team::kRed, 1);
   std::vector<sim::Controls> controls(4);
   team.Decide(e, sim::Team::kRed, controls);
@@ -112,7 +113,8 @@ TEST(TeamPolicy, WrongRoleFilesAreClearErrors) {
   const Models models;
   EXPECT_THROW(TeamPolicy(models.bait, models.bait, team::AllocationMode::kTableI, "team-paper"), ModelError);
   EXPECT_THROW(TeamPolicy(models.pursuit, models.pursuit, team::AllocationMode::kTableI, "team-paper"), ModelError);
-  EXPECT_THROW(TeamPolicy(models.dir / "missing.pt", models.bait, team::AllocationMode::kTableI, "team-paper"), ModelError);
+  EXPECT_THROW(TeamPolicy(models.dir / "missing.pt", models.bait, team::AllocationMode::kTableI, "team-paper"),
+               ModelError);
   EXPECT_NO_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kNearestPursuit, "team"));
   EXPECT_THROW(TeamPolicy(models.pursuit, "", team::AllocationMode::kTableI, "team-paper"), ModelError);
   // the free fighter flies a manoeuvre, not the bait network

@@ -11,9 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "rl/learner.h"
+#include "rl/network_policy.h"
 #include "rl/provenance.h"
 #include "sim/actions.h"
-#include "rl/network_policy.h"
 #include "sim/engagement.h"
 #include "sim/scripted.h"
 
@@ -69,7 +69,8 @@ TEST(Trainer, TheUpdateRatioIsEnforced) {
   ASSERT_TRUE(r.completed);
   EXPECT_EQ(r.env_steps, 6000);  // 4 environments, 1500 batched steps
   EXPECT_EQ(r.updates, 500);     // (6000 - 1000) * 0.1, exactly
-  for (const char* f : {"model.pt", "metrics.csv", "reward_curve.png", "summary.json", "config.toml", "checkpoint/state.json"})
+  for (const char* f :
+       {"model.pt", "metrics.csv", "reward_curve.png", "summary.json", "config.toml", "checkpoint/state.json"})
     EXPECT_TRUE(fs::exists(o.out / f)) << f;
   fs::remove_all(o.out);
 }
@@ -300,7 +301,8 @@ TEST(Trainer, TheSelfPlayPoolIsCheckedBeforeTheStageStarts) {
   };
   config::Settings bait = s;
   bait.schedule.self_play_models = {(dir / "b.pt").string()};
-  EXPECT_NE(error_of(bait).find("b.pt holds a bait policy, expected a pursuit one"), std::string::npos) << error_of(bait);
+  EXPECT_NE(error_of(bait).find("b.pt holds a bait policy, expected a pursuit one"), std::string::npos)
+      << error_of(bait);
   config::Settings missing = s;
   missing.schedule.self_play_models = {(dir / "absent.pt").string()};
   EXPECT_NE(error_of(missing).find("absent.pt: model file not found"), std::string::npos) << error_of(missing);
@@ -314,7 +316,8 @@ TEST(Trainer, TheSelfPlayPoolIsCheckedBeforeTheStageStarts) {
   config::Settings no_roles_reallocated = Quick();
   no_roles_reallocated.schedule.multi_no_roles = true;
   no_roles_reallocated.schedule.multi_reallocate_roles = true;
-  EXPECT_NE(error_of(no_roles_reallocated).find("schedule.multi_no_roles and schedule.multi_reallocate_roles: expected at most one"),
+  EXPECT_NE(error_of(no_roles_reallocated)
+                .find("schedule.multi_no_roles and schedule.multi_reallocate_roles: expected at most one"),
             std::string::npos)
       << error_of(no_roles_reallocated);
   config::Settings no_roles = Quick();
@@ -350,7 +353,7 @@ TEST(Trainer, ScheduleAndStages) {
   EXPECT_EQ(FindStage("multi-bait", sc).role, Role::kBait);
   two_rounds.multi_scenarios = sim::ParseScenarioList("2v1,3v1");
   EXPECT_THROW(MultiSchedule(two_rounds), std::invalid_argument);  // no bait anywhere
-  two_rounds.multi_no_roles = true;  // pursuit turns only, so no bait is needed
+  two_rounds.multi_no_roles = true;                                // pursuit turns only, so no bait is needed
   const auto pursuit_turns = MultiSchedule(two_rounds);
   ASSERT_EQ(pursuit_turns.size(), 2u);
   EXPECT_EQ(pursuit_turns[0].name, "multi-pursuit-1");

@@ -72,8 +72,9 @@ TEST(WeightsFile, EveryDamageIsOneClearError) {
   Weights fourteen = Small();
   fourteen.info.inputs = 14;
   fourteen.tensors[0].resize(4 * 14);
-  EXPECT_NE(ErrorOf([&] { DecodeWeights(EncodeWeights(fourteen), kAnyObservationPreset, 15, "m.pt"); })
-                .find("maps 14 observations to 15 actions; expected 13 (paper) or 33 (extended) to 15"),
+  EXPECT_NE(ErrorOf([&] {
+              DecodeWeights(EncodeWeights(fourteen), kAnyObservationPreset, 15, "m.pt");
+            }).find("maps 14 observations to 15 actions; expected 13 (paper) or 33 (extended) to 15"),
             std::string::npos);
   Weights nan = Small();
   nan.tensors[1][2] = std::numeric_limits<float>::quiet_NaN();

@@ -19,8 +19,7 @@ UavState FlyAction(int a, double seconds) {
   const FlightParams f;
   UavState s = Level(0, 0, 7000, 0.0, 200.0);
   const HeldControls held = Hold(ActionControls(a));
-  for (int k = 0; k < static_cast<int>(std::lround(seconds / f.substep_s)); ++k)
-    Rk4Step(s, held, f.substep_s, f);
+  for (int k = 0; k < static_cast<int>(std::lround(seconds / f.substep_s)); ++k) Rk4Step(s, held, f.substep_s, f);
   return s;
 }
 

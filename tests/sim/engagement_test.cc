@@ -79,8 +79,8 @@ TEST(Engagement, CollisionsAreSweptBetweenSubsteps) {
 
 TEST(Engagement, TeammatesCollideToo) {
   const Model m;
-  Engagement e = Make(m, {2, 1}, {Level(0, 0, 7000, Deg(90)), Level(200, 0, 7000, -Deg(90)),
-                                  Level(0, 9000, 7000, 0.0)});
+  Engagement e =
+      Make(m, {2, 1}, {Level(0, 0, 7000, Deg(90)), Level(200, 0, 7000, -Deg(90)), Level(0, 9000, 7000, 0.0)});
   e.Step(std::vector<Controls>{kLevel, kLevel, kLevel});
   EXPECT_EQ(e.outcome(), Outcome::kLose);
   EXPECT_EQ(e.AliveCount(Team::kRed), 0);
@@ -255,8 +255,7 @@ TEST(RemovalCauses, EachKindOfRemovalIsNamed) {
 
 TEST(NearestOpponent, TheClosestLiveOpponentOrNone) {
   const Model m;
-  Engagement e(m, {1, 2}, 60.0,
-               {Level(0, 0, 7000, 0.0), Level(0, 9000, 7000, kPi), Level(0, 4000, 7000, kPi)});
+  Engagement e(m, {1, 2}, 60.0, {Level(0, 0, 7000, 0.0), Level(0, 9000, 7000, kPi), Level(0, 4000, 7000, kPi)});
   EXPECT_EQ(NearestOpponent(e, 0), 2);
   EXPECT_EQ(NearestOpponent(e, 1), 0);
   Engagement alone(m, {1, 1}, 60.0, {Level(0, 0, 7000, 0.0), Level(0, 300, 7000, kPi)});

@@ -40,7 +40,8 @@ TEST(Evasion, TurnsAwayFromANoseOnBlueRatherThanFlyingAtIt) {
   const int chosen = BestAction(s);
   const int straight_on = ActionIndex(Direction::kStraight, Throttle::kAccelerate);
   EXPECT_GT(s[chosen], s[straight_on]);
-  EXPECT_NE(chosen / 3, static_cast<int>(Direction::kStraight)) << ActionName(chosen);  // action = 3 direction + throttle
+  EXPECT_NE(chosen / 3, static_cast<int>(Direction::kStraight))
+      << ActionName(chosen);  // action = 3 direction + throttle
 }
 
 TEST(Evasion, WorstCaseOverEveryOpponent) {

@@ -84,8 +84,8 @@ TEST(Initialisation, BluesKeepTheirSeparation) {
   const auto states = InitialStates(init, Scenario{1, 6}, rng);
   for (std::size_t a = 0; a < states.size(); ++a)
     for (std::size_t b = a + 1; b < states.size(); ++b)
-      EXPECT_GE(std::hypot(states[a].x_m - states[b].x_m, states[a].y_m - states[b].y_m,
-                           states[a].z_m - states[b].z_m), 3000.0);
+      EXPECT_GE(std::hypot(states[a].x_m - states[b].x_m, states[a].y_m - states[b].y_m, states[a].z_m - states[b].z_m),
+                3000.0);
 }
 
 TEST(Initialisation, ImpossibleBoxIsAClearError) {

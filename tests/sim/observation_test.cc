@@ -22,20 +22,20 @@ TEST(Observation, ThirteenNumbersInTheDocumentedOrderAndScales) {
   t.gamma_rad = Deg(45);
   const Observation o = Observe(u, t, model);
   EXPECT_EQ(o.size(), 13u);
-  EXPECT_FLOAT_EQ(o[0], 0.0f);   // z_U at mid-airspace
-  EXPECT_FLOAT_EQ(o[1], 0.0f);   // v_U at mid-speed
-  EXPECT_FLOAT_EQ(o[2], 0.0f);   // gamma_U
-  EXPECT_FLOAT_EQ(o[3], 0.0f);   // psi_U
-  EXPECT_FLOAT_EQ(o[4], 1.0f);   // z_T at the ceiling
-  EXPECT_FLOAT_EQ(o[5], 1.0f);   // v_T at the top speed
-  EXPECT_FLOAT_EQ(o[6], 0.5f);   // gamma_T = 45 deg
-  EXPECT_FLOAT_EQ(o[7], 0.5f);   // psi_T = 90 deg
+  EXPECT_FLOAT_EQ(o[0], 0.0f);  // z_U at mid-airspace
+  EXPECT_FLOAT_EQ(o[1], 0.0f);  // v_U at mid-speed
+  EXPECT_FLOAT_EQ(o[2], 0.0f);  // gamma_U
+  EXPECT_FLOAT_EQ(o[3], 0.0f);  // psi_U
+  EXPECT_FLOAT_EQ(o[4], 1.0f);  // z_T at the ceiling
+  EXPECT_FLOAT_EQ(o[5], 1.0f);  // v_T at the top speed
+  EXPECT_FLOAT_EQ(o[6], 0.5f);  // gamma_T = 45 deg
+  EXPECT_FLOAT_EQ(o[7], 0.5f);  // psi_T = 90 deg
   const double d = std::hypot(10000.0, 6000.0);
   const double elevation = std::atan2(6000.0, 10000.0);
   EXPECT_NEAR(o[8], elevation / (kPi / 2) - 1.0, 1e-6);  // alpha_U
   EXPECT_NEAR(o[10], d / 10000.0 - 1.0, 1e-6);
-  EXPECT_NEAR(o[11], elevation / (kPi / 2), 1e-6);       // gamma_P
-  EXPECT_NEAR(o[12], 0.0, 1e-6);                         // psi_P: due north
+  EXPECT_NEAR(o[11], elevation / (kPi / 2), 1e-6);  // gamma_P
+  EXPECT_NEAR(o[12], 0.0, 1e-6);                    // psi_P: due north
 }
 
 TEST(Observation, EveryEntryStaysInRangeOverTheEnvelope) {
@@ -69,8 +69,8 @@ TEST(Observation, DistanceIsClippedFarAway) {
 // 2v2 from given starts: red0 at the origin heading north, red1 3 km east of it,
 // blue0 (id 2) 8 km north, blue1 (id 3) 5 km west heading east (its nose on red0).
 Engagement TwoOnTwo(const Model& model) {
-  std::vector<UavState> starts = {Level(0, 0, 7000, 0.0), Level(3000, 0, 7000, 0.0),
-                                  Level(0, 8000, 7000, kPi), Level(-5000, 0, 7000, kPi / 2)};
+  std::vector<UavState> starts = {Level(0, 0, 7000, 0.0), Level(3000, 0, 7000, 0.0), Level(0, 8000, 7000, kPi),
+                                  Level(-5000, 0, 7000, kPi / 2)};
   return Engagement(model, Scenario{2, 2}, 300.0, std::move(starts));
 }
 
@@ -117,7 +117,8 @@ TEST(Observation, ExtendedAddsTheOtherOpponentAndTheNearestTeammate) {
 
 TEST(Observation, ExtendedBlocksAreZeroWithoutSuchAUav) {
   const Model model;
-  const Engagement duel(model, Scenario{1, 1}, 300.0, std::vector<UavState>{Level(0, 0, 7000, 0.0), Level(0, 8000, 7000, kPi)});
+  const Engagement duel(model, Scenario{1, 1}, 300.0,
+                        std::vector<UavState>{Level(0, 0, 7000, 0.0), Level(0, 8000, 7000, kPi)});
   const std::vector<float> o = Observed(duel, 0, 1, ObservationPreset::kExtended);
   const Observation paper = Observe(duel.uav(0).state, duel.uav(1).state, model);
   EXPECT_TRUE(std::equal(paper.begin(), paper.end(), o.begin()));
@@ -128,9 +129,9 @@ TEST(Observation, TheThreatIsTheOpponentWhoseNoseIsOnThisUav) {
   const Model model;
   // 3v3, red0 at the origin: besides its target (blue 3, 9 km north, nose on), blue 4
   // is nearer (4 km) but flies away from red0; blue 5 is 6 km off with its nose on it
-  std::vector<UavState> starts = {Level(0, 0, 7000, 0.0), Level(0, -9000, 7000, 0.0), Level(20000, 0, 7000, 0.0),
-                                  Level(0, 9000, 7000, kPi), Level(4000, 0, 7000, kPi / 2),
-                                  Level(-6000, 0, 7000, kPi / 2)};
+  std::vector<UavState> starts = {Level(0, 0, 7000, 0.0),        Level(0, -9000, 7000, 0.0),
+                                  Level(20000, 0, 7000, 0.0),    Level(0, 9000, 7000, kPi),
+                                  Level(4000, 0, 7000, kPi / 2), Level(-6000, 0, 7000, kPi / 2)};
   const Engagement e(model, Scenario{3, 3}, 300.0, std::move(starts));
   EXPECT_EQ(MostThreateningOther(e, 0, 3), 5);  // 6 km x 1 against 4 km x 3
   // the target is never the threat: with 5 the target, blue 3 (9 km, nose on) beats blue 4

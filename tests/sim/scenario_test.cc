@@ -21,7 +21,8 @@ TEST(Scenario, ParsesLists) {
   ASSERT_EQ(list.size(), 3u);
   EXPECT_EQ(list[2].Name(), "3v2");
   EXPECT_EQ(ParseScenarioList("1v1").size(), 1u);
-  for (const char* bad : {"", "2v1,", ",2v1", "2v1,,2v2", "2v1;2v2"}) EXPECT_THROW(ParseScenarioList(bad), std::invalid_argument) << bad;
+  for (const char* bad : {"", "2v1,", ",2v1", "2v1,,2v2", "2v1;2v2"})
+    EXPECT_THROW(ParseScenarioList(bad), std::invalid_argument) << bad;
 }
 
 TEST(Scenario, RejectsWithAClearMessage) {

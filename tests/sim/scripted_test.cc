@@ -108,8 +108,7 @@ TEST(ScriptedTargets, RandomNeverFliesOutOfTheAirspace) {
 TEST(ScriptedTargets, RandomDrawsNoDiveNearTheFloor) {
   const Model m;
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
-    Engagement e(m, Scenario{1, 1}, 60.0,
-                 std::vector<UavState>{Level(0, 0, 2500, 0.0), Level(0, -40000, 7000, 0.0)});
+    Engagement e(m, Scenario{1, 1}, 60.0, std::vector<UavState>{Level(0, 0, 2500, 0.0), Level(0, -40000, 7000, 0.0)});
     RandomPolicy red;
     red.Reset(e, Team::kRed, seed);
     std::vector<Controls> c(2);

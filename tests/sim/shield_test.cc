@@ -142,8 +142,7 @@ TEST(SafetyShield, LeavingTheAirspaceIsWorseThanAnyOpponentThreat) {
 TEST(SafetyShield, GivesWayToATeammateThatAlreadyChose) {
   Model m;
   // two reds head-on 300 m apart, the blue far away
-  const Engagement e =
-      Make(m, {2, 1}, {Level(0, 0, 7000, 0.0), Level(0, 300, 7000, kPi), Level(0, 30000, 7000, kPi)});
+  const Engagement e = Make(m, {2, 1}, {Level(0, 0, 7000, 0.0), Level(0, 300, 7000, kPi), Level(0, 30000, 7000, kPi)});
   std::vector<int> chosen = {-1, kStraightHold, -1};
   SafetyShield shield;
   shield.Prepare(e);
@@ -257,7 +256,6 @@ TEST(SafetyShield, DeeperLookAheadOnlyAddsThreats) {
   EXPECT_GT(more_margin, 0);
 }
 
-
 // Decide searches the actions in the preference's order and stops at the first
 // safe one; it must decide as the full threat counts do, on many close states
 // (depths 1 and 2, teammates that chose, ties, and states where nothing is safe).
@@ -311,7 +309,6 @@ TEST(SafetyShield, APreferenceWithANaNIsDecidedByTheFullCounts) {
   EXPECT_EQ(shield.Decide(e, 0, preference), SafetyShield::Choose(preference, shield.Threats(e, 0)));
 }
 
-
 // The depth-2 threat counts, written out from their definition with no shortcut
 // (no pruning of far pairs, no early exit), for airspace_margin_m = 0.
 ThreatCounts DepthTwoThreatsByDefinition(const Engagement& e, const Model& m) {
@@ -349,7 +346,8 @@ ThreatCounts DepthTwoThreatsByDefinition(const Engagement& e, const Model& m) {
           for (int i2 = 0; i2 < kActionCount && doomed; ++i2) {
             if (own_next.LeavesAirspace(i2)) continue;
             bool threatened = false;
-            for (int j2 = 0; j2 < kActionCount; ++j2) threatened = threatened || threat_next_period(own_next, i2, opp_next, j2);
+            for (int j2 = 0; j2 < kActionCount; ++j2)
+              threatened = threatened || threat_next_period(own_next, i2, opp_next, j2);
             doomed = threatened;
           }
           threat = doomed;
@@ -371,7 +369,8 @@ TEST(SafetyShield, DepthTwoCountsAreTheirDefinitionNearAndFar) {
     m.shield.depth = 2;
     m.shield.airspace_margin_m = 0.0;
     m.shield.margin_range_m = trial % 3 == 0 ? 0.0 : 2000.0;
-    // one blue within 1 km, the other up to 6 km away: some pairs inside the matrix game's pruning distance, some beyond it
+    // one blue within 1 km, the other up to 6 km away: some pairs inside the matrix game's pruning distance, some
+    // beyond it
     const auto at = [&](double range_m) {
       // heading roughly at the red (at the origin), or anywhere
       const double bearing = rng.Uniform(-kPi, kPi), off = rng.Uniform(-0.6, 0.6);

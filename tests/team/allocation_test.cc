@@ -63,8 +63,9 @@ TEST(Allocation, ThreeVersusTwoTheBestTwoOnOneGroupPursues) {
 TEST(Allocation, SwitchesToAllPursuitOnceTheGroupHasFinished) {
   const sim::Model m;
   // 3v2 where red0 intercepts blue3 in the first substep
-  auto e = Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(20000, 0, 7000, kPi),
-                            Level(0, 600, 7000, 0), Level(20000, -8000, 7000, kPi)});
+  auto e = Make(m, {3, 2},
+                {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(20000, 0, 7000, kPi), Level(0, 600, 7000, 0),
+                 Level(20000, -8000, 7000, kPi)});
   Allocator allocator;
   EXPECT_EQ(allocator.Update(e, sim::Team::kRed).baits, 1);
   e.Step(std::vector<sim::Controls>(5));
@@ -79,8 +80,9 @@ TEST(Allocation, SwitchesToAllPursuitOnceTheGroupHasFinished) {
 TEST(Allocation, FixedRolesKeepTheBaitOnceTheGroupHasFinished) {
   const sim::Model m;
   // the 3v2 of the test above: red0 intercepts blue3 in the first substep
-  auto e = Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(20000, 0, 7000, kPi),
-                            Level(0, 600, 7000, 0), Level(20000, -8000, 7000, kPi)});
+  auto e = Make(m, {3, 2},
+                {Level(0, 0, 7000, 0), Level(1000, 0, 7000, 0), Level(20000, 0, 7000, kPi), Level(0, 600, 7000, 0),
+                 Level(20000, -8000, 7000, kPi)});
   Allocator allocator(AllocationMode::kRolesFixedAtStart);
   const Assignment first = allocator.Update(e, sim::Team::kRed);
   EXPECT_EQ(first.baits, 1);
@@ -98,8 +100,9 @@ TEST(Allocation, FixedRolesKeepTheBaitOnceTheGroupHasFinished) {
 TEST(Allocation, FixedRolesGroupThePursuersAndGiveBaitsOtherBlues) {
   const sim::Model m;
   // red0 and red1 sit behind blue3; red2 is the bait by decree
-  auto e = Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(0, 400, 7000, 0), Level(20000, 9000, 7000, kPi),
-                            Level(1500, 200, 7000, 0), Level(-20000, -9000, 7000, kPi)});
+  auto e = Make(m, {3, 2},
+                {Level(0, 0, 7000, 0), Level(0, 400, 7000, 0), Level(20000, 9000, 7000, kPi), Level(1500, 200, 7000, 0),
+                 Level(-20000, -9000, 7000, kPi)});
   const std::vector<Role> roles{Role::kPursuit, Role::kPursuit, Role::kBait, Role::kPursuit, Role::kPursuit};
   const Assignment a = AllocateTargets(e, sim::Team::kRed, roles);
   EXPECT_EQ(a.target[0], 3);
@@ -118,8 +121,9 @@ TEST(Allocation, FixedRolesGroupThePursuersAndGiveBaitsOtherBlues) {
 
 TEST(Allocation, ObservationsSplitByRoleAgainstTheAssignedTarget) {
   const sim::Model m;
-  auto e = Make(m, {3, 2}, {Level(0, 0, 7000, 0), Level(0, 400, 7000, 0), Level(20000, 9000, 7000, kPi),
-                            Level(1500, 200, 7000, 0), Level(-20000, -9000, 7000, kPi)});
+  auto e = Make(m, {3, 2},
+                {Level(0, 0, 7000, 0), Level(0, 400, 7000, 0), Level(20000, 9000, 7000, kPi), Level(1500, 200, 7000, 0),
+                 Level(-20000, -9000, 7000, kPi)});
   const Assignment a = AllocateTargets(e, sim::Team::kRed,
                                        {Role::kPursuit, Role::kPursuit, Role::kBait, Role::kPursuit, Role::kPursuit});
   ObservationsByRole o;
@@ -138,8 +142,9 @@ TEST(Allocation, ObservationsSplitByRoleAgainstTheAssignedTarget) {
 // The decisions at which `allocator` re-ran over `decisions` steps of a 2v2 where no UAV
 // is removed (every UAV flies straight and level, the blues far apart).
 std::vector<int> AllocationDecisions(const sim::Model& m, Allocator& allocator, int decisions) {
-  auto e = Make(m, {2, 2}, {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0),
-                            Level(0, 15000, 7000, kPi), Level(5000, 9000, 7000, 0)});
+  auto e =
+      Make(m, {2, 2},
+           {Level(0, 0, 7000, 0), Level(5000, 0, 7000, 0), Level(0, 15000, 7000, kPi), Level(5000, 9000, 7000, 0)});
   std::vector<int> when;
   std::vector<sim::Controls> c(4);
   for (int k = 0; k < decisions; ++k) {
@@ -208,8 +213,9 @@ TEST(Allocation, ExtendLeavesFastFarAndNoseOnFightsAlone) {
   narrow.allocation.extend_leave_rad = testing::Deg(100);
   expect_no_one_leaves(narrow, SlowTwoOnOne(), "the nose 99 degrees off, 100 asked");
   // each red nearest to its own blue: no fight of two on one
-  auto duels = Make(m, {2, 2}, {Level(0, 1000, 7000, 0, 120), Level(8000, 1000, 7000, 0, 120),
-                                Level(0, 0, 7000, 0, 120), Level(8000, 0, 7000, 0, 120)});
+  auto duels = Make(m, {2, 2},
+                    {Level(0, 1000, 7000, 0, 120), Level(8000, 1000, 7000, 0, 120), Level(0, 0, 7000, 0, 120),
+                     Level(8000, 0, 7000, 0, 120)});
   ExtendRoles extend;
   EXPECT_EQ(extend.Allocate(duels, sim::Team::kRed).baits, 0);
 }
@@ -307,8 +313,10 @@ TEST(Allocation, GeneralRuleForLargerTeams) {
   std::vector<int> bait_targets;
   for (int r = 0; r < 5; ++r) {
     ASSERT_GE(a.target[r], 5);
-    if (a.role[r] == Role::kPursuit) EXPECT_EQ(a.target[r], a.pursuit_target);
-    else bait_targets.push_back(a.target[r]);
+    if (a.role[r] == Role::kPursuit)
+      EXPECT_EQ(a.target[r], a.pursuit_target);
+    else
+      bait_targets.push_back(a.target[r]);
   }
   ASSERT_EQ(bait_targets.size(), 2u);
   EXPECT_NE(bait_targets[0], bait_targets[1]);

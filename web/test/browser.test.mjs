@@ -91,11 +91,12 @@ const dir3v2 = join(out, '3v2');
 const dirEval = join(out, 'eval');
 
 before(async () => {
-  // a 3v2 engagement of the shipped team with removals on both sides, and a small eval
-  wingman('simulate', '--scenario', '3v2', '--red', 'team', '--blue', 'matrix', '--seed', '9001',
+  // a 3v2 engagement of the paper's Table I team (roles and targets to label) with removals on
+  // both sides, and a small eval
+  wingman('simulate', '--scenario', '3v2', '--red', 'team-paper', '--blue', 'matrix', '--seed', '9001',
     '--time-limit', '300', '--out', dir3v2);
   wingman('eval', '--scenarios', '2v1,2v2', '--time-limits', '60', '--episodes', '2', '--seed', '41',
-    '--red', 'team', '--blue', 'matrix', '--out', dirEval);
+    '--red', 'team-paper', '--blue', 'matrix', '--out', dirEval);
   browser = await launchChromium();
 });
 
