@@ -306,7 +306,8 @@ RunFolder RunFolder::Claim(const fs::path& dir, const RunRequest& request) {
       folder.continued_ = true;
       folder.kept_ = earlier->kept;
     } else if (training) {
-      const std::string what = earlier->outcome == "finished" ? "a finished training" : "a started training";
+      const std::string run = request.command == "ladder" ? "ladder" : "training";  // the long runs that resume
+      const std::string what = (earlier->outcome == "finished" ? "a finished " : "a started ") + run;
       throw FolderRefusedError(
           fmt::format("{} holds {} (`{}`, started {}): continue it with --resume, or start over "
                       "with --force, which moves its files aside to a sibling {}.old-<time>",

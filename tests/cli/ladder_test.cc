@@ -117,7 +117,12 @@ TEST(Ladder, ResumeFliesOnlyWhatIsMissingAndRefusesAnotherLadder) {
   EXPECT_EQ(Slurp(cut / "ladder.json"), Slurp(full / "ladder.json"));
   EXPECT_EQ(Slurp(cut / "pairings.json"), Slurp(full / "pairings.json"));
   // a rerun without --resume is refused; so is resuming with other episodes
-  EXPECT_THROW(Ladder(Small(cut)), std::exception);
+  try {
+    Ladder(Small(cut));
+    FAIL() << "a rerun replaced a finished ladder";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("holds a finished ladder"), std::string::npos) << e.what();
+  }
   LadderOptions other = again;
   other.episodes = 5;
   try {
