@@ -26,8 +26,10 @@ def _shipped_models():
     return None
 
 
-if not _os.environ.get("WINGMAN_MODELS") and _shipped_models():
-    _os.environ["WINGMAN_MODELS"] = _shipped_models()
+if not _os.environ.get("WINGMAN_MODELS"):
+    _models = _shipped_models()
+    if _models:
+        _os.environ["WINGMAN_MODELS"] = _models
 
 from ._wingman import ACTION_COUNT, OBSERVATION_SIZE, ConfigError, ModelError, UsageError  # noqa: F401
 from .envs import DuelEnv, ParallelEnv, VectorEnv  # noqa: F401

@@ -502,18 +502,22 @@ constexpr RetiredKey kRetiredKeys[] = {
     {"allocation.bracket_angle_deg", 120.0, "team-bracket was removed"},
 };
 
+const RetiredKey* FindRetired(std::string_view key) {
+  for (const RetiredKey& r : kRetiredKeys)
+    if (r.key == key) return &r;
+  return nullptr;
+}
+
 // Whether `key` is retired and `node` holds the value it had to; throws when it is
 // retired and holds another.
 bool RetiredAtItsValue(const toml::node& node, const std::string& key, std::string_view origin) {
-  for (const RetiredKey& r : kRetiredKeys) {
-    if (r.key != key) continue;
-    const std::optional<double> v = node.is_boolean() || node.is_string() ? std::nullopt : node.value<double>();
-    if (v && *v == r.value) return true;
-    Fail(origin, key,
-         fmt::format("was removed ({}; docs/experiments/): it reads only at {}, the value this build flies", r.why,
-                     Describe(r.value)));
-  }
-  return false;
+  const RetiredKey* r = FindRetired(key);
+  if (r == nullptr) return false;
+  const std::optional<double> v = node.is_boolean() || node.is_string() ? std::nullopt : node.value<double>();
+  if (v && *v == r->value) return true;
+  Fail(origin, key,
+       fmt::format("was removed ({}; docs/experiments/): it reads only at {}, the value this build flies", r->why,
+                   Describe(r->value)));
 }
 
 void ApplyNode(Settings& s, const toml::node& node, const std::string& key, std::string_view origin) {
@@ -593,8 +597,8 @@ void ApplyOverride(Settings& settings, std::string_view assignment) {
   const std::string key(assignment.substr(0, eq));
   const std::string value(assignment.substr(eq + 1));
   const Field* f = FindField(key);
-  for (const RetiredKey& r : kRetiredKeys)
-    if (f == nullptr && r.key == key) Fail(origin, key, fmt::format("was removed ({}; docs/experiments/)", r.why));
+  if (const RetiredKey* r = f == nullptr ? FindRetired(key) : nullptr)
+    Fail(origin, key, fmt::format("was removed ({}; docs/experiments/)", r->why));
   if (f == nullptr) Fail(origin, key, "is unknown: " + KnownKeysNear(key));
   if (IsNumberField(*f)) {
     const bool integer = std::holds_alternative<std::function<std::int64_t&(Settings&)>>(f->ref);
