@@ -89,6 +89,7 @@ endif()
 # inference, stage files. No LibTorch.
 add_library(wingman_rl_core
   src/rl/agent_env.cc
+  src/rl/compute_platform.cc
   src/rl/data_parallel.cc
   src/rl/dense_layer.cc
   src/rl/dense_mlp.cc

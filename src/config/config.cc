@@ -299,6 +299,9 @@ std::vector<Field> BuildFields() {
                       WINGMAN_INT(learner.publish_every_updates), 1, 1e9));
   f.push_back(
       Integer("learner.threads", "torch (and BLAS) threads of the learner", WINGMAN_INT(learner.threads), 1, 256));
+  f.push_back(Boolean("learner.deterministic",
+                      "actor and learner in lockstep: bit-identical weights for one seed, thread count and kernels",
+                      WINGMAN_BOOL(learner.deterministic)));
   f.push_back(Integer("learner.seed", "seed of the network initialisation, the environments and the sampling",
                       WINGMAN_INT(learner.seed), 0, 9.0e15));
   // [schedule]

@@ -58,6 +58,11 @@ struct LearnerConfig {
   std::int64_t learning_starts = 5000;             // env steps before the first update
   std::int64_t publish_every_updates = 20;         // actors' network refreshed this often
   std::int64_t threads = 1;                        // torch threads of the learner
+  // actor and learner in lockstep: the actor steps only while no update is owed,
+  // so every update samples the same replay and every actor step flies the same
+  // weights in every run (bit-identical training for one seed, BLAS thread count
+  // and kernel path; slower, since the two no longer overlap)
+  bool deterministic = false;
   std::int64_t seed = 1;
 };
 

@@ -34,20 +34,29 @@ nlohmann::ordered_json Parent(const std::filesystem::path& file) {
 
 }  // namespace
 
+std::string WeightsDigest(const Weights& weights) {
+  std::string bytes;
+  for (const std::vector<float>& t : weights.tensors)
+    bytes.append(reinterpret_cast<const char*>(t.data()), t.size() * sizeof(float));
+  return Digest(bytes);
+}
+
 std::string ProvenanceJson(const StageProvenance& p) {
-  nlohmann::ordered_json j = {{"format", 1},
-                              {"commit", BuildCommit()},
-                              {"stage", p.stage},
-                              {"seed", p.seed},
-                              {"env_steps", p.env_steps},
-                              {"updates", p.updates},
-                              {"episodes", p.episodes},
-                              {"wall_s", p.wall_s},
-                              {"ranks", p.ranks},
-                              {"settings_digest", p.settings_digest},
-                              {"settings_toml", p.settings_toml},
-                              {"init_model", Parent(p.init_model)},
-                              {"partner_model", Parent(p.partner_model)}};
+  nlohmann::ordered_json j = {
+      {"format", 1},
+      {"commit", BuildCommit()},
+      {"stage", p.stage},
+      {"seed", p.seed},
+      {"env_steps", p.env_steps},
+      {"updates", p.updates},
+      {"episodes", p.episodes},
+      {"wall_s", p.wall_s},
+      {"ranks", p.ranks},
+      {"platform", p.platform.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(p.platform)},
+      {"settings_digest", p.settings_digest},
+      {"settings_toml", p.settings_toml},
+      {"init_model", Parent(p.init_model)},
+      {"partner_model", Parent(p.partner_model)}};
   return j.dump();
 }
 
@@ -78,6 +87,8 @@ void DescribeChain(const nlohmann::json& p, const std::string& name, std::vector
       name, p.value("stage", "?"), p.value("commit", "?"), p.value("seed", 0), p.value("settings_digest", "?"),
       p.value("env_steps", 0), p.value("updates", 0), p.value("episodes", 0), p.value("wall_s", 0.0),
       p.value("ranks", 1), from);
+  if (p.contains("platform") && p["platform"].is_string())
+    line += fmt::format("; on {}", p["platform"].get<std::string>());
   const nlohmann::json& partner = p.value("partner_model", nlohmann::json());
   if (!partner.is_null())
     line += fmt::format("; partner {} (digest {})", partner.value("file", "?"), partner.value("digest", "?"));
@@ -89,8 +100,9 @@ void DescribeChain(const nlohmann::json& p, const std::string& name, std::vector
 std::string DescribeModel(const std::filesystem::path& model_file) {
   const Weights w = LoadAny(model_file);
   const std::string hidden = fmt::format("{}", fmt::join(w.info.hidden, ","));
-  std::string out = fmt::format("{}: a {} policy, {} inputs, hidden {}, {} actions, digest {}\n", model_file.string(),
-                                w.info.role, w.info.inputs, hidden, w.info.actions, Digest(ReadModelFile(model_file)));
+  std::string out = fmt::format("{}: a {} policy, {} inputs, hidden {}, {} actions, digest {}, weights digest {}\n",
+                                model_file.string(), w.info.role, w.info.inputs, hidden, w.info.actions,
+                                Digest(ReadModelFile(model_file)), WeightsDigest(w));
   std::vector<std::string> lines;
   DescribeChain(ReadProvenance(model_file), model_file.string(), lines);
   for (std::size_t k = 0; k < lines.size(); ++k) out += fmt::format("  {}. {}\n", k + 1, lines[k]);

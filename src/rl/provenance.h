@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rl/weights_file.h"
+
 namespace wingman::rl {
 
 /// The commit this binary was built from (CMake's configure step; "unknown" outside git).
@@ -25,8 +27,13 @@ struct StageProvenance {
   std::int64_t env_steps = 0, updates = 0, episodes = 0;
   double wall_s = 0.0;
   int ranks = 1;
+  std::string platform;  // ComputePlatform::Describe() of the training (empty: none, e.g. `model init`)
   std::filesystem::path init_model, partner_model;  // empty: none (random weights; no partner)
 };
+
+/// The digest of the weights alone (their float bytes in order), which two
+/// bit-identical trainings share though their files' provenance differs.
+std::string WeightsDigest(const Weights& weights);
 
 /// The JSON text stored in the model file: the stage, the commit, and for each
 /// model it started from the file's digest (Digest of its bytes) and its own

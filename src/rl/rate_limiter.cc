@@ -6,11 +6,12 @@
 namespace wingman::rl {
 
 RateLimiter::RateLimiter(double updates_per_env_step, std::int64_t learning_starts, std::int64_t start_steps,
-                         std::int64_t start_updates)
+                         std::int64_t start_updates, bool lockstep)
     : ratio_(updates_per_env_step),
       learning_starts_(learning_starts),
       warmup_base_(start_steps),
       base_updates_(start_updates),
+      lead_(lockstep ? 0 : 1),
       env_steps_(start_steps),
       updates_(start_updates) {}
 
@@ -22,7 +23,7 @@ std::int64_t RateLimiter::AllowedUpdates(std::int64_t env_steps) const {
 
 bool RateLimiter::WaitToAct() {
   std::unique_lock lock(mutex_);
-  changed_.wait(lock, [&] { return stop_ || AllowedUpdates(env_steps_) <= updates_ + 1; });
+  changed_.wait(lock, [&] { return stop_ || AllowedUpdates(env_steps_) <= updates_ + lead_; });
   return !stop_;
 }
 

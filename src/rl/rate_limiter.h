@@ -1,7 +1,8 @@
 // The actor-learner rendezvous of a training stage: the learner may make
 // updates_per_env_step updates per environment step once learning_starts steps are
 // in (Reverb's sample-to-insert limiter), the actor may run at most one update's
-// worth of steps ahead, and the actor's progress (steps, finished episodes, an
+// worth of steps ahead (in lockstep: none, so that each update sees the same
+// replay and the actor the same weights in every run), and the actor's progress (steps, finished episodes, an
 // error) reaches the learner here. Thread-safe between one actor and one learner.
 // No LibTorch.
 #pragma once
@@ -33,14 +34,14 @@ class RateLimiter {
   /// Counting starts at `start_steps` and `start_updates` (a resumed stage), and the
   /// warm-up of learning_starts steps from there (its replay refills).
   RateLimiter(double updates_per_env_step, std::int64_t learning_starts, std::int64_t start_steps,
-              std::int64_t start_updates);
+              std::int64_t start_updates, bool lockstep = false);
 
   /// The updates the learner may have made once `env_steps` steps are in.
   std::int64_t AllowedUpdates(std::int64_t env_steps) const;
 
   // --- the actor ---
   /// Blocks while the actor is more than one update's worth of steps ahead of the
-  /// learner. False: stop (no more steps).
+  /// learner (in lockstep: while any update is owed). False: stop (no more steps).
   bool WaitToAct();
   /// `env_steps` steps are in now, and these episodes finished.
   void Inserted(std::int64_t env_steps, const std::vector<EpisodeRecord>& finished);
@@ -73,6 +74,7 @@ class RateLimiter {
   std::int64_t learning_starts_;
   std::int64_t warmup_base_;
   std::int64_t base_updates_;
+  std::int64_t lead_;  // the updates the actor may be ahead by: 1, or 0 in lockstep
   std::mutex mutex_;
   std::condition_variable changed_;
   std::int64_t env_steps_;

@@ -21,6 +21,7 @@
 #include "io/atomic_file.h"
 #include "io/plot.h"
 #include "rl/actor.h"
+#include "rl/compute_platform.h"
 #include "rl/data_parallel.h"
 #include "rl/learner.h"
 #include "rl/provenance.h"
@@ -311,6 +312,7 @@ std::string StageProvenanceJson(const config::Settings& settings, const StageSpe
   provenance.episodes = result.episodes;
   provenance.wall_s = result.wall_s;
   provenance.ranks = ranks;
+  provenance.platform = CurrentPlatform(static_cast<int>(settings.learner.threads)).Describe();
   provenance.init_model = options.init_model;
   provenance.partner_model = options.partner_model;
   return ProvenanceJson(provenance);
@@ -392,7 +394,7 @@ StageResult TrainStage(const config::Settings& settings, const StageSpec& stage,
   rc.observation_size = sim::ObservationSize(lc.observation);
   ReplayBuffer replay(rc);
   // a resumed run refills its buffer: the warm-up counts from where it resumed
-  RateLimiter limiter(lc.updates_per_env_step, lc.learning_starts, start_steps, learner.updates());
+  RateLimiter limiter(lc.updates_per_env_step, lc.learning_starts, start_steps, learner.updates(), lc.deterministic);
   PublishedWeights published(learner.online());
 
   // the frozen networks of multi-UAV stages; only the actor uses them after this

@@ -40,6 +40,7 @@ TEST(Provenance, AModelNamesItsChainBackToRandomWeights) {
   WriteModel(dir / "a.pt", ProvenanceJson(first));
   StageProvenance second = first;
   second.stage = "pursuit-circle";
+  second.platform = "mlp avx2, blas Haswell, 1 thread";
   second.init_model = dir / "a.pt";
   WriteModel(dir / "b.pt", ProvenanceJson(second));
 
@@ -60,6 +61,8 @@ TEST(Provenance, AModelNamesItsChainBackToRandomWeights) {
   EXPECT_LT(first_at, second_at);  // from the first stage on
   EXPECT_NE(info.find("from random weights"), std::string::npos) << info;
   EXPECT_NE(info.find("settings digest 00000000000000aa"), std::string::npos) << info;
+  EXPECT_NE(info.find("; on mlp avx2, blas Haswell, 1 thread"), std::string::npos) << info;
+  EXPECT_TRUE(p["init_model"]["provenance"]["platform"].is_null());  // recorded by training only
 
   WriteModel(dir / "old.pt", "");  // trained before models recorded it
   EXPECT_TRUE(ReadProvenance(dir / "old.pt").is_null());
@@ -67,6 +70,23 @@ TEST(Provenance, AModelNamesItsChainBackToRandomWeights) {
   WriteModel(dir / "bad.pt", "{not json");
   EXPECT_THROW(ReadProvenance(dir / "bad.pt"), ModelError);
   EXPECT_THROW(ReadProvenance(dir / "absent.pt"), ModelError);
+  fs::remove_all(dir);
+}
+
+// Two files with the same weights and other provenance (two deterministic runs)
+// share the weights' digest, not the file's.
+TEST(Provenance, TheWeightsDigestCoversTheWeightsAlone) {
+  const fs::path dir = fs::temp_directory_path() / ("wingman_weights_digest_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  WriteModel(dir / "a.pt", R"({"stage": "pursuit-straight", "wall_s": 1})");
+  WriteModel(dir / "b.pt", R"({"stage": "pursuit-straight", "wall_s": 2})");
+  const Weights a = LoadWeights(dir / "a.pt", 13, 15), b = LoadWeights(dir / "b.pt", 13, 15);
+  EXPECT_NE(Digest(Bytes(dir / "a.pt")), Digest(Bytes(dir / "b.pt")));
+  EXPECT_EQ(WeightsDigest(a), WeightsDigest(b));
+  Weights c = a;
+  c.tensors[1][2] = 0.25f;
+  EXPECT_NE(WeightsDigest(c), WeightsDigest(a));
+  EXPECT_NE(DescribeModel(dir / "a.pt").find("weights digest " + WeightsDigest(a)), std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -61,6 +61,44 @@ TEST(RateLimiter, HoldsTheRatioBetweenAnActorAndALearnerThread) {
   EXPECT_EQ(episodes, kSteps / 100);
 }
 
+// In lockstep the actor never steps while an update is owed: every update is made
+// at the first insertion that owes it, with nothing inserted since, so the replay
+// an update samples and the weights an actor step flies never depend on timing.
+TEST(RateLimiter, InLockstepEveryUpdateSeesTheStepsThatOweIt) {
+  constexpr std::int64_t kSteps = 4000, kBatch = 8;
+  for (const bool lockstep : {true, false}) {
+    RateLimiter limiter(0.3, 40, 0, 0, lockstep);
+    std::atomic<std::int64_t> updates{0};
+    std::thread actor([&] {
+      for (std::int64_t steps = 0; steps < kSteps && limiter.WaitToAct();) {
+        steps += kBatch;
+        limiter.Inserted(steps, {});
+        std::this_thread::yield();
+      }
+      limiter.ActorDone(nullptr);
+    });
+    std::vector<std::int64_t> seen;  // the env steps in when each update was made
+    while (true) {
+      const RateLimiter::Progress p = limiter.WaitToLearn(nullptr);
+      if (limiter.AllowedUpdates(p.env_steps) > updates.load()) {
+        seen.push_back(limiter.EnvSteps());
+        std::this_thread::yield();  // an actor allowed ahead would step now
+        limiter.Updated(++updates);
+      } else if (limiter.Finished(updates.load())) {
+        break;
+      }
+    }
+    actor.join();
+    ASSERT_EQ(updates.load(), limiter.AllowedUpdates(kSteps));
+    if (!lockstep) continue;  // free-running: where each update falls is timing's
+    std::int64_t steps = 0;
+    for (std::size_t u = 0; u < seen.size(); ++u) {
+      while (limiter.AllowedUpdates(steps) <= static_cast<std::int64_t>(u)) steps += kBatch;
+      EXPECT_EQ(seen[u], steps) << "update " << u + 1;
+    }
+  }
+}
+
 TEST(RateLimiter, AnInterruptStopsTheActorAndAnActorErrorReachesTheLearner) {
   RateLimiter limiter(1.0, 0, 0, 0);
   std::atomic<bool> interrupt{true};

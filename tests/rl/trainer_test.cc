@@ -6,10 +6,13 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <thread>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "rl/compute_platform.h"
 #include "rl/learner.h"
 #include "rl/network_policy.h"
 #include "rl/provenance.h"
@@ -73,6 +76,39 @@ TEST(Trainer, TheUpdateRatioIsEnforced) {
        {"model.pt", "metrics.csv", "reward_curve.png", "summary.json", "config.toml", "checkpoint/state.json"})
     EXPECT_TRUE(fs::exists(o.out / f)) << f;
   fs::remove_all(o.out);
+}
+
+// learner.deterministic: a short stage trained twice gives bit-identical
+// weights, and on a known platform (what the weights' bits depend on beyond the
+// seed and the settings) the weights are pinned, so that any change to what
+// training computes (the learner, the replay, the environments, the seeding)
+// shows here and is re-pinned in the commit that says why.
+TEST(Trainer, TheDeterministicModeGivesBitIdenticalWeightsPinnedByAGoldenHash) {
+  config::Settings s = Quick();
+  s.learner.deterministic = true;
+  s.learner.threads = 1;
+  s.learner.publish_every_updates = 1;  // the actor flies each update's weights: the most timing could move
+  const StageSpec stage{"pursuit-straight", Role::kPursuit, Opponent::kStraight, 4000, {}};
+  std::vector<std::uint64_t> weights;
+  for (int run = 0; run < 2; ++run) {
+    StageOptions o;
+    o.out = TempDir("deterministic" + std::to_string(run));
+    const StageResult r = TrainStage(s, stage, o);
+    ASSERT_TRUE(r.completed);
+    ASSERT_EQ(r.updates, 750);  // (4000 - 1000) * 0.25
+    weights.push_back(WeightsChecksum(LoadModel(r.model)));
+    fs::remove_all(o.out);
+  }
+  const std::string hex = fmt::format("{:#018x}", weights[0]);
+  EXPECT_EQ(weights[0], weights[1]) << hex << " then " << fmt::format("{:#018x}", weights[1]);
+  // the platforms CI runs on; another platform checks only the two runs above
+  const std::map<std::string, std::uint64_t> golden = {
+      {"mlp avx2, blas Zen, 1 thread", 0x535bed28c14eea4cull},
+  };
+  const std::string platform = CurrentPlatform(1).Describe();
+  const auto pinned = golden.find(platform);
+  if (pinned == golden.end()) GTEST_SKIP() << "no golden hash for \"" << platform << "\"; this platform gives " << hex;
+  EXPECT_EQ(weights[0], pinned->second) << "on " << platform << " the weights are now " << hex;
 }
 
 TEST(Trainer, ResumesAnInterruptedRun) {

@@ -1,0 +1,32 @@
+#include "rl/compute_platform.h"
+
+#include <dlfcn.h>
+#include <fmt/format.h>
+
+#include "rl/panel_kernels.h"
+
+namespace wingman::rl {
+
+namespace {
+
+// Looked up at run time: the BLAS the process loaded may be another (Debian's
+// alternatives), which exports no such function.
+std::string BlasCoreName() {
+  using CoreName = char* (*)();
+  void* symbol = ::dlsym(RTLD_DEFAULT, "openblas_get_corename");
+  if (symbol == nullptr) return "unknown";
+  const char* name = reinterpret_cast<CoreName>(symbol)();
+  return name != nullptr && *name != '\0' ? name : "unknown";
+}
+
+}  // namespace
+
+std::string ComputePlatform::Describe() const {
+  return fmt::format("mlp {}, blas {}, {} thread{}", mlp_kernel, blas_core, blas_threads, blas_threads == 1 ? "" : "s");
+}
+
+ComputePlatform CurrentPlatform(int blas_threads) {
+  return {std::string(KernelName(ResolveKernel(MlpKernel::kBest))), BlasCoreName(), blas_threads};
+}
+
+}  // namespace wingman::rl
