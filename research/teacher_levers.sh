@@ -30,6 +30,7 @@ declare -A sets=(
   [anneal-half-extended]="--set teacher.anneal_fraction=0.5 --set learner.observation=extended"
   [margin-small]="--set learner.margin_loss_weight=0.1"
   [dagger-small]="--set teacher.anneal_fraction=0.75 --set teacher.shadow=true --set learner.margin_loss_weight=0.1"
+  [crash-lesson-extended]="--set teacher.lesson=true --set teacher.lesson_threats=crashes --set teacher.anneal_fraction=0.5 --set learner.observation=extended"
   [all-extended]="--set teacher.lesson=true --set learner.margin_loss_weight=1 --set teacher.anneal_fraction=0.75 --set learner.observation=extended"
 )
 names=("$@")

@@ -367,6 +367,17 @@ std::vector<Field> BuildFields() {
       "training behind the shield: a refused proposal is also stored as a transition of its own, ending as the shield "
       "predicts (interception: r_intercepted, crash: r_punish, margin only: teacher.margin_refusal_reward)",
       WINGMAN_BOOL(schedule.teacher.lesson)));
+  f.push_back(
+      Text("teacher.lesson_threats",
+           "teacher.lesson: which refusals teach: all (every threat the shield predicts) or crashes (collisions "
+           "and leaving the airspace only, predicted without a worst case over the opponents)",
+           {[](const Settings& s) {
+              return std::string(s.schedule.teacher.lesson_threats == LessonThreats::kAll ? "all" : "crashes");
+            },
+            [](Settings& s, const std::string& v) {
+              s.schedule.teacher.lesson_threats = v == "all" ? LessonThreats::kAll : LessonThreats::kCrashes;
+            }},
+           {"all", "crashes"}));
   f.push_back(Number(
       "teacher.margin_refusal_reward",
       "teacher.lesson: the reward of a proposal refused for a margin only (the widened zone or the airspace's margin)",

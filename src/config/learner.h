@@ -66,6 +66,11 @@ struct LearnerConfig {
   std::int64_t seed = 1;
 };
 
+/// Which refusals teach a lesson (teacher.lesson): every kind the shield predicts,
+/// or only crashes (a collision, leaving the airspace), whose prediction needs no
+/// worst case over the opponents' next actions.
+enum class LessonThreats { kAll, kCrashes };
+
 /// The shield as a teacher in training behind it (schedule.shield; beyond the
 /// paper, docs/experiments/shield-teacher.md): what a refused proposal teaches, and how the shield
 /// leaves so that the network ends the turn flying alone.
@@ -76,6 +81,7 @@ struct TeacherConfig {
   // a crash (collision, leaving the airspace) with its r_punish, a refusal for a
   // margin only (the widened zone, the airspace's margin) with margin_refusal_reward
   bool lesson = false;
+  LessonThreats lesson_threats = LessonThreats::kAll;
   double margin_refusal_reward = -5.0;
   // > 0: each red flies an episode behind the shield with probability
   // max(0, 1 - t / (anneal_fraction x the stage's steps)), drawn per episode; the

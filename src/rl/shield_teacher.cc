@@ -59,6 +59,7 @@ void ShieldTeacher::Teach(const Decision& d, const ObservationRow& obs, std::vec
   // ones carries no prediction of its own (kNone): no lesson
   // nor a proposal flown anyway (watched, teacher.shadow): its own transition holds what it led to
   if (!config_.lesson || d.refused < 0 || d.refused == d.flown || d.kind == sim::ThreatKind::kNone) return;
+  if (config_.lesson_threats == config::LessonThreats::kCrashes && d.kind != sim::ThreatKind::kCrash) return;
   Transition& t = transitions.emplace_back();
   t.obs = obs;
   t.action = d.refused;

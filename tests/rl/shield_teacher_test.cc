@@ -40,6 +40,21 @@ TEST(ShieldTeacher, ALessonEndsAsTheShieldPredicts) {
   EXPECT_EQ(out.size(), 1u);
 }
 
+TEST(ShieldTeacher, ALessonForCrashesOnlySkipsTheWorstCaseThreats) {
+  config::TeacherConfig c;
+  c.lesson = true;
+  c.lesson_threats = config::LessonThreats::kCrashes;
+  const ShieldTeacher teacher(sim::Model{}, Role::kPursuit, c);
+  const ObservationRow obs{};
+  std::vector<Transition> out;
+  teacher.Teach({3, 7, sim::ThreatKind::kIntercepted}, obs, out);
+  teacher.Teach({3, 7, sim::ThreatKind::kMargin}, obs, out);
+  EXPECT_TRUE(out.empty());
+  teacher.Teach({3, 7, sim::ThreatKind::kCrash}, obs, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_FLOAT_EQ(out[0].reward, static_cast<float>(sim::Model{}.pursuit.r_punish));
+}
+
 TEST(ShieldTeacher, TheShieldLeavesOverTheAnnealingFraction) {
   config::TeacherConfig c;
   EXPECT_DOUBLE_EQ(ShieldProbability(c, 900, 1000), 1.0);  // no annealing
