@@ -102,6 +102,7 @@ add_library(wingman_rl_core
   src/rl/rate_limiter.cc
   src/rl/replay.cc
   src/rl/shield_teacher.cc
+  src/rl/stage_coordinator.cc
   src/rl/stage_files.cc
   src/rl/sum_tree.cc
   src/rl/team_env.cc

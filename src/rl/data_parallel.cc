@@ -16,6 +16,8 @@ std::string PackEpisodes(const std::vector<EpisodeRecord>& episodes) {
     p.Put(e.reward);
     p.Put(static_cast<double>(e.outcome));
     p.Put(e.epsilon);
+    p.Put(static_cast<double>(e.shield_decisions));
+    p.Put(static_cast<double>(e.shield_overrides));
   }
   return p.bytes();
 }
@@ -30,6 +32,8 @@ std::vector<EpisodeRecord> UnpackEpisodes(const std::string& bytes) {
     e.reward = u.Double();
     e.outcome = static_cast<sim::Outcome>(static_cast<int>(u.Double()));
     e.epsilon = u.Double();
+    e.shield_decisions = static_cast<std::int64_t>(u.Double());
+    e.shield_overrides = static_cast<std::int64_t>(u.Double());
     episodes.push_back(e);
   }
   return episodes;
@@ -59,13 +63,14 @@ UpdateRound AgreeOnUpdate(dist::Communicator& comm, bool interrupted, const Repl
   constexpr std::size_t kFields = std::size(mine);
   const std::vector<double> all = comm.Allgather(mine);
   UpdateRound round;
-  round.shards.batch_fraction = batch_fraction;
-  round.shards.min_probability = std::numeric_limits<double>::infinity();
+  ShardedReplay& shards = round.shards.emplace();
+  shards.batch_fraction = batch_fraction;
+  shards.min_probability = std::numeric_limits<double>::infinity();
   double episodes = 0.0;
   for (std::size_t r = 0; r < all.size() / kFields; ++r) {
     const double* f = all.data() + r * kFields;
     round.stop = round.stop || f[0] != 0.0;
-    if (f[1] > 0.0) round.shards.min_probability = std::min(round.shards.min_probability, f[2]);
+    if (f[1] > 0.0) shards.min_probability = std::min(shards.min_probability, f[2]);
     episodes += f[3];
   }
   if (episodes > 0.0) round.episodes = GatherEpisodes(comm, pending);  // every rank saw the same count

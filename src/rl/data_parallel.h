@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,7 @@ namespace wingman::rl {
 
 struct UpdateRound {
   bool stop = false;                    // some rank was interrupted: every rank stops before this update
-  ShardedReplay shards;                 // this rank's shard within the job's replay
+  std::optional<ShardedReplay> shards;  // this rank's shard within the job's replay (none: one process's whole replay)
   std::vector<EpisodeRecord> episodes;  // rank 0: every rank's episodes since the last round, by step
 };
 

@@ -27,6 +27,7 @@
 #include "rl/provenance.h"
 #include "rl/rate_limiter.h"
 #include "rl/replay.h"
+#include "rl/stage_coordinator.h"
 #include "rl/stage_files.h"
 #include "rl/team_env.h"
 #include "sim/actions.h"
@@ -353,224 +354,255 @@ void PlotRewardCurve(const fs::path& metrics_csv, const fs::path& png, const std
                  {"episode", "mean of 50 episodes"}, {raw, MovingAverage(points, false, 50)});
 }
 
-StageResult TrainStage(const config::Settings& settings, const StageSpec& stage, const StageOptions& requested) {
-  // with no roles no red flies the other role: a partner named anyway is neither loaded nor recorded
+namespace {
+
+// A stage's options as it trains them, its settings checked first: with no roles
+// no red flies the other role, so a partner named anyway is neither loaded nor
+// recorded. Creates the stage's folder (rank 0) and sets the learner's threads.
+StageOptions Prepared(const config::Settings& settings, const StageSpec& stage, const StageOptions& requested) {
   StageOptions options = requested;
   if (settings.schedule.multi_no_roles) options.partner_model.clear();
-  const config::LearnerConfig& lc = settings.learner;
-  const config::ScheduleConfig& sc = settings.schedule;
-  const config::Algorithm algorithm = lc.algorithm;
-  const int n_envs = config::UsesManyEnvs(algorithm) ? static_cast<int>(lc.environments) : 1;
-  dist::Communicator& comm = options.comm != nullptr ? *options.comm : dist::Local();
-  const int ranks = comm.size();
-  const bool parallel = ranks > 1;
-  if (lc.batch_size < ranks)
+  const int ranks = options.comm != nullptr ? options.comm->size() : 1;
+  if (settings.learner.batch_size < ranks)
     throw std::invalid_argument(
-        fmt::format("learner.batch_size {} does not split over {} ranks (expected at least one "
-                    "sample per rank)",
-                    lc.batch_size, ranks));
-  const std::int64_t batch_share = dist::ShareOf(lc.batch_size, comm.rank(), ranks);
+        fmt::format("learner.batch_size {} does not split over {} ranks (expected at least one sample per rank)",
+                    settings.learner.batch_size, ranks));
   CheckLevers(settings, stage);
-  if (comm.root()) io::EnsureDirectory(options.out);
+  if (options.comm == nullptr || options.comm->root()) io::EnsureDirectory(options.out);
   at::init_num_threads();
-  torch::set_num_threads(static_cast<int>(lc.threads));
+  torch::set_num_threads(static_cast<int>(settings.learner.threads));
+  return options;
+}
 
-  Learner learner(lc);
-  learner.set_communicator(comm);
-  const std::string digest = SettingsDigest(settings, stage, options);
-  const ResumePoint start = StartLearner(comm, settings, stage, options, digest, learner);
-  const std::int64_t start_steps = start.env_steps, start_episodes = start.episodes;
-  const double start_wall_s = start.wall_s;
-  const fs::path checkpoint = options.out / "checkpoint";
-
+// This rank's replay: its share of the capacity, so that the job's replay holds
+// the last buffer_capacity transitions, as one process's does.
+ReplayConfig ReplayFor(const config::LearnerConfig& lc, const dist::Communicator& comm) {
   ReplayConfig rc;
-  // a rank's share of the capacity: the job's replay holds the last buffer_capacity
-  // transitions, as one process's does
   rc.capacity =
-      static_cast<std::size_t>(std::max<std::int64_t>(1, dist::ShareOf(lc.buffer_capacity, comm.rank(), ranks)));
-  rc.prioritized = config::UsesPer(algorithm);
+      static_cast<std::size_t>(std::max<std::int64_t>(1, dist::ShareOf(lc.buffer_capacity, comm.rank(), comm.size())));
+  rc.prioritized = config::UsesPer(lc.algorithm);
   rc.alpha = lc.per_alpha;
   rc.epsilon = lc.per_epsilon;
   rc.observation_size = sim::ObservationSize(lc.observation);
-  ReplayBuffer replay(rc);
-  // a resumed run refills its buffer: the warm-up counts from where it resumed
-  RateLimiter limiter(lc.updates_per_env_step, lc.learning_starts, start_steps, learner.updates(), lc.deterministic);
-  PublishedWeights published(learner.online());
+  return rc;
+}
 
-  // the frozen networks of multi-UAV stages; only the actor uses them after this
-  const FrozenNetworks frozen = LoadFrozen(settings, stage, options);
-
-  // ---- the learner, on this thread ----
-  // a fresh stage's first checkpoint comes before its metrics, so that a started
-  // stage always has a checkpoint to resume from
-  auto state_json = [&](std::int64_t steps, std::int64_t episodes_done, double wall_s) {
-    return nlohmann::json{{"stage", stage.name},
-                          {"algorithm", config::AlgorithmName(lc.algorithm)},
-                          {"hidden", config::FormatHidden(lc.hidden)},
-                          {"settings_digest", digest},
-                          {"env_steps", steps},
-                          {"updates", learner.updates()},
-                          {"episodes", episodes_done},
-                          {"wall_s", wall_s}};
-  };
-  auto write_checkpoint = [&](const nlohmann::json& state) {
-    WriteCheckpoint(
-        options.out, [&](const fs::path& dir) { learner.SaveCheckpoint(dir); }, state.dump(2) + "\n",
-        config::ToToml(settings));
-  };
-  if (!start.resumed && comm.root()) write_checkpoint(state_json(0, 0, 0.0));
-  std::optional<MetricsWriter> metrics;
-  std::optional<SnapshotLog> snapshots;
-  if (comm.root()) {
-    metrics.emplace(options.out / "metrics.csv", start.resumed && fs::exists(options.out / "metrics.csv"));
-    snapshots.emplace(options.out, sc.snapshot_every_steps, start_steps, start.resumed);
+// Whatever ends the learner's loop (an error included) stops the actor and joins it.
+struct JoinActorOnExit {
+  RateLimiter& limiter;
+  std::thread& thread;
+  ~JoinActorOnExit() {
+    limiter.Stop();
+    if (thread.joinable()) thread.join();
   }
+};
 
-  const auto t0 = Clock::now();
-  auto wall = [&] { return start_wall_s + std::chrono::duration<double>(Clock::now() - t0).count(); };
-  std::int64_t episodes = start_episodes;
-  // a snapshot carries its provenance as a stage's model does (a recipe may ship one)
-  auto snapshot = [&](std::int64_t steps, double wall_s) {
-    StageResult so_far;
-    so_far.env_steps = steps;
-    so_far.updates = learner.updates();
-    so_far.episodes = episodes;
-    so_far.wall_s = wall_s;
-    const std::string provenance = StageProvenanceJson(settings, stage, options, so_far, ranks);
-    snapshots->Take(steps, learner.updates(), wall_s,
-                    [&](const fs::path& file) { SaveModel(learner.online(), RoleName(stage.role), file, provenance); });
-  };
-  // rank r steps environments r n .. r n + n - 1 of the job's ranks x n
-  const EnvSlice slice{comm.rank() * n_envs, n_envs, ranks * n_envs};
-  std::thread actor_thread(RunActor, std::cref(settings), std::cref(stage), slice,
-                           lc.seed + static_cast<std::uint64_t>(start_steps), frozen, start_steps, std::ref(limiter),
-                           std::ref(replay), std::ref(published));
-  // whatever ends this thread (an error included) stops the actor and joins it first
-  struct StopActor {
-    RateLimiter& limiter;
-    std::thread& thread;
-    ~StopActor() {
-      limiter.Stop();
-      if (thread.joinable()) thread.join();
-    }
-  } stop_actor{limiter, actor_thread};
-  Batch batch;
-  std::vector<float> td;
-  const std::uint64_t sample_seed = sim::DeriveSeed(lc.seed + static_cast<std::uint64_t>(start_steps), 98);
-  sim::Rng sample_rng(comm.rank() == 0 ? sample_seed : sim::DeriveSeed(sample_seed, comm.rank()));
-  const double batch_fraction = static_cast<double>(batch_share) / static_cast<double>(lc.batch_size);
-  std::vector<EpisodeRecord> pending;  // a data-parallel rank's episodes, until the next round
-  double last_loss = 0.0;
-  std::deque<std::pair<double, bool>> recent;  // (reward, won) of the last 100 episodes
-  ProgressLog progress_log(stage, sc.log_every_steps, start_steps, learner.updates());
-  bool interrupted = false;
+// One stage on this process (one rank of a data-parallel job): the actor on a
+// thread of its own, the learner on the calling one, meeting the job's other
+// ranks through a StageCoordinator.
+class StageTrainer {
+ public:
+  StageTrainer(const config::Settings& settings, const StageSpec& stage, const StageOptions& requested)
+      : settings_(settings),
+        lc_(settings.learner),
+        stage_(stage),
+        options_(Prepared(settings, stage, requested)),
+        comm_(options_.comm != nullptr ? *options_.comm : dist::Local()),
+        batch_share_(dist::ShareOf(lc_.batch_size, comm_.rank(), comm_.size())),
+        coordinator_(MakeCoordinator(comm_, static_cast<double>(batch_share_) / static_cast<double>(lc_.batch_size))),
+        digest_(SettingsDigest(settings, stage, options_)),
+        learner_(lc_),
+        start_(Start()),
+        replay_(ReplayFor(lc_, comm_)),
+        // a resumed run refills its buffer: the warm-up counts from where it resumed
+        limiter_(lc_.updates_per_env_step, lc_.learning_starts, start_.env_steps, learner_.updates(),
+                 lc_.deterministic),
+        published_(learner_.online()),
+        frozen_(LoadFrozen(settings, stage, options_)),  // only the actor uses them after this
+        progress_log_(stage, settings.schedule.log_every_steps, start_.env_steps, learner_.updates()),
+        episodes_(start_.episodes),
+        sample_rng_(SampleSeed()) {}
 
-  auto record_episodes = [&](const auto& records) {
-    for (const EpisodeRecord& r : records) {
-      ++episodes;
-      progress_log.Shielded(r);
-      metrics->Write(r, episodes, last_loss, wall());
-      recent.emplace_back(r.reward, r.outcome == sim::Outcome::kWin);
-      if (recent.size() > 100) recent.pop_front();
+  StageResult Run() {
+    // a fresh stage's first checkpoint comes before its metrics, so that a
+    // started stage always has a checkpoint to resume from
+    if (!start_.resumed && coordinator_->root()) WriteCheckpointFiles(0, 0.0);
+    if (coordinator_->root()) {
+      metrics_.emplace(options_.out / "metrics.csv", start_.resumed && fs::exists(options_.out / "metrics.csv"));
+      snapshots_.emplace(options_.out, settings_.schedule.snapshot_every_steps, start_.env_steps, start_.resumed);
     }
-  };
-  // one process writes its episodes as they come; data-parallel ranks hand theirs
-  // to rank 0 at the next update round
-  auto take_episodes = [&](std::deque<EpisodeRecord>& records) {
-    if (parallel)
-      pending.insert(pending.end(), records.begin(), records.end());
-    else
-      record_episodes(records);
-    records.clear();
-  };
-  auto checkpoint_now = [&](std::int64_t steps) {
-    if (parallel) CheckInStep(comm, WeightsChecksum(learner.online()), learner.updates());
-    if (!comm.root()) return;
-    metrics->Flush();  // every episode the checkpoint counts is on disk before it
-    write_checkpoint(state_json(steps, episodes, wall()));
-  };
-
-  std::exception_ptr actor_error;
-  while (true) {
-    // data-parallel ranks learn of an interrupt together, at an update round
-    RateLimiter::Progress progress = limiter.WaitToLearn(parallel ? nullptr : options.interrupt);
-    if (progress.actor_error) {
-      actor_error = progress.actor_error;
-      break;
+    t0_ = Clock::now();
+    bool interrupted = false;
+    {
+      // rank r steps environments r n .. r n + n - 1 of the job's ranks x n
+      const int n = config::UsesManyEnvs(lc_.algorithm) ? static_cast<int>(lc_.environments) : 1;
+      const EnvSlice slice{comm_.rank() * n, n, comm_.size() * n};
+      std::thread actor(RunActor, std::cref(settings_), std::cref(stage_), slice,
+                        lc_.seed + static_cast<std::uint64_t>(start_.env_steps), frozen_, start_.env_steps,
+                        std::ref(limiter_), std::ref(replay_), std::ref(published_));
+      const JoinActorOnExit join{limiter_, actor};
+      interrupted = Learn();  // an error in the actor is rethrown here; the last checkpoint stays as it was
     }
-    const std::int64_t steps = progress.env_steps;
-    if (steps >= start_steps + lc.learning_starts) progress_log.Waited(progress.waited_s);
-    take_episodes(progress.episodes);
-    // checked on every round, so that a resumed stage's warm-up (no updates) keeps its periods
-    if (comm.root() && snapshots->Due(steps) && steps < stage.env_steps)
-      snapshot(steps, wall());  // the last: the model
-    if (progress.interrupted) {
-      interrupted = true;
-      break;
-    }
-    // (a data-parallel rank's replay has its steps' transitions once it may update)
-    const bool may_update = limiter.AllowedUpdates(steps) > learner.updates() && (parallel || replay.size() > 0);
-    if (may_update) {
-      UpdateRound round;
-      if (parallel) {
-        round = AgreeOnUpdate(comm, options.interrupt != nullptr && options.interrupt->load(), replay, batch_fraction,
-                              pending);
-        if (comm.root()) record_episodes(round.episodes);
-        if (round.stop) {
-          interrupted = true;
-          break;
-        }
-      }
-      const double progress = std::min(1.0, static_cast<double>(steps) / static_cast<double>(stage.env_steps));
-      const double beta = lc.per_beta_start + progress * (1.0 - lc.per_beta_start);
-      replay.Sample(static_cast<std::size_t>(batch_share), beta, sample_rng, batch, parallel ? &round.shards : nullptr);
-      last_loss = learner.Update(batch, td).loss;
-      replay.UpdatePriorities(batch, td);
-      if (learner.updates() % lc.target_sync_updates == 0) learner.SyncTarget();
-      if (learner.updates() % lc.publish_every_updates == 0) published.Publish(learner.online());
-      if (learner.updates() % sc.checkpoint_every_updates == 0) checkpoint_now(steps);
-      limiter.Updated(learner.updates());
-    } else if (limiter.Finished(learner.updates())) {
-      break;
-    }
-    if (comm.root()) progress_log.Maybe(steps, learner.updates(), episodes, recent, last_loss);
-  }
-  limiter.Stop();
-  actor_thread.join();
-  if (actor_error) std::rethrow_exception(actor_error);  // the last checkpoint stays as it was
-  if (parallel) {
-    std::vector<EpisodeRecord> last = GatherEpisodes(comm, pending);
-    if (comm.root()) record_episodes(last);
-  }
-
-  StageResult result;
-  result.env_steps = limiter.EnvSteps();
-  result.updates = learner.updates();
-  result.episodes = episodes;
-  result.wall_s = wall();
-  result.completed = !interrupted;
-  std::tie(result.mean_reward_last100, result.win_rate_last100) = RecentMeans(recent);
-  checkpoint_now(result.env_steps);
-  // the other ranks return once rank 0 wrote the files (the next stage reads the model)
-  struct AfterRoot {
-    dist::Communicator& comm;
-    bool parallel;
-    ~AfterRoot() {
-      if (parallel && std::uncaught_exceptions() == 0) comm.Barrier();
-    }
-  } after_root{comm, parallel};
-  result.model = options.out / "model.pt";
-  if (!comm.root()) return result;
-  if (interrupted) {
-    spdlog::info("{}: interrupted at {} env steps; checkpoint saved to {} (continue with --resume)", stage.name,
-                 result.env_steps, checkpoint.string());
+    Record(coordinator_->Drain());
+    StageResult result;
+    result.env_steps = limiter_.EnvSteps();
+    result.updates = learner_.updates();
+    result.episodes = episodes_;
+    result.wall_s = Wall();
+    result.completed = !interrupted;
+    std::tie(result.mean_reward_last100, result.win_rate_last100) = RecentMeans(recent_);
+    result.model = options_.out / "model.pt";
+    Checkpoint(result.env_steps);
+    if (coordinator_->root()) Conclude(result);
+    coordinator_->FilesWritten();  // the other ranks return once rank 0 wrote them (the next stage reads the model)
     return result;
   }
-  WriteStageFiles(settings, stage, options, result, learner.online(), ranks);
-  if (sc.snapshot_every_steps > 0 && snapshots->last() < result.env_steps) snapshot(result.env_steps, result.wall_s);
-  spdlog::info("{}: done, {} env steps, {} updates, {} episodes in {:.0f} s; model {}", stage.name, result.env_steps,
-               result.updates, result.episodes, result.wall_s, result.model.string());
-  return result;
+
+ private:
+  // Updates as the limiter allows, the actor's episodes recorded as they come,
+  // until every step is in and every update made; true: interrupted.
+  bool Learn() {
+    while (true) {
+      RateLimiter::Progress progress = limiter_.WaitToLearn(coordinator_->LimiterInterrupt(options_.interrupt));
+      if (progress.actor_error) std::rethrow_exception(progress.actor_error);
+      const std::int64_t steps = progress.env_steps;
+      if (steps >= start_.env_steps + lc_.learning_starts) progress_log_.Waited(progress.waited_s);
+      Record(coordinator_->Finished(progress.episodes));
+      // checked on every round, so that a resumed stage's warm-up (no updates) keeps its periods
+      if (coordinator_->root() && snapshots_->Due(steps) && steps < stage_.env_steps)
+        Snapshot(steps, Wall());  // the last: the model
+      if (progress.interrupted) return true;
+      if (limiter_.AllowedUpdates(steps) > learner_.updates() && coordinator_->ReadyToUpdate(replay_)) {
+        if (!Update(steps)) return true;
+      } else if (limiter_.Finished(learner_.updates())) {
+        return false;
+      }
+      if (coordinator_->root()) progress_log_.Maybe(steps, learner_.updates(), episodes_, recent_, last_loss_);
+    }
+  }
+
+  // One update at `steps` env steps; false: the job stops first (an interrupt on some rank).
+  bool Update(std::int64_t steps) {
+    const UpdateRound round =
+        coordinator_->BeforeUpdate(options_.interrupt != nullptr && options_.interrupt->load(), replay_);
+    Record(round.episodes);
+    if (round.stop) return false;
+    const double progress = std::min(1.0, static_cast<double>(steps) / static_cast<double>(stage_.env_steps));
+    const double beta = lc_.per_beta_start + progress * (1.0 - lc_.per_beta_start);
+    replay_.Sample(static_cast<std::size_t>(batch_share_), beta, sample_rng_, batch_,
+                   round.shards ? &*round.shards : nullptr);
+    last_loss_ = learner_.Update(batch_, td_).loss;
+    replay_.UpdatePriorities(batch_, td_);
+    const std::int64_t updates = learner_.updates();
+    if (updates % lc_.target_sync_updates == 0) learner_.SyncTarget();
+    if (updates % lc_.publish_every_updates == 0) published_.Publish(learner_.online());
+    if (updates % settings_.schedule.checkpoint_every_updates == 0) Checkpoint(steps);
+    limiter_.Updated(updates);
+    return true;
+  }
+
+  // Finished episodes into metrics.csv, the progress line and the recent means (rank 0).
+  void Record(const std::vector<EpisodeRecord>& records) {
+    if (records.empty() || !coordinator_->root()) return;
+    for (const EpisodeRecord& r : records) {
+      ++episodes_;
+      progress_log_.Shielded(r);
+      metrics_->Write(r, episodes_, last_loss_, Wall());
+      recent_.emplace_back(r.reward, r.outcome == sim::Outcome::kWin);
+      if (recent_.size() > 100) recent_.pop_front();
+    }
+  }
+
+  // A checkpoint at `steps`, every episode it counts on disk before it; the ranks check they are in step.
+  void Checkpoint(std::int64_t steps) {
+    coordinator_->CheckInStep([&] { return WeightsChecksum(learner_.online()); }, learner_.updates());
+    if (!coordinator_->root()) return;
+    metrics_->Flush();
+    WriteCheckpointFiles(steps, Wall());
+  }
+
+  void WriteCheckpointFiles(std::int64_t steps, double wall_s) {
+    const nlohmann::json state = {{"stage", stage_.name},
+                                  {"algorithm", config::AlgorithmName(lc_.algorithm)},
+                                  {"hidden", config::FormatHidden(lc_.hidden)},
+                                  {"settings_digest", digest_},
+                                  {"env_steps", steps},
+                                  {"updates", learner_.updates()},
+                                  {"episodes", episodes_},
+                                  {"wall_s", wall_s}};
+    WriteCheckpoint(
+        options_.out, [&](const fs::path& dir) { learner_.SaveCheckpoint(dir); }, state.dump(2) + "\n",
+        config::ToToml(settings_));
+  }
+
+  // A snapshot carries its provenance as a stage's model does (a recipe may ship one).
+  void Snapshot(std::int64_t steps, double wall_s) {
+    StageResult so_far;
+    so_far.env_steps = steps;
+    so_far.updates = learner_.updates();
+    so_far.episodes = episodes_;
+    so_far.wall_s = wall_s;
+    const std::string provenance = StageProvenanceJson(settings_, stage_, options_, so_far, comm_.size());
+    snapshots_->Take(steps, learner_.updates(), wall_s, [&](const fs::path& file) {
+      SaveModel(learner_.online(), RoleName(stage_.role), file, provenance);
+    });
+  }
+
+  // Rank 0's end of the stage: the files of a finished one, or where an interrupted one continues.
+  void Conclude(const StageResult& result) {
+    if (!result.completed) {
+      spdlog::info("{}: interrupted at {} env steps; checkpoint saved to {} (continue with --resume)", stage_.name,
+                   result.env_steps, (options_.out / "checkpoint").string());
+      return;
+    }
+    WriteStageFiles(settings_, stage_, options_, result, learner_.online(), comm_.size());
+    if (settings_.schedule.snapshot_every_steps > 0 && snapshots_->last() < result.env_steps)
+      Snapshot(result.env_steps, result.wall_s);
+    spdlog::info("{}: done, {} env steps, {} updates, {} episodes in {:.0f} s; model {}", stage_.name, result.env_steps,
+                 result.updates, result.episodes, result.wall_s, result.model.string());
+  }
+
+  // the gradients' all-reduce over the ranks, then where the stage starts
+  ResumePoint Start() {
+    learner_.set_communicator(comm_);
+    return StartLearner(comm_, settings_, stage_, options_, digest_, learner_);
+  }
+  std::uint64_t SampleSeed() const {
+    const std::uint64_t seed = sim::DeriveSeed(lc_.seed + static_cast<std::uint64_t>(start_.env_steps), 98);
+    return comm_.rank() == 0 ? seed : sim::DeriveSeed(seed, comm_.rank());
+  }
+  double Wall() const { return start_.wall_s + std::chrono::duration<double>(Clock::now() - t0_).count(); }
+
+  const config::Settings& settings_;
+  const config::LearnerConfig& lc_;
+  const StageSpec& stage_;
+  const StageOptions options_;
+  dist::Communicator& comm_;
+  const std::int64_t batch_share_;
+  const std::unique_ptr<StageCoordinator> coordinator_;
+  const std::string digest_;
+  Learner learner_;
+  const ResumePoint start_;
+  ReplayBuffer replay_;
+  RateLimiter limiter_;
+  PublishedWeights published_;
+  const FrozenNetworks frozen_;
+  std::optional<MetricsWriter> metrics_;  // rank 0
+  std::optional<SnapshotLog> snapshots_;  // rank 0
+  ProgressLog progress_log_;
+  Clock::time_point t0_ = Clock::now();
+  std::int64_t episodes_;
+  double last_loss_ = 0.0;
+  std::deque<std::pair<double, bool>> recent_;  // (reward, won) of the last 100 episodes
+  Batch batch_;
+  std::vector<float> td_;
+  sim::Rng sample_rng_;
+};
+
+}  // namespace
+
+StageResult TrainStage(const config::Settings& settings, const StageSpec& stage, const StageOptions& options) {
+  return StageTrainer(settings, stage, options).Run();
 }
 
 }  // namespace wingman::rl
