@@ -70,7 +70,7 @@ wait_all() {  # wait for the started runs; one error line for each that failed
 
 roles=() noroles=()
 for seed in ${seeds//,/ }; do
-  start_train "$out/roles-s$seed" --bait models/experiments/bait-shielded-far.pt --set learner.seed="$seed" "$@"
+  start_train "$out/roles-s$seed" --bait models/team-bait.pt --set learner.seed="$seed" "$@"
   start_train "$out/noroles-s$seed" --set learner.seed="$seed" --set schedule.multi_no_roles=true "$@"
   wait_all
   start_eval "roles-s$seed" "$out/roles-s$seed/model.pt"

@@ -12,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:?usage: teacher_levers.sh OUT [START_MODEL] [STEPS] [VALIDATION_SEED] [EPISODES] [LEVERS...]}
-start=${2:-models/team-pursuit-shielded.pt}
+start=${2:-models/team-pursuit.pt}
 steps=${3:-120000}
 seed=${4:-5201}
 episodes=${5:-100}

@@ -1,9 +1,8 @@
 #!/usr/bin/env bash
 # Sets everything up, builds, and runs the main job: the paper's Tables II-IV.
-# The shipped red team (`team+shield`: every red UAV flies models/team-pursuit-shielded.pt,
-# the pursuer trained behind the safety shield, against its nearest live blue, behind the
-# shield; chosen on the validation seeds and then against the team it replaced on seeds
-# nothing else used, docs/experiments/06-training-behind-the-shield.md) against the
+# The shipped red team (`team+shield`: every red UAV flies models/team.pt, the
+# pursuer the recipe (docs/recipe.md) chose on validation seeds, against its nearest live
+# blue, behind the safety shield) against the
 # matrix-game blue team in 2v1, 2v2 and 3v2, 100 episodes at each of 60, 180 and 300 s, on
 # the report seeds 10001-10100 (never used to train or to choose anything), written to
 # out/report/ (report.md with the tables, loss causes and plots, report.html with the

@@ -91,7 +91,7 @@ sample() {
 
 echo "soak: training for $minutes min into $out/train" >&2
 "$wingman" train --config configs/paper.toml --stage multi-pursuit --pursuit models/team-pursuit.pt \
-  --bait models/experiments/bait-shielded-far.pt --set schedule.shield=true --set schedule.multi_steps=1000000000 \
+  --bait models/team-bait.pt --set schedule.shield=true --set schedule.multi_steps=1000000000 \
   --out "$out/train" > "$out/train.log" 2>&1 &
 pid=$!
 sample "$pid" "$out/train-rss.csv" &

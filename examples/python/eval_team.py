@@ -1,5 +1,5 @@
 """The shipped red team (every red pursues its nearest live blue, the environment's
-targets with roles=False, flying models/team-pursuit-shielded.pt from load_policy) against
+targets with roles=False, flying models/team.pt from load_policy) against
 the matrix game, evaluated from Python; the same episodes as
 `wingman eval --red team --blue matrix --seed 9001`. `--paper` flies the paper's Table I
 roles instead (models/team-pursuit.pt and models/team-bait.pt; `--red team-paper`).
@@ -27,7 +27,7 @@ if args.paper:
     policies = {"pursuit": wingman.load_policy("models/team-pursuit.pt"),
                 "bait": wingman.load_policy("models/team-bait.pt")}
 else:
-    policies = {"pursuit": wingman.load_policy("models/team-pursuit-shielded.pt")}
+    policies = {"pursuit": wingman.load_policy("models/team.pt")}
 env = wingman.ParallelEnv(scenario=args.scenario, blue="matrix", time_limit_s=args.time_limit, roles=args.paper)
 outcomes = collections.Counter()
 started = time.perf_counter()

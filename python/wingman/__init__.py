@@ -21,7 +21,7 @@ def _shipped_models():
     models/ of the checkout this package was built in (build/python/wingman)."""
     here = _Path(__file__).resolve().parent
     for folder in (here / "models", here.parents[2] / "models"):
-        if (folder / "team-pursuit-shielded.pt").is_file():
+        if (folder / "team.pt").is_file():
             return str(folder)
     return None
 

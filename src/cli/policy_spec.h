@@ -26,7 +26,7 @@ enum class PolicyKind {
 };
 
 /// The model a bare `team` (and `team-extend`) flies: the shipped team's pursuer.
-inline constexpr const char* kShippedTeamModel = "team-pursuit-shielded.pt";
+inline constexpr const char* kShippedTeamModel = "team.pt";
 /// The models a bare `team-paper` flies: the paper's pursuer and bait, trained in its roles.
 inline constexpr const char* kPaperPursuitModel = "team-pursuit.pt";
 inline constexpr const char* kPaperBaitModel = "team-bait.pt";

@@ -155,7 +155,7 @@ TEST(Eval, AShieldedRedCountsItsOverrides) {
   o.scenarios = {"2v1"};
   o.time_limits_s = {60.0};
   o.episodes = 3;
-  o.red = "team:" + std::string(WINGMAN_SOURCE_DIR "/models/team-pursuit-shielded.pt") + "+shield";
+  o.red = "team:" + std::string(WINGMAN_SOURCE_DIR "/models/team.pt") + "+shield";
   std::vector<EpisodeRecord> episodes;
   const std::vector<EvalRow> rows = Evaluate(o, config::Settings{}, &episodes);
   std::int64_t decisions = 0, overrides = 0;
@@ -170,7 +170,7 @@ TEST(Eval, AShieldedRedCountsItsOverrides) {
   EXPECT_EQ(rows[0].shield_overrides, overrides);
   EXPECT_NE(WinratesJson(o, rows).find("\"shield_override_rate\""), std::string::npos);
   EXPECT_NE(WinratesMarkdown(o, rows).find("shield overrides"), std::string::npos);
-  o.red = "team:" + std::string(WINGMAN_SOURCE_DIR "/models/team-pursuit-shielded.pt");  // pure: no count
+  o.red = "team:" + std::string(WINGMAN_SOURCE_DIR "/models/team.pt");  // pure: no count
   const std::vector<EvalRow> pure = Evaluate(o, config::Settings{}, &episodes);
   EXPECT_EQ(pure[0].shield_decisions, -1);
   EXPECT_EQ(episodes[0].shield_decisions, -1);

@@ -55,7 +55,21 @@ TEST(Golden, ShippedTeamVersusMatrix2v2) {
   ExpectGoldenTrajectory({"--scenario 2v2 --red team-paper:" WINGMAN_SOURCE_DIR
                           "/models/team-pursuit.pt," WINGMAN_SOURCE_DIR
                           "/models/team-bait.pt --blue matrix --seed 5 --time-limit 120",
-                          "8cf9365a97a9bb1cca5f9ce025a71fc10e070adf2e1a9438198de6920ea7772d"});
+                          "389df5e480e619ba267e51fd64daf0882c045b06a6f44342a816a385a8e3968b"});
+}
+
+// The shipped team as the main job flies it: behind the shield (its search decides
+// where the network's choice is refused), and pure.
+TEST(Golden, ShippedTeamBehindTheShieldVersusMatrix2v2) {
+  ExpectGoldenTrajectory({"--scenario 2v2 --red team:" WINGMAN_SOURCE_DIR
+                          "/models/team.pt+shield --blue matrix --seed 5 --time-limit 120",
+                          "55c629d7f5c86476642d06148edcc8d15dec13391ab57d726c8d63e86661291b"});
+}
+
+TEST(Golden, ShippedTeamPureVersusMatrix2v2) {
+  ExpectGoldenTrajectory({"--scenario 2v2 --red team:" WINGMAN_SOURCE_DIR
+                          "/models/team.pt --blue matrix --seed 5 --time-limit 120",
+                          "9289b3efa82b02c53cfac75695b15616e2de9fa5fbde854cf5830bee2876a82d"});
 }
 #endif
 

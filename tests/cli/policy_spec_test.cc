@@ -36,14 +36,14 @@ TEST(PolicySpec, ParsingReadsNoFiles) {
   // the shortest spec flies the shipped team
   const PolicySpec team = ParsePolicySpec("team+shield", "--red");
   EXPECT_EQ(team.kind, PolicyKind::kTeam);
-  EXPECT_EQ(team.pursuit_model, "models/team-pursuit-shielded.pt");
+  EXPECT_EQ(team.pursuit_model, "models/team.pt");
   EXPECT_TRUE(team.bait_model.empty());
   EXPECT_TRUE(team.shield);
   EXPECT_EQ(ParsePolicySpec("team:/q.pt", "--red").pursuit_model, "/q.pt");
-  EXPECT_EQ(ParsePolicySpec("team-extend", "--red").pursuit_model, "models/team-pursuit-shielded.pt");
+  EXPECT_EQ(ParsePolicySpec("team-extend", "--red").pursuit_model, "models/team.pt");
   // $WINGMAN_MODELS moves every bare spec's models (the Python package's own)
   ::setenv("WINGMAN_MODELS", "/opt/wm", 1);
-  EXPECT_EQ(ParsePolicySpec("team", "--red").pursuit_model, "/opt/wm/team-pursuit-shielded.pt");
+  EXPECT_EQ(ParsePolicySpec("team", "--red").pursuit_model, "/opt/wm/team.pt");
   EXPECT_EQ(ParsePolicySpec("team-paper", "--red").bait_model, "/opt/wm/team-bait.pt");
   EXPECT_EQ(ParsePolicySpec("team:/q.pt", "--red").pursuit_model, "/q.pt");
   ::unsetenv("WINGMAN_MODELS");

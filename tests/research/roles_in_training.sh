@@ -22,7 +22,7 @@ import json, sys
 out, seed = sys.argv[1], int(sys.argv[2])
 roles = json.load(open(f"{out}/roles-s{seed}/summary.json"))
 noroles = json.load(open(f"{out}/noroles-s{seed}/summary.json"))
-assert roles["partner_model"] == "models/experiments/bait-shielded-far.pt", roles["partner_model"]
+assert roles["partner_model"] == "models/team-bait.pt", roles["partner_model"]
 assert noroles["partner_model"] == "", noroles["partner_model"]
 for summary in (roles, noroles):
     assert 1200 <= summary["env_steps"] < 2400, summary["env_steps"]  # the extra --set reached train
