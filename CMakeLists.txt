@@ -201,10 +201,12 @@ endif()
 
 # --- the command-line tool. ----------------------------------------------------
 add_library(wingman_cli
+  src/cli/config_command.cc
   src/cli/errors.cc
   src/cli/eval.cc
   src/cli/eval_report.cc
   src/cli/ladder.cc
+  src/cli/model_command.cc
   src/cli/output_folder.cc
   src/cli/simulate.cc
   src/cli/policy_spec.cc

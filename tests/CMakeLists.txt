@@ -43,7 +43,7 @@ add_executable(wingman_io_tests
 target_link_libraries(wingman_io_tests PRIVATE wingman::io nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(wingman_io_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(wingman_cli_tests cli/compare_test.cc cli/eval_test.cc cli/golden_test.cc cli/hostile_input_test.cc cli/either_side_test.cc cli/ladder_test.cc cli/output_folder_test.cc
+add_executable(wingman_cli_tests cli/commands_test.cc cli/compare_test.cc cli/eval_test.cc cli/golden_test.cc cli/hostile_input_test.cc cli/either_side_test.cc cli/ladder_test.cc cli/output_folder_test.cc
   cli/policy_spec_test.cc cli/simulate_test.cc)
 if(WINGMAN_WITH_TORCH)
   target_sources(wingman_cli_tests PRIVATE cli/recipe_test.cc cli/train_test.cc)  # training: LibTorch

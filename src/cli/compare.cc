@@ -3,14 +3,17 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli/errors.h"
 #include "cli/eval.h"
+#include "cli/number_options.h"
 #include "cli/output_folder.h"
 #include "cli/simulate.h"
 #include "cli/train.h"
@@ -270,6 +273,42 @@ int Compare(const CompareOptions& o) {
   std::fputs(md.c_str(), stdout);
   spdlog::info("compare: wrote compare.md, compare.json and the plots to {}", o.out.string());
   return 0;
+}
+
+Command DeclareCompareCommand(CLI::App& app, const CommandContext& context) {
+  auto o = std::make_shared<CompareOptions>();
+  o->command_line = context.command_line;
+  CLI::App* compare = app.add_subcommand(
+      "compare",
+      "Train DQN, Double DQN, Double DQN + PER and MEADDQN + PER on one task; plot and tabulate (paper Fig. 9)");
+  compare->add_option("--config", o->config, "TOML settings file");
+  compare->add_option("--set", o->overrides, "Override one setting: section.key=value (repeatable)");
+  compare->add_option("--stage", o->stage, "The task, a stage name")->capture_default_str();
+  compare->add_option("--steps", o->steps, "Env steps per algorithm (default: the stage's budget)")
+      ->transform(DecimalInteger());
+  compare->add_option("--algorithms", o->algorithms, "Comma-separated algorithms")
+      ->delimiter(',')
+      ->capture_default_str();
+  compare->add_option("--init", o->init, "Start every algorithm from this model file");
+  compare->add_option("--out", o->out, "Output directory")->capture_default_str();
+  CLI::Option* resume =
+      compare->add_flag("--resume", o->resume, "Reuse finished algorithms and resume an interrupted one");
+  compare->add_flag("--force", o->force, kForceHelp)->excludes(resume);
+  compare->add_option("--seeds", o->seeds, "Training seeds per algorithm (learner.seed, +1, ...)")
+      ->transform(DecimalInteger())
+      ->capture_default_str();
+  compare
+      ->add_option("--eval-episodes", o->eval_episodes,
+                   "Greedy episodes per snapshot on held-out seeds (0: no greedy curves)")
+      ->transform(DecimalInteger())
+      ->capture_default_str();
+  compare->add_option("--eval-seed", o->eval_seed, "The greedy episodes' first seed")
+      ->transform(DecimalInteger())
+      ->capture_default_str();
+  compare->add_option("--snapshots", o->snapshots, "Greedy points per run")
+      ->transform(DecimalInteger())
+      ->capture_default_str();
+  return {compare, false, [o] { return ReportErrors("compare", [&] { return Compare(*o); }); }};
 }
 
 }  // namespace wingman::cli

@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "cli/command.h"
+
 namespace wingman::cli {
 
 struct CompareOptions {
@@ -44,5 +46,8 @@ std::vector<std::pair<double, double>> MeanGreedyCurve(const std::vector<std::ve
                                                        bool by_wall, int episodes, std::int64_t every);
 
 int Compare(const CompareOptions& options);
+
+/// Declares `wingman compare` on `app`.
+Command DeclareCompareCommand(CLI::App& app, const CommandContext& context);
 
 }  // namespace wingman::cli

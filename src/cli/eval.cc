@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <system_error>
@@ -13,8 +14,10 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "cli/errors.h"
+#include "cli/number_options.h"
 #include "cli/output_folder.h"
 #include "cli/policy_spec.h"
 #include "cli/simulate.h"
@@ -376,6 +379,37 @@ int Eval(const EvalOptions& o) {
       "of its first episode (seed {}, {:g} s) to {}",
       o.seed, longest, o.out.string());
   return 0;
+}
+
+Command DeclareEvalCommand(CLI::App& app, const CommandContext& context) {
+  auto o = std::make_shared<EvalOptions>();
+  o->command_line = context.command_line;
+  o->comm = context.world;
+  CLI::App* eval = app.add_subcommand(
+      "eval", "Play fixed-seed episodes; write win/standoff/lose tables (winrates.json, winrates.md)");
+  eval->add_option("--scenarios", o->scenarios, "Comma-separated NvM scenarios")->delimiter(',')->capture_default_str();
+  eval->add_option("--red", o->red, std::string("Red policy: ") + PolicySpecHelp())->capture_default_str();
+  eval->add_option("--blue", o->blue, std::string("Blue policy: ") + PolicySpecHelp())->capture_default_str();
+  eval->add_option("--time-limits", o->time_limits_s, "Comma-separated time limits, s (each at most 3600)")
+      ->delimiter(',')
+      ->transform(DecimalNumber())
+      ->capture_default_str();
+  eval->add_option("--episodes", o->episodes, "Episodes per (scenario, time limit) cell")
+      ->transform(DecimalInteger())
+      ->capture_default_str();
+  eval->add_option("--seed", o->seed, "Episode k flies seed + k")->transform(DecimalUnsigned())->capture_default_str();
+  eval->add_option("--jobs", o->jobs, "Worker threads (0: one per core; at most 256)")
+      ->transform(DecimalInteger())
+      ->capture_default_str();
+  eval->add_option("--out", o->out, "Output directory")->capture_default_str();
+  eval->add_option("--config", o->config, "TOML settings file");
+  eval->add_option("--set", o->overrides, "Override one setting: section.key=value (repeatable)");
+  eval->add_flag("--force", o->force, kForceHelp);
+  dist::Communicator* world = context.world;
+  return {eval, true, [o, world] {
+            return ReportErrors(
+                "eval", [&] { return Eval(*o); }, *world);
+          }};
 }
 
 }  // namespace wingman::cli

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/command.h"
 #include "config/config.h"
 #include "dist/communicator.h"
 #include "sim/events.h"
@@ -107,5 +108,8 @@ std::string ReportHtmlBody(const EvalOptions& options, const std::vector<EvalRow
 
 /// Runs Evaluate and writes winrates.json, winrates.md and config.toml to options.out.
 int Eval(const EvalOptions& options);
+
+/// Declares `wingman eval` on `app` (it runs as an MPI job too).
+Command DeclareEvalCommand(CLI::App& app, const CommandContext& context);
 
 }  // namespace wingman::cli

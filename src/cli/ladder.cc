@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <set>
@@ -369,7 +370,11 @@ void WriteReport(const Report& r, const LadderOptions& o) {
 
 }  // namespace
 
-CLI::App* DeclareLadderCommand(CLI::App& app, LadderOptions& o, const char* force_help) {
+Command DeclareLadderCommand(CLI::App& app, const CommandContext& context) {
+  auto options = std::make_shared<LadderOptions>();
+  options->command_line = context.command_line;
+  options->comm = context.world;
+  LadderOptions& o = *options;
   CLI::App* ladder = app.add_subcommand(
       "ladder",
       "Fly a round robin of policies on both sides; rate them by Elo with bootstrap intervals (ladder.md, "
@@ -404,8 +409,12 @@ CLI::App* DeclareLadderCommand(CLI::App& app, LadderOptions& o, const char* forc
   ladder->add_option("--set", o.overrides, "Override one setting: section.key=value (repeatable)");
   CLI::Option* resume =
       ladder->add_flag("--resume", o.resume, "Continue an interrupted ladder: finished pairings are not flown again");
-  ladder->add_flag("--force", o.force, force_help)->excludes(resume);
-  return ladder;
+  ladder->add_flag("--force", o.force, kForceHelp)->excludes(resume);
+  dist::Communicator* world = context.world;
+  return {ladder, true, [options, world] {
+            return ReportErrors(
+                "ladder", [&] { return Ladder(*options); }, *world);
+          }};
 }
 
 std::vector<LadderPolicy> ParseLadderPolicies(const std::vector<std::string>& entries) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/command.h"
 #include "dist/communicator.h"
 
 namespace CLI {
@@ -45,8 +46,8 @@ struct LadderOptions {
 /// spec that does not parse, or a list without the anchor (a `matrix` entry).
 std::vector<LadderPolicy> ParseLadderPolicies(const std::vector<std::string>& entries);
 
-/// Declares `wingman ladder` and its options on `app`, filling `options`.
-CLI::App* DeclareLadderCommand(CLI::App& app, LadderOptions& options, const char* force_help);
+/// Declares `wingman ladder` on `app` (it runs as an MPI job too).
+Command DeclareLadderCommand(CLI::App& app, const CommandContext& context);
 
 /// Flies every ordered pairing not yet in DIR/pairings.json (all of them, unless
 /// --resume), then writes ladder.json, ladder.md, heatmap.png and ladder.html.

@@ -2,11 +2,14 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "cli/errors.h"
+#include "cli/number_options.h"
 #include "cli/output_folder.h"
 #include "cli/policy_spec.h"
 #include "io/atomic_file.h"
@@ -123,6 +126,29 @@ int Simulate(const SimulateOptions& o) {
   RecordEngagement(settings, scenario, *red, *blue, o.seed, o.time_limit_s, o.out, true);
   folder.Finish("finished");
   return 0;
+}
+
+Command DeclareSimulateCommand(CLI::App& app, const CommandContext& context) {
+  auto o = std::make_shared<SimulateOptions>();
+  o->command_line = context.command_line;
+  CLI::App* simulate = app.add_subcommand(
+      "simulate", "Fly one engagement; write summary.json, trajectory.csv, replay.acmi and tracks.png");
+  simulate->add_option("--scenario", o->scenario, "Team sizes NvM (red v blue), e.g. 1v1, 2v1, 2v2, 3v2")
+      ->capture_default_str();
+  simulate->add_option("--red", o->red, std::string("Red policy: ") + PolicySpecHelp())->capture_default_str();
+  simulate->add_option("--blue", o->blue, std::string("Blue policy: ") + PolicySpecHelp())->capture_default_str();
+  simulate->add_option("--seed", o->seed, "Seed of the initialisation and of every random stream")
+      ->transform(DecimalUnsigned())
+      ->capture_default_str();
+  simulate->add_option("--time-limit", o->time_limit_s, "Time limit, s (at most 3600)")
+      ->transform(DecimalNumber())
+      ->capture_default_str();
+  simulate->add_option("--out", o->out, "Output directory")->capture_default_str();
+  simulate->add_option("--config", o->config,
+                       "TOML settings file (default: built-in defaults, as configs/default.toml)");
+  simulate->add_option("--set", o->overrides, "Override one setting: section.key=value (repeatable)");
+  simulate->add_flag("--force", o->force, kForceHelp);
+  return {simulate, false, [o] { return ReportErrors("simulate", [&] { return Simulate(*o); }); }};
 }
 
 }  // namespace wingman::cli

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/command.h"
 #include "config/config.h"
 #include "sim/policy.h"
 #include "sim/scenario.h"
@@ -44,5 +45,8 @@ RecordedEngagement RecordEngagement(const config::Settings& settings, const sim:
 /// Runs the engagement and writes summary.json, trajectory.csv, replay.acmi,
 /// replay.html, tracks.png and config.toml into options.out. Returns the exit code.
 int Simulate(const SimulateOptions& options);
+
+/// Declares `wingman simulate` on `app`.
+Command DeclareSimulateCommand(CLI::App& app, const CommandContext& context);
 
 }  // namespace wingman::cli

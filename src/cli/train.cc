@@ -2,12 +2,15 @@
 
 #include <csignal>
 #include <filesystem>
+#include <memory>
 #include <optional>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "cli/errors.h"
+#include "cli/number_options.h"
 #include "cli/output_folder.h"
 #include "cli/recipe.h"
 #include "cli/simulate.h"
@@ -169,6 +172,50 @@ int Train(const TrainOptions& o) {
                  previous[1].string());
   }
   return 0;
+}
+
+Command DeclareTrainCommand(CLI::App& app, const CommandContext& context) {
+  auto o = std::make_shared<TrainOptions>();
+  auto seed = std::make_shared<std::string>();
+  o->command_line = context.command_line;
+  o->comm = context.world;
+  CLI::App* train = app.add_subcommand(
+      "train",
+      "Train the red learner: one stage (--stage), the whole 1v1 schedule, or the multi-UAV turns (--stage multi)");
+  train->add_option("--config", o->config, "TOML settings file, e.g. configs/paper.toml or configs/quick.toml");
+  train->add_option("--set", o->overrides, "Override one setting: section.key=value (repeatable)");
+  CLI::Option* stage = train->add_option(
+      "--stage", o->stage,
+      "One stage: pursuit-straight, pursuit-circle, pursuit-random, pursuit-mixed, pursuit-matrix, bait-..., "
+      "multi-pursuit, multi-bait; or multi (every multi-UAV turn); default: the whole 1v1 schedule");
+  train->add_option("--out", o->out, "Output directory (one subdirectory per stage for the whole schedule)")
+      ->capture_default_str();
+  CLI::Option* init = train->add_option("--init", o->init, "Start from this model file instead of random weights");
+  CLI::Option* pursuit =
+      train->add_option("--pursuit", o->pursuit, "Multi-UAV stages: the pursuit model to start from / fly frozen")
+          ->capture_default_str();
+  CLI::Option* bait =
+      train->add_option("--bait", o->bait,
+                        std::string("Multi-UAV stages: the bait model to start from / fly frozen (default ") +
+                            kDefaultBaitModel + "; not needed with schedule.multi_no_roles)");
+  train
+      ->add_option("--recipe", o->recipe,
+                   "Every stage from random weights to the shipped team, one folder each under --out, then the choice "
+                   "between candidates on validation seeds (docs/recipe.md): team")
+      ->excludes(stage)
+      ->excludes(init)
+      ->excludes(pursuit)
+      ->excludes(bait);
+  train->add_option("--seed", *seed, "The training seed (learner.seed)")->transform(DecimalInteger());
+  CLI::Option* resume = train->add_flag("--resume", o->resume,
+                                        "Continue a killed run from its checkpoint (completed stages are skipped)");
+  train->add_flag("--force", o->force, kForceHelp)->excludes(resume);
+  dist::Communicator* world = context.world;
+  return {train, true, [o, seed, world] {
+            if (!seed->empty()) o->overrides.push_back("learner.seed=" + *seed);
+            return ReportErrors(
+                "train", [&] { return Train(*o); }, *world);
+          }};
 }
 
 }  // namespace wingman::cli

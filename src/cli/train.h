@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/command.h"
 #include "dist/communicator.h"
 
 namespace wingman::cli {
@@ -52,5 +53,8 @@ int InterruptedExitCode();
 /// Returns 0 when done, InterruptedExitCode() when interrupted (after saving a
 /// checkpoint). With options.recipe, runs the recipe (RunRecipe).
 int Train(const TrainOptions& options);
+
+/// Declares `wingman train` on `app` (it runs as an MPI job too).
+Command DeclareTrainCommand(CLI::App& app, const CommandContext& context);
 
 }  // namespace wingman::cli
