@@ -25,6 +25,8 @@
 #include "io/plot.h"
 #include "io/table.h"
 #include "ladder/ratings.h"
+#include "rl/model_file.h"
+#include "rl/stage_files.h"
 #include "sim/scenario.h"
 
 namespace wingman::cli {
@@ -44,6 +46,18 @@ struct Cell {
   std::string Label() const { return fmt::format("{} @ {:g} s", scenario, time_limit_s); }
 };
 
+// The digest of every model file each policy flies, by policy name: a ladder resumed
+// after a model changed would rate two different policies under one name.
+ordered_json ModelDigests(const std::vector<LadderPolicy>& policies) {
+  ordered_json j = ordered_json::object();
+  for (const LadderPolicy& p : policies) {
+    const PolicySpec spec = ParsePolicySpec(p.spec, "--policy");
+    for (const std::string& file : {spec.pursuit_model, spec.bait_model})
+      if (!file.empty()) j[p.name][file] = rl::Digest(rl::ReadModelFile(file));
+  }
+  return j;
+}
+
 // Everything a ladder's results depend on: a resumed ladder must match it exactly.
 ordered_json Identity(const std::vector<LadderPolicy>& policies, const std::vector<Cell>& cells, const LadderOptions& o,
                       const config::Settings& settings) {
@@ -55,6 +69,7 @@ ordered_json Identity(const std::vector<LadderPolicy>& policies, const std::vect
   j["episodes"] = o.episodes;
   j["seed"] = o.seed;
   j["settings_toml"] = config::ToToml(settings);
+  j["models"] = ModelDigests(policies);
   return j;
 }
 
@@ -116,12 +131,41 @@ Progress ParseProgress(const std::string& text, const ordered_json& identity, st
     throw UsageError(fmt::format("{}: not a ladder's progress ({}); start over with --force", origin, e.what()));
   }
   // compared as unordered objects: the file's key order is not the ladder's identity
-  if (!j.is_object() || !j.contains("identity") ||
-      nlohmann::json::parse(j["identity"].dump()) != nlohmann::json::parse(identity.dump())) {
+  auto unordered = [](const ordered_json& o) { return nlohmann::json::parse(o.dump()); };
+  nlohmann::json theirs = j.is_object() && j.contains("identity") ? unordered(j["identity"]) : nlohmann::json();
+  nlohmann::json ours = unordered(identity);
+  const nlohmann::json their_models = theirs.is_object() ? theirs["models"] : nlohmann::json();
+  if (theirs.is_object()) theirs.erase("models");
+  ours.erase("models");
+  // their settings as this build reads them: a build with more keys resumes an older one's ladder
+  if (theirs.is_object() && theirs.contains("settings_toml") && theirs["settings_toml"].is_string()) {
+    config::Settings written;
+    config::ApplyToml(written, theirs["settings_toml"].get<std::string>(), origin + "'s settings");
+    theirs["settings_toml"] = config::ToToml(written);
+  }
+  if (theirs != ours) {
     throw UsageError(
         fmt::format("{}: the ladder there flies other policies, cells, episodes, seed or settings: "
                     "resume with the same arguments, or start over with --force",
                     origin));
+  }
+  if (their_models.is_null())
+    throw UsageError(fmt::format(
+        "{}: written before ladders recorded their models' digests, so its pairings may have flown other model files: "
+        "start over with --force",
+        origin));
+  const nlohmann::json our_models = unordered(identity["models"]);
+  for (const auto& [name, files] : our_models.items()) {
+    for (const auto& [file, digest] : files.items()) {
+      const nlohmann::json recorded =
+          their_models.contains(name) ? their_models[name].value(file, nlohmann::json()) : nlohmann::json();
+      if (recorded != digest)
+        throw UsageError(fmt::format(
+            "{}: policy {}'s model {} changed since the ladder flew it (digest {}, recorded {}): start over with "
+            "--force, or fly the old file under another path",
+            origin, name, file, digest.get<std::string>(),
+            recorded.is_string() ? recorded.get<std::string>() : "none"));
+    }
   }
   Progress done;
   try {

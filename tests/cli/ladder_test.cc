@@ -164,5 +164,38 @@ TEST(Ladder, BadArgumentsAreOneErrorLineAndWriteNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+#ifdef WINGMAN_WITH_TORCH
+// A ladder rates the files its specs flew: resumed after one of them changed, its
+// finished pairings would rate another policy under the same name.
+TEST(Ladder, ResumeRefusesAModelFileThatChanged) {
+  const fs::path out = TempDir("ladder_model"), dir = TempDir("ladder_model_files");
+  fs::create_directories(dir);
+  const fs::path model = dir / "pursuer.pt";
+  fs::copy_file(WINGMAN_SOURCE_DIR "/models/pursuit.pt", model);
+  LadderOptions o = Small(out);
+  o.policies = {"matrix", "straight", "pursuer=pursuit:" + model.string()};
+  o.time_limits_s = {30.0};
+  o.episodes = 2;
+  ASSERT_EQ(Ladder(o), 0);
+  const nlohmann::json state = nlohmann::json::parse(Slurp(out / "pairings.json"));
+  EXPECT_TRUE(state["identity"]["models"]["pursuer"].contains(model.string())) << state["identity"].dump();
+  fs::remove(out / "ladder.json");
+  LadderOptions again = o;
+  again.resume = true;
+  ASSERT_EQ(Ladder(again), 0);  // the same file: resumes
+  fs::copy_file(WINGMAN_SOURCE_DIR "/models/pursuit-basic.pt", model, fs::copy_options::overwrite_existing);
+  try {
+    Ladder(again);
+    FAIL() << "resumed with a changed model";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("policy pursuer's model " + model.string() + " changed"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(fs::exists(out / "ladder.json"));  // nothing lost
+  fs::remove_all(out);
+  fs::remove_all(dir);
+}
+#endif
+
 }  // namespace
 }  // namespace wingman::cli
