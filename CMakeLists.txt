@@ -43,6 +43,13 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+# oneDNN, the learner's GEMMs (rl/onednn_matmul.h): Debian's libdnnl-dev. Found by
+# hand: its CMake config asks for OpenCL (the package's GPU runtime), which we do not use.
+find_package(OpenMP REQUIRED)  # oneDNN's runtime: rl/onednn_matmul.cc sets its thread count
+find_library(DNNL_LIBRARY dnnl REQUIRED)
+find_path(DNNL_INCLUDE_DIR dnnl.hpp REQUIRED)
+add_library(DNNL::dnnl SHARED IMPORTED)
+set_target_properties(DNNL::dnnl PROPERTIES IMPORTED_LOCATION ${DNNL_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES ${DNNL_INCLUDE_DIR})
 
 # --- wingman::sim: the simulator core. No LibTorch, no I/O. --------------------
 add_library(wingman_sim
@@ -97,6 +104,7 @@ add_library(wingman_rl_core
   src/rl/model_archive.cc
   src/rl/model_file.cc
   src/rl/network_policy.cc
+  src/rl/onednn_matmul.cc
   src/rl/panel_kernels.cc
   src/rl/provenance.cc
   src/rl/rate_limiter.cc
@@ -111,7 +119,7 @@ add_library(wingman_rl_core
 )
 add_library(wingman::rl_core ALIAS wingman_rl_core)
 target_link_libraries(wingman_rl_core PUBLIC wingman::sim wingman::team wingman::dist nlohmann_json::nlohmann_json
-  PRIVATE wingman::io fmt::fmt spdlog::spdlog)
+  PRIVATE wingman::io fmt::fmt spdlog::spdlog DNNL::dnnl OpenMP::OpenMP_CXX)
 # the commit a model's provenance names, checked at every build (cmake/commit.cmake)
 add_custom_target(wingman_commit_header
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/wingman_commit.h

@@ -30,18 +30,19 @@
 namespace wingman::rl {
 namespace {
 
-config::LearnerConfig Paper(int threads) {
+config::LearnerConfig Paper(int threads, config::Gemm gemm) {
   config::LearnerConfig c;  // the defaults are the paper preset's network and batch
   c.threads = threads;
+  c.gemm = gemm;
   return c;
 }
 
-// The paper learner at `threads` BLAS threads after one update on `batch`: the
+// The paper learner at `threads` threads after one update on `batch`: the
 // steady state, where the pass's buffers and Adam's state exist.
-std::unique_ptr<Learner> WarmPaperLearner(int threads, const Batch& batch) {
+std::unique_ptr<Learner> WarmPaperLearner(int threads, const Batch& batch, config::Gemm gemm = config::Gemm::kOneDnn) {
   at::init_num_threads();
   torch::set_num_threads(threads);
-  auto learner = std::make_unique<Learner>(Paper(threads));
+  auto learner = std::make_unique<Learner>(Paper(threads, gemm));
   std::vector<float> td;
   learner->Update(batch, td);
   return learner;
@@ -64,14 +65,48 @@ void BM_LearnerUpdatePaper(benchmark::State& state) {
 }
 BENCHMARK(BM_LearnerUpdatePaper)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The update's share of sgemm's throughput, measured in alternation: each
+// learner.gemm: the same update on oneDNN's matmul and on LibTorch's BLAS, in
+// alternation (one of each per iteration, the same batch), so that both see the
+// same moments of a noisy machine. onednn_speedup = BLAS time ÷ oneDNN time.
+void BM_LearnerUpdateOneDnnOverBlas(benchmark::State& state) {
+  using Clock = std::chrono::steady_clock;
+  const int threads = static_cast<int>(state.range(0));
+  const Batch batch = RandomBatch(1024);
+  const auto onednn = WarmPaperLearner(threads, batch, config::Gemm::kOneDnn);
+  const auto blas = WarmPaperLearner(threads, batch, config::Gemm::kBlas);
+  std::vector<float> td;
+  double onednn_s = 0, blas_s = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    benchmark::DoNotOptimize(onednn->Update(batch, td).loss);
+    const auto t1 = Clock::now();
+    benchmark::DoNotOptimize(blas->Update(batch, td).loss);
+    const auto t2 = Clock::now();
+    onednn_s += std::chrono::duration<double>(t1 - t0).count();
+    blas_s += std::chrono::duration<double>(t2 - t1).count();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["onednn_ms"] = 1e3 * onednn_s / n;
+  state.counters["blas_ms"] = 1e3 * blas_s / n;
+  state.counters["onednn_speedup"] = blas_s / onednn_s;
+}
+BENCHMARK(BM_LearnerUpdateOneDnnOverBlas)
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(30)
+    ->Repetitions(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime();
+
+// The BLAS update's share of sgemm's throughput (learner.gemm = blas), measured in alternation: each
 // iteration runs one update and then as many sgemms (the largest layer's shape)
 // as make the same FLOPs, so both see the same moments of a noisy machine.
 // of_sgemm = update GFLOP/s ÷ sgemm GFLOP/s.
 void BM_LearnerUpdateOfSgemm(benchmark::State& state) {
   using Clock = std::chrono::steady_clock;
   const Batch batch = RandomBatch(1024);
-  const auto learner = WarmPaperLearner(static_cast<int>(state.range(0)), batch);
+  const auto learner = WarmPaperLearner(static_cast<int>(state.range(0)), batch, config::Gemm::kBlas);
   std::vector<float> td;
   torch::manual_seed(0);
   const torch::Tensor a = torch::randn({1024, 512}), b = torch::randn({512, 1024});

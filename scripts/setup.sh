@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
   libtorch-dev libopenblas0-openmp
+  libdnnl-dev               # oneDNN: the learner's GEMMs (LibTorch links the same library)
   clang libclang-rt-14-dev  # the libFuzzer targets (scripts/fuzz.sh)
   clang-format git          # the house style's check (scripts/check_format.sh)
   python3                   # the kill-and-resume test's checks

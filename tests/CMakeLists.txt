@@ -60,7 +60,7 @@ add_executable(wingman_dist_tests dist/communicator_test.cc)
 target_link_libraries(wingman_dist_tests PRIVATE wingman::dist GTest::gtest_main)
 gtest_discover_tests(wingman_dist_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(wingman_rl_core_tests rl/agent_env_test.cc rl/compute_platform_test.cc rl/data_parallel_test.cc rl/dense_mlp_test.cc rl/duel_env_test.cc rl/panel_kernels_test.cc rl/model_file_test.cc rl/rate_limiter_test.cc rl/replay_test.cc rl/stage_files_test.cc
+add_executable(wingman_rl_core_tests rl/agent_env_test.cc rl/compute_platform_test.cc rl/onednn_matmul_test.cc rl/data_parallel_test.cc rl/dense_mlp_test.cc rl/duel_env_test.cc rl/panel_kernels_test.cc rl/model_file_test.cc rl/rate_limiter_test.cc rl/replay_test.cc rl/stage_files_test.cc
   rl/provenance_test.cc rl/shield_teacher_test.cc rl/stage_coordinator_test.cc rl/sum_tree_test.cc rl/team_env_test.cc rl/weights_file_test.cc)
 target_link_libraries(wingman_rl_core_tests PRIVATE wingman::rl_core GTest::gtest_main Threads::Threads)
 target_compile_definitions(wingman_rl_core_tests PRIVATE WINGMAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -27,6 +27,10 @@ std::vector<std::int64_t> ParseHidden(const std::string& text);
 /// The widths as the config writes them: "512,1024,512".
 std::string FormatHidden(const std::vector<std::int64_t>& widths);
 
+/// Where the learner's GEMMs run: oneDNN's matmul (its AVX-512 kernels where the CPU
+/// has them) or LibTorch's BLAS (OpenBLAS, at the core $OPENBLAS_CORETYPE sets).
+enum class Gemm { kOneDnn, kBlas };
+
 struct LearnerConfig {
   Algorithm algorithm = Algorithm::kMeaddqnPer;
   std::vector<std::int64_t> hidden = {512, 1024, 512};                  // hidden layer widths of the Q-network MLP
@@ -58,6 +62,7 @@ struct LearnerConfig {
   std::int64_t learning_starts = 5000;             // env steps before the first update
   std::int64_t publish_every_updates = 20;         // actors' network refreshed this often
   std::int64_t threads = 1;                        // torch threads of the learner
+  Gemm gemm = Gemm::kOneDnn;                       // the learner's GEMMs (the actor's pass is its own)
   // actor and learner in lockstep: the actor steps only while no update is owed,
   // so every update samples the same replay and every actor step flies the same
   // weights in every run (bit-identical training for one seed, BLAS thread count

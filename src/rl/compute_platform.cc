@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 #include <fmt/format.h>
 
+#include "rl/onednn_matmul.h"
 #include "rl/panel_kernels.h"
 
 namespace wingman::rl {
@@ -22,11 +23,12 @@ std::string BlasCoreName() {
 }  // namespace
 
 std::string ComputePlatform::Describe() const {
-  return fmt::format("mlp {}, blas {}, {} thread{}", mlp_kernel, blas_core, blas_threads, blas_threads == 1 ? "" : "s");
+  return fmt::format("mlp {}, {}, {} thread{}", mlp_kernel, gemm, threads, threads == 1 ? "" : "s");
 }
 
-ComputePlatform CurrentPlatform(int blas_threads) {
-  return {std::string(KernelName(ResolveKernel(MlpKernel::kBest))), BlasCoreName(), blas_threads};
+ComputePlatform CurrentPlatform(int threads, config::Gemm gemm) {
+  return {std::string(KernelName(ResolveKernel(MlpKernel::kBest))),
+          gemm == config::Gemm::kOneDnn ? "onednn " + OneDnnMatmulKernel() : "blas " + BlasCoreName(), threads};
 }
 
 }  // namespace wingman::rl

@@ -5,6 +5,7 @@
 #include <ATen/Parallel.h>
 
 #include "rl/dense_layer.h"
+#include "rl/onednn_matmul.h"
 
 namespace wingman::rl {
 
@@ -35,18 +36,31 @@ void AddBias(torch::Tensor& out, const torch::Tensor& bias, bool relu) {
                    });
 }
 
+// out = op(a) op(b) on the chosen GEMM; every operand dense and row-major.
+void Multiply(config::Gemm gemm, const torch::Tensor& a, bool transpose_a, const torch::Tensor& b, bool transpose_b,
+              torch::Tensor& out) {
+  if (gemm == config::Gemm::kBlas) {
+    at::mm_out(out, transpose_a ? a.t() : a, transpose_b ? b.t() : b);
+    return;
+  }
+  TORCH_CHECK(a.is_contiguous() && b.is_contiguous() && out.is_contiguous(), "MlpPass: oneDNN needs dense operands");
+  const std::int64_t k = transpose_a ? a.size(0) : a.size(1);
+  OneDnnMatmul(a.data_ptr<float>(), transpose_a, b.data_ptr<float>(), transpose_b, out.data_ptr<float>(), out.size(0),
+               out.size(1), k, at::get_num_threads());
+}
+
 // A layer this narrow (the 15 action values) runs rl::DenseLayer, which reads
 // its weights from L1 once per four rows, where OpenBLAS packs the whole wide
 // input for it. The other narrow products (the 13-wide input layer, the backward
-// pass's) stay BLAS: our own AVX2 kernels for them were no quicker in a trial
+// pass's) stay on the GEMM: our own AVX2 kernels for them were no quicker in a trial
 // outside the repository.
 constexpr std::int64_t kNarrow = 32;
 
 // out = in Wᵀ + b, then ReLU when `relu`.
-void LayerForward(const torch::Tensor& weight, const torch::Tensor& bias, const torch::Tensor& in, torch::Tensor& out,
-                  bool relu) {
+void LayerForward(config::Gemm gemm, const torch::Tensor& weight, const torch::Tensor& bias, const torch::Tensor& in,
+                  torch::Tensor& out, bool relu) {
   if (weight.size(0) > kNarrow) {
-    at::mm_out(out, in, weight.t());  // torch::nn::Linear's product, into the kept buffer
+    Multiply(gemm, in, false, weight, true, out);  // torch::nn::Linear's product, into the kept buffer
     AddBias(out, bias, relu);
     return;
   }
@@ -87,7 +101,7 @@ void MlpPass::RunLayers(QNetworkImpl& net, const torch::Tensor& observations, st
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const torch::Tensor& weight = layers[i]->weight;
     torch::Tensor& out = Shaped(outputs[i], observations.size(0), weight.size(0));
-    LayerForward(weight, layers[i]->bias, *in, out, /*relu=*/i + 1 < layers.size());
+    LayerForward(gemm_, weight, layers[i]->bias, *in, out, /*relu=*/i + 1 < layers.size());
     in = &out;
   }
 }
@@ -113,11 +127,11 @@ void MlpPass::Backward(QNetworkImpl& net, const torch::Tensor& grad_q) {
   for (std::size_t i = layers.size(); i-- > 0;) {
     const torch::Tensor& in = i == 0 ? input_ : activations_[i - 1];
     torch::Tensor weight_grad = GradientOf(layers[i]->weight), bias_grad = GradientOf(layers[i]->bias);
-    at::mm_out(weight_grad, delta.t(), in);
+    Multiply(gemm_, delta, true, in, false, weight_grad);
     at::sum_out(bias_grad, delta, {0});
     if (i == 0) break;
     torch::Tensor& next = Shaped(deltas_[i], rows, in.size(1));
-    at::mm_out(next, delta, layers[i]->weight);
+    Multiply(gemm_, delta, false, layers[i]->weight, false, next);
     MaskWhereOff(next, in);
     delta = next;
   }

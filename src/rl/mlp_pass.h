@@ -12,12 +12,16 @@
 
 #include <torch/torch.h>
 
+#include "config/learner.h"
 #include "rl/q_network.h"
 
 namespace wingman::rl {
 
 class MlpPass {
  public:
+  /// `gemm`: where the wide layers' products run (learner.gemm).
+  explicit MlpPass(config::Gemm gemm = config::Gemm::kOneDnn) : gemm_(gemm) {}
+
   /// The Q-values of `observations` (rows x inputs) through `net`, no gradient.
   /// The result lives in buffer `slot` (0 or 1) until the next call with that slot.
   const torch::Tensor& Evaluate(QNetworkImpl& net, const torch::Tensor& observations, int slot);
@@ -30,6 +34,7 @@ class MlpPass {
   void Backward(QNetworkImpl& net, const torch::Tensor& grad_q);
 
  private:
+  config::Gemm gemm_;
   torch::Tensor input_;                     // the last Forward's observations
   std::vector<torch::Tensor> activations_;  // each layer's output, ReLU applied (not on the last)
   std::vector<torch::Tensor> scratch_[2];   // Evaluate's, per slot

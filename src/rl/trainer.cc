@@ -313,7 +313,7 @@ std::string StageProvenanceJson(const config::Settings& settings, const StageSpe
   provenance.episodes = result.episodes;
   provenance.wall_s = result.wall_s;
   provenance.ranks = ranks;
-  provenance.platform = CurrentPlatform(static_cast<int>(settings.learner.threads)).Describe();
+  provenance.platform = CurrentPlatform(static_cast<int>(settings.learner.threads), settings.learner.gemm).Describe();
   provenance.init_model = options.init_model;
   provenance.partner_model = options.partner_model;
   return ProvenanceJson(provenance);

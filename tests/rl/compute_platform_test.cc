@@ -4,17 +4,24 @@
 
 #include <string>
 
+#include "rl/onednn_matmul.h"
 #include "rl/panel_kernels.h"
 
 namespace wingman::rl {
 namespace {
 
 TEST(ComputePlatform, NamesTheKernelTheActorRunsTheBlasCoreAndTheThreads) {
-  const ComputePlatform one = CurrentPlatform(1);
+  const ComputePlatform one = CurrentPlatform(1, config::Gemm::kBlas);
   EXPECT_EQ(one.mlp_kernel, KernelName(ResolveKernel(MlpKernel::kBest)));
-  EXPECT_FALSE(one.blas_core.empty());
-  EXPECT_EQ(one.Describe(), "mlp " + one.mlp_kernel + ", blas " + one.blas_core + ", 1 thread");
-  EXPECT_EQ(CurrentPlatform(2).Describe(), "mlp " + one.mlp_kernel + ", blas " + one.blas_core + ", 2 threads");
+  EXPECT_TRUE(one.gemm.starts_with("blas ")) << one.gemm;
+  EXPECT_EQ(one.Describe(), "mlp " + one.mlp_kernel + ", " + one.gemm + ", 1 thread");
+  EXPECT_EQ(CurrentPlatform(2, config::Gemm::kBlas).Describe(), "mlp " + one.mlp_kernel + ", " + one.gemm + ", 2 threads");
+}
+
+TEST(ComputePlatform, NamesOneDnnsMatmulImplementation) {
+  const ComputePlatform onednn = CurrentPlatform(1, config::Gemm::kOneDnn);
+  EXPECT_EQ(onednn.gemm, "onednn " + OneDnnMatmulKernel());
+  EXPECT_NE(OneDnnMatmulKernel(), "unavailable");
 }
 
 }  // namespace

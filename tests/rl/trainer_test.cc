@@ -103,9 +103,9 @@ TEST(Trainer, TheDeterministicModeGivesBitIdenticalWeightsPinnedByAGoldenHash) {
   EXPECT_EQ(weights[0], weights[1]) << hex << " then " << fmt::format("{:#018x}", weights[1]);
   // the platforms CI runs on; another platform checks only the two runs above
   const std::map<std::string, std::uint64_t> golden = {
-      {"mlp avx2, blas Zen, 1 thread", 0x535bed28c14eea4cull},
+      {"mlp avx512, onednn brg:avx512_core, 1 thread", 0x04a1192b896922ccull},
   };
-  const std::string platform = CurrentPlatform(1).Describe();
+  const std::string platform = CurrentPlatform(1, config::Gemm::kOneDnn).Describe();
   const auto pinned = golden.find(platform);
   if (pinned == golden.end()) GTEST_SKIP() << "no golden hash for \"" << platform << "\"; this platform gives " << hex;
   EXPECT_EQ(weights[0], pinned->second) << "on " << platform << " the weights are now " << hex;
