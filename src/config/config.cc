@@ -299,13 +299,13 @@ std::vector<Field> BuildFields() {
                       WINGMAN_INT(learner.publish_every_updates), 1, 1e9));
   f.push_back(
       Integer("learner.threads", "torch (and BLAS) threads of the learner", WINGMAN_INT(learner.threads), 1, 256));
-  f.push_back(Text(
-      "learner.gemm",
-      "the learner's matrix products: onednn (oneDNN's matmul, AVX-512 where the CPU has it) or blas (LibTorch's "
-      "BLAS, OpenBLAS at the core $OPENBLAS_CORETYPE names); the same arithmetic to float rounding",
-      {[](const Settings& s) { return std::string(s.learner.gemm == Gemm::kOneDnn ? "onednn" : "blas"); },
-       [](Settings& s, const std::string& v) { s.learner.gemm = v == "onednn" ? Gemm::kOneDnn : Gemm::kBlas; }},
-      {"onednn", "blas"}));
+  f.push_back(
+      Text("learner.gemm",
+           "the learner's matrix products: onednn (oneDNN's matmul, AVX-512 where the CPU has it) or blas (LibTorch's "
+           "BLAS, OpenBLAS at the core $OPENBLAS_CORETYPE names); the same arithmetic to float rounding",
+           {[](const Settings& s) { return std::string(s.learner.gemm == Gemm::kOneDnn ? "onednn" : "blas"); },
+            [](Settings& s, const std::string& v) { s.learner.gemm = v == "onednn" ? Gemm::kOneDnn : Gemm::kBlas; }},
+           {"onednn", "blas"}));
   f.push_back(Boolean("learner.deterministic",
                       "actor and learner in lockstep: bit-identical weights for one seed, thread count and kernels",
                       WINGMAN_BOOL(learner.deterministic)));

@@ -33,7 +33,10 @@ QNetwork SeededNetwork(const config::LearnerConfig& config) {
 }  // namespace
 
 Learner::Learner(const config::LearnerConfig& config)
-    : config_(config), algorithm_(config.algorithm), online_(SeededNetwork(config)), target_(SeededNetwork(config)),
+    : config_(config),
+      algorithm_(config.algorithm),
+      online_(SeededNetwork(config)),
+      target_(SeededNetwork(config)),
       pass_(config.gemm) {
   optimizer_ =
       std::make_unique<torch::optim::Adam>(online_->parameters(), torch::optim::AdamOptions(config.learning_rate));

@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <tuple>
 
-#include <dnnl.hpp>
 #include <omp.h>
+#include <dnnl.hpp>
 
 namespace wingman::rl {
 

@@ -15,7 +15,8 @@ TEST(ComputePlatform, NamesTheKernelTheActorRunsTheBlasCoreAndTheThreads) {
   EXPECT_EQ(one.mlp_kernel, KernelName(ResolveKernel(MlpKernel::kBest)));
   EXPECT_TRUE(one.gemm.starts_with("blas ")) << one.gemm;
   EXPECT_EQ(one.Describe(), "mlp " + one.mlp_kernel + ", " + one.gemm + ", 1 thread");
-  EXPECT_EQ(CurrentPlatform(2, config::Gemm::kBlas).Describe(), "mlp " + one.mlp_kernel + ", " + one.gemm + ", 2 threads");
+  EXPECT_EQ(CurrentPlatform(2, config::Gemm::kBlas).Describe(),
+            "mlp " + one.mlp_kernel + ", " + one.gemm + ", 2 threads");
 }
 
 TEST(ComputePlatform, NamesOneDnnsMatmulImplementation) {

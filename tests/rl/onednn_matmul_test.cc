@@ -45,9 +45,9 @@ TEST(OneDnnMatmul, EveryTransposeIsTheProductItNames) {
 }
 
 TEST(OneDnnMatmul, TheLearnersShapesAndTheNarrowOnes) {
-  ExpectMatchesTheDefinition(64, 15, 512, false, true);   // the action layer's forward
-  ExpectMatchesTheDefinition(15, 512, 64, true, false);   // its weight gradient
-  ExpectMatchesTheDefinition(64, 512, 13, false, true);   // the input layer
+  ExpectMatchesTheDefinition(64, 15, 512, false, true);    // the action layer's forward
+  ExpectMatchesTheDefinition(15, 512, 64, true, false);    // its weight gradient
+  ExpectMatchesTheDefinition(64, 512, 13, false, true);    // the input layer
   ExpectMatchesTheDefinition(256, 128, 96, false, false);  // a delta through a wide layer
 }
 
