@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -65,46 +66,55 @@ void BM_LearnerUpdatePaper(benchmark::State& state) {
 }
 BENCHMARK(BM_LearnerUpdatePaper)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Runs `first` then `second` once per iteration, so that both see the same
+// moments of a noisy machine; the iteration's manual time is `first`'s. Returns
+// the two's total seconds.
+template <class First, class Second>
+std::pair<double, double> Alternate(benchmark::State& state, First first, Second second) {
+  using Clock = std::chrono::steady_clock;
+  double first_s = 0, second_s = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    first();
+    const auto t1 = Clock::now();
+    second();
+    const auto t2 = Clock::now();
+    first_s += std::chrono::duration<double>(t1 - t0).count();
+    second_s += std::chrono::duration<double>(t2 - t1).count();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+  }
+  return {first_s, second_s};
+}
+
+// An alternating benchmark's runs: 1 and 2 threads, 3 x 30 iterations of both halves.
+void AlternatingAtOneAndTwoThreads(benchmark::internal::Benchmark* b) {
+  b->Arg(1)->Arg(2)->Iterations(30)->Repetitions(3)->Unit(benchmark::kMillisecond)->UseManualTime();
+}
+
 // learner.gemm: the same update on oneDNN's matmul and on LibTorch's BLAS, in
 // alternation (one of each per iteration, the same batch), so that both see the
 // same moments of a noisy machine. onednn_speedup = BLAS time ÷ oneDNN time.
 void BM_LearnerUpdateOneDnnOverBlas(benchmark::State& state) {
-  using Clock = std::chrono::steady_clock;
   const int threads = static_cast<int>(state.range(0));
   const Batch batch = RandomBatch(1024);
   const auto onednn = WarmPaperLearner(threads, batch, config::Gemm::kOneDnn);
   const auto blas = WarmPaperLearner(threads, batch, config::Gemm::kBlas);
   std::vector<float> td;
-  double onednn_s = 0, blas_s = 0;
-  for (auto _ : state) {
-    const auto t0 = Clock::now();
-    benchmark::DoNotOptimize(onednn->Update(batch, td).loss);
-    const auto t1 = Clock::now();
-    benchmark::DoNotOptimize(blas->Update(batch, td).loss);
-    const auto t2 = Clock::now();
-    onednn_s += std::chrono::duration<double>(t1 - t0).count();
-    blas_s += std::chrono::duration<double>(t2 - t1).count();
-    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
-  }
+  const auto [onednn_s, blas_s] = Alternate(
+      state, [&] { benchmark::DoNotOptimize(onednn->Update(batch, td).loss); },
+      [&] { benchmark::DoNotOptimize(blas->Update(batch, td).loss); });
   const double n = static_cast<double>(state.iterations());
   state.counters["onednn_ms"] = 1e3 * onednn_s / n;
   state.counters["blas_ms"] = 1e3 * blas_s / n;
   state.counters["onednn_speedup"] = blas_s / onednn_s;
 }
-BENCHMARK(BM_LearnerUpdateOneDnnOverBlas)
-    ->Arg(1)
-    ->Arg(2)
-    ->Iterations(30)
-    ->Repetitions(3)
-    ->Unit(benchmark::kMillisecond)
-    ->UseManualTime();
+BENCHMARK(BM_LearnerUpdateOneDnnOverBlas)->Apply(AlternatingAtOneAndTwoThreads);
 
 // The BLAS update's share of sgemm's throughput (learner.gemm = blas), measured in alternation: each
 // iteration runs one update and then as many sgemms (the largest layer's shape)
 // as make the same FLOPs, so both see the same moments of a noisy machine.
 // of_sgemm = update GFLOP/s ÷ sgemm GFLOP/s.
 void BM_LearnerUpdateOfSgemm(benchmark::State& state) {
-  using Clock = std::chrono::steady_clock;
   const Batch batch = RandomBatch(1024);
   const auto learner = WarmPaperLearner(static_cast<int>(state.range(0)), batch, config::Gemm::kBlas);
   std::vector<float> td;
@@ -113,31 +123,19 @@ void BM_LearnerUpdateOfSgemm(benchmark::State& state) {
   torch::Tensor c = torch::empty({1024, 1024});
   const double update_flops = UpdateFlops(learner->online(), 1024), gemm_flops = 2.0 * 1024 * 512 * 1024;
   const int gemms = static_cast<int>(std::lround(update_flops / gemm_flops));
-  double update_s = 0, gemm_s = 0;
-  for (auto _ : state) {
-    const auto t0 = Clock::now();
-    benchmark::DoNotOptimize(learner->Update(batch, td).loss);
-    const auto t1 = Clock::now();
-    for (int k = 0; k < gemms; ++k) torch::mm_out(c, a, b);
-    benchmark::DoNotOptimize(c.data_ptr<float>());
-    const auto t2 = Clock::now();
-    update_s += std::chrono::duration<double>(t1 - t0).count();
-    gemm_s += std::chrono::duration<double>(t2 - t1).count();
-    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
-  }
+  const auto [update_s, gemm_s] = Alternate(
+      state, [&] { benchmark::DoNotOptimize(learner->Update(batch, td).loss); },
+      [&] {
+        for (int k = 0; k < gemms; ++k) torch::mm_out(c, a, b);
+        benchmark::DoNotOptimize(c.data_ptr<float>());
+      });
   const double n = static_cast<double>(state.iterations());
   const double update_rate = update_flops * n / update_s, gemm_rate = gemms * gemm_flops * n / gemm_s;
   state.counters["update_GFLOPs"] = update_rate / 1e9;
   state.counters["sgemm_GFLOPs"] = gemm_rate / 1e9;
   state.counters["of_sgemm"] = update_rate / gemm_rate;
 }
-BENCHMARK(BM_LearnerUpdateOfSgemm)
-    ->Arg(1)
-    ->Arg(2)
-    ->Iterations(30)
-    ->Repetitions(3)
-    ->Unit(benchmark::kMillisecond)
-    ->UseManualTime();
+BENCHMARK(BM_LearnerUpdateOfSgemm)->Apply(AlternatingAtOneAndTwoThreads);
 
 // The machine's sgemm at the network's largest layer shape (1024 x 512 by 512 x 1024).
 // The update at the batch a rank takes when batch 1024 is split over N ranks
