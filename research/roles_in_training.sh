@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The roles in training (docs/MODEL.md §18): the shipped pursuer's last turn trained as the
-# paper trains it (roles fixed, a bait beside it) and without roles (schedule.multi_no_roles),
+# paper trains it (roles fixed, a bait beside it) and without roles (schedule.multi_roles = none),
 # once per training seed, both behind the shield; each pursuer then flown as the role-less team
 # behind the shield on 2v2 at 60 and 300 s, and the two set-ups compared by
 # research/compare_setups.py (per-model table, exact one-sided rank-sum tests of the 60 s wins
@@ -71,7 +71,7 @@ wait_all() {  # wait for the started runs; one error line for each that failed
 roles=() noroles=()
 for seed in ${seeds//,/ }; do
   start_train "$out/roles-s$seed" --bait models/team-bait.pt --set learner.seed="$seed" "$@"
-  start_train "$out/noroles-s$seed" --set learner.seed="$seed" --set schedule.multi_no_roles=true "$@"
+  start_train "$out/noroles-s$seed" --set learner.seed="$seed" --set schedule.multi_roles=none "$@"
   wait_all
   start_eval "roles-s$seed" "$out/roles-s$seed/model.pt"
   start_eval "noroles-s$seed" "$out/noroles-s$seed/model.pt"

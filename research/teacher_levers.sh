@@ -44,7 +44,7 @@ train_one() {
   [ -f "$dir/checkpoint/state.json" ] && resume=(--resume)
   # shellcheck disable=SC2086
   build/wingman train --config configs/paper.toml --stage multi-pursuit --pursuit "$start" \
-    --set schedule.shield=true --set schedule.multi_no_roles=true --set schedule.multi_steps="$steps" \
+    --set schedule.shield=true --set schedule.multi_roles=none --set schedule.multi_steps="$steps" \
     ${sets[$n]} "${resume[@]}" --out "$dir" > "$out/$n.train.log" 2>&1
 }
 

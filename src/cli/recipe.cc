@@ -36,7 +36,7 @@ Recipe TeamRecipe(const config::Settings& settings) {
   };
   // the recipe decides where the shield and the roles fly, whatever the settings say
   const std::vector<std::string> unshielded = {"schedule.shield=false"};
-  const std::vector<std::string> with_roles = {"schedule.shield=false", "schedule.multi_no_roles=false"};
+  const std::vector<std::string> with_roles = {"schedule.shield=false", "schedule.multi_roles=fixed"};
   int last[2] = {-1, -1};  // each role's latest step
 
   // the paper's 1v1 curriculum, each role from random weights
@@ -57,7 +57,7 @@ Recipe TeamRecipe(const config::Settings& settings) {
 
   // the multi-UAV rounds with the paper's roles, each role's turn beside the other's latest model
   config::ScheduleConfig roles = sc;
-  roles.multi_no_roles = false;
+  roles.multi_roles = config::MultiRoles::kFixed;
   for (const rl::StageSpec& turn : rl::MultiSchedule(roles)) {
     const int role = static_cast<int>(turn.role);
     last[role] = add(turn, last[role], last[1 - role], with_roles);
@@ -73,7 +73,7 @@ Recipe TeamRecipe(const config::Settings& settings) {
   teacher.name = "teacher";
   recipe.teacher_step = add(
       teacher, last[0], -1,
-      {"schedule.shield=true", "schedule.multi_no_roles=true", fmt::format("schedule.multi_steps={}", rc.teacher_steps),
+      {"schedule.shield=true", "schedule.multi_roles=none", fmt::format("schedule.multi_steps={}", rc.teacher_steps),
        fmt::format("teacher.anneal_fraction={}", rc.teacher_anneal_fraction),
        fmt::format("schedule.snapshot_every_steps={}", rc.candidate_every_steps)});
   return recipe;

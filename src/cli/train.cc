@@ -109,10 +109,10 @@ int Train(const TrainOptions& o) {
   if (multi) {
     require_model("--pursuit", o.pursuit);
     // with no roles no red flies a bait: --bait is needed only beside the roles
-    if (!settings.schedule.multi_no_roles) require_model("--bait", bait);
+    if (settings.schedule.multi_roles != config::MultiRoles::kNone) require_model("--bait", bait);
   }
   // said once the usage is known good, so that a usage error stays one line
-  bool note_unflown_bait = multi && settings.schedule.multi_no_roles && !o.bait.empty();
+  bool note_unflown_bait = multi && settings.schedule.multi_roles == config::MultiRoles::kNone && !o.bait.empty();
   // rank 0 owns the folder; the other ranks never write there
   std::optional<io::RunFolder> folder;
   if (o.comm == nullptr || o.comm->root())
@@ -143,7 +143,7 @@ int Train(const TrainOptions& o) {
           fmt::format("--resume: nothing to resume in {} (no checkpoint of {}; run without --resume to start it)",
                       dir.string(), stage.name));
     }
-    if (note_unflown_bait) spdlog::info("--bait {}: not flown (schedule.multi_no_roles)", o.bait.string());
+    if (note_unflown_bait) spdlog::info("--bait {}: not flown (schedule.multi_roles = none)", o.bait.string());
     note_unflown_bait = false;
     rl::StageOptions options;
     options.out = dir;
@@ -165,7 +165,7 @@ int Train(const TrainOptions& o) {
     previous[role] = result.model;
   }
   if (folder) folder->Finish("finished");
-  if (stages.size() > 1 && settings.schedule.multi_no_roles) {
+  if (stages.size() > 1 && settings.schedule.multi_roles == config::MultiRoles::kNone) {
     spdlog::info("train: schedule complete; final model {} (pursuit; no bait with no roles)", previous[0].string());
   } else if (stages.size() > 1) {
     spdlog::info("train: schedule complete; final models {} (pursuit) and {} (bait)", previous[0].string(),
@@ -197,7 +197,7 @@ Command DeclareTrainCommand(CLI::App& app, const CommandContext& context) {
   CLI::Option* bait =
       train->add_option("--bait", o->bait,
                         std::string("Multi-UAV stages: the bait model to start from / fly frozen (default ") +
-                            kDefaultBaitModel + "; not needed with schedule.multi_no_roles)");
+                            kDefaultBaitModel + "; not needed with schedule.multi_roles = none)");
   train
       ->add_option("--recipe", o->recipe,
                    "Every stage from random weights to the shipped team, one folder each under --out, then the choice "

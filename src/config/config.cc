@@ -341,15 +341,13 @@ std::vector<Field> BuildFields() {
       Text("schedule.multi_scenarios", "multi-UAV training: comma-separated NvM scenarios drawn per episode",
            {[](const Settings& s) { return sim::ScenarioListName(s.schedule.multi_scenarios); },
             [](Settings& s, const std::string& v) { s.schedule.multi_scenarios = sim::ParseScenarioList(v); }}));
-  f.push_back(Boolean("schedule.multi_reallocate_roles",
-                      "multi-UAV training: true re-allocates roles by Table I as evaluation does; false fixes them at "
-                      "the start (the paper)",
-                      WINGMAN_BOOL(schedule.multi_reallocate_roles)));
-  f.push_back(Boolean(
-      "schedule.multi_no_roles",
-      "multi-UAV training: true, no roles: every red UAV pursues its nearest live blue as the `team` spec does in "
-      "evaluation, and the multi-UAV schedule has pursuit turns only (no --bait needed); false, the paper's roles",
-      WINGMAN_BOOL(schedule.multi_no_roles)));
+  f.push_back(Text("schedule.multi_roles",
+                   "multi-UAV training's roles: fixed (at the first allocation, targets re-allocated: the paper), "
+                   "reallocated (by Table I as evaluation does) or none (every red UAV pursues its nearest live blue "
+                   "as the `team` spec does; pursuit turns only, no --bait needed)",
+                   {[](const Settings& s) { return std::string(MultiRolesName(s.schedule.multi_roles)); },
+                    [](Settings& s, const std::string& v) { s.schedule.multi_roles = ParseMultiRoles(v); }},
+                   {"fixed", "reallocated", "none"}));
   f.push_back(Boolean("schedule.multi_single_learner",
                       "multi-UAV training: true, only the trained role's lowest-id UAV learns in each episode and its "
                       "fellows fly the turn's starting model frozen (the paper's literal one agent in training status)",
@@ -523,6 +521,24 @@ constexpr RetiredKey kRetiredKeys[] = {
     {"allocation.bracket_angle_deg", 120.0, "team-bracket was removed"},
 };
 
+// Boolean switches that became one value of a multi-valued key: a stored settings
+// dump of an older build reads as the value they meant (false: the key's default).
+struct RenamedSwitch {
+  std::string_view key;
+  std::string_view into;
+  std::string_view value_when_true;
+};
+constexpr RenamedSwitch kRenamedSwitches[] = {
+    {"schedule.multi_reallocate_roles", "schedule.multi_roles", "reallocated"},
+    {"schedule.multi_no_roles", "schedule.multi_roles", "none"},
+};
+
+const RenamedSwitch* FindRenamed(std::string_view key) {
+  for (const RenamedSwitch& r : kRenamedSwitches)
+    if (r.key == key) return &r;
+  return nullptr;
+}
+
 const RetiredKey* FindRetired(std::string_view key) {
   for (const RetiredKey& r : kRetiredKeys)
     if (r.key == key) return &r;
@@ -541,6 +557,19 @@ bool RetiredAtItsValue(const toml::node& node, const std::string& key, std::stri
                    Describe(r->value)));
 }
 
+// Whether `key` is a renamed switch; if so, applies what it meant (or throws when
+// `node` is no boolean).
+bool AppliedRenamedSwitch(Settings& s, const toml::node& node, const std::string& key, std::string_view origin) {
+  const RenamedSwitch* r = FindRenamed(key);
+  if (r == nullptr) return false;
+  if (!node.is_boolean())
+    Fail(
+        origin, key,
+        fmt::format("has the wrong type: expected true or false (it is now {} = \"{}\")", r->into, r->value_when_true));
+  if (*node.value<bool>()) SetString(s, *FindField(r->into), std::string(r->value_when_true), origin);
+  return true;
+}
+
 void ApplyNode(Settings& s, const toml::node& node, const std::string& key, std::string_view origin) {
   if (const toml::table* table = node.as_table()) {
     for (const auto& [k, child] : *table) {
@@ -549,6 +578,7 @@ void ApplyNode(Settings& s, const toml::node& node, const std::string& key, std:
     return;
   }
   const Field* f = FindField(key);
+  if (f == nullptr && AppliedRenamedSwitch(s, node, key, origin)) return;
   if (f == nullptr && RetiredAtItsValue(node, key, origin)) return;
   if (f == nullptr) Fail(origin, key, "is unknown: " + KnownKeysNear(key));
   if (IsNumberField(*f)) {
@@ -620,6 +650,8 @@ void ApplyOverride(Settings& settings, std::string_view assignment) {
   const Field* f = FindField(key);
   if (const RetiredKey* r = f == nullptr ? FindRetired(key) : nullptr)
     Fail(origin, key, fmt::format("was removed ({}; docs/experiments/)", r->why));
+  if (const RenamedSwitch* r = f == nullptr ? FindRenamed(key) : nullptr)
+    Fail(origin, key, fmt::format("was replaced by {} (true is --set {}={})", r->into, r->into, r->value_when_true));
   if (f == nullptr) Fail(origin, key, "is unknown: " + KnownKeysNear(key));
   if (IsNumberField(*f)) {
     const bool integer = std::holds_alternative<std::function<std::int64_t&(Settings&)>>(f->ref);

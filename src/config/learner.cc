@@ -29,6 +29,24 @@ Algorithm ParseAlgorithm(const std::string& name) {
                               "': expected dqn, double_dqn, double_dqn_per or meaddqn_per");
 }
 
+const char* MultiRolesName(MultiRoles roles) {
+  switch (roles) {
+    case MultiRoles::kFixed:
+      return "fixed";
+    case MultiRoles::kReallocated:
+      return "reallocated";
+    case MultiRoles::kNone:
+      return "none";
+  }
+  return "unknown";
+}
+
+MultiRoles ParseMultiRoles(const std::string& name) {
+  for (MultiRoles r : {MultiRoles::kFixed, MultiRoles::kReallocated, MultiRoles::kNone})
+    if (name == MultiRolesName(r)) return r;
+  throw std::invalid_argument("unknown multi-UAV roles '" + name + "': expected fixed, reallocated or none");
+}
+
 std::vector<std::int64_t> ParseHidden(const std::string& text) {
   std::vector<std::int64_t> widths;
   std::stringstream in(text);

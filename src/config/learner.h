@@ -119,6 +119,17 @@ struct RecipeConfig {
   double validation_time_limit_s = 300.0;
 };
 
+/// The roles in multi-UAV training: fixed at the first allocation, targets
+/// re-allocated (the paper's training); re-allocated by Table I as evaluation
+/// does; or none: every red pursues its nearest live blue as the `team` spec
+/// flies, and the schedule has pursuit turns only (beyond the paper: the
+/// ablation of its roles in training).
+enum class MultiRoles { kFixed, kReallocated, kNone };
+
+const char* MultiRolesName(MultiRoles roles);
+/// "fixed", "reallocated", "none"; throws std::invalid_argument.
+MultiRoles ParseMultiRoles(const std::string& name);
+
 /// Step budgets of the paper's schedule (paper V): env steps per stage.
 struct ScheduleConfig {
   std::int64_t basic_straight_steps = 200000;
@@ -140,13 +151,7 @@ struct ScheduleConfig {
   std::int64_t multi_rounds = 1;      // each round: a pursuit turn, then a bait turn
   // drawn per episode (bait turns skip those with no bait)
   std::vector<sim::Scenario> multi_scenarios = {{2, 1}, {2, 2}, {3, 2}};
-  // false: roles fixed at the first allocation, targets re-allocated (the paper's
-  // training); true: roles re-allocated by Table I as in evaluation
-  bool multi_reallocate_roles = false;
-  // true: no roles in training: every red UAV pursues its nearest live blue (the
-  // `team` allocation, re-allocated as evaluation does), and the multi-UAV
-  // schedule has pursuit turns only (beyond the paper: the ablation of its roles in training)
-  bool multi_no_roles = false;
+  MultiRoles multi_roles = MultiRoles::kFixed;
   // true: the paper's literal "only one agent in training status": in each episode
   // only the trained role's lowest-id UAV learns; its fellows of that role fly the
   // turn's starting network frozen

@@ -28,6 +28,19 @@ void Greedy(const std::optional<DenseMlp>& network, const std::vector<float>& ob
   GreedyActions(*network, obs, obs.size() / network->inputs(), q, actions);
 }
 
+// How the training engagement allocates roles and targets (schedule.multi_roles).
+team::AllocationMode TrainingAllocation(config::MultiRoles roles) {
+  switch (roles) {
+    case config::MultiRoles::kNone:
+      return team::AllocationMode::kNearestPursuit;
+    case config::MultiRoles::kReallocated:
+      return team::AllocationMode::kTableI;
+    case config::MultiRoles::kFixed:
+      break;
+  }
+  return team::AllocationMode::kRolesFixedAtStart;
+}
+
 std::optional<DenseMlp> DenseOf(const QNetwork& network) {
   if (network.is_empty()) return std::nullopt;
   return DenseMlp(WeightsOf(network, "actor"));
@@ -72,9 +85,7 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
   // each role observes what its network was made for: the learner the config's
   // preset, the frozen partner the one its model file's width says
   TeamEnvOptions team;
-  team.allocation = sc.multi_no_roles           ? team::AllocationMode::kNearestPursuit
-                    : sc.multi_reallocate_roles ? team::AllocationMode::kTableI
-                                                : team::AllocationMode::kRolesFixedAtStart;
+  team.allocation = TrainingAllocation(sc.multi_roles);
   team.single_learner = fellow_dense_.has_value();
   team.shield = sc.shield;
   team.teacher = sc.teacher;

@@ -68,7 +68,7 @@ std::vector<StageSpec> MultiSchedule(const config::ScheduleConfig& s) {
   std::vector<StageSpec> turns;
   for (std::int64_t round = 1; round <= s.multi_rounds; ++round)
     for (Role role : {Role::kPursuit, Role::kBait}) {
-      if (role == Role::kBait && s.multi_no_roles) continue;  // no bait to train
+      if (role == Role::kBait && s.multi_roles == config::MultiRoles::kNone) continue;  // no bait to train
       turns.push_back(MultiTurn(s, role, fmt::format("multi-{}-{}", RoleName(role), round)));
     }
   return turns;
@@ -181,19 +181,15 @@ void CheckLevers(const config::Settings& settings, const StageSpec& stage) {
         "neither, got {} models and a share of {}",
         sc.self_play_models.size(), sc.self_play_share));
   }
-  if (sc.multi_single_learner && sc.multi_reallocate_roles) {
+  if (sc.multi_single_learner && sc.multi_roles == config::MultiRoles::kReallocated) {
     throw std::invalid_argument(
-        "schedule.multi_single_learner and schedule.multi_reallocate_roles: expected at most one (a re-allocated role "
-        "would take the single learner out of its role)");
+        "schedule.multi_single_learner with schedule.multi_roles = reallocated: expected fixed or none (a re-allocated "
+        "role would take the single learner out of its role)");
   }
-  if (sc.multi_no_roles && sc.multi_reallocate_roles) {
+  if (sc.multi_roles == config::MultiRoles::kNone && !stage.scenarios.empty() && stage.role == Role::kBait) {
     throw std::invalid_argument(
-        "schedule.multi_no_roles and schedule.multi_reallocate_roles: expected at most one (with no roles there is "
-        "none to re-allocate)");
-  }
-  if (sc.multi_no_roles && !stage.scenarios.empty() && stage.role == Role::kBait) {
-    throw std::invalid_argument(fmt::format(
-        "{}: schedule.multi_no_roles leaves no bait to train; expected a pursuit turn (multi-pursuit)", stage.name));
+        fmt::format("{}: schedule.multi_roles = none leaves no bait to train; expected a pursuit turn (multi-pursuit)",
+                    stage.name));
   }
   const config::TeacherConfig& teacher = sc.teacher;
   const bool teaches =
@@ -223,7 +219,7 @@ void CheckLevers(const config::Settings& settings, const StageSpec& stage) {
 FrozenNetworks LoadFrozen(const config::Settings& settings, const StageSpec& stage, const StageOptions& options) {
   FrozenNetworks frozen;
   if (stage.scenarios.empty()) return frozen;
-  if (!settings.schedule.multi_no_roles) {  // with no roles TrainStage names no partner
+  if (settings.schedule.multi_roles != config::MultiRoles::kNone) {  // with no roles TrainStage names no partner
     const std::string expected = stage.role == Role::kPursuit ? "bait" : "pursuit";
     if (options.partner_model.empty())
       throw ModelError(
@@ -361,7 +357,7 @@ namespace {
 // recorded. Creates the stage's folder (rank 0) and sets the learner's threads.
 StageOptions Prepared(const config::Settings& settings, const StageSpec& stage, const StageOptions& requested) {
   StageOptions options = requested;
-  if (settings.schedule.multi_no_roles) options.partner_model.clear();
+  if (settings.schedule.multi_roles == config::MultiRoles::kNone) options.partner_model.clear();
   const int ranks = options.comm != nullptr ? options.comm->size() : 1;
   if (settings.learner.batch_size < ranks)
     throw std::invalid_argument(

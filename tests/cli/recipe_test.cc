@@ -80,7 +80,7 @@ TEST(TeamRecipe, FollowsTheSchedulesBudgetsAndRounds) {
 TEST(TeamRecipe, TheShieldFliesInTheTeacherTurnOnlyWhateverTheSettingsSay) {
   config::Settings settings;
   settings.schedule.shield = true;
-  settings.schedule.multi_no_roles = true;
+  settings.schedule.multi_roles = config::MultiRoles::kNone;
   settings.schedule.recipe.teacher_anneal_fraction = 0.25;
   settings.schedule.recipe.teacher_steps = 5000;
   settings.schedule.recipe.candidate_every_steps = 700;
@@ -90,7 +90,8 @@ TEST(TeamRecipe, TheShieldFliesInTheTeacherTurnOnlyWhateverTheSettingsSay) {
     const bool teacher = step.stage.name == "teacher";
     EXPECT_EQ(s.schedule.shield, teacher) << step.folder;
     if (!step.stage.scenarios.empty()) {
-      EXPECT_EQ(s.schedule.multi_no_roles, teacher) << step.folder;
+      EXPECT_EQ(s.schedule.multi_roles, teacher ? config::MultiRoles::kNone : config::MultiRoles::kFixed)
+          << step.folder;
     }
     if (!teacher) continue;
     EXPECT_DOUBLE_EQ(s.schedule.teacher.anneal_fraction, 0.25);

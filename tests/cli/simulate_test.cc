@@ -155,7 +155,7 @@ TEST(TrainCommand, BadInputIsOneLine) {
        "--bait /nonexistent.pt: model file not found"},
       // the note that no red flies the --bait comes after the usage checks, not before their error
       {"train --config " + quick + " --stage multi-pursuit --pursuit " + std::string(WINGMAN_SOURCE_DIR) +
-           "/models/team-pursuit.pt --bait /nonexistent.pt --set schedule.multi_no_roles=true --resume",
+           "/models/team-pursuit.pt --bait /nonexistent.pt --set schedule.multi_roles=none --resume",
        "--resume: nothing to resume in"},
   };
   for (const Case& c : cases) {
@@ -186,17 +186,16 @@ TEST(TrainCommand, AQuickStageRunsAndItsModelFlies) {
 #endif
 
 #ifdef WINGMAN_WITH_TORCH
-// schedule.multi_no_roles flies no bait: a --bait that names no file is no error there
+// schedule.multi_roles = none flies no bait: a --bait that names no file is no error there
 TEST(TrainCommand, AMultiUavTurnWithoutRolesNeedsNoBait) {
   const fs::path out = TempDir("train_no_roles");
   const std::string paper = std::string(WINGMAN_SOURCE_DIR) + "/configs/paper.toml";
   const std::string pursuit = std::string(WINGMAN_SOURCE_DIR) + "/models/team-pursuit.pt";
-  const Result r =
-      RunWingman("train --config " + paper + " --stage multi-pursuit --pursuit " + pursuit +
-                 " --bait /nonexistent.pt --set schedule.multi_no_roles=true --set schedule.multi_steps=1200 --out " +
-                 out.string());
+  const Result r = RunWingman(
+      "train --config " + paper + " --stage multi-pursuit --pursuit " + pursuit +
+      " --bait /nonexistent.pt --set schedule.multi_roles=none --set schedule.multi_steps=1200 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("--bait /nonexistent.pt: not flown (schedule.multi_no_roles)"), std::string::npos)
+  EXPECT_NE(r.output.find("--bait /nonexistent.pt: not flown (schedule.multi_roles = none)"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("multi-pursuit: done"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(out / "model.pt"));

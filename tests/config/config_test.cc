@@ -241,5 +241,29 @@ TEST(Config, ARemovedKeyReadsOnlyAtTheValueThisBuildFlies) {
   EXPECT_FALSE(Contains(ToToml(Settings{}), "threat_range_m"));
 }
 
+TEST(Config, TheOldRoleSwitchesReadAsTheirValueOfMultiRoles) {
+  // an older build's dump names both switches; true is the value it became, false the default
+  Settings fixed, none, reallocated;
+  ApplyToml(fixed, "[schedule]\nmulti_reallocate_roles = false\nmulti_no_roles = false\n", "old.toml");
+  EXPECT_EQ(fixed.schedule.multi_roles, MultiRoles::kFixed);
+  ApplyToml(none, "[schedule]\nmulti_reallocate_roles = false\nmulti_no_roles = true\n", "old.toml");
+  EXPECT_EQ(none.schedule.multi_roles, MultiRoles::kNone);
+  ApplyToml(reallocated, "[schedule]\nmulti_reallocate_roles = true\nmulti_no_roles = false\n", "old.toml");
+  EXPECT_EQ(reallocated.schedule.multi_roles, MultiRoles::kReallocated);
+  Settings s;
+  EXPECT_EQ(ErrorOf([&] { ApplyToml(s, "[schedule]\nmulti_no_roles = 1\n", "old.toml"); }),
+            "old.toml: key 'schedule.multi_no_roles' has the wrong type: expected true or false (it is now "
+            "schedule.multi_roles = \"none\")");
+  EXPECT_EQ(ErrorOf([&] { ApplyOverride(s, "schedule.multi_no_roles=true"); }),
+            "--set schedule.multi_no_roles=true: key 'schedule.multi_no_roles' was replaced by schedule.multi_roles "
+            "(true is --set schedule.multi_roles=none)");
+  EXPECT_EQ(ErrorOf([&] { ApplyOverride(s, "schedule.multi_roles=paper"); }).find("--set schedule.multi_roles=paper"),
+            0u);
+  ApplyOverride(s, "schedule.multi_roles=reallocated");
+  EXPECT_EQ(s.schedule.multi_roles, MultiRoles::kReallocated);
+  EXPECT_TRUE(Contains(ToToml(Settings{}), "multi_roles = \"fixed\""));
+  EXPECT_FALSE(Contains(ToToml(Settings{}), "multi_no_roles"));
+}
+
 }  // namespace
 }  // namespace wingman::config

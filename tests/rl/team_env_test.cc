@@ -184,7 +184,7 @@ TEST(TeamEnv, RolesAreFixedOrReallocatedAsEvaluationDoes) {
   }
 }
 
-// With no roles (schedule.multi_no_roles) every red learns as a pursuer of the blue
+// With no roles (schedule.multi_roles = none) every red learns as a pursuer of the blue
 // the `team` spec would give it, the nearest live one, and no red flies the partner.
 TEST(TeamEnv, WithoutRolesEveryRedLearnsToPursueItsNearestBlue) {
   sim::Model m;

@@ -249,7 +249,7 @@ TEST(Trainer, MultiUavTurnTrainsOneRoleBesideTheFrozenOther) {
   // with no roles no red flies a bait: the turn needs none, and one named (here of the wrong
   // role) is neither loaded nor recorded
   config::Settings no_roles = s;
-  no_roles.schedule.multi_no_roles = true;
+  no_roles.schedule.multi_roles = config::MultiRoles::kNone;
   for (const fs::path& partner : {fs::path(), dir / "p.pt"}) {
     StageOptions alone = o;
     alone.partner_model = partner;
@@ -279,7 +279,7 @@ TEST(Trainer, MultiUavTurnTrainsOneRoleBesideTheFrozenOther) {
 
 TEST(Trainer, ATeacherTurnBehindTheShieldTrainsAndItsLeversNeedTheShield) {
   config::Settings s = Quick();
-  s.schedule.multi_no_roles = true;
+  s.schedule.multi_roles = config::MultiRoles::kNone;
   s.schedule.multi_scenarios = {{2, 1}};
   s.schedule.episode_time_limit_s = 60;
   const fs::path dir = TempDir("teacher");
@@ -347,21 +347,18 @@ TEST(Trainer, TheSelfPlayPoolIsCheckedBeforeTheStageStarts) {
   EXPECT_NE(error_of(no_share).find("expected both set"), std::string::npos) << error_of(no_share);
   config::Settings both = Quick();
   both.schedule.multi_single_learner = true;
-  both.schedule.multi_reallocate_roles = true;
-  EXPECT_NE(error_of(both).find("expected at most one"), std::string::npos) << error_of(both);
-  config::Settings no_roles_reallocated = Quick();
-  no_roles_reallocated.schedule.multi_no_roles = true;
-  no_roles_reallocated.schedule.multi_reallocate_roles = true;
-  EXPECT_NE(error_of(no_roles_reallocated)
-                .find("schedule.multi_no_roles and schedule.multi_reallocate_roles: expected at most one"),
+  both.schedule.multi_roles = config::MultiRoles::kReallocated;
+  EXPECT_NE(error_of(both).find("schedule.multi_single_learner with schedule.multi_roles = reallocated: expected fixed "
+                                "or none"),
             std::string::npos)
-      << error_of(no_roles_reallocated);
+      << error_of(both);
   config::Settings no_roles = Quick();
-  no_roles.schedule.multi_no_roles = true;
+  no_roles.schedule.multi_roles = config::MultiRoles::kNone;
   StageOptions bait_turn = o;
   bait_turn.out = dir / "bait-turn";
   const std::string no_bait = StageErrorOf(no_roles, FindStage("multi-bait", no_roles.schedule), bait_turn);
-  EXPECT_NE(no_bait.find("multi-bait: schedule.multi_no_roles leaves no bait to train"), std::string::npos) << no_bait;
+  EXPECT_NE(no_bait.find("multi-bait: schedule.multi_roles = none leaves no bait to train"), std::string::npos)
+      << no_bait;
   EXPECT_FALSE(fs::exists(bait_turn.out / "checkpoint"));
   fs::remove_all(dir);
 }
@@ -389,7 +386,7 @@ TEST(Trainer, ScheduleAndStages) {
   EXPECT_EQ(FindStage("multi-bait", sc).role, Role::kBait);
   two_rounds.multi_scenarios = sim::ParseScenarioList("2v1,3v1");
   EXPECT_THROW(MultiSchedule(two_rounds), std::invalid_argument);  // no bait anywhere
-  two_rounds.multi_no_roles = true;                                // pursuit turns only, so no bait is needed
+  two_rounds.multi_roles = config::MultiRoles::kNone;              // pursuit turns only, so no bait is needed
   const auto pursuit_turns = MultiSchedule(two_rounds);
   ASSERT_EQ(pursuit_turns.size(), 2u);
   EXPECT_EQ(pursuit_turns[0].name, "multi-pursuit-1");
