@@ -269,6 +269,13 @@ std::vector<Field> BuildFields() {
                      WINGMAN_REF(learner.margin_loss_weight), 0.0, 1000.0));
   f.push_back(Number("learner.margin_loss_gap", "the large-margin loss's gap, in Q-value units",
                      WINGMAN_REF(learner.margin_loss_gap), 0.0, 1000.0));
+  f.push_back(
+      Text("learner.loss",
+           "td (the paper's DQN loss) or imitation (behind a teaching shield: cross-entropy toward the "
+           "shield's choice for the network's own ranking at every decision it decided or watched, no TD)",
+           {[](const Settings& s) { return std::string(s.learner.loss == Loss::kTd ? "td" : "imitation"); },
+            [](Settings& s, const std::string& v) { s.learner.loss = v == "td" ? Loss::kTd : Loss::kImitation; }},
+           {"td", "imitation"}));
   f.push_back(Integer("learner.target_sync_updates", "copy online to target every this many updates",
                       WINGMAN_INT(learner.target_sync_updates), 1, 1e9));
   f.push_back(Number("learner.per_alpha", "prioritized replay: priority exponent alpha", WINGMAN_REF(learner.per_alpha),

@@ -27,6 +27,13 @@ std::vector<std::int64_t> ParseHidden(const std::string& text);
 /// The widths as the config writes them: "512,1024,512".
 std::string FormatHidden(const std::vector<std::int64_t>& widths);
 
+/// What the learner minimises: the TD loss (DQN's, the paper's), or, behind a
+/// teaching shield, imitation of the shield: the cross-entropy between the
+/// network's outputs, read as logits, and the action the shield chose for the
+/// network's own ranking, at every decision it decided or watched (DAgger with
+/// the shielded network as the expert; no TD loss, the outputs cease to be values).
+enum class Loss { kTd, kImitation };
+
 /// Where the learner's GEMMs run: oneDNN's matmul (its AVX-512 kernels where the CPU
 /// has them) or LibTorch's BLAS (OpenBLAS, at the core $OPENBLAS_CORETYPE sets).
 enum class Gemm { kOneDnn, kBlas };
@@ -46,6 +53,7 @@ struct LearnerConfig {
   // Q(s, the shield's choice)) joins the loss (0: off)
   double margin_loss_weight = 0.0;
   double margin_loss_gap = 1.0;
+  Loss loss = Loss::kTd;
   std::int64_t target_sync_updates = 500;  // copy online -> target every this many updates
   // prioritized replay
   double per_alpha = 0.6;
@@ -97,6 +105,10 @@ struct TeacherConfig {
   // transition (of the proposal, flown) names the refusal and the shield's choice
   // for the large-margin loss
   bool shadow = false;
+  // not a settings key: set from learner.loss = imitation, which needs the label
+  // of every decision (the shield's choice for the network's own ranking, not for
+  // an exploring proposal)
+  bool label_every_decision = false;
 };
 
 /// `train --recipe team` (beyond the paper, docs/recipe.md): what the recipe adds to

@@ -89,6 +89,7 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
   team.single_learner = fellow_dense_.has_value();
   team.shield = sc.shield;
   team.teacher = sc.teacher;
+  team.teacher.label_every_decision = settings.learner.loss == config::Loss::kImitation;
   team.presets[static_cast<int>(stage.role)] = settings.learner.observation;
   team.presets[1 - static_cast<int>(stage.role)] =
       partner_dense_ ? sim::PresetOfSize(partner_dense_->inputs()).value() : sim::ObservationPreset::kPaper;
@@ -101,6 +102,7 @@ Actor::Actor(const config::Settings& settings, const StageSpec& stage, EnvSlice 
   duel.preset = settings.learner.observation;
   duel.shield = sc.shield;
   duel.teacher = sc.teacher;
+  duel.teacher.label_every_decision = settings.learner.loss == config::Loss::kImitation;
   for (int i = slice.first; i < slice.first + slice.count; ++i) {
     const std::uint64_t env_seed = sim::DeriveSeed(seed, 100 + i);
     if (!stage.scenarios.empty())

@@ -137,7 +137,7 @@ EpisodeStep DuelEnv::Step(const Proposals& proposals, std::vector<Transition>& t
     }
     t.action = d.flown;
     t.refused = d.refused;
-    t.preferred = d.preferred;
+    t.preferred = d.label >= 0 ? d.label : d.preferred;  // imitation's label, else the margin's
   }
   EpisodeStep step;
   if (teacher_) {  // before Act, whose reset clears the counts

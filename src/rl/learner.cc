@@ -71,6 +71,17 @@ torch::Tensor Learner::MarginLoss(const torch::Tensor& q_all, const Batch& batch
   return config_.margin_loss_weight * hinge * taught.to(torch::kFloat32);
 }
 
+torch::Tensor Learner::ImitationLoss(const torch::Tensor& q_all, const Batch& batch) const {
+  const auto n = static_cast<std::int64_t>(batch.size());
+  const torch::Tensor label = torch::from_blob(const_cast<std::int64_t*>(batch.preferred.data()), {n},
+                                               torch::TensorOptions().dtype(torch::kInt64));
+  const torch::Tensor labelled = label >= 0;
+  namespace F = torch::nn::functional;
+  const torch::Tensor cross_entropy = F::cross_entropy(
+      q_all, label.clamp_min(0), F::CrossEntropyFuncOptions().reduction(torch::kNone));  // rows without: masked
+  return cross_entropy * labelled.to(torch::kFloat32);
+}
+
 double Learner::Backward(const Batch& batch, std::vector<float>& td_errors) {
   const auto n = static_cast<std::int64_t>(batch.size());
   const std::int64_t kObs = online_->inputs();
@@ -84,25 +95,35 @@ double Learner::Backward(const Batch& batch, std::vector<float>& td_errors) {
   const torch::Tensor actions = torch::from_blob(const_cast<std::int64_t*>(batch.actions.data()), {n, 1},
                                                  torch::TensorOptions().dtype(torch::kInt64));
 
-  const torch::Tensor y = Targets(rewards, next_obs, terminals);
   // autograd only from the loss back to the Q-values; MlpPass takes it through the network
   const torch::Tensor q_all = pass_.Forward(*online_, obs).detach().requires_grad_(true);
-  const torch::Tensor q = q_all.gather(1, actions).squeeze(1);
-  namespace F = torch::nn::functional;
-  const torch::Tensor per_sample =
-      F::huber_loss(q, y, F::HuberLossFuncOptions().reduction(torch::kNone).delta(config_.huber_delta));
+  torch::Tensor sample_loss, td;
+  if (config_.loss == config::Loss::kImitation) {
+    // no bootstrap: the replay's priorities follow each sample's cross-entropy
+    if (batch.preferred.size() != batch.size())
+      throw std::invalid_argument("Learner: learner.loss = imitation needs every sample's label");
+    const torch::Tensor per_sample = ImitationLoss(q_all, batch);
+    sample_loss = weights * per_sample;
+    td = per_sample.detach().contiguous();
+  } else {
+    const torch::Tensor y = Targets(rewards, next_obs, terminals);
+    const torch::Tensor q = q_all.gather(1, actions).squeeze(1);
+    namespace F = torch::nn::functional;
+    const torch::Tensor per_sample =
+        F::huber_loss(q, y, F::HuberLossFuncOptions().reduction(torch::kNone).delta(config_.huber_delta));
+    sample_loss = weights * per_sample;
+    if (config_.margin_loss_weight > 0.0 && batch.refused.size() == batch.size() &&
+        batch.preferred.size() == batch.size())
+      sample_loss = sample_loss + MarginLoss(q_all, batch);
+    td = (y - q.detach()).contiguous();
+  }
   // the mean over the whole batch: over this rank's share of it, each share's sum
   // over the whole batch's size, so that the ranks' gradients add up to its mean
-  torch::Tensor sample_loss = weights * per_sample;
-  if (config_.margin_loss_weight > 0.0 && batch.refused.size() == batch.size() &&
-      batch.preferred.size() == batch.size())
-    sample_loss = sample_loss + MarginLoss(q_all, batch);
   const torch::Tensor loss =
       comm_->size() == 1 ? sample_loss.mean() : sample_loss.sum() / static_cast<double>(config_.batch_size);
   // a non-finite number stops training before it reaches the weights or the
   // replay priorities (a NaN priority would collapse sampling onto one slot)
   const double loss_value = loss.item<double>();
-  const torch::Tensor td = (y - q.detach()).contiguous();
   if (!std::isfinite(loss_value) || !torch::isfinite(td).all().item<bool>()) {
     throw NumericalError(
         fmt::format("update {}: the loss is {} and {} of {} TD errors are not finite (the weights are "

@@ -84,6 +84,9 @@ class Learner {
   /// Per sample: learner.margin_loss_weight x max(0, Q(s, refused) + gap - Q(s, preferred))
   /// where the shield refused (or would have refused) a proposal, 0 elsewhere.
   torch::Tensor MarginLoss(const torch::Tensor& q_all, const Batch& batch) const;
+  /// Per sample (learner.loss = imitation): the cross-entropy between the outputs
+  /// as logits and the shield's choice, where the sample has one (0 elsewhere).
+  torch::Tensor ImitationLoss(const torch::Tensor& q_all, const Batch& batch) const;
   /// Sums the ranks' gradients, and their shares of the loss (returned).
   double ReduceGradients(double loss);
 };

@@ -35,7 +35,8 @@ struct Transition {
   /// Behind a teaching shield: the proposal the shield refused (or, watching a
   /// red that flies alone, would have refused) at obs, and the action it chose
   /// instead, which the large-margin loss ranks above it (learner.margin_loss_weight);
-  /// -1: none.
+  /// with learner.loss = imitation, `preferred` is the shield's choice for the
+  /// network's own ranking at every decision it decided or watched. -1: none.
   std::int32_t refused = -1;
   std::int32_t preferred = -1;
 };
@@ -55,7 +56,7 @@ struct Batch {
   std::vector<float> obs;
   std::vector<std::int64_t> actions;
   std::vector<std::int64_t> refused;    // Transition::refused, -1 for none
-  std::vector<std::int64_t> preferred;  // Transition::preferred (where refused is not -1)
+  std::vector<std::int64_t> preferred;  // Transition::preferred (-1 for none)
   std::vector<float> rewards;
   std::vector<float> next_obs;
   std::vector<float> terminals;  // 1 for terminal

@@ -30,6 +30,13 @@ ShieldTeacher::Decision ShieldTeacher::Decide(sim::SafetyShield& shield, const s
     d.preferred = d.flown;
     d.kind = shield.Kind(engagement, id, proposed, chosen);
   }
+  if (config_.label_every_decision) {
+    // the proposal was the network's first choice unless it explored: then the
+    // shield's choice for it is the label; otherwise decide again on the ranking alone
+    const bool greedy =
+        q.size() == sim::kActionCount && static_cast<int>(std::max_element(q.begin(), q.end()) - q.begin()) == proposed;
+    d.label = greedy || q.size() != sim::kActionCount ? d.flown : shield.Decide(engagement, id, q, chosen);
+  }
   return d;
 }
 

@@ -47,6 +47,9 @@ class ShieldTeacher {
     int refused = -1;                               // the proposal, when the shield refused (or would have refused) it
     sim::ThreatKind kind = sim::ThreatKind::kNone;  // what the shield predicted for it
     int preferred = -1;                             // the shield's choice where it refused
+    // with label_every_decision: the shield's choice for the network's own ranking
+    // (`q`, not an exploring proposal), whether or not it refused
+    int label = -1;
   };
   Decision Decide(sim::SafetyShield& shield, const sim::Engagement& engagement, int id, int proposed,
                   std::span<const float> q, std::span<const int> chosen);

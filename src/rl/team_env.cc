@@ -144,8 +144,9 @@ EpisodeStep TeamEnv::Step(const Proposals& proposals, std::vector<Transition>& t
     step_reward += t.reward;
     if (shield_) {
       t.refused = learner_decisions_[k].refused;
-      t.preferred = learner_decisions_[k].preferred;
-      const ObservationRow obs = t.obs;  // t is not to be touched once another is appended
+      const ShieldTeacher::Decision& d = learner_decisions_[k];
+      t.preferred = d.label >= 0 ? d.label : d.preferred;  // imitation's label, else the margin's
+      const ObservationRow obs = t.obs;                    // t is not to be touched once another is appended
       teacher_->Teach(learner_decisions_[k], obs, transitions);
     }
   }

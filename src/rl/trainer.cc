@@ -192,17 +192,28 @@ void CheckLevers(const config::Settings& settings, const StageSpec& stage) {
                     stage.name));
   }
   const config::TeacherConfig& teacher = sc.teacher;
-  const bool teaches =
-      teacher.lesson || teacher.anneal_fraction > 0.0 || teacher.shadow || settings.learner.margin_loss_weight > 0.0;
+  const bool teaches = teacher.lesson || teacher.anneal_fraction > 0.0 || teacher.shadow ||
+                       settings.learner.margin_loss_weight > 0.0 || settings.learner.loss == config::Loss::kImitation;
   if (teaches && !sc.shield) {
     throw std::invalid_argument(
-        "teacher.lesson, teacher.anneal_fraction, teacher.shadow and learner.margin_loss_weight: expected "
-        "schedule.shield = true (they teach from the training shield's refusals)");
+        "teacher.lesson, teacher.anneal_fraction, teacher.shadow, learner.margin_loss_weight and learner.loss = "
+        "imitation: expected schedule.shield = true (they teach from the training shield's choices)");
   }
-  if (teacher.shadow && (teacher.anneal_fraction == 0.0 || settings.learner.margin_loss_weight == 0.0)) {
+  const bool imitates = settings.learner.loss == config::Loss::kImitation;
+  if (teacher.shadow && (teacher.anneal_fraction == 0.0 || (settings.learner.margin_loss_weight == 0.0 && !imitates))) {
     throw std::invalid_argument(
         "teacher.shadow: expected teacher.anneal_fraction > 0 (a learner flying alone to watch) and "
-        "learner.margin_loss_weight > 0 (the loss its labels feed)");
+        "learner.margin_loss_weight > 0 or learner.loss = imitation (the loss its labels feed)");
+  }
+  if (imitates && teacher.anneal_fraction > 0.0 && !teacher.shadow) {
+    throw std::invalid_argument(
+        "learner.loss = imitation with teacher.anneal_fraction > 0: expected teacher.shadow = true (a learner flying "
+        "alone unwatched would have no labels)");
+  }
+  if (imitates && (teacher.lesson || settings.learner.margin_loss_weight > 0.0)) {
+    throw std::invalid_argument(
+        "learner.loss = imitation: expected teacher.lesson = false and learner.margin_loss_weight = 0 (they shape "
+        "the TD loss, which imitation does not minimise)");
   }
   if (stage.opponent != Opponent::kMatrix || !stage.scenarios.empty()) return;
   for (const std::string& file : sc.self_play_models) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -190,6 +191,43 @@ TEST(Learner, TheLargeMarginLossRanksTheFlownActionAboveTheRefusedOne) {
   // (measured: 0.006 before, 0.103 taught, -0.014 untaught)
   EXPECT_GT(gap(taught), before + 0.05);
   EXPECT_GT(gap(taught), gap(untaught) + 0.05);
+}
+
+TEST(Learner, ImitationMakesTheLabelTheFirstChoiceAndIgnoresTheRewards) {
+  config::LearnerConfig c = Small("double_dqn");
+  c.loss = config::Loss::kImitation;
+  c.learning_rate = 3e-3;
+  Batch b = RandomBatchOf(8, 43);
+  b.weights.assign(8, 1.0f);
+  b.refused.assign(8, -1);
+  b.preferred.resize(8);
+  for (std::size_t i = 0; i < b.size(); ++i)
+    b.preferred[i] = static_cast<std::int64_t>((3 * i + 1) % sim::kActionCount);
+  b.preferred[7] = -1;  // a sample without a label adds nothing
+  auto agreement = [&](Learner& l) {
+    torch::NoGradGuard no_grad;
+    const torch::Tensor obs = torch::from_blob(b.obs.data(), {8, sim::kObservationSize}).clone();
+    const torch::Tensor best = l.online()->forward(obs).argmax(1);
+    int agree = 0;
+    for (std::int64_t i = 0; i < 7; ++i) agree += best[i].item<std::int64_t>() == b.preferred[i] ? 1 : 0;
+    return agree;
+  };
+  Learner a(c), same(c);
+  std::vector<float> td;
+  // a fresh network's loss is about log(15) per labelled sample, 7 of 8 averaged
+  const double first = a.Update(b, td).loss;
+  EXPECT_NEAR(first, 7.0 / 8.0 * std::log(15.0), 0.2);
+  EXPECT_DOUBLE_EQ(td[7], 0.0);
+  EXPECT_GT(td[0], 1.0);
+  // the rewards play no part
+  for (float& r : b.rewards) r += 100.0f;
+  EXPECT_DOUBLE_EQ(same.Update(b, td).loss, first);
+  const int before = agreement(a);
+  for (int k = 0; k < 200; ++k) a.Update(b, td);
+  EXPECT_LT(before, 7);
+  EXPECT_EQ(agreement(a), 7);
+  b.preferred.clear();
+  EXPECT_THROW(a.Update(b, td), std::invalid_argument);
 }
 
 // The learner's updates written with autograd on copies of its networks,

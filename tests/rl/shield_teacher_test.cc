@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "sim/actions.h"
 #include "sim/shield.h"
 
@@ -82,14 +84,28 @@ TEST(ShieldTeacher, EachRedIsDrawnBehindTheShieldWithTheProbability) {
   EXPECT_LT(shielded, 600);
 }
 
-TEST(ShieldTeacher, DecideNamesTheRefusalAndCountKeepsTheTally) {
+// A depth-1 shield's model, and a duel with the blue 600 m on the red's tail at
+// its height and faster: flying straight on is refused (an interception).
+sim::Model DepthOneModel() {
   sim::Model m;
   m.shield.depth = 1;
   m.shield.margin_range_m = 0.0;
-  sim::UavState red, blue;
+  return m;
+}
+sim::UavState RedAhead() {
+  sim::UavState red;
   red.x_m = 0, red.y_m = 600, red.z_m = 7000, red.v_mps = 200;
-  blue.x_m = 0, blue.y_m = 0, blue.z_m = 7000, blue.v_mps = 250;  // on red's tail
-  const sim::Engagement e(m, {1, 1}, 300.0, std::vector<sim::UavState>{red, blue});
+  return red;
+}
+sim::UavState BlueOnTheTail() {
+  sim::UavState blue;
+  blue.x_m = 0, blue.y_m = 0, blue.z_m = 7000, blue.v_mps = 250;
+  return blue;
+}
+
+TEST(ShieldTeacher, DecideNamesTheRefusalAndCountKeepsTheTally) {
+  const sim::Model m = DepthOneModel();
+  const sim::Engagement e(m, {1, 1}, 300.0, std::vector<sim::UavState>{RedAhead(), BlueOnTheTail()});
   sim::SafetyShield shield;
   shield.Prepare(e);
   ShieldTeacher teacher(m, Role::kPursuit, {});
@@ -105,6 +121,49 @@ TEST(ShieldTeacher, DecideNamesTheRefusalAndCountKeepsTheTally) {
   EXPECT_EQ(teacher.counts().overrides, 1);
   teacher.StartEpisode(2, 2);
   EXPECT_EQ(teacher.counts().decisions, 0);
+}
+
+// learner.loss = imitation: every decision carries a label, the shield's choice
+// for the network's own ranking, also where the proposal explored
+TEST(ShieldTeacher, EveryDecisionIsLabelledWithTheShieldsChoiceForTheRanking) {
+  const sim::Model m = DepthOneModel();
+  const sim::UavState red = RedAhead();
+  const sim::Engagement e(m, {1, 1}, 300.0, std::vector<sim::UavState>{red, BlueOnTheTail()});
+  sim::SafetyShield shield;
+  shield.Prepare(e);
+  const int straight = sim::ActionIndex(sim::Direction::kStraight, sim::Throttle::kHold);
+  std::array<float, sim::kActionCount> q{};
+  q[straight] = 1.0f;  // the network's first choice
+  config::TeacherConfig labelled;
+  labelled.label_every_decision = true;
+  ShieldTeacher teacher(m, Role::kPursuit, labelled);
+  teacher.StartEpisode(1, 2);
+  const int expected = shield.Decide(e, 0, q);
+  ASSERT_NE(expected, straight);
+  // greedy: the label is what the shield flew
+  const ShieldTeacher::Decision greedy = teacher.Decide(shield, e, 0, straight, q, {});
+  EXPECT_EQ(greedy.label, greedy.flown);
+  EXPECT_EQ(greedy.label, expected);
+  // far apart every action is safe: an exploring proposal flies, and the label
+  // stays the ranking's first choice
+  sim::UavState far_blue = BlueOnTheTail();
+  far_blue.y_m = -30000;
+  const sim::Engagement apart(m, {1, 1}, 300.0, std::vector<sim::UavState>{red, far_blue});
+  sim::SafetyShield far_shield;
+  far_shield.Prepare(apart);
+  const int climb = sim::ActionIndex(sim::Direction::kClimb, sim::Throttle::kHold);
+  const ShieldTeacher::Decision d = teacher.Decide(far_shield, apart, 0, climb, q, {});
+  EXPECT_EQ(d.flown, climb);
+  EXPECT_EQ(d.refused, -1);
+  EXPECT_EQ(d.label, straight);
+  // watched (the learner flies alone): the proposal flies, the label is the same
+  const ShieldTeacher::Decision w = teacher.Watch(shield, e, 0, straight, q, {});
+  EXPECT_EQ(w.flown, straight);
+  EXPECT_EQ(w.label, expected);
+  // without the setting no label is made
+  ShieldTeacher plain(m, Role::kPursuit, {});
+  plain.StartEpisode(1, 2);
+  EXPECT_EQ(plain.Decide(shield, e, 0, straight, q, {}).label, -1);
 }
 
 }  // namespace

@@ -277,15 +277,26 @@ TEST(Trainer, MultiUavTurnTrainsOneRoleBesideTheFrozenOther) {
   EXPECT_EQ(LoadModel(rs.model)->inputs(), sim::kExtendedObservationSize);
 }
 
-TEST(Trainer, ATeacherTurnBehindTheShieldTrainsAndItsLeversNeedTheShield) {
+// A short 2v1 turn without roles (1 600 env steps, updates from 800 on): the
+// teacher turn at test size.
+config::Settings TeacherTurnSettings() {
   config::Settings s = Quick();
   s.schedule.multi_roles = config::MultiRoles::kNone;
   s.schedule.multi_scenarios = {{2, 1}};
   s.schedule.episode_time_limit_s = 60;
-  const fs::path dir = TempDir("teacher");
+  s.learner.learning_starts = 800;
+  return s;
+}
+StageSpec TeacherTurn(const config::Settings& s) {
   StageSpec stage = FindStage("multi-pursuit", s.schedule);
   stage.env_steps = 1600;
-  s.learner.learning_starts = 800;
+  return stage;
+}
+
+TEST(Trainer, ATeacherTurnBehindTheShieldTrainsAndItsLeversNeedTheShield) {
+  config::Settings s = TeacherTurnSettings();
+  const fs::path dir = TempDir("teacher");
+  const StageSpec stage = TeacherTurn(s);
   StageOptions o;
   o.out = dir / "turn";
   config::Settings unshielded = s;
@@ -312,6 +323,38 @@ TEST(Trainer, ATeacherTurnBehindTheShieldTrainsAndItsLeversNeedTheShield) {
   EXPECT_EQ(p["env_steps"], 1600);
   EXPECT_EQ(p["settings_toml"], config::ToToml(taught));
   EXPECT_TRUE(p["init_model"].is_null());  // random weights
+  fs::remove_all(dir);
+}
+
+// learner.loss = imitation: the learner flies alone, watched by the shield, and
+// learns its choices; the combinations that cannot teach are refused first
+TEST(Trainer, AnImitationTurnLearnsTheShieldsChoicesAndItsWrongCombinationsAreRefused) {
+  config::Settings s = TeacherTurnSettings();
+  s.learner.loss = config::Loss::kImitation;
+  const fs::path dir = TempDir("imitation");
+  const StageSpec stage = TeacherTurn(s);
+  StageOptions o;
+  o.out = dir / "turn";
+  auto refused = [&](const config::Settings& bad, const std::string& expected) {
+    const std::string e = StageErrorOf(bad, stage, o);
+    EXPECT_NE(e.find(expected), std::string::npos) << e;
+    EXPECT_FALSE(fs::exists(o.out / "checkpoint")) << "written before the check";
+  };
+  refused(s, "expected schedule.shield = true");
+  config::Settings shielded = s;
+  shielded.schedule.shield = true;
+  config::Settings unwatched = shielded;
+  unwatched.schedule.teacher.anneal_fraction = 0.5;
+  refused(unwatched, "expected teacher.shadow = true");
+  config::Settings with_lesson = shielded;
+  with_lesson.schedule.teacher.lesson = true;
+  refused(with_lesson, "expected teacher.lesson = false and learner.margin_loss_weight = 0");
+
+  config::Settings watched = unwatched;
+  watched.schedule.teacher.shadow = true;
+  const StageResult r = TrainStage(watched, stage, o);
+  ASSERT_TRUE(r.completed);
+  EXPECT_EQ(r.updates, 200);
   fs::remove_all(dir);
 }
 
