@@ -52,7 +52,7 @@ Recipe TeamRecipe(const config::Settings& settings) {
     if (stage.role == rl::Role::kPursuit && stage.opponent == rl::Opponent::kMixed)
       recipe.products.push_back({"pursuit-basic", last[role]});
   }
-  recipe.products.push_back({"pursuit", last[0]});
+  const int duel_pursuer = last[0];  // the imitation turn's start
   recipe.products.push_back({"bait", last[1]});
 
   // the multi-UAV rounds with the paper's roles, each role's turn beside the other's latest model
@@ -76,6 +76,22 @@ Recipe TeamRecipe(const config::Settings& settings) {
       {"schedule.shield=true", "schedule.multi_roles=none", fmt::format("schedule.multi_steps={}", rc.teacher_steps),
        fmt::format("teacher.anneal_fraction={}", rc.teacher_anneal_fraction),
        fmt::format("schedule.snapshot_every_steps={}", rc.candidate_every_steps)});
+
+  // the 1v1 pursuer's imitation turn, the duel's shield as the expert: a branch
+  // from the duel's last pursuer that the team's steps do not start from (flown
+  // as the team, it loses more: docs/experiments/shield-teacher.md), last so
+  // that the other steps keep their folders
+  int pursuer = duel_pursuer;
+  if (rc.imitation_steps > 0) {
+    config::ScheduleConfig imitation_schedule = sc;
+    imitation_schedule.matrix_steps = rc.imitation_steps;
+    rl::StageSpec imitation = rl::FindStage("pursuit-matrix", imitation_schedule);
+    imitation.name = "pursuit-imitation";
+    pursuer = add(imitation, duel_pursuer, -1,
+                  {"schedule.shield=true", "learner.loss=imitation", "teacher.shadow=true",
+                   fmt::format("teacher.anneal_fraction={}", rc.imitation_anneal_fraction)});
+  }
+  recipe.products.insert(recipe.products.begin() + 1, {"pursuit", pursuer});
   return recipe;
 }
 

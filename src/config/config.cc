@@ -406,6 +406,13 @@ std::vector<Field> BuildFields() {
   // [recipe]
   f.push_back(Integer("recipe.matrix_turns", "train --recipe: pursuit-matrix stages in a row, each from the last",
                       WINGMAN_INT(schedule.recipe.matrix_turns), 1, 100));
+  f.push_back(Integer("recipe.imitation_steps",
+                      "train --recipe: env steps of the pursuer's 1v1 imitation turn after both curricula (a "
+                      "pursuit-matrix stage behind the shield, annealed, watched, learner.loss = imitation; 0: none)",
+                      WINGMAN_INT(schedule.recipe.imitation_steps), 0, 1e10));
+  f.push_back(Number("recipe.imitation_anneal_fraction",
+                     "train --recipe: the imitation turn's shield leaves over this fraction of its steps",
+                     WINGMAN_REF(schedule.recipe.imitation_anneal_fraction), 0.0, 1.0));
   f.push_back(Integer("recipe.teacher_steps",
                       "train --recipe: env steps of the teacher turn (multi-UAV pursuit without roles behind the "
                       "training shield, annealed away)",

@@ -117,6 +117,12 @@ struct RecipeConfig {
   // pursuit-matrix stages in a row (the second from the first): the matrix stage's
   // budget twice is what the pursuer needs against the matrix game
   std::int64_t matrix_turns = 2;
+  // the 1v1 pursuer's imitation turn, from the duel's last pursuer (0: none): one
+  // more pursuit-matrix stage behind the training shield, annealed away over this
+  // fraction of it, the learner watched after and learning the shield's choices
+  // (learner.loss = imitation); its model is the recipe's `pursuit`
+  std::int64_t imitation_steps = 400000;
+  double imitation_anneal_fraction = 0.125;
   // the teacher turn: multi-UAV pursuit without roles behind the training shield,
   // annealed away over this fraction of its steps
   std::int64_t teacher_steps = 300000;

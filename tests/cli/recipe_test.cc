@@ -28,21 +28,27 @@ int StepNamed(const Recipe& recipe, const std::string& stage) {
 
 TEST(TeamRecipe, ChainsEveryStageFromRandomWeightsToTheTeacherTurn) {
   const Recipe recipe = cli::TeamRecipe(config::Settings{});
-  // 5 + 1 stages a role (the matrix stage twice), a round of multi-UAV turns, the teacher
-  ASSERT_EQ(recipe.steps.size(), 15u);
+  // 5 + 1 stages a role (the matrix stage twice), a round of multi-UAV turns, the
+  // teacher, then the 1v1 pursuer's imitation turn
+  ASSERT_EQ(recipe.steps.size(), 16u);
   EXPECT_EQ(recipe.steps.front().folder, "01-pursuit-straight");
-  EXPECT_EQ(recipe.steps.back().folder, "15-teacher");
+  EXPECT_EQ(recipe.steps[14].folder, "15-teacher");
+  EXPECT_EQ(recipe.steps.back().folder, "16-pursuit-imitation");
   const int straight = StepNamed(recipe, "pursuit-straight"), matrix = StepNamed(recipe, "pursuit-matrix"),
             matrix2 = StepNamed(recipe, "pursuit-matrix-2"), bait_straight = StepNamed(recipe, "bait-straight"),
             bait_matrix2 = StepNamed(recipe, "bait-matrix-2"), multi_pursuit = StepNamed(recipe, "multi-pursuit-1"),
-            multi_bait = StepNamed(recipe, "multi-bait-1"), teacher = StepNamed(recipe, "teacher");
-  for (int i : {straight, matrix, matrix2, bait_straight, bait_matrix2, multi_pursuit, multi_bait, teacher})
+            multi_bait = StepNamed(recipe, "multi-bait-1"), teacher = StepNamed(recipe, "teacher"),
+            imitation = StepNamed(recipe, "pursuit-imitation");
+  for (int i : {straight, matrix, matrix2, bait_straight, bait_matrix2, multi_pursuit, multi_bait, teacher, imitation})
     ASSERT_GE(i, 0);
   EXPECT_EQ(recipe.steps[straight].init_from, -1);
   EXPECT_EQ(recipe.steps[bait_straight].init_from, -1);
   EXPECT_EQ(recipe.steps[matrix2].init_from, matrix);
   EXPECT_EQ(recipe.steps[matrix2].stage.opponent, rl::Opponent::kMatrix);
-  EXPECT_EQ(recipe.steps[multi_pursuit].init_from, matrix2);
+  EXPECT_EQ(recipe.steps[imitation].init_from, matrix2);
+  EXPECT_EQ(recipe.steps[imitation].stage.opponent, rl::Opponent::kMatrix);
+  EXPECT_EQ(recipe.steps[imitation].stage.env_steps, config::RecipeConfig{}.imitation_steps);
+  EXPECT_EQ(recipe.steps[multi_pursuit].init_from, matrix2);  // the team's steps do not start from it
   EXPECT_EQ(recipe.steps[multi_pursuit].partner_from, bait_matrix2);
   EXPECT_EQ(recipe.steps[multi_bait].init_from, bait_matrix2);
   EXPECT_EQ(recipe.steps[multi_bait].partner_from, multi_pursuit);
@@ -59,7 +65,7 @@ TEST(TeamRecipe, ChainsEveryStageFromRandomWeightsToTheTeacherTurn) {
   std::string products;
   for (const cli::RecipeProduct& p : recipe.products) products += p.name + "=" + recipe.steps[p.step].stage.name + " ";
   EXPECT_EQ(products,
-            "pursuit-basic=pursuit-mixed pursuit=pursuit-matrix-2 bait=bait-matrix-2 "
+            "pursuit-basic=pursuit-mixed pursuit=pursuit-imitation bait=bait-matrix-2 "
             "team-pursuit=multi-pursuit-1 team-bait=multi-bait-1 ");
 }
 
@@ -69,15 +75,23 @@ TEST(TeamRecipe, FollowsTheSchedulesBudgetsAndRounds) {
   settings.schedule.multi_rounds = 2;
   settings.schedule.matrix_steps = 1234;
   const Recipe recipe = cli::TeamRecipe(settings);
-  ASSERT_EQ(recipe.steps.size(), 10u + 4u + 1u);
+  ASSERT_EQ(recipe.steps.size(), 10u + 1u + 4u + 1u);
   EXPECT_EQ(StepNamed(recipe, "pursuit-matrix-2"), -1);
   EXPECT_EQ(recipe.steps[StepNamed(recipe, "pursuit-matrix")].stage.env_steps, 1234);
   EXPECT_EQ(recipe.before_teacher_step, StepNamed(recipe, "multi-pursuit-2"));
   EXPECT_EQ(recipe.steps[StepNamed(recipe, "multi-pursuit-2")].init_from, StepNamed(recipe, "multi-pursuit-1"));
   EXPECT_EQ(recipe.steps[StepNamed(recipe, "multi-pursuit-2")].partner_from, StepNamed(recipe, "multi-bait-1"));
+  // no imitation turn: the matrix stage's pursuer is the product
+  settings.schedule.recipe.imitation_steps = 0;
+  const Recipe plain = cli::TeamRecipe(settings);
+  ASSERT_EQ(plain.steps.size(), 10u + 4u + 1u);
+  EXPECT_EQ(StepNamed(plain, "pursuit-imitation"), -1);
+  std::string products;
+  for (const cli::RecipeProduct& p : plain.products) products += p.name + "=" + plain.steps[p.step].stage.name + " ";
+  EXPECT_EQ(products.substr(0, 45), "pursuit-basic=pursuit-mixed pursuit=pursuit-m");
 }
 
-TEST(TeamRecipe, TheShieldFliesInTheTeacherTurnOnlyWhateverTheSettingsSay) {
+TEST(TeamRecipe, TheShieldFliesInTheImitationAndTeacherTurnsOnlyWhateverTheSettingsSay) {
   config::Settings settings;
   settings.schedule.shield = true;
   settings.schedule.multi_roles = config::MultiRoles::kNone;
@@ -87,8 +101,13 @@ TEST(TeamRecipe, TheShieldFliesInTheTeacherTurnOnlyWhateverTheSettingsSay) {
   const Recipe recipe = cli::TeamRecipe(settings);
   for (const RecipeStep& step : recipe.steps) {
     const config::Settings s = cli::StepSettings(settings, step);
-    const bool teacher = step.stage.name == "teacher";
-    EXPECT_EQ(s.schedule.shield, teacher) << step.folder;
+    const bool teacher = step.stage.name == "teacher", imitation = step.stage.name == "pursuit-imitation";
+    EXPECT_EQ(s.schedule.shield, teacher || imitation) << step.folder;
+    EXPECT_EQ(s.learner.loss, imitation ? config::Loss::kImitation : config::Loss::kTd) << step.folder;
+    if (imitation) {
+      EXPECT_TRUE(s.schedule.teacher.shadow);
+      EXPECT_DOUBLE_EQ(s.schedule.teacher.anneal_fraction, config::RecipeConfig{}.imitation_anneal_fraction);
+    }
     if (!step.stage.scenarios.empty()) {
       EXPECT_EQ(s.schedule.multi_roles, teacher ? config::MultiRoles::kNone : config::MultiRoles::kFixed)
           << step.folder;
@@ -106,7 +125,7 @@ std::string TinyRecipe(const fs::path& out, int teacher_steps = 2000) {
          "/configs/quick.toml --set schedule.basic_straight_steps=1500 --set schedule.basic_circle_steps=1500 "
          "--set schedule.basic_random_steps=1500 --set schedule.basic_mixed_steps=1500 --set "
          "schedule.matrix_steps=1500 "
-         "--set schedule.multi_steps=1500 --set recipe.teacher_steps=" +
+         "--set schedule.multi_steps=1500 --set recipe.imitation_steps=1500 --set recipe.teacher_steps=" +
          std::to_string(teacher_steps) +
          " --set recipe.candidate_every_steps=500 --set recipe.validation_episodes=2 "
          "--set recipe.validation_time_limit_s=30 --set learner.learning_starts=500 "
@@ -148,7 +167,7 @@ TEST(TeamRecipeRun, EndsWithTheChosenTeamItsSpecAndTheProvenanceOfEveryModel) {
   // resumed when finished: every step is skipped and the same team chosen again
   const Result again = RunWingman(TinyRecipe(out) + " --resume");
   ASSERT_EQ(again.code, 0) << again.output;
-  EXPECT_NE(again.output.find("recipe: 15 of 15 steps finished earlier, skipped"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("recipe: 16 of 16 steps finished earlier, skipped"), std::string::npos) << again.output;
   EXPECT_EQ(again.output.find("env steps, writing to"), std::string::npos) << again.output;
   EXPECT_EQ(Slurp(out / "team.pt"), Slurp(chosen));
 }
