@@ -13,7 +13,7 @@ declare -A what=(
   [team.pt]="the shipped team's pursuer: the recipe's choice among the teacher turn's models, flown pure on validation seeds"
   [team-pursuit.pt]="the pursuer after the multi-UAV turn in the paper's roles"
   [team-bait.pt]="the bait after the multi-UAV turn in the paper's roles"
-  [pursuit.pt]="the 1v1 pursuer after the matrix stages"
+  [pursuit.pt]="the 1v1 pursuer after the matrix stages and the imitation turn (the shield as the expert)"
   [bait.pt]="the 1v1 bait after the matrix stages"
   [pursuit-basic.pt]="the 1v1 pursuer after basic training (pursuit-mixed)"
 )

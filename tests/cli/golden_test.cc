@@ -55,7 +55,7 @@ TEST(Golden, ShippedTeamVersusMatrix2v2) {
   ExpectGoldenTrajectory({"--scenario 2v2 --red team-paper:" WINGMAN_SOURCE_DIR
                           "/models/team-pursuit.pt," WINGMAN_SOURCE_DIR
                           "/models/team-bait.pt --blue matrix --seed 5 --time-limit 120",
-                          "389df5e480e619ba267e51fd64daf0882c045b06a6f44342a816a385a8e3968b"});
+                          "edab6e183938aea10bd03ee861a366efdc6ec44a6b24fdb2cc0c3cb25446f6d1"});
 }
 
 // The shipped team as the main job flies it: behind the shield (its search decides
@@ -63,13 +63,13 @@ TEST(Golden, ShippedTeamVersusMatrix2v2) {
 TEST(Golden, ShippedTeamBehindTheShieldVersusMatrix2v2) {
   ExpectGoldenTrajectory({"--scenario 2v2 --red team:" WINGMAN_SOURCE_DIR
                           "/models/team.pt+shield --blue matrix --seed 5 --time-limit 120",
-                          "55c629d7f5c86476642d06148edcc8d15dec13391ab57d726c8d63e86661291b"});
+                          "fcb3e476eee1abf42e4ee4e0e12f2553108002e8d98c2a33fd38118f6974344a"});
 }
 
 TEST(Golden, ShippedTeamPureVersusMatrix2v2) {
   ExpectGoldenTrajectory({"--scenario 2v2 --red team:" WINGMAN_SOURCE_DIR
                           "/models/team.pt --blue matrix --seed 5 --time-limit 120",
-                          "9289b3efa82b02c53cfac75695b15616e2de9fa5fbde854cf5830bee2876a82d"});
+                          "4563aef3d38de1da44d142c117f0553922295c11294b7eacccccc73bf83d2c92"});
 }
 #endif
 
