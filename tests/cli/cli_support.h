@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -27,6 +28,23 @@ inline Result RunWingman(const std::string& args, const std::string& prefix = ""
   while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
   const int status = pclose(pipe);
   return {WEXITSTATUS(status), out};
+}
+
+/// Runs wingman with `args`, its output into `log`, and sends it SIGTERM once a
+/// line of the log holds `marker` (at once if it ends first): a stop at a known
+/// point of a run, whatever the machine's speed. The result's code is wingman's.
+inline Result RunWingmanStoppedAt(const std::string& args, const std::string& marker,
+                                  const std::filesystem::path& log) {
+  // (inside sh's double quotes: \$ reaches bash unexpanded)
+  const std::string run = std::string(WINGMAN_BINARY) + " " + args + " > " + log.string() + " 2>&1 & pid=\\$!; ";
+  const std::string wait = "until grep -qF '" + marker + "' " + log.string() +
+                           " 2>/dev/null || ! kill -0 \\$pid 2>/dev/null; do sleep 0.01; done; ";
+  const std::string cmd = "bash -c \"" + run + wait + "kill -TERM \\$pid 2>/dev/null; wait \\$pid\"";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream out;
+  out << in.rdbuf();
+  return {WEXITSTATUS(status), out.str()};
 }
 
 inline std::string Slurp(const std::filesystem::path& p) {

@@ -140,7 +140,7 @@ TEST(TeamRecipeRun, EndsWithTheChosenTeamItsSpecAndTheProvenanceOfEveryModel) {
   const nlohmann::json summary = nlohmann::json::parse(Slurp(out / "summary.json"));
   EXPECT_EQ(summary.at("red"), "team:" + (out / "team.pt").string() + "+shield");
   EXPECT_EQ(summary.at("seed"), 3);
-  EXPECT_EQ(summary.at("steps").size(), 15u);
+  EXPECT_EQ(summary.at("steps").size(), 16u);
   // team.pt is the chosen candidate's bytes, and that candidate was flown
   const std::string chosen = summary.at("chosen").at("file");
   EXPECT_EQ(Slurp(out / "team.pt"), Slurp(chosen));
@@ -221,15 +221,15 @@ TEST(TeamRecipeRun, BadInputIsOneLineAndLosesNothing) {
 
 TEST(TeamRecipeRun, AnInterruptedRecipeResumesWhereItStopped) {
   const fs::path out = TempDir("recipe_interrupted");
-  // stopped somewhere in its steps (SIGTERM: the running step saves its checkpoint)
-  const Result stopped = RunWingman(TinyRecipe(out, 6000), "timeout --preserve-status -s TERM 8 ");
+  // stopped in its teacher turn (SIGTERM: the running step saves its checkpoint)
+  const Result stopped = RunWingmanStoppedAt(TinyRecipe(out, 6000), "teacher: step 15/16", out.string() + ".log");
   ASSERT_EQ(stopped.code, 128 + SIGTERM) << stopped.output;
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   const Result resumed = RunWingman(TinyRecipe(out, 6000) + " --resume");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("steps finished earlier, skipped"), std::string::npos) << resumed.output;
   const nlohmann::json summary = nlohmann::json::parse(Slurp(out / "summary.json"));
-  EXPECT_EQ(summary.at("steps").size(), 15u);
+  EXPECT_EQ(summary.at("steps").size(), 16u);
   for (const nlohmann::json& step : summary.at("steps"))
     EXPECT_TRUE(fs::exists(out / step.at("folder").get<std::string>() / "model.pt"));
 }

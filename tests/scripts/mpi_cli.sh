@@ -117,16 +117,16 @@ echo "mpi_cli: a killed rank ends the job (exit $code); --resume finishes the st
 recipe=(train --recipe team --config "$src/configs/quick.toml" --set learner.threads=1 --set learner.environments=2
         --set schedule.basic_straight_steps=1500 --set schedule.basic_circle_steps=1500
         --set schedule.basic_random_steps=1500 --set schedule.basic_mixed_steps=1500 --set schedule.matrix_steps=1500
-        --set schedule.multi_steps=1500 --set recipe.teacher_steps=2000 --set recipe.candidate_every_steps=500
-        --set recipe.validation_episodes=2 --set recipe.validation_time_limit_s=30 --set learner.learning_starts=500
-        --set schedule.episode_time_limit_s=60 --seed 3)
+        --set schedule.multi_steps=1500 --set recipe.imitation_steps=1500 --set recipe.teacher_steps=2000
+        --set recipe.candidate_every_steps=500 --set recipe.validation_episodes=2 --set recipe.validation_time_limit_s=30
+        --set learner.learning_starts=500 --set schedule.episode_time_limit_s=60 --seed 3)
 "$mpiexec" -np 2 "$wingman" "${recipe[@]}" --out "$work/recipe" >/dev/null 2>"$work/recipe.log" ||
   { tail -5 "$work/recipe.log" >&2; fail "the 2-rank recipe failed"; }
 python3 - "$work/recipe" <<'PY' || fail "the 2-rank recipe's files disagree"
 import json, sys
 run = sys.argv[1]
 s = json.load(open(f"{run}/summary.json"))
-assert len(s["steps"]) == 15, s["steps"]
+assert len(s["steps"]) == 16, s["steps"]
 assert open(f"{run}/team.pt", "rb").read() == open(s["chosen"]["file"], "rb").read()
 for step in s["steps"]:
     assert json.load(open(f"{run}/{step['folder']}/summary.json"))["ranks"] == 2, step

@@ -93,7 +93,7 @@ const dirEval = join(out, 'eval');
 before(async () => {
   // a 3v2 engagement of the paper's Table I team (roles and targets to label) with removals on
   // both sides, and a small eval
-  wingman('simulate', '--scenario', '3v2', '--red', 'team-paper', '--blue', 'matrix', '--seed', '9001',
+  wingman('simulate', '--scenario', '3v2', '--red', 'team-paper', '--blue', 'matrix', '--seed', '9055',
     '--time-limit', '300', '--out', dir3v2);
   wingman('eval', '--scenarios', '2v1,2v2', '--time-limits', '60', '--episodes', '2', '--seed', '41',
     '--red', 'team-paper', '--blue', 'matrix', '--out', dirEval);
