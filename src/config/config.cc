@@ -45,6 +45,27 @@ Field Text(std::string key, std::string doc, Field::Text text, std::vector<std::
   return MakeField(std::move(key), std::move(doc), std::move(text), 0.0, 0.0, 1.0, std::move(choices));
 }
 
+// A text key whose value names one member of an enum: `names` pairs each member
+// with its name, which are also the key's only choices.
+template <class E>
+Field Choice(std::string key, std::string doc, std::function<E&(Settings&)> ref,
+             std::vector<std::pair<E, std::string>> names) {
+  std::vector<std::string> choices;
+  for (const auto& [value, name] : names) choices.push_back(name);
+  Field::Text text{[ref, names](const Settings& s) {
+                     const E value = ref(const_cast<Settings&>(s));
+                     for (const auto& [v, name] : names)
+                       if (v == value) return name;
+                     return std::string("unknown");
+                   },
+                   [ref, names](Settings& s, const std::string& text) {
+                     for (const auto& [v, name] : names)
+                       if (name == text) ref(s) = v;
+                   }};
+  return Text(std::move(key), std::move(doc), std::move(text), std::move(choices));
+}
+#define WINGMAN_ENUM(type, expr) std::function<type&(Settings&)>([](Settings& s) -> type& { return s.expr; })
+
 Field Boolean(std::string key, std::string doc, std::function<bool&(Settings&)> ref) {
   return MakeField(std::move(key), std::move(doc), std::move(ref), 0.0, 0.0, 1.0, {});
 }
@@ -269,13 +290,10 @@ std::vector<Field> BuildFields() {
                      WINGMAN_REF(learner.margin_loss_weight), 0.0, 1000.0));
   f.push_back(Number("learner.margin_loss_gap", "the large-margin loss's gap, in Q-value units",
                      WINGMAN_REF(learner.margin_loss_gap), 0.0, 1000.0));
-  f.push_back(
-      Text("learner.loss",
-           "td (the paper's DQN loss) or imitation (behind a teaching shield: cross-entropy toward the "
-           "shield's choice for the network's own ranking at every decision it decided or watched, no TD)",
-           {[](const Settings& s) { return std::string(s.learner.loss == Loss::kTd ? "td" : "imitation"); },
-            [](Settings& s, const std::string& v) { s.learner.loss = v == "td" ? Loss::kTd : Loss::kImitation; }},
-           {"td", "imitation"}));
+  f.push_back(Choice("learner.loss",
+                     "td (the paper's DQN loss) or imitation (behind a teaching shield: cross-entropy toward the "
+                     "shield's choice for the network's own ranking at every decision it decided or watched, no TD)",
+                     WINGMAN_ENUM(Loss, learner.loss), {{Loss::kTd, "td"}, {Loss::kImitation, "imitation"}}));
   f.push_back(Integer("learner.target_sync_updates", "copy online to target every this many updates",
                       WINGMAN_INT(learner.target_sync_updates), 1, 1e9));
   f.push_back(Number("learner.per_alpha", "prioritized replay: priority exponent alpha", WINGMAN_REF(learner.per_alpha),
@@ -306,13 +324,11 @@ std::vector<Field> BuildFields() {
                       WINGMAN_INT(learner.publish_every_updates), 1, 1e9));
   f.push_back(
       Integer("learner.threads", "torch (and BLAS) threads of the learner", WINGMAN_INT(learner.threads), 1, 256));
-  f.push_back(
-      Text("learner.gemm",
-           "the learner's matrix products: onednn (oneDNN's matmul, AVX-512 where the CPU has it) or blas (LibTorch's "
-           "BLAS, OpenBLAS at the core $OPENBLAS_CORETYPE names); the same arithmetic to float rounding",
-           {[](const Settings& s) { return std::string(s.learner.gemm == Gemm::kOneDnn ? "onednn" : "blas"); },
-            [](Settings& s, const std::string& v) { s.learner.gemm = v == "onednn" ? Gemm::kOneDnn : Gemm::kBlas; }},
-           {"onednn", "blas"}));
+  f.push_back(Choice(
+      "learner.gemm",
+      "the learner's matrix products: onednn (oneDNN's matmul, AVX-512 where the CPU has it) or blas (LibTorch's "
+      "BLAS, OpenBLAS at the core $OPENBLAS_CORETYPE names); the same arithmetic to float rounding",
+      WINGMAN_ENUM(Gemm, learner.gemm), {{Gemm::kOneDnn, "onednn"}, {Gemm::kBlas, "blas"}}));
   f.push_back(Boolean("learner.deterministic",
                       "actor and learner in lockstep: bit-identical weights for one seed, thread count and kernels",
                       WINGMAN_BOOL(learner.deterministic)));
@@ -380,16 +396,11 @@ std::vector<Field> BuildFields() {
       "predicts (interception: r_intercepted, crash: r_punish, margin only: teacher.margin_refusal_reward)",
       WINGMAN_BOOL(schedule.teacher.lesson)));
   f.push_back(
-      Text("teacher.lesson_threats",
-           "teacher.lesson: which refusals teach: all (every threat the shield predicts) or crashes (collisions "
-           "and leaving the airspace only, predicted without a worst case over the opponents)",
-           {[](const Settings& s) {
-              return std::string(s.schedule.teacher.lesson_threats == LessonThreats::kAll ? "all" : "crashes");
-            },
-            [](Settings& s, const std::string& v) {
-              s.schedule.teacher.lesson_threats = v == "all" ? LessonThreats::kAll : LessonThreats::kCrashes;
-            }},
-           {"all", "crashes"}));
+      Choice("teacher.lesson_threats",
+             "teacher.lesson: which refusals teach: all (every threat the shield predicts) or crashes (collisions "
+             "and leaving the airspace only, predicted without a worst case over the opponents)",
+             WINGMAN_ENUM(LessonThreats, schedule.teacher.lesson_threats),
+             {{LessonThreats::kAll, "all"}, {LessonThreats::kCrashes, "crashes"}}));
   f.push_back(Number(
       "teacher.margin_refusal_reward",
       "teacher.lesson: the reward of a proposal refused for a margin only (the widened zone or the airspace's margin)",

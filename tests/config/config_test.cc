@@ -222,6 +222,11 @@ TEST(Config, ShippedPresetsLoadAndDefaultMatchesTheBuiltIns) {
     EXPECT_NO_THROW(LoadSettings(entry.path()));
   }
   EXPECT_EQ(ToToml(LoadSettings(dir / "default.toml")), ToToml(Settings{}));
+  // and it is the built-ins as `wingman config` writes them, every key named (a key
+  // added without regenerating it would read its default and pass the line above)
+  std::ifstream in(dir / "default.toml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, ToToml(Settings{})) << "regenerate it: build/wingman config > configs/default.toml";
 }
 
 TEST(Config, ARemovedKeyReadsOnlyAtTheValueThisBuildFlies) {
