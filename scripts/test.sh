@@ -37,4 +37,4 @@ build-tsan/tests/wingman_rl_core_tests
 build-tsan/tests/wingman_cli_tests --gtest_filter='Eval.*:Golden.SmallEval*:HostileInput.ErrorsInsideEvalWorkers*:Ladder.TheSameFilesAtOneAndTwoJobs'
 echo "test: thread-sanitizer suite passed; fuzzing each parser for 60 s" >&2
 scripts/fuzz.sh 60
-echo "test: all suites passed" >&2
+echo "test: all suites passed in $(( SECONDS / 60 )) min $(( SECONDS % 60 )) s" >&2
