@@ -195,7 +195,10 @@ if(WINGMAN_WITH_TORCH)
   find_package(Torch REQUIRED)
   add_library(wingman_rl
     src/rl/actor.cc
+    src/rl/adam_step.cc
     src/rl/learner.cc
+    src/rl/learner_checkpoint.cc
+    src/rl/model_io.cc
     src/rl/mlp_pass.cc
     src/rl/q_network.cc
     src/rl/trainer.cc

@@ -21,8 +21,10 @@
 #include <torch/torch.h>
 
 #include "random_batch.h"
+#include "rl/adam_step.h"
 #include "rl/dense_mlp.h"
 #include "rl/learner.h"
+#include "rl/model_io.h"
 #include "rl/replay.h"
 #include "rl/team_env.h"
 #include "sim/actions.h"

@@ -15,6 +15,7 @@
 #include "cli/recipe.h"
 #include "cli/simulate.h"
 #include "rl/learner.h"
+#include "rl/model_io.h"
 #include "rl/provenance.h"
 #include "rl/stage_files.h"
 #include "rl/trainer.h"

@@ -9,7 +9,7 @@
 #include "config/learner.h"
 #include "rl/dense_mlp.h"
 #include "rl/duel_env.h"
-#include "rl/learner.h"
+#include "rl/model_io.h"
 #include "rl/team_env.h"
 #include "sim/actions.h"
 #include "sim/observation.h"

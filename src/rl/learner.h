@@ -1,5 +1,7 @@
 // The DQN-family learner (Double DQN target, Huber loss weighted by importance
-// weights, Adam, gradient-norm clipping) and the files it reads and writes.
+// weights, Adam, gradient-norm clipping) and its checkpoints. The update is
+// learner.cc, the checkpoints and the start from a model learner_checkpoint.cc,
+// the optimizer's step rl/adam_step.h, model files rl/model_io.h.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +18,6 @@
 #include "rl/model_file.h"
 #include "rl/q_network.h"
 #include "rl/replay.h"
-#include "rl/weights_file.h"
 
 namespace wingman::rl {
 
@@ -90,35 +91,5 @@ class Learner {
   /// Sums the ranks' gradients, and their shares of the loss (returned).
   double ReduceGradients(double loss);
 };
-
-/// One step of `adam` (no AMSGrad, no weight decay) with LibTorch's arithmetic and
-/// its state tensors (so checkpoints are unchanged), in one pass over each
-/// parameter instead of LibTorch's six: the same result to float rounding.
-/// With `grad_scale`, every gradient is scaled by it first (gradient clipping in
-/// the same pass); the gradient tensors themselves are left as they are.
-void FusedAdamStep(torch::optim::Adam& adam, float grad_scale = 1.0f);
-
-/// The Euclidean norm of all the network's gradients together (as clip_grad_norm_ takes it).
-double GradientNorm(const QNetwork& network);
-
-/// A hash of the network's weights (bit-exact): equal on every rank of a
-/// data-parallel job whose ranks stayed in step.
-std::uint64_t WeightsChecksum(const QNetwork& network);
-
-/// The network's description and parameters as a weights file holds them.
-Weights WeightsOf(const QNetwork& network, const std::string& role);
-/// Writes `network` as a weights file, with `provenance` (rl/provenance.h) when given.
-void SaveModel(const QNetwork& network, const std::string& role, const std::filesystem::path& file,
-               const std::string& provenance = {});
-/// Loads a model file; throws ModelError with one line naming the file and what
-/// was expected (missing, not a Wingman model, wrong observation/action size).
-QNetwork LoadModel(const std::filesystem::path& file, ModelInfo* info = nullptr);
-/// `network` with `inputs` >= its own inputs: the first layer's weights for the
-/// added inputs are zero, so it computes the same Q-values whatever they hold
-/// (how a paper-preset model starts an extended-preset learner).
-QNetwork WidenInputs(const QNetwork& network, std::int64_t inputs);
-/// Throws ModelError unless `network` has the widths `hidden` (from the config).
-void CheckArchitecture(const QNetwork& network, const std::vector<std::int64_t>& hidden,
-                       const std::filesystem::path& origin);
 
 }  // namespace wingman::rl

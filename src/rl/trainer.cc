@@ -24,6 +24,7 @@
 #include "rl/compute_platform.h"
 #include "rl/data_parallel.h"
 #include "rl/learner.h"
+#include "rl/model_io.h"
 #include "rl/provenance.h"
 #include "rl/rate_limiter.h"
 #include "rl/replay.h"

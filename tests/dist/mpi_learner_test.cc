@@ -9,6 +9,7 @@
 
 #include "rl/data_parallel.h"
 #include "rl/learner.h"
+#include "rl/model_io.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
 #include "sim/rng.h"

@@ -7,7 +7,7 @@
 #include <torch/torch.h>
 
 #include "rl/dense_mlp.h"
-#include "rl/learner.h"
+#include "rl/model_io.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
 #include "sim/rng.h"

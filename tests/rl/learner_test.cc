@@ -1,4 +1,6 @@
 #include "rl/learner.h"
+#include "rl/adam_step.h"
+#include "rl/model_io.h"
 
 #include <gtest/gtest.h>
 

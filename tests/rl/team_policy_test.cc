@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "rl/learner.h"
+#include "rl/model_io.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
 #include "test_support.h"

@@ -14,6 +14,7 @@
 
 #include "rl/compute_platform.h"
 #include "rl/learner.h"
+#include "rl/model_io.h"
 #include "rl/network_policy.h"
 #include "rl/provenance.h"
 #include "sim/actions.h"
