@@ -33,19 +33,21 @@
 namespace wingman::rl {
 namespace {
 
-config::LearnerConfig Paper(int threads, config::Gemm gemm) {
+config::LearnerConfig Paper(int threads, config::Gemm gemm, config::Precision precision) {
   config::LearnerConfig c;  // the defaults are the paper preset's network and batch
   c.threads = threads;
   c.gemm = gemm;
+  c.precision = precision;
   return c;
 }
 
 // The paper learner at `threads` threads after one update on `batch`: the
 // steady state, where the pass's buffers and Adam's state exist.
-std::unique_ptr<Learner> WarmPaperLearner(int threads, const Batch& batch, config::Gemm gemm = config::Gemm::kOneDnn) {
+std::unique_ptr<Learner> WarmPaperLearner(int threads, const Batch& batch, config::Gemm gemm = config::Gemm::kOneDnn,
+                                          config::Precision precision = config::Precision::kFp32) {
   at::init_num_threads();
   torch::set_num_threads(threads);
-  auto learner = std::make_unique<Learner>(Paper(threads, gemm));
+  auto learner = std::make_unique<Learner>(Paper(threads, gemm, precision));
   std::vector<float> td;
   learner->Update(batch, td);
   return learner;
@@ -111,6 +113,24 @@ void BM_LearnerUpdateOneDnnOverBlas(benchmark::State& state) {
   state.counters["onednn_speedup"] = blas_s / onednn_s;
 }
 BENCHMARK(BM_LearnerUpdateOneDnnOverBlas)->Apply(AlternatingAtOneAndTwoThreads);
+
+// learner.precision: the same update with bf16 and with fp32 GEMM operands, both
+// on oneDNN, in alternation. bf16_speedup = fp32 time ÷ bf16 time.
+void BM_LearnerUpdateBf16OverFp32(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const Batch batch = RandomBatch(1024);
+  const auto bf16 = WarmPaperLearner(threads, batch, config::Gemm::kOneDnn, config::Precision::kBf16);
+  const auto fp32 = WarmPaperLearner(threads, batch, config::Gemm::kOneDnn, config::Precision::kFp32);
+  std::vector<float> td;
+  const auto [bf16_s, fp32_s] = Alternate(
+      state, [&] { benchmark::DoNotOptimize(bf16->Update(batch, td).loss); },
+      [&] { benchmark::DoNotOptimize(fp32->Update(batch, td).loss); });
+  const double n = static_cast<double>(state.iterations());
+  state.counters["bf16_ms"] = 1e3 * bf16_s / n;
+  state.counters["fp32_ms"] = 1e3 * fp32_s / n;
+  state.counters["bf16_speedup"] = fp32_s / bf16_s;
+}
+BENCHMARK(BM_LearnerUpdateBf16OverFp32)->Apply(AlternatingAtOneAndTwoThreads);
 
 // The BLAS update's share of sgemm's throughput (learner.gemm = blas), measured in alternation: each
 // iteration runs one update and then as many sgemms (the largest layer's shape)

@@ -58,9 +58,9 @@ Field Choice(std::string key, std::string doc, std::function<E&(Settings&)> ref,
                        if (v == value) return name;
                      return std::string("unknown");
                    },
-                   [ref, names](Settings& s, const std::string& text) {
+                   [ref, names](Settings& s, const std::string& given) {
                      for (const auto& [v, name] : names)
-                       if (name == text) ref(s) = v;
+                       if (name == given) ref(s) = v;
                    }};
   return Text(std::move(key), std::move(doc), std::move(text), std::move(choices));
 }
@@ -329,6 +329,11 @@ std::vector<Field> BuildFields() {
       "the learner's matrix products: onednn (oneDNN's matmul, AVX-512 where the CPU has it) or blas (LibTorch's "
       "BLAS, OpenBLAS at the core $OPENBLAS_CORETYPE names); the same arithmetic to float rounding",
       WINGMAN_ENUM(Gemm, learner.gemm), {{Gemm::kOneDnn, "onednn"}, {Gemm::kBlas, "blas"}}));
+  f.push_back(Choice("learner.precision",
+                     "the learner's GEMM operands: fp32, or bf16 (rounded to bfloat16 for oneDNN's bf16 kernels, "
+                     "fp32 accumulation; weights, Adam and the loss stay fp32; needs gemm = onednn)",
+                     WINGMAN_ENUM(Precision, learner.precision),
+                     {{Precision::kFp32, "fp32"}, {Precision::kBf16, "bf16"}}));
   f.push_back(Boolean("learner.deterministic",
                       "actor and learner in lockstep: bit-identical weights for one seed, thread count and kernels",
                       WINGMAN_BOOL(learner.deterministic)));
@@ -721,6 +726,8 @@ void Validate(const Settings& s, std::string_view origin) {
           "a vacuum zone smaller than the spawn box");
   require(s.learner.single_env_epsilon_end <= s.learner.single_env_epsilon_start,
           "learner.single_env_epsilon_start, learner.single_env_epsilon_end", "the epsilon decay not to increase");
+  require(s.learner.precision == config::Precision::kFp32 || s.learner.gemm == config::Gemm::kOneDnn,
+          "learner.precision, learner.gemm", "gemm = \"onednn\" for precision = \"bf16\" (BLAS has no bf16 GEMM here)");
   require(m.scripted.circle_radius_min_m <= m.scripted.circle_radius_max_m,
           "scripted.circle_radius_min_m, scripted.circle_radius_max_m", "circle_radius_min_m <= circle_radius_max_m");
 }

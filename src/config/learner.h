@@ -38,6 +38,10 @@ enum class Loss { kTd, kImitation };
 /// has them) or LibTorch's BLAS (OpenBLAS, at the core $OPENBLAS_CORETYPE sets).
 enum class Gemm { kOneDnn, kBlas };
 
+/// The learner's GEMM operands: fp32, or rounded to bfloat16 for oneDNN's bf16
+/// kernels (fp32 accumulation; the weights, Adam's state and the loss stay fp32).
+enum class Precision { kFp32, kBf16 };
+
 struct LearnerConfig {
   Algorithm algorithm = Algorithm::kMeaddqnPer;
   std::vector<std::int64_t> hidden = {512, 1024, 512};                  // hidden layer widths of the Q-network MLP
@@ -71,6 +75,7 @@ struct LearnerConfig {
   std::int64_t publish_every_updates = 20;         // actors' network refreshed this often
   std::int64_t threads = 1;                        // torch threads of the learner
   Gemm gemm = Gemm::kOneDnn;                       // the learner's GEMMs (the actor's pass is its own)
+  Precision precision = Precision::kFp32;          // their operands (bf16 needs gemm = onednn)
   // actor and learner in lockstep: the actor steps only while no update is owed,
   // so every update samples the same replay and every actor step flies the same
   // weights in every run (bit-identical training for one seed, BLAS thread count

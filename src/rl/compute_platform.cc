@@ -26,9 +26,11 @@ std::string ComputePlatform::Describe() const {
   return fmt::format("mlp {}, {}, {} thread{}", mlp_kernel, gemm, threads, threads == 1 ? "" : "s");
 }
 
-ComputePlatform CurrentPlatform(int threads, config::Gemm gemm) {
-  return {std::string(KernelName(ResolveKernel(MlpKernel::kBest))),
-          gemm == config::Gemm::kOneDnn ? "onednn " + OneDnnMatmulKernel() : "blas " + BlasCoreName(), threads};
+ComputePlatform CurrentPlatform(int threads, config::Gemm gemm, config::Precision precision) {
+  const bool bf16 = precision == config::Precision::kBf16;
+  std::string kernel = "blas " + BlasCoreName();
+  if (gemm == config::Gemm::kOneDnn) kernel = (bf16 ? "onednn bf16 " : "onednn ") + OneDnnMatmulKernel(bf16);
+  return {std::string(KernelName(ResolveKernel(MlpKernel::kBest))), kernel, threads};
 }
 
 }  // namespace wingman::rl

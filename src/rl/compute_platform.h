@@ -15,14 +15,16 @@ namespace wingman::rl {
 
 struct ComputePlatform {
   std::string mlp_kernel;  // "avx512", "avx2" or "portable"
-  // "onednn brg:avx512_core" (its matmul's implementation), or "blas Haswell" (OpenBLAS's core, or "unknown")
+  // "onednn brg:avx512_core" (its matmul's implementation; "onednn bf16 brg:avx512_core_bf16" with bf16
+  // operands), or "blas Haswell" (OpenBLAS's core, or "unknown")
   std::string gemm;
   int threads = 1;
   /// "mlp avx512, onednn brg:avx512_core, 1 thread"
   std::string Describe() const;
 };
 
-/// This process's platform for a learner of `threads` threads whose GEMMs run on `gemm`.
-ComputePlatform CurrentPlatform(int threads, config::Gemm gemm);
+/// This process's platform for a learner of `threads` threads whose GEMMs run on
+/// `gemm` with `precision` operands.
+ComputePlatform CurrentPlatform(int threads, config::Gemm gemm, config::Precision precision = config::Precision::kFp32);
 
 }  // namespace wingman::rl

@@ -28,7 +28,7 @@ Learner::Learner(const config::LearnerConfig& config)
       algorithm_(config.algorithm),
       online_(SeededNetwork(config)),
       target_(SeededNetwork(config)),
-      pass_(config.gemm) {
+      pass_(config.gemm, config.precision) {
   optimizer_ =
       std::make_unique<torch::optim::Adam>(online_->parameters(), torch::optim::AdamOptions(config.learning_rate));
 }

@@ -37,16 +37,17 @@ void AddBias(torch::Tensor& out, const torch::Tensor& bias, bool relu) {
 }
 
 // out = op(a) op(b) on the chosen GEMM; every operand dense and row-major.
-void Multiply(config::Gemm gemm, const torch::Tensor& a, bool transpose_a, const torch::Tensor& b, bool transpose_b,
-              torch::Tensor& out) {
+void Multiply(config::Gemm gemm, bool bf16, const torch::Tensor& a, bool transpose_a, const torch::Tensor& b,
+              bool transpose_b, torch::Tensor& out) {
   if (gemm == config::Gemm::kBlas) {
+    TORCH_CHECK(!bf16, "MlpPass: bf16 products run on oneDNN only");
     at::mm_out(out, transpose_a ? a.t() : a, transpose_b ? b.t() : b);
     return;
   }
   TORCH_CHECK(a.is_contiguous() && b.is_contiguous() && out.is_contiguous(), "MlpPass: oneDNN needs dense operands");
   const std::int64_t k = transpose_a ? a.size(0) : a.size(1);
   OneDnnMatmul(a.data_ptr<float>(), transpose_a, b.data_ptr<float>(), transpose_b, out.data_ptr<float>(), out.size(0),
-               out.size(1), k, at::get_num_threads());
+               out.size(1), k, at::get_num_threads(), bf16);
 }
 
 // A layer this narrow (the 15 action values) runs rl::DenseLayer, which reads
@@ -57,10 +58,10 @@ void Multiply(config::Gemm gemm, const torch::Tensor& a, bool transpose_a, const
 constexpr std::int64_t kNarrow = 32;
 
 // out = in Wᵀ + b, then ReLU when `relu`.
-void LayerForward(config::Gemm gemm, const torch::Tensor& weight, const torch::Tensor& bias, const torch::Tensor& in,
-                  torch::Tensor& out, bool relu) {
+void LayerForward(config::Gemm gemm, bool bf16, const torch::Tensor& weight, const torch::Tensor& bias,
+                  const torch::Tensor& in, torch::Tensor& out, bool relu) {
   if (weight.size(0) > kNarrow) {
-    Multiply(gemm, in, false, weight, true, out);  // torch::nn::Linear's product, into the kept buffer
+    Multiply(gemm, bf16, in, false, weight, true, out);  // torch::nn::Linear's product, into the kept buffer
     AddBias(out, bias, relu);
     return;
   }
@@ -101,7 +102,7 @@ void MlpPass::RunLayers(QNetworkImpl& net, const torch::Tensor& observations, st
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const torch::Tensor& weight = layers[i]->weight;
     torch::Tensor& out = Shaped(outputs[i], observations.size(0), weight.size(0));
-    LayerForward(gemm_, weight, layers[i]->bias, *in, out, /*relu=*/i + 1 < layers.size());
+    LayerForward(gemm_, bf16_, weight, layers[i]->bias, *in, out, /*relu=*/i + 1 < layers.size());
     in = &out;
   }
 }
@@ -127,11 +128,11 @@ void MlpPass::Backward(QNetworkImpl& net, const torch::Tensor& grad_q) {
   for (std::size_t i = layers.size(); i-- > 0;) {
     const torch::Tensor& in = i == 0 ? input_ : activations_[i - 1];
     torch::Tensor weight_grad = GradientOf(layers[i]->weight), bias_grad = GradientOf(layers[i]->bias);
-    Multiply(gemm_, delta, true, in, false, weight_grad);
+    Multiply(gemm_, bf16_, delta, true, in, false, weight_grad);
     at::sum_out(bias_grad, delta, {0});
     if (i == 0) break;
     torch::Tensor& next = Shaped(deltas_[i], rows, in.size(1));
-    Multiply(gemm_, delta, false, layers[i]->weight, false, next);
+    Multiply(gemm_, bf16_, delta, false, layers[i]->weight, false, next);
     MaskWhereOff(next, in);
     delta = next;
   }

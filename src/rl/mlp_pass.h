@@ -19,8 +19,10 @@ namespace wingman::rl {
 
 class MlpPass {
  public:
-  /// `gemm`: where the wide layers' products run (learner.gemm).
-  explicit MlpPass(config::Gemm gemm = config::Gemm::kOneDnn) : gemm_(gemm) {}
+  /// `gemm`: where the wide layers' products run (learner.gemm); `precision`: their
+  /// operands (learner.precision; bf16 runs on oneDNN only).
+  explicit MlpPass(config::Gemm gemm = config::Gemm::kOneDnn, config::Precision precision = config::Precision::kFp32)
+      : gemm_(gemm), bf16_(precision == config::Precision::kBf16) {}
 
   /// The Q-values of `observations` (rows x inputs) through `net`, no gradient.
   /// The result lives in buffer `slot` (0 or 1) until the next call with that slot.
@@ -35,6 +37,7 @@ class MlpPass {
 
  private:
   config::Gemm gemm_;
+  bool bf16_;
   torch::Tensor input_;                     // the last Forward's observations
   std::vector<torch::Tensor> activations_;  // each layer's output, ReLU applied (not on the last)
   std::vector<torch::Tensor> scratch_[2];   // Evaluate's, per slot

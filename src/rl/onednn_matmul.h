@@ -12,12 +12,15 @@ namespace wingman::rl {
 
 /// c = op(a) op(b), all row-major and dense: c is m x n; a is m x k (k x m when
 /// `transpose_a`); b is k x n (n x k when `transpose_b`), on `threads` OpenMP
-/// threads. Each shape's primitive is made once per calling thread and thread
-/// count, and kept. Throws std::runtime_error on a oneDNN failure.
+/// threads. With `bf16`, a and b are rounded to bfloat16 first (oneDNN's
+/// reorder, round to nearest even) and multiplied by a bf16 kernel with fp32
+/// accumulation; c stays fp32. Each shape's primitives are made once per calling
+/// thread and thread count, and kept. Throws std::runtime_error on a oneDNN failure.
 void OneDnnMatmul(const float* a, bool transpose_a, const float* b, bool transpose_b, float* c, std::int64_t m,
-                  std::int64_t n, std::int64_t k, int threads);
+                  std::int64_t n, std::int64_t k, int threads, bool bf16 = false);
 
-/// The implementation oneDNN picks for an fp32 matmul here, e.g. "brg:avx512_core".
-std::string OneDnnMatmulKernel();
+/// The implementation oneDNN picks for a matmul here (bf16 operands with `bf16`),
+/// e.g. "brg:avx512_core" or "brg:avx512_core_bf16".
+std::string OneDnnMatmulKernel(bool bf16 = false);
 
 }  // namespace wingman::rl

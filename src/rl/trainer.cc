@@ -321,7 +321,9 @@ std::string StageProvenanceJson(const config::Settings& settings, const StageSpe
   provenance.episodes = result.episodes;
   provenance.wall_s = result.wall_s;
   provenance.ranks = ranks;
-  provenance.platform = CurrentPlatform(static_cast<int>(settings.learner.threads), settings.learner.gemm).Describe();
+  provenance.platform =
+      CurrentPlatform(static_cast<int>(settings.learner.threads), settings.learner.gemm, settings.learner.precision)
+          .Describe();
   provenance.init_model = options.init_model;
   provenance.partner_model = options.partner_model;
   return ProvenanceJson(provenance);

@@ -114,6 +114,17 @@ TEST(Config, RelationsAreValidated) {
   EXPECT_TRUE(Contains(e, "t.toml: keys airspace.altitude_min_m, airspace.altitude_max_m")) << e;
 }
 
+TEST(Config, Bf16OperandsNeedOneDnn) {
+  Settings s;
+  ApplyToml(s, "[learner]\nprecision = \"bf16\"\n", "t.toml");
+  EXPECT_EQ(s.learner.precision, Precision::kBf16);
+  Validate(s, "t.toml");  // on oneDNN, the default
+  s.learner.gemm = Gemm::kBlas;
+  const std::string e = ErrorOf([&] { Validate(s, "t.toml"); });
+  EXPECT_TRUE(Contains(e, "t.toml: keys learner.precision, learner.gemm: expected gemm = \"onednn\"")) << e;
+  EXPECT_TRUE(Contains(ErrorOf([&] { ApplyOverride(s, "learner.precision=fp16"); }), "fp32")) << "the choices";
+}
+
 TEST(Config, MultiScenariosAreValidatedAsTheyAreRead) {
   Settings s;
   const std::string e = ErrorOf([&] { ApplyToml(s, "[schedule]\nmulti_scenarios = \"2v2,3x2\"\n", "t.toml"); });

@@ -25,5 +25,11 @@ TEST(ComputePlatform, NamesOneDnnsMatmulImplementation) {
   EXPECT_NE(OneDnnMatmulKernel(), "unavailable");
 }
 
+TEST(ComputePlatform, NamesTheBf16KernelWhenTheOperandsAreBf16) {
+  const ComputePlatform bf16 = CurrentPlatform(1, config::Gemm::kOneDnn, config::Precision::kBf16);
+  EXPECT_EQ(bf16.gemm, "onednn bf16 " + OneDnnMatmulKernel(true));
+  EXPECT_NE(bf16.Describe(), CurrentPlatform(1, config::Gemm::kOneDnn).Describe());
+}
+
 }  // namespace
 }  // namespace wingman::rl

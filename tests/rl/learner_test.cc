@@ -310,8 +310,8 @@ TEST(Learner, UpdatesAreAutogradsClippedAdamStepsWithAndWithoutClipping) {
   }
 }
 
-TEST(Learner, UpdatesReduceTheLossOnAFixedBatch) {
-  Learner learner(Small("double_dqn"));
+void ExpectUpdatesReduceTheLossOnAFixedBatch(const config::LearnerConfig& config) {
+  Learner learner(config);
   Batch b;
   const torch::Tensor obs = RandomObs(8, 13);
   for (int i = 0; i < 8; ++i) {
@@ -333,6 +333,15 @@ TEST(Learner, UpdatesReduceTheLossOnAFixedBatch) {
   EXPECT_LT(last, 0.01 * first);
   EXPECT_EQ(td.size(), 8u);
   EXPECT_EQ(learner.updates(), 202);
+}
+
+TEST(Learner, UpdatesReduceTheLossOnAFixedBatch) { ExpectUpdatesReduceTheLossOnAFixedBatch(Small("double_dqn")); }
+
+TEST(Learner, Bf16UpdatesReduceTheLossOnAFixedBatch) {
+  config::LearnerConfig c = Small("double_dqn");
+  c.hidden = {64, 48};  // wide enough for the GEMM in the forward pass too
+  c.precision = config::Precision::kBf16;
+  ExpectUpdatesReduceTheLossOnAFixedBatch(c);
 }
 
 TEST(Learner, CheckpointRoundTripGivesIdenticalOutputs) {

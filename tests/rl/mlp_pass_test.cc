@@ -104,3 +104,60 @@ TEST(MlpPass, EvaluateSlotsAreIndependent) {
 
 }  // namespace
 }  // namespace wingman::rl
+
+namespace wingman::rl {
+namespace {
+
+// The bf16 pass by its definition, in double: every wide layer's product (the
+// 15-wide action layer's forward runs the fp32 DenseLayer) of operands rounded to
+// bf16, forward and backward, ReLU masks from that forward. Q, then the gradients.
+std::vector<torch::Tensor> Bf16Reference(QNetwork& net, const torch::Tensor& x, const torch::Tensor& grad_q) {
+  auto round = [](const torch::Tensor& t) { return t.to(torch::kBFloat16).to(torch::kFloat64); };
+  const auto& layers = net->layers();
+  std::vector<torch::Tensor> acts{x.to(torch::kFloat64)};
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const torch::Tensor w = layers[i]->weight.detach().to(torch::kFloat64);
+    const torch::Tensor b = layers[i]->bias.detach().to(torch::kFloat64);
+    const bool wide = w.size(0) > 32;
+    torch::Tensor h = (wide ? round(acts.back()).mm(round(w).t()) : acts.back().mm(w.t())) + b;
+    acts.push_back(i + 1 < layers.size() ? h.relu() : h);
+  }
+  std::vector<torch::Tensor> out{acts.back()}, grads(2 * layers.size());
+  torch::Tensor delta = grad_q.to(torch::kFloat64);
+  for (std::size_t i = layers.size(); i-- > 0;) {
+    grads[2 * i] = round(delta).t().mm(round(acts[i]));
+    grads[2 * i + 1] = delta.sum(0);
+    if (i == 0) break;
+    delta = round(delta).mm(round(layers[i]->weight.detach().to(torch::kFloat64))) * (acts[i] > 0);
+  }
+  out.insert(out.end(), grads.begin(), grads.end());
+  return out;
+}
+
+double RelativeError(const torch::Tensor& got, const torch::Tensor& expected) {
+  return (got.to(torch::kFloat64) - expected).norm().item<double>() / expected.norm().item<double>();
+}
+
+TEST(MlpPass, Bf16IsThePassOfBf16Operands) {
+  torch::manual_seed(5);
+  QNetwork net(sim::kObservationSize, std::vector<std::int64_t>{512, 1024, 512}, sim::kActionCount);
+  const torch::Tensor x = torch::randn({48, sim::kObservationSize});
+  const torch::Tensor grad_q = torch::randn({48, sim::kActionCount});
+  const std::vector<torch::Tensor> fp32 = AutogradGradients(net, x, grad_q);
+  const std::vector<torch::Tensor> expected = Bf16Reference(net, x, grad_q);
+  MlpPass pass(config::Gemm::kOneDnn, config::Precision::kBf16);
+  EXPECT_LT(RelativeError(pass.Forward(*net, x), expected[0]), 1e-4);
+  pass.Backward(*net, grad_q);
+  const auto params = net->parameters();
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    // fp32 accumulation against double (an activation on a rounding boundary may
+    // round to the next bf16 number): an order below bf16 against fp32
+    EXPECT_LT(RelativeError(params[i].grad(), expected[i + 1]), 1e-3) << "parameter " << i;
+  }
+  // and bf16 it is: the first layer's gradient is not fp32's (its ReLU masks
+  // differ where a unit sits near zero, and every product rounds)
+  EXPECT_GT(RelativeError(params[0].grad(), fp32[0].to(torch::kFloat64)), 1e-2);
+}
+
+}  // namespace
+}  // namespace wingman::rl
