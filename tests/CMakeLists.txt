@@ -115,6 +115,8 @@ if(WINGMAN_WITH_TORCH)
   add_test(NAME Scripts.AblationTable COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/ablation_table.sh ${PROJECT_SOURCE_DIR})
   # scripts/results_doc.py on hand-made winrates.json: the README block, docs/results.md, its errors
   add_test(NAME Scripts.ResultsDoc COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/results_doc.sh ${PROJECT_SOURCE_DIR})
+  # research/seed_table.py on hand-made winrates.json of two seeds, and its errors
+  add_test(NAME Research.SeedTable COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/research/seed_table.sh ${PROJECT_SOURCE_DIR})
   # research/endgames.py on hand-made records with known endgames, and its errors
   add_test(NAME Research.Endgames COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/research/endgames.sh ${PROJECT_SOURCE_DIR})
   # research/paired_cells.py on hand-made records, its exact sign test, and its errors
