@@ -284,11 +284,12 @@ std::vector<Field> BuildFields() {
   f.push_back(Number("learner.huber_delta", "Huber loss threshold", WINGMAN_REF(learner.huber_delta), 1e-6, 1e6));
   f.push_back(Number("learner.grad_clip_norm", "gradient-norm clip", WINGMAN_REF(learner.grad_clip_norm), 1e-6, 1e6));
   f.push_back(Number("learner.margin_loss_weight",
+                     "experimental, measured harmful (docs/experiments/shield-teacher.md): "
                      "behind a teaching shield (schedule.shield): weight of DQfD's large-margin loss max(0, Q(s, "
                      "refused) + gap - Q(s, the shield's choice)) at states where the shield refused (or, watching, "
                      "would have refused) the proposal; 0 disables",
                      WINGMAN_REF(learner.margin_loss_weight), 0.0, 1000.0));
-  f.push_back(Number("learner.margin_loss_gap", "the large-margin loss's gap, in Q-value units",
+  f.push_back(Number("learner.margin_loss_gap", "experimental: the large-margin loss's gap, in Q-value units",
                      WINGMAN_REF(learner.margin_loss_gap), 0.0, 1000.0));
   f.push_back(Choice("learner.loss",
                      "td (the paper's DQN loss) or imitation (behind a teaching shield: cross-entropy toward the "
@@ -395,21 +396,22 @@ std::vector<Field> BuildFields() {
                       "save the model every this many env steps into snapshots/ (0: never)",
                       WINGMAN_INT(schedule.snapshot_every_steps), 0, 1e10));
   // [teacher]
-  f.push_back(Boolean(
-      "teacher.lesson",
-      "training behind the shield: a refused proposal is also stored as a transition of its own, ending as the shield "
-      "predicts (interception: r_intercepted, crash: r_punish, margin only: teacher.margin_refusal_reward)",
-      WINGMAN_BOOL(schedule.teacher.lesson)));
   f.push_back(
-      Choice("teacher.lesson_threats",
-             "teacher.lesson: which refusals teach: all (every threat the shield predicts) or crashes (collisions "
-             "and leaving the airspace only, predicted without a worst case over the opponents)",
-             WINGMAN_ENUM(LessonThreats, schedule.teacher.lesson_threats),
-             {{LessonThreats::kAll, "all"}, {LessonThreats::kCrashes, "crashes"}}));
-  f.push_back(Number(
-      "teacher.margin_refusal_reward",
-      "teacher.lesson: the reward of a proposal refused for a margin only (the widened zone or the airspace's margin)",
-      WINGMAN_REF(schedule.teacher.margin_refusal_reward), -1000.0, 0.0));
+      Boolean("teacher.lesson",
+              "experimental, measured no better (docs/experiments/shield-teacher.md): training behind the shield: a "
+              "refused proposal is also stored as a transition of its own, ending as the shield "
+              "predicts (interception: r_intercepted, crash: r_punish, margin only: teacher.margin_refusal_reward)",
+              WINGMAN_BOOL(schedule.teacher.lesson)));
+  f.push_back(Choice("teacher.lesson_threats",
+                     "experimental, with teacher.lesson: which refusals teach: all (every threat the shield predicts) "
+                     "or crashes (collisions "
+                     "and leaving the airspace only, predicted without a worst case over the opponents)",
+                     WINGMAN_ENUM(LessonThreats, schedule.teacher.lesson_threats),
+                     {{LessonThreats::kAll, "all"}, {LessonThreats::kCrashes, "crashes"}}));
+  f.push_back(Number("teacher.margin_refusal_reward",
+                     "experimental, with teacher.lesson: the reward of a proposal refused for a margin only (the "
+                     "widened zone or the airspace's margin)",
+                     WINGMAN_REF(schedule.teacher.margin_refusal_reward), -1000.0, 0.0));
   f.push_back(Boolean("teacher.shadow",
                       "training behind the shield, annealed: a learner flying an episode alone is still watched by the "
                       "shield, and where it would have refused the proposal the transition names the refusal and its "
