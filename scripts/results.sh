@@ -18,6 +18,7 @@ if ! git diff --quiet HEAD -- . ':!README.md' ':!docs/results.md' ':!docs/winrat
   exit 1
 fi
 start=$(date +%s)
+load=$(cut -d' ' -f1 /proc/loadavg)
 scripts/setup.sh
 WINGMAN_TARGETS=wingman scripts/build.sh
 start_main=$(date +%s)
@@ -34,6 +35,6 @@ heldout --scenarios 2v1,2v2,3v2 --red team-paper --out "$out/heldout-roles-pure"
 heldout --scenarios 1v1 --red pursuit:models/pursuit.pt --out "$out/heldout-pursuit"
 heldout --scenarios 1v1 --red pursuit:models/pursuit.pt+shield --out "$out/heldout-pursuit-shielded"
 minutes=$(( ($(date +%s) - start + 59) / 60 ))
-scripts/results_doc.py --minutes "$minutes" --main-seconds "$main_seconds" --main out --heldout "$out" \
+scripts/results_doc.py --minutes "$minutes" --main-seconds "$main_seconds" --load "$load" --main out --heldout "$out" \
   --results docs/results.md --readme README.md --plot docs/winrate-vs-time.png
 echo "results: docs/results.md, the README's tables and docs/winrate-vs-time.png rewritten (${minutes} min)" >&2

@@ -127,6 +127,14 @@ def machine():
     return f"{cpu}, {os.cpu_count()} cores, no GPU used"
 
 
+def load_note(load):
+    """How busy the machine was when the evals began (the timings count only on an idle one)."""
+    if load is None:
+        return ""
+    return (f" The load average was {load:.1f} when they began"
+            + (" (the machine was shared, so the wall times are upper bounds)." if load > 0.5 else "."))
+
+
 def git(*args):
     return subprocess.run(["git", *args], check=True, capture_output=True, text=True).stdout.strip()
 
@@ -182,6 +190,7 @@ def main():
     p.add_argument("--results", required=True)
     p.add_argument("--readme", required=True)
     p.add_argument("--plot", required=True)
+    p.add_argument("--load", type=float, help="the one-minute load average when results.sh began")
     a = p.parse_args()
     m = lambda name: load(os.path.join(a.main, name))
     h = lambda name: load(os.path.join(a.heldout, name))
@@ -201,7 +210,8 @@ def main():
         main_table,
         "",
         f"{summary(shipped, pure, random_shielded, matrix_red)} Measured by `scripts/results.sh` on "
-        f"{machine()}: the main job took {a.main_seconds / 60:.1f} min with the build done; every figure of the "
+        f"{machine()}: the main job took {a.main_seconds / 60:.1f} min with the build done"
+        f"{'' if a.load is None else f' (load average {a.load:.1f} at the start)'}; every figure of the "
         "job, and the held-out seeds' tables, in [`docs/results.md`](docs/results.md), with the plot "
         f"below. {pursuer_sentence(held['pursuit'])}",
         "",
@@ -226,7 +236,7 @@ def main():
         f"was measured on the source tree of commit `{commit}` (the commit that carries this page",
         "changes only the documents it writes) with the shipped models (`models/`, checked against",
         f"`models/SHA256SUMS`), on {machine()}, in {a.minutes} minutes, builds included; the main",
-        f"job alone (`scripts/main.sh`, built) took {a.main_seconds / 60:.1f} min.",
+        f"job alone (`scripts/main.sh`, built) took {a.main_seconds / 60:.1f} min.{load_note(a.load)}",
         "Red's win / standoff / lose of 100 episodes per cell against the matrix-game blue team.",
         "",
         "## The main job",
