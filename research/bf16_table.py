@@ -17,17 +17,22 @@ def fail(message):
 
 
 def curves(folder):
-    """{env_steps: [win of each seed]}, [wall_s of each seed]"""
+    """{env_steps: [win of each seed]}, [wall_s of each seed]: the k-th snapshot of every seed
+    together (a snapshot lands on the first step past its period, which differs a little from
+    run to run), named by the first seed's step count."""
     path = os.path.join(folder, "compare.json")
     try:
         with open(path) as f:
             rows = json.load(f)["rows"]
-        points, walls = {}, []
+        by_index, steps, walls = {}, {}, []
         for r in rows:
             walls.append(r["wall_s"])
-            for g in r["greedy"]:
-                points.setdefault(g["env_steps"], []).append(g["win"])
-        return points, walls
+            for k, g in enumerate(r["greedy"]):
+                by_index.setdefault(k, []).append(g["win"])
+                steps.setdefault(k, g["env_steps"])
+        if not walls:
+            fail(f"{path}: no runs")
+        return {steps[k]: wins for k, wins in by_index.items()}, walls
     except (OSError, ValueError, KeyError, TypeError) as e:
         fail(f"{path}: expected a compare.json with greedy curves ({e})")
 
@@ -51,7 +56,8 @@ def main(argv):
             print(f"| {steps} | {mean(a):.1f} ({', '.join(map(str, a))}) | {mean(b):.1f} ({', '.join(map(str, b))}) |")
             data.append((preset, steps, mean(a), mean(b)))
         last = lambda c: [sum(c[s]) / len(c[s]) for s in sorted(c)[-3:]]
-        print(f"\nthe last three points' mean: fp32 {sum(last(fp32)) / 3:.1f}, bf16 {sum(last(bf16)) / 3:.1f}; "
+        avg = lambda v: sum(v) / len(v)
+        print(f"\nthe last three points' mean: fp32 {avg(last(fp32)):.1f}, bf16 {avg(last(bf16)):.1f}; "
               f"training wall time per run: fp32 {sum(fp32_wall) / seeds:.0f} s, bf16 {sum(bf16_wall) / seeds:.0f} s\n")
     dat = os.path.join(out, "bf16-greedy.dat")
     with open(dat, "w") as f:
@@ -70,7 +76,10 @@ def main(argv):
         f"set title 'paper preset'; plot '{dat}' index 1 using ($1/1000):2 with linespoints title 'fp32', "
         "'' index 1 using ($1/1000):3 with linespoints title 'bf16'\nunset multiplot\n"
     )
-    subprocess.run(["gnuplot"], input=script, text=True, check=True)
+    try:
+        subprocess.run(["gnuplot"], input=script, text=True, check=True, capture_output=True)
+    except (OSError, subprocess.CalledProcessError) as e:
+        fail(f"gnuplot could not draw {os.path.join(out, 'bf16-greedy.png')} ({e})")
 
 
 if __name__ == "__main__":

@@ -40,11 +40,13 @@ def main(argv):
     pure = {n: load(os.path.join(out, f"{n}-pure")) for n in names}
     shielded = {n: load(os.path.join(out, f"{n}-shielded")) for n in names}
     pursuit = {n: load(os.path.join(out, f"{n}-pursuit")) for n in names}
+    lines = []
+    print_ = lines.append
     cells = sorted(set().union(*(set(t) for t in pure.values())))
     head = ["scenario", "time limit"] + [f"{n} pure" for n in names] + [f"{n} shielded (overrides)" for n in names]
     head += ["pure lost: mean (min–max)", "shielded lost: max"]
-    print("| " + " | ".join(head) + " |")
-    print("|---" * len(head) + "|")
+    print_("| " + " | ".join(head) + " |")
+    print_("|---" * len(head) + "|")
     for c in cells:
         rows = [c[0], f"{c[1]} s"]
         for n in names:
@@ -59,16 +61,18 @@ def main(argv):
             rows.append(wsl(r) + (f" ({100 * rate:.1f} %)" if rate is not None else ""))
         rows.append(spread([pure[n][c]["lose"] for n in names]))
         rows.append(str(max(shielded[n][c]["lose"] for n in names)))
-        print("| " + " | ".join(rows) + " |")
-    print()
+        print_("| " + " | ".join(rows) + " |")
+    print_("")
     cells = sorted(set().union(*(set(t) for t in pursuit.values())))
     head = ["1v1 pursuer", "time limit"] + names + ["lost: mean (min–max)"]
-    print("| " + " | ".join(head) + " |")
-    print("|---" * len(head) + "|")
+    print_("| " + " | ".join(head) + " |")
+    print_("|---" * len(head) + "|")
     for c in cells:
         rows = [c[0], f"{c[1]} s"] + [wsl(pursuit[n][c]) if c in pursuit[n] else "–" for n in names]
         rows.append(spread([pursuit[n][c]["lose"] for n in names if c in pursuit[n]]))
-        print("| " + " | ".join(rows) + " |")
+        print_("| " + " | ".join(rows) + " |")
+
+    print("\n".join(lines))  # only once every cell was found: no partial table before an error
 
 
 if __name__ == "__main__":

@@ -13,14 +13,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/results}
 # the figures must be the committed code's: nothing but the documents this script writes may differ
-if ! git diff --quiet HEAD -- . ':!README.md' ':!docs/results.md' ':!docs/winrate-vs-time.png'; then
+# (untracked files too: the build globs some folders)
+outputs=(':!README.md' ':!docs/results.md' ':!docs/winrate-vs-time.png')
+if ! git diff --quiet HEAD -- . "${outputs[@]}" || [ -n "$(git status --porcelain --untracked-files=normal -- . "${outputs[@]}")" ]; then
   echo "results: error: the working tree differs from HEAD (expected only README.md, docs/results.md and docs/winrate-vs-time.png changed): commit first" >&2
   exit 1
 fi
 start=$(date +%s)
-load=$(cut -d' ' -f1 /proc/loadavg)
 scripts/setup.sh
 WINGMAN_TARGETS=wingman scripts/build.sh
+# how busy the machine is as the evals begin (the timings count only on an idle one)
+load=$(cut -d' ' -f1 /proc/loadavg 2>/dev/null || true)
 start_main=$(date +%s)
 scripts/main.sh  # the main job into out/report* (its setup and build are done by now)
 main_seconds=$(( $(date +%s) - start_main ))
@@ -35,6 +38,6 @@ heldout --scenarios 2v1,2v2,3v2 --red team-paper --out "$out/heldout-roles-pure"
 heldout --scenarios 1v1 --red pursuit:models/pursuit.pt --out "$out/heldout-pursuit"
 heldout --scenarios 1v1 --red pursuit:models/pursuit.pt+shield --out "$out/heldout-pursuit-shielded"
 minutes=$(( ($(date +%s) - start + 59) / 60 ))
-scripts/results_doc.py --minutes "$minutes" --main-seconds "$main_seconds" --load "$load" --main out --heldout "$out" \
+scripts/results_doc.py --minutes "$minutes" --main-seconds "$main_seconds" ${load:+--load "$load"} --main out --heldout "$out" \
   --results docs/results.md --readme README.md --plot docs/winrate-vs-time.png
 echo "results: docs/results.md, the README's tables and docs/winrate-vs-time.png rewritten (${minutes} min)" >&2

@@ -36,7 +36,7 @@ def load(folder):
             doc = json.load(f)
         rows = {(r["scenario"], round(r["time_limit_s"])): r for r in doc["rows"]}
         return {"red": doc["red"], "seed": doc["seed"], "rows": rows}
-    except (OSError, ValueError, KeyError) as e:
+    except (OSError, ValueError, KeyError, TypeError) as e:
         fail(f"{path}: expected an eval's winrates.json ({e})")
 
 
@@ -177,8 +177,13 @@ def plot(path, shipped, pure, data_dir):
         "set xtics (60, 180, 300); set grid\n"
         f"set multiplot layout 1,{len(scenarios)}\n" + "\n".join(panels) + "\nunset multiplot\n"
     )
-    subprocess.run(["gnuplot"], input=script, text=True, check=True)
-    os.replace(f"{path}.tmp.png", path)
+    try:
+        subprocess.run(["gnuplot"], input=script, text=True, check=True, capture_output=True)
+        os.replace(f"{path}.tmp.png", path)
+    except (OSError, subprocess.CalledProcessError) as e:
+        if os.path.exists(f"{path}.tmp.png"):
+            os.unlink(f"{path}.tmp.png")
+        fail(f"gnuplot could not draw {path} ({e})")
 
 
 def main():

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "rl/adam_step.h"
+#include "rl/onednn_matmul.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
 
@@ -29,6 +31,10 @@ Learner::Learner(const config::LearnerConfig& config)
       online_(SeededNetwork(config)),
       target_(SeededNetwork(config)),
       pass_(config.gemm, config.precision) {
+  if (config.precision == config::Precision::kBf16 && OneDnnMatmulKernel(/*bf16=*/true) == "unavailable")
+    throw std::invalid_argument(
+        "learner.precision = bf16: oneDNN has no bf16 matmul on this CPU (expected one with AVX-512), or set "
+        "learner.precision = \"fp32\"");
   optimizer_ =
       std::make_unique<torch::optim::Adam>(online_->parameters(), torch::optim::AdamOptions(config.learning_rate));
 }

@@ -1,5 +1,6 @@
 // The learner's checkpoints (online, target and optimizer, each a LibTorch
 // archive written atomically) and its start from a model file.
+#include <exception>
 #include <string>
 #include <vector>
 

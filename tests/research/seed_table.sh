@@ -31,6 +31,8 @@ bad() {
 }
 bad "$work"
 bad "$work" s1 s3
+cell s2-pure 3v2 90 3 7  # a cell the other seed lacks: one line, no half-written table before it
+bad "$work" s1 s2
 echo '{"rows": [' > "$work/s2-pure/winrates.json"
 bad "$work" s1 s2
 echo "seed_table.sh: passed"

@@ -26,9 +26,13 @@ TEST(ComputePlatform, NamesOneDnnsMatmulImplementation) {
 }
 
 TEST(ComputePlatform, NamesTheBf16KernelWhenTheOperandsAreBf16) {
+  if (OneDnnMatmulKernel(/*bf16=*/true) == "unavailable") GTEST_SKIP() << "no bf16 matmul on this CPU";
   const ComputePlatform bf16 = CurrentPlatform(1, config::Gemm::kOneDnn, config::Precision::kBf16);
-  EXPECT_EQ(bf16.gemm, "onednn bf16 " + OneDnnMatmulKernel(true));
-  EXPECT_NE(bf16.Describe(), CurrentPlatform(1, config::Gemm::kOneDnn).Describe());
+  const ComputePlatform fp32 = CurrentPlatform(1, config::Gemm::kOneDnn);
+  ASSERT_TRUE(bf16.gemm.starts_with("onednn bf16 ")) << bf16.gemm;
+  // the kernel named is the one for bf16 operands, which oneDNN implements apart from fp32's
+  EXPECT_EQ(bf16.gemm.substr(std::string("onednn bf16 ").size()), OneDnnMatmulKernel(true));
+  EXPECT_EQ(fp32.gemm, "onednn " + OneDnnMatmulKernel(false));
 }
 
 }  // namespace

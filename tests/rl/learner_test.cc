@@ -1,6 +1,7 @@
 #include "rl/learner.h"
 #include "rl/adam_step.h"
 #include "rl/model_io.h"
+#include "rl/onednn_matmul.h"
 
 #include <gtest/gtest.h>
 
@@ -338,10 +339,20 @@ void ExpectUpdatesReduceTheLossOnAFixedBatch(const config::LearnerConfig& config
 TEST(Learner, UpdatesReduceTheLossOnAFixedBatch) { ExpectUpdatesReduceTheLossOnAFixedBatch(Small("double_dqn")); }
 
 TEST(Learner, Bf16UpdatesReduceTheLossOnAFixedBatch) {
+  if (OneDnnMatmulKernel(/*bf16=*/true) == "unavailable") GTEST_SKIP() << "no bf16 matmul on this CPU";
   config::LearnerConfig c = Small("double_dqn");
   c.hidden = {64, 48};  // wide enough for the GEMM in the forward pass too
   c.precision = config::Precision::kBf16;
   ExpectUpdatesReduceTheLossOnAFixedBatch(c);
+  // and bf16 it was: one update from the same weights on the same batch lands elsewhere than fp32's
+  config::LearnerConfig fp32 = c;
+  fp32.precision = config::Precision::kFp32;
+  Learner a(c), b(fp32);
+  const Batch batch = RandomBatchOf(40, 77);
+  std::vector<float> td;
+  a.Update(batch, td);
+  b.Update(batch, td);
+  EXPECT_NE(WeightsChecksum(a.online()), WeightsChecksum(b.online()));
 }
 
 TEST(Learner, CheckpointRoundTripGivesIdenticalOutputs) {

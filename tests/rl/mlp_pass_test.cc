@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "rl/onednn_matmul.h"
 #include "sim/actions.h"
 #include "sim/observation.h"
 
@@ -139,6 +140,7 @@ double RelativeError(const torch::Tensor& got, const torch::Tensor& expected) {
 }
 
 TEST(MlpPass, Bf16IsThePassOfBf16Operands) {
+  if (OneDnnMatmulKernel(/*bf16=*/true) == "unavailable") GTEST_SKIP() << "no bf16 matmul on this CPU";
   torch::manual_seed(5);
   QNetwork net(sim::kObservationSize, std::vector<std::int64_t>{512, 1024, 512}, sim::kActionCount);
   const torch::Tensor x = torch::randn({48, sim::kObservationSize});

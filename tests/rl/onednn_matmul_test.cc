@@ -78,12 +78,14 @@ TEST(OneDnnMatmul, TwoThreadsGiveTheSameProduct) {
   ExpectMatchesTheDefinition(300, 200, 100, true, false, 2);
 }
 
-TEST(OneDnnMatmul, NamesTheImplementationItRuns) {
-  EXPECT_NE(OneDnnMatmulKernel(), "unavailable");
-  EXPECT_NE(OneDnnMatmulKernel(/*bf16=*/true), "unavailable");
-}
+TEST(OneDnnMatmul, NamesTheImplementationItRuns) { EXPECT_NE(OneDnnMatmulKernel(), "unavailable"); }
+
+// bf16 needs a CPU where oneDNN has a bf16 matmul (AVX-512 here); elsewhere these skip
+#define WINGMAN_SKIP_WITHOUT_BF16() \
+  if (OneDnnMatmulKernel(/*bf16=*/true) == "unavailable") GTEST_SKIP() << "no bf16 matmul on this CPU"
 
 TEST(OneDnnMatmul, Bf16IsTheProductOfTheOperandsRoundedToBf16) {
+  WINGMAN_SKIP_WITHOUT_BF16();
   for (bool ta : {false, true})
     for (bool tb : {false, true}) ExpectMatchesTheDefinition(37, 19, 23, ta, tb, 1, /*bf16=*/true);
   ExpectMatchesTheDefinition(64, 512, 96, false, true, 1, true);  // a wide layer's forward
@@ -91,6 +93,7 @@ TEST(OneDnnMatmul, Bf16IsTheProductOfTheOperandsRoundedToBf16) {
 }
 
 TEST(OneDnnMatmul, Bf16AndFp32PrimitivesOfOneShapeAreKeptApart) {
+  WINGMAN_SKIP_WITHOUT_BF16();
   // the same shape in both precisions, in turn: each result is its own precision's
   ExpectMatchesTheDefinition(40, 30, 50, false, true);
   ExpectMatchesTheDefinition(40, 30, 50, false, true, 1, true);
@@ -98,6 +101,7 @@ TEST(OneDnnMatmul, Bf16AndFp32PrimitivesOfOneShapeAreKeptApart) {
 }
 
 TEST(OneDnnMatmul, Bf16RoundsTheOperands) {
+  WINGMAN_SKIP_WITHOUT_BF16();
   // 1 + 2^-10 is not a bf16 number (8 bits of mantissa): it rounds to 1
   const std::vector<float> a = {1.0f + 1.0f / 1024.0f}, b = {1.0f};
   float fp32 = 0.0f, bf16 = 0.0f;

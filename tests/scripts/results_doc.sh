@@ -43,7 +43,7 @@ run() {
   python3 scripts/results_doc.py --minutes 7 --main-seconds 150 --main "$work/main" --heldout "$work/held" \
     --results "$work/results.md" --readme "$work/README.md" --plot "$work/plot.png" "$@"
 }
-run
+run --load 3.2
 readme=$(cat "$work/README.md")
 grep -q '^above$' <<<"$readme" && grep -q '^below$' <<<"$readme" || fail "the README outside the block changed"
 grep -q 'old figures' <<<"$readme" && fail "the README's old block stayed"
@@ -52,7 +52,10 @@ grep -qF '| 2v2 | 180 s | 27 / 73 / 0 | **93 / 5 / 0** | 3.1 % | 83 / 3 / 12 | 2
   <<<"$readme" || fail "the README's 2v2 180 s row is wrong: $readme"
 grep -qF 'the trained one wins 91–95 and loses none, the shield overriding 3.1 %' <<<"$readme" \
   || fail "the README's summary is wrong: $readme"
-grep -qF 'the main job took 2.5 min' <<<"$readme" || fail "the README's main-job time is wrong"
+grep -qF 'the main job took 2.5 min with the build done (load average 3.2 at the start)' <<<"$readme" \
+  || fail "the README's main-job time or load is wrong: $readme"
+grep -qF 'The load average was 3.2 when they began (the machine was shared' "$work/results.md" \
+  || fail "results.md does not say the machine was shared"
 grep -qF 'wins 95, waits out 3 and loses 0 of 100 duels at 300 s' <<<"$readme" || fail "the pursuer's sentence is wrong"
 grep -qF '| 1v1 | 300 s | 95 / 3 / 0 | 96 / 3 / 0 | 1.0 % |' "$work/results.md" || fail "the pursuer's table is wrong"
 grep -qF 'the seeds 880001–880100' "$work/results.md" || fail "the held-out seeds are not named"
@@ -74,6 +77,9 @@ expect_error "a missing eval" run
 eval_folder "$work/held/heldout-pursuit" pursuit:p.pt 1v1 90 3 0
 echo '{"rows": [' > "$work/main/report-pure/winrates.json"
 expect_error "a broken winrates.json" run
+eval_folder "$work/main/report-pure" team-paper $teams 70 10 15
+echo '{"rows": null, "red": "x", "seed": 1}' > "$work/main/report-pure/winrates.json"
+expect_error "rows that are not a list" run
 eval_folder "$work/main/report-pure" team-paper $teams 70 10 15
 printf '# no block\n' > "$work/README.md"
 cp "$work/README.md" "$work/README.before"
