@@ -95,40 +95,40 @@ void AlternatingAtOneAndTwoThreads(benchmark::internal::Benchmark* b) {
   b->Arg(1)->Arg(2)->Iterations(30)->Repetitions(3)->Unit(benchmark::kMillisecond)->UseManualTime();
 }
 
-// learner.gemm: the same update on oneDNN's matmul and on LibTorch's BLAS, in
-// alternation (one of each per iteration, the same batch), so that both see the
-// same moments of a noisy machine. onednn_speedup = BLAS time ÷ oneDNN time.
-void BM_LearnerUpdateOneDnnOverBlas(benchmark::State& state) {
+// The paper update under two learner settings, in alternation (one of each per
+// iteration, the same batch), so that both see the same moments of a noisy
+// machine: counters `<first>_ms`, `<second>_ms` and `<first>_speedup` (second's
+// time ÷ first's).
+void AlternateUpdates(benchmark::State& state, const std::string& first, config::Gemm first_gemm,
+                      config::Precision first_precision, const std::string& second, config::Gemm second_gemm,
+                      config::Precision second_precision) {
   const int threads = static_cast<int>(state.range(0));
   const Batch batch = RandomBatch(1024);
-  const auto onednn = WarmPaperLearner(threads, batch, config::Gemm::kOneDnn);
-  const auto blas = WarmPaperLearner(threads, batch, config::Gemm::kBlas);
+  const auto a = WarmPaperLearner(threads, batch, first_gemm, first_precision);
+  const auto b = WarmPaperLearner(threads, batch, second_gemm, second_precision);
   std::vector<float> td;
-  const auto [onednn_s, blas_s] = Alternate(
-      state, [&] { benchmark::DoNotOptimize(onednn->Update(batch, td).loss); },
-      [&] { benchmark::DoNotOptimize(blas->Update(batch, td).loss); });
+  const auto [a_s, b_s] = Alternate(
+      state, [&] { benchmark::DoNotOptimize(a->Update(batch, td).loss); },
+      [&] { benchmark::DoNotOptimize(b->Update(batch, td).loss); });
   const double n = static_cast<double>(state.iterations());
-  state.counters["onednn_ms"] = 1e3 * onednn_s / n;
-  state.counters["blas_ms"] = 1e3 * blas_s / n;
-  state.counters["onednn_speedup"] = blas_s / onednn_s;
+  state.counters[first + "_ms"] = 1e3 * a_s / n;
+  state.counters[second + "_ms"] = 1e3 * b_s / n;
+  state.counters[first + "_speedup"] = b_s / a_s;
+}
+
+// learner.gemm: the same update on oneDNN's matmul and on LibTorch's BLAS.
+// onednn_speedup = BLAS time ÷ oneDNN time.
+void BM_LearnerUpdateOneDnnOverBlas(benchmark::State& state) {
+  AlternateUpdates(state, "onednn", config::Gemm::kOneDnn, config::Precision::kFp32, "blas", config::Gemm::kBlas,
+                   config::Precision::kFp32);
 }
 BENCHMARK(BM_LearnerUpdateOneDnnOverBlas)->Apply(AlternatingAtOneAndTwoThreads);
 
 // learner.precision: the same update with bf16 and with fp32 GEMM operands, both
-// on oneDNN, in alternation. bf16_speedup = fp32 time ÷ bf16 time.
+// on oneDNN. bf16_speedup = fp32 time ÷ bf16 time.
 void BM_LearnerUpdateBf16OverFp32(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
-  const Batch batch = RandomBatch(1024);
-  const auto bf16 = WarmPaperLearner(threads, batch, config::Gemm::kOneDnn, config::Precision::kBf16);
-  const auto fp32 = WarmPaperLearner(threads, batch, config::Gemm::kOneDnn, config::Precision::kFp32);
-  std::vector<float> td;
-  const auto [bf16_s, fp32_s] = Alternate(
-      state, [&] { benchmark::DoNotOptimize(bf16->Update(batch, td).loss); },
-      [&] { benchmark::DoNotOptimize(fp32->Update(batch, td).loss); });
-  const double n = static_cast<double>(state.iterations());
-  state.counters["bf16_ms"] = 1e3 * bf16_s / n;
-  state.counters["fp32_ms"] = 1e3 * fp32_s / n;
-  state.counters["bf16_speedup"] = fp32_s / bf16_s;
+  AlternateUpdates(state, "bf16", config::Gemm::kOneDnn, config::Precision::kBf16, "fp32", config::Gemm::kOneDnn,
+                   config::Precision::kFp32);
 }
 BENCHMARK(BM_LearnerUpdateBf16OverFp32)->Apply(AlternatingAtOneAndTwoThreads);
 
