@@ -42,8 +42,10 @@ def growth(name, csv_path, until=float("inf")):
     slope = sum((t - mt) * (r - mr) for t, r in after) / var if var > 0 else 0.0  # KiB per s
     first, last = after[0][1], after[-1][1]
     peak = max(r for _, r in rows)
+    low, high = min(r for _, r in after), max(r for _, r in after)
     return (f"| {name} | {len(rows)} over {end:.0f} s | {first / 1024:.1f} MiB at {after[0][0]:.0f} s | "
-            f"{last / 1024:.1f} MiB (peak {peak / 1024:.1f}) | {100 * (last - first) / first:+.2f} % | "
+            f"{last / 1024:.1f} MiB (peak {peak / 1024:.1f}; {low / 1024:.1f}-{high / 1024:.1f} after warm-up) | "
+            f"{100 * (last - first) / first:+.2f} % | "
             f"{100 * slope * 3600 / mr:+.2f} %/h |")
 
 def files(run):
