@@ -65,6 +65,7 @@ add_library(wingman_sim
   src/sim/policy.cc
   src/sim/reward.cc
   src/sim/rng.cc
+  src/sim/rollout_kernels.cc
   src/sim/scenario.cc
   src/sim/scripted.cc
   src/sim/shield.cc
@@ -72,6 +73,16 @@ add_library(wingman_sim
 add_library(wingman::sim ALIAS wingman_sim)
 target_include_directories(wingman_sim PUBLIC src)
 target_link_libraries(wingman_sim PRIVATE fmt::fmt)
+# No FMA contraction: the SIMD rollouts then do the scalar reference's arithmetic to the bit.
+target_compile_options(wingman_sim PRIVATE -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  # one translation unit per instruction set, chosen at run time (sim/rollout_kernels.h);
+  # libmvec is glibc's vector math (the lanes' sin and cos)
+  target_sources(wingman_sim PRIVATE src/sim/rollout_kernels_avx2.cc src/sim/rollout_kernels_avx512.cc)
+  set_source_files_properties(src/sim/rollout_kernels_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(src/sim/rollout_kernels_avx512.cc PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  target_link_libraries(wingman_sim PRIVATE mvec)
+endif()
 
 # --- wingman::dist: the collectives of a multi-process job; MPI when mpirun started it. No LibTorch.
 add_library(wingman_dist

@@ -2,18 +2,36 @@
 // Run: build/bench/wingman_bench (figures quoted in the README come from here).
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "sim/engagement.h"
 #include "sim/evasion.h"
 #include "sim/matrix_game.h"
 #include "sim/policy.h"
+#include "sim/rollout_kernels.h"
 #include "sim/scripted.h"
 #include "sim/shield.h"
 
 namespace wingman::sim {
 namespace {
+
+// The process's rollout kernel for one benchmark (sim/rollout_kernels.h): the
+// ...Scalar twins time the scalar reference beside the SIMD kernel in one run.
+class RolloutKernelScope {
+ public:
+  explicit RolloutKernelScope(SimdKernel kernel) : before_(ActiveRolloutKernel()) { SetActiveRolloutKernel(kernel); }
+  ~RolloutKernelScope() { SetActiveRolloutKernel(before_); }
+  RolloutKernelScope(const RolloutKernelScope&) = delete;
+  RolloutKernelScope& operator=(const RolloutKernelScope&) = delete;
+
+ private:
+  SimdKernel before_;
+};
+
+constexpr SimdKernel kDefaultKernel = SimdKernel::kBest;
 
 // Steps engagements of `scenario` back to back (a new seed when one ends),
 // counting decision steps: policies' decisions plus one Engagement::Step.
@@ -68,7 +86,9 @@ BENCHMARK(BM_Step3v2MatrixBothSides);
 
 // One matrix-game decision of one blue UAV against 1, 2 or 3 live red UAVs
 // (its 15 rollouts, 15 per red, and the payoff matrices).
+template <SimdKernel kKernel>
 void BM_MatrixGameDecision(benchmark::State& state) {
+  const RolloutKernelScope kernel(kKernel);
   const Model model;
   const int reds = static_cast<int>(state.range(0));
   Engagement engagement(model, Scenario{reds, 1}, 300.0, 42);
@@ -77,7 +97,40 @@ void BM_MatrixGameDecision(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(policy.ChooseAction(engagement, blue));
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_MatrixGameDecision)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MatrixGameDecision<kDefaultKernel>)
+    ->Name("BM_MatrixGameDecision")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MatrixGameDecision<SimdKernel::kScalar>)
+    ->Name("BM_MatrixGameDecisionScalar")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMicrosecond);
+
+// One UAV's 15 one-period rollouts (ActionRollouts::Compute) by kernel: 0 the scalar
+// reference, 1 AVX2, 2 AVX-512 (skipped where the CPU lacks it).
+void BM_ActionRollouts(benchmark::State& state) {
+  const SimdKernel kernel = std::array{SimdKernel::kScalar, SimdKernel::kAvx2, SimdKernel::kAvx512}[state.range(0)];
+  if (!SimdKernelSupported(kernel)) {
+    state.SkipWithError("this CPU does not run the kernel");
+    return;
+  }
+  const Model model;
+  UavState start;
+  start.z_m = 7000.0;
+  start.v_mps = 200.0;
+  ActionRollouts rollouts;
+  for (auto _ : state) {
+    rollouts.Compute(start, model, kernel);
+    benchmark::DoNotOptimize(rollouts.End(0));
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(std::string(SimdKernelName(kernel)));
+}
+BENCHMARK(BM_ActionRollouts)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 // A close 1v1 (the blue 1 km off red0's wing, inside the 3.2 km pruning
 // distance, so the shield's depth-2 look-ahead runs).
@@ -94,7 +147,9 @@ Engagement CloseDuel(const Model& model) {
 // One safety-shield decision of red0 in the close 1v1 at depth 1 or 2: Prepare
 // plus Decide, for a preference that ranks the actions by index (the search
 // stops at the first safe one).
+template <SimdKernel kKernel>
 void BM_ShieldDecision(benchmark::State& state) {
+  const RolloutKernelScope kernel(kKernel);
   Model model;
   model.shield.depth = static_cast<int>(state.range(0));
   const Engagement engagement = CloseDuel(model);
@@ -107,7 +162,12 @@ void BM_ShieldDecision(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_ShieldDecision)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ShieldDecision<kDefaultKernel>)->Name("BM_ShieldDecision")->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ShieldDecision<SimdKernel::kScalar>)
+    ->Name("BM_ShieldDecisionScalar")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMicrosecond);
 
 // Every action's threat counts in the same state (the full search, which a
 // decision needs only when no action is safe).

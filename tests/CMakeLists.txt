@@ -13,6 +13,7 @@ add_executable(wingman_sim_tests
   sim/matrix_game_test.cc
   sim/observation_test.cc
   sim/reward_test.cc
+  sim/rollout_kernels_test.cc
   sim/scenario_test.cc
   sim/scripted_test.cc
   sim/shield_test.cc

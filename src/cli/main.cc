@@ -18,6 +18,7 @@
 #include "cli/model_command.h"
 #include "cli/simulate.h"
 #include "dist/mpi.h"
+#include "sim/rollout_kernels.h"
 #ifdef WINGMAN_WITH_TORCH
 #include "cli/compare.h"
 #include "cli/train.h"
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
   // a rank of an MPI job (started by mpirun) joins it here; otherwise one process
   cli::CommandContext context;
   try {
+    wingman::sim::ActiveRolloutKernel();  // a bad WINGMAN_SIMD stops here, before any work
     context.world = &wingman::dist::JoinJob(&argc, &argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wingman: error: %s\n", e.what());

@@ -46,9 +46,10 @@ double WrapPi(double a) {
   return a;
 }
 
-void Rk4Step(UavState& s, const HeldControls& held, double dt, const FlightParams& flight) {
+void Rk4Step(UavState& s, const HeldControls& held, double dt, const FlightParams& flight, StateRate* start_rate) {
   const double g = flight.gravity_mps2;
   const StateRate k1 = Derivative(s, held, g);
+  if (start_rate != nullptr) *start_rate = k1;
   const StateRate k2 = Derivative(Advance(s, k1, 0.5 * dt), held, g);
   const StateRate k3 = Derivative(Advance(s, k2, 0.5 * dt), held, g);
   const StateRate k4 = Derivative(Advance(s, k3, dt), held, g);

@@ -24,8 +24,11 @@ struct StateRate {
 StateRate Derivative(const UavState& state, const HeldControls& held, double gravity_mps2);
 
 /// Advances `state` by dt with one classical RK4 step, then clamps speed and pitch
-/// to the flight envelope and wraps the heading to (-pi, pi].
-void Rk4Step(UavState& state, const HeldControls& held, double dt_s, const FlightParams& flight);
+/// to the flight envelope and wraps the heading to (-pi, pi]. `start_rate`, when
+/// given, receives the rate at the state it started from (its first three
+/// components are that state's velocity, as sim/geometry.h's Velocity gives it).
+void Rk4Step(UavState& state, const HeldControls& held, double dt_s, const FlightParams& flight,
+             StateRate* start_rate = nullptr);
 
 /// Heading wrapped to (-pi, pi].
 double WrapPi(double angle_rad);

@@ -62,4 +62,13 @@ bool InterceptionTest::operator()(const UavState& u, const UavState& t) const {
   return Dot(vt, p) > cos_aspect_max * t.v_mps * d;
 }
 
+bool InterceptionTest::operator()(const UavState& u, const Vec3& vu, const UavState& t, const Vec3& vt) const {
+  const Vec3 p = LineOfSight(u, t);
+  const double d_sq = Dot(p, p);
+  if (d_sq >= range_sq_m2 || d_sq <= 0.0) return false;
+  const double d = std::sqrt(d_sq);
+  if (Dot(vu, p) <= cos_antenna_train_max * u.v_mps * d) return false;
+  return Dot(vt, p) > cos_aspect_max * t.v_mps * d;
+}
+
 }  // namespace wingman::sim

@@ -48,6 +48,8 @@ struct InterceptionTest {
   /// True when `u` intercepts `t`: alpha_U < max, alpha_T < max and d < range,
   /// all strict.
   bool operator()(const UavState& u, const UavState& t) const;
+  /// The same test with both velocities known (Velocity(u), Velocity(t)).
+  bool operator()(const UavState& u, const Vec3& u_velocity, const UavState& t, const Vec3& t_velocity) const;
 
   double range_sq_m2;
   double cos_antenna_train_max;

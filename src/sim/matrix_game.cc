@@ -30,32 +30,44 @@ bool Recoverable(const UavState& s, const Model& model) {
 
 }  // namespace
 
-void ActionRollouts::Compute(const UavState& start, const Model& model) {
+void ActionRollouts::Compute(const UavState& start, const Model& model, SimdKernel kernel) {
   substeps_ = SubstepsPerDecision(model.flight);
   const double dt = model.flight.decision_period_s / substeps_;
   states_.resize(static_cast<std::size_t>(kActionCount) * substeps_);
+  velocities_.resize(states_.size());
   start_ = start;
+  RolloutActions(start, model.flight, substeps_, dt, states_, velocities_, kernel);
   const AirspaceParams& air = model.airspace;
   for (int a = 0; a < kActionCount; ++a) {
-    const HeldControls held = Hold(ActionControls(a));
-    UavState s = start;
     bool leaves = false;
     for (int k = 0; k < substeps_; ++k) {
-      Rk4Step(s, held, dt, model.flight);
-      leaves = leaves || s.z_m <= air.altitude_min_m || s.z_m >= air.altitude_max_m;
-      states_[a * substeps_ + k] = s;
+      const double z = states_[a * substeps_ + k].z_m;
+      leaves = leaves || z <= air.altitude_min_m || z >= air.altitude_max_m;
     }
+    const UavState& s = End(a);
     leaves = leaves || !Recoverable(s, model);
     leaves_[a] = leaves ? 1 : 0;
-    end_position_m[a] = {s.x_m, s.y_m, s.z_m};
-    end_velocity_mps[a] = Velocity(s);
+    const Vec3& velocity = EndVelocity(a);
     const double inv_v = 1.0 / s.v_mps;
-    end_direction[a] = {end_velocity_mps[a].x * inv_v, end_velocity_mps[a].y * inv_v, end_velocity_mps[a].z * inv_v};
+    ends_.x[a] = s.x_m;
+    ends_.y[a] = s.y_m;
+    ends_.z[a] = s.z_m;
+    ends_.vel_x[a] = velocity.x;
+    ends_.vel_y[a] = velocity.y;
+    ends_.vel_z[a] = velocity.z;
+    ends_.dir_x[a] = velocity.x * inv_v;
+    ends_.dir_y[a] = velocity.y * inv_v;
+    ends_.dir_z[a] = velocity.z * inv_v;
   }
+  for (double* lanes :
+       {ends_.x, ends_.y, ends_.z, ends_.dir_x, ends_.dir_y, ends_.dir_z, ends_.vel_x, ends_.vel_y, ends_.vel_z})
+    lanes[kLanes - 1] = lanes[0];  // the spare lane
 }
 
 MatrixGame::MatrixGame(const Model& model)
     : model_(&model),
+      weights_{model.matrix_game.w_angle, model.matrix_game.w_distance, model.matrix_game.w_velocity,
+               model.matrix_game.d_opt_m, model.matrix_game.d0_m,       model.flight.speed_max_mps},
       intercepts_(model.interception),
       // two UAVs farther apart than this at the start of a period cannot come
       // within interception range during it, whatever they fly
@@ -75,12 +87,6 @@ double MatrixGame::Shaping(const UavState& own_end, const UavState& opp_end) con
   return p.w_angle * t.angle + p.w_distance * t.distance + p.w_velocity * t.velocity;
 }
 
-namespace {
-
-double Angle(double cosine) { return std::acos(std::clamp(cosine, -1.0, 1.0)); }
-
-}  // namespace
-
 PeriodEvent MatrixGame::FirstEvent(const ActionRollouts& own, int i, const ActionRollouts& opp, int j,
                                    bool interceptions) const {
   const MatrixGameParams& p = model_->matrix_game;
@@ -95,16 +101,18 @@ PeriodEvent MatrixGame::FirstEvent(const ActionRollouts& own, int i, const Actio
       return PeriodEvent::kCollision;
     const bool decision_instant = k + 1 == own.substeps();
     if (interceptions && (decision_instant || !model_->interception.at_decisions_only)) {
-      if (intercepts_(own.At(i, k), opp.At(j, k))) return PeriodEvent::kIntercepts;
-      if (intercepts_(opp.At(j, k), own.At(i, k))) return PeriodEvent::kIntercepted;
+      const UavState &own_state = own.At(i, k), &opp_state = opp.At(j, k);
+      const Vec3 &own_velocity = own.VelocityAt(i, k), &opp_velocity = opp.VelocityAt(j, k);
+      if (intercepts_(own_state, own_velocity, opp_state, opp_velocity)) return PeriodEvent::kIntercepts;
+      if (intercepts_(opp_state, opp_velocity, own_state, own_velocity)) return PeriodEvent::kIntercepted;
     }
     own_before = own_now;
     opp_before = opp_now;
   }
   const double h = p.collision_horizon_s;
   if (collisions && h > 0.0) {
-    const Vec3& ov = own.end_velocity_mps[i];
-    const Vec3& pv = opp.end_velocity_mps[j];
+    const Vec3& ov = own.EndVelocity(i);
+    const Vec3& pv = opp.EndVelocity(j);
     const Vec3 own_later = {own_before.x + h * ov.x, own_before.y + h * ov.y, own_before.z + h * ov.z};
     const Vec3 opp_later = {opp_before.x + h * pv.x, opp_before.y + h * pv.y, opp_before.z + h * pv.z};
     if (ClosestApproachSq(own_before, own_later, opp_before, opp_later) < collision_sq) return PeriodEvent::kCollision;
@@ -113,8 +121,23 @@ PeriodEvent MatrixGame::FirstEvent(const ActionRollouts& own, int i, const Actio
 }
 
 double MatrixGame::Payoff(const ActionRollouts& own, int i, const ActionRollouts& opp, int j) const {
+  const PeriodEvent event = FirstEvent(own, i, opp, j);
+  if (event != PeriodEvent::kNone) return EventPayoff(event);
+  // the pursuit shaping from the pre-computed end kinematics (same terms as
+  // PursuitShapingTerms, without re-deriving velocities 225 times)
+  return PursuitShapingPayoff(own.ends(), i, opp.ends(), j, weights_);
+}
+
+PayoffMatrix MatrixGame::Matrix(const ActionRollouts& own, const ActionRollouts& opp) const {
+  PayoffMatrix g;
+  for (int i = 0; i < kActionCount; ++i)
+    for (int j = 0; j < kActionCount; ++j) g[i][j] = Payoff(own, i, opp, j);
+  return g;
+}
+
+double MatrixGame::EventPayoff(PeriodEvent event) const {
   const MatrixGameParams& p = model_->matrix_game;
-  switch (FirstEvent(own, i, opp, j)) {
+  switch (event) {
     case PeriodEvent::kOwnExit:
       return p.out_of_bounds_payoff;
     case PeriodEvent::kCollision:
@@ -126,37 +149,28 @@ double MatrixGame::Payoff(const ActionRollouts& own, int i, const ActionRollouts
     case PeriodEvent::kNone:
       break;
   }
-  // the pursuit shaping from the pre-computed end kinematics (same terms as
-  // PursuitShapingTerms, without re-deriving velocities 225 times)
-  const Vec3& a = own.end_position_m[i];
-  const Vec3& b = opp.end_position_m[j];
-  const Vec3 los = {b.x - a.x, b.y - a.y, b.z - a.z};
-  const double d = std::sqrt(Dot(los, los));
-  double antenna_train = std::numbers::pi / 2.0, aspect = std::numbers::pi / 2.0, closing = 0.0;
-  if (d > 0.0) {
-    antenna_train = Angle(Dot(own.end_direction[i], los) / d);
-    aspect = Angle(Dot(opp.end_direction[j], los) / d);
-    closing = Dot(own.end_velocity_mps[i], los) / d;
-  }
-  const double r_angle = 1.0 - (antenna_train + aspect) / (2.0 * std::numbers::pi);
-  const double r_distance = std::exp(-std::abs(d - p.d_opt_m) / p.d0_m);
-  const double r_velocity = closing / model_->flight.speed_max_mps;
-  return p.w_angle * r_angle + p.w_distance * r_distance + p.w_velocity * r_velocity;
-}
-
-PayoffMatrix MatrixGame::Matrix(const ActionRollouts& own, const ActionRollouts& opp) const {
-  PayoffMatrix g;
-  for (int i = 0; i < kActionCount; ++i)
-    for (int j = 0; j < kActionCount; ++j) g[i][j] = Payoff(own, i, opp, j);
-  return g;
+  return 0.0;
 }
 
 Scores MatrixGame::Score(const ActionRollouts& own, std::span<const ActionRollouts* const> opponents) const {
+  // Payoff's entries, row by row: the shaping of a whole row at once (PursuitShapingRow,
+  // the opponent's actions as SIMD lanes), then the events where the two may meet
+  const SimdKernel kernel = ActiveRolloutKernel();
   Scores scores{};
+  double row[kLanes];
   for (const ActionRollouts* opp : opponents) {
+    const bool may_meet = MayMeet(own, *opp);
     for (int i = 0; i < kActionCount; ++i) {
+      if (own.LeavesAirspace(i)) {  // every entry of the row
+        scores[i] += model_->matrix_game.out_of_bounds_payoff;
+        continue;
+      }
+      PursuitShapingRow(own.ends(), i, opp->ends(), weights_, row, kernel);
       double row_min = std::numeric_limits<double>::infinity();
-      for (int j = 0; j < kActionCount; ++j) row_min = std::min(row_min, Payoff(own, i, *opp, j));
+      for (int j = 0; j < kActionCount; ++j) {
+        const PeriodEvent event = may_meet ? FirstEvent(own, i, *opp, j) : PeriodEvent::kNone;
+        row_min = std::min(row_min, event == PeriodEvent::kNone ? row[j] : EventPayoff(event));
+      }
       scores[i] += row_min;
     }
   }

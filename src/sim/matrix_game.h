@@ -18,6 +18,7 @@
 #include "sim/geometry.h"
 #include "sim/model.h"
 #include "sim/policy.h"
+#include "sim/rollout_kernels.h"
 
 namespace wingman::sim {
 
@@ -28,10 +29,14 @@ double LevellingHeight(const UavState& state, double load, double gravity_mps2);
 /// One UAV's future under each of the 15 actions: its state after every substep.
 class ActionRollouts {
  public:
-  /// Flies each action for one decision period from `start`.
-  void Compute(const UavState& start, const Model& model);
+  /// Flies each action for one decision period from `start`, with the process's
+  /// rollout kernel unless told another (sim/rollout_kernels.h).
+  void Compute(const UavState& start, const Model& model, SimdKernel kernel = ActiveRolloutKernel());
   const UavState& At(int action, int substep) const { return states_[action * substeps_ + substep]; }
   const UavState& End(int action) const { return At(action, substeps_ - 1); }
+  /// Velocity(At(action, substep)), computed with the rollouts.
+  const Vec3& VelocityAt(int action, int substep) const { return velocities_[action * substeps_ + substep]; }
+  const Vec3& EndVelocity(int action) const { return VelocityAt(action, substeps_ - 1); }
   int substeps() const { return substeps_; }
   /// Start-of-period state (for pruning interception checks).
   const UavState& start() const { return start_; }
@@ -39,13 +44,13 @@ class ActionRollouts {
   /// period where it can no longer pull out in time (MatrixGameParams::recovery_load).
   bool LeavesAirspace(int a) const { return leaves_[a] != 0; }
 
-  // End-of-period kinematics, pre-computed once per action for the payoffs.
-  Vec3 end_position_m[kActionCount];
-  Vec3 end_direction[kActionCount];  // unit velocity
-  Vec3 end_velocity_mps[kActionCount];
+  /// End-of-period kinematics by action, pre-computed once for the payoffs.
+  const EndLanes& ends() const { return ends_; }
 
  private:
+  EndLanes ends_;
   std::vector<UavState> states_;
+  std::vector<Vec3> velocities_;
   std::array<std::uint8_t, kActionCount> leaves_{};
   UavState start_;
   int substeps_ = 0;
@@ -87,7 +92,10 @@ class MatrixGame {
 
  private:
   bool MayMeet(const ActionRollouts& own, const ActionRollouts& opp) const;
+  // the payoff an event fixes (kNone: none, the shaping decides)
+  double EventPayoff(PeriodEvent event) const;
   const Model* model_;
+  ShapingWeights weights_;
   InterceptionTest intercepts_;
   double prune_distance_m_;
 };

@@ -94,20 +94,25 @@ bool SafetyShield::LastPeriodThreat(const ActionRollouts& own, int i, const Acti
                                     bool with_margin) const {
   const PeriodEvent event = game_->FirstEvent(own, i, opp, j);
   if (Removes(event)) return true;
-  return with_margin && event == PeriodEvent::kNone && margin_ != nullptr && (*margin_)(opp.End(j), own.End(i));
+  return with_margin && event == PeriodEvent::kNone && margin_ != nullptr &&
+         (*margin_)(opp.End(j), opp.EndVelocity(j), own.End(i), own.EndVelocity(i));
 }
 
 bool SafetyShield::Doomed(int id, int i, int k, int j, bool with_margin) {
+  const bool fresh = own_ready_[i] == 0;
   const ActionRollouts& own = Next(own_next_, own_ready_, i, rollouts_[id].End(i));
+  std::array<std::uint8_t, kActionCount>& open = own_next_open_[i];
+  if (fresh)  // the next period's actions that neither leave the airspace nor end past its margin
+    for (int i2 = 0; i2 < kActionCount; ++i2) open[i2] = !own.LeavesAirspace(i2) && LevelsInside(own.End(i2)) ? 1 : 0;
   if (FartherThan(rollouts_[id].End(i), rollouts_[k].End(j), QuietDistance(model_))) {
     // the opponent cannot threaten it next period: doomed only if every own action leaves the airspace
     for (int i2 = 0; i2 < kActionCount; ++i2)
-      if (!own.LeavesAirspace(i2) && LevelsInside(own.End(i2))) return false;
+      if (open[i2] != 0) return false;
     return true;
   }
   const ActionRollouts& opp = Next(opp_next_, opp_ready_, k * kActionCount + j, rollouts_[k].End(j));
   for (int i2 = 0; i2 < kActionCount; ++i2) {
-    if (own.LeavesAirspace(i2) || !LevelsInside(own.End(i2))) continue;
+    if (open[i2] == 0) continue;
     bool threatened = false;
     for (int j2 = 0; j2 < kActionCount && !threatened; ++j2)
       threatened = LastPeriodThreat(own, i2, opp, j2, with_margin);

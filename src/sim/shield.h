@@ -88,6 +88,8 @@ class SafetyShield {
   // each opponent's (by id * 15 + action), computed when first needed
   std::vector<ActionRollouts> own_next_, opp_next_;
   std::vector<std::uint8_t> own_ready_, opp_ready_;
+  // by own action: which next-period actions stay inside the airspace and its margin
+  std::array<std::array<std::uint8_t, kActionCount>, kActionCount> own_next_open_{};
   std::vector<PeriodEvent> events_;               // Safe's, by opponent id * 15 + opponent action
   std::vector<const ActionRollouts*> opponents_;  // Decide's, for the matrix game's scores
   ShieldTally tally_;

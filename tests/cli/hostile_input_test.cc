@@ -116,6 +116,18 @@ TEST(HostileInput, ErrorsInsideEvalWorkersEndTheRunWithOneLine) {
   fs::remove_all(out);
 }
 
+TEST(HostileInput, AnUnknownSimdKernelStopsBeforeAnyWork) {
+  const fs::path out = TempDir("simd");
+  const Result r = RunWingman("eval --scenarios 1v1 --episodes 1 --out " + out.string(), "WINGMAN_SIMD=sse9 ");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_EQ(r.output,
+            "wingman: error: WINGMAN_SIMD: unknown SIMD kernel 'sse9'; expected one of best, scalar, avx2, avx512\n");
+  EXPECT_FALSE(fs::exists(out));
+  // the scalar reference is always there
+  EXPECT_EQ(RunWingman("eval --scenarios 1v1 --episodes 1 --out " + out.string(), "WINGMAN_SIMD=scalar ").code, 0);
+  fs::remove_all(out);
+}
+
 TEST(HostileInput, SixteenVersusSixteenWithTheTeamFinishesInSeconds) {
   // the bait allocation enumerated orderings of the free blues; now it is exact and polynomial
   const fs::path out = TempDir("large");

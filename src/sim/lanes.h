@@ -1,0 +1,28 @@
+// Plain structures of arrays that the SIMD kernels (sim/rollout_kernels.h) read and
+// write: one lane per action, the 15 actions and a spare (a copy of action 0), so that
+// whole AVX-512 and AVX2 vectors cover them.
+#pragma once
+
+namespace wingman::sim {
+
+inline constexpr int kLanes = 16;
+
+/// One UAV's state at the end of each action's rollout, and its velocity (unit and m/s).
+struct EndLanes {
+  alignas(64) double x[kLanes];
+  alignas(64) double y[kLanes];
+  alignas(64) double z[kLanes];
+  alignas(64) double dir_x[kLanes];
+  alignas(64) double dir_y[kLanes];
+  alignas(64) double dir_z[kLanes];
+  alignas(64) double vel_x[kLanes];
+  alignas(64) double vel_y[kLanes];
+  alignas(64) double vel_z[kLanes];
+};
+
+/// What the matrix game's pursuit shaping weighs (MatrixGameParams, FlightParams::speed_max_mps).
+struct ShapingWeights {
+  double w_angle, w_distance, w_velocity, d_opt_m, d0_m, speed_max_mps;
+};
+
+}  // namespace wingman::sim

@@ -1,0 +1,185 @@
+#include "sim/rollout_kernels.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "sim/actions.h"
+#include "sim/dynamics.h"
+#include "sim/rollout_lanes.h"
+
+#if defined(__x86_64__)
+#define WINGMAN_X86 1
+#endif
+
+namespace wingman::sim {
+namespace {
+
+using rollout_lanes::HeldLanes;
+
+// The actions' held controls, computed once (each costs a sine and a cosine).
+const HeldLanes& ActionHeldLanes() {
+  static const HeldLanes lanes = [] {
+    HeldLanes h{};
+    for (int lane = 0; lane < kLanes; ++lane) {
+      const HeldControls held = Hold(ActionControls(lane < kActionCount ? lane : 0));
+      h.nx[lane] = held.nx;
+      h.nz_cos_phi[lane] = held.nz_cos_phi;
+      h.nz_sin_phi[lane] = held.nz_sin_phi;
+    }
+    return h;
+  }();
+  return lanes;
+}
+
+void RolloutScalar(const UavState& start, const FlightParams& flight, int substeps, double dt_s, UavState* out,
+                   Vec3* velocities) {
+  const HeldLanes& h = ActionHeldLanes();
+  for (int a = 0; a < kActionCount; ++a) {
+    const HeldControls held{h.nx[a], h.nz_cos_phi[a], h.nz_sin_phi[a]};
+    UavState s = start;
+    StateRate rate{};
+    for (int k = 0; k < substeps; ++k) {
+      Rk4Step(s, held, dt_s, flight, &rate);
+      if (k > 0) velocities[a * substeps + k - 1] = {rate.dx_mps, rate.dy_mps, rate.dz_mps};
+      out[a * substeps + k] = s;
+    }
+    velocities[a * substeps + substeps - 1] = Velocity(s);
+  }
+}
+
+SimdKernel KernelFromEnvironment() {
+  const char* name = std::getenv("WINGMAN_SIMD");
+  if (name == nullptr || *name == '\0') return ResolveSimdKernel(SimdKernel::kBest);
+  try {
+    return ResolveSimdKernel(ParseSimdKernel(name));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("WINGMAN_SIMD: ") + e.what());
+  }
+}
+
+std::atomic<SimdKernel>& ActiveKernelSlot() {
+  static std::atomic<SimdKernel> slot{KernelFromEnvironment()};
+  return slot;
+}
+
+}  // namespace
+
+bool SimdKernelSupported(SimdKernel kernel) {
+  switch (kernel) {
+    case SimdKernel::kBest:
+    case SimdKernel::kScalar:
+      return true;
+#ifdef WINGMAN_X86
+    case SimdKernel::kAvx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case SimdKernel::kAvx512:
+      return __builtin_cpu_supports("avx512f");
+#endif
+    default:
+      return false;
+  }
+}
+
+SimdKernel ResolveSimdKernel(SimdKernel kernel) {
+  if (kernel != SimdKernel::kBest) return kernel;
+  for (SimdKernel k : {SimdKernel::kAvx512, SimdKernel::kAvx2})
+    if (SimdKernelSupported(k)) return k;
+  return SimdKernel::kScalar;
+}
+
+std::string_view SimdKernelName(SimdKernel kernel) {
+  switch (kernel) {
+    case SimdKernel::kBest:
+      return "best";
+    case SimdKernel::kScalar:
+      return "scalar";
+    case SimdKernel::kAvx2:
+      return "avx2";
+    case SimdKernel::kAvx512:
+      return "avx512";
+  }
+  return "?";
+}
+
+SimdKernel ParseSimdKernel(std::string_view name) {
+  for (SimdKernel k : {SimdKernel::kBest, SimdKernel::kScalar, SimdKernel::kAvx2, SimdKernel::kAvx512}) {
+    if (name != SimdKernelName(k)) continue;
+    if (!SimdKernelSupported(k))
+      throw std::invalid_argument("'" + std::string(name) + "' is not supported by this CPU (it runs best, scalar" +
+                                  (SimdKernelSupported(SimdKernel::kAvx2) ? ", avx2" : "") +
+                                  (SimdKernelSupported(SimdKernel::kAvx512) ? ", avx512" : "") + ")");
+    return k;
+  }
+  throw std::invalid_argument("unknown SIMD kernel '" + std::string(name) +
+                              "'; expected one of best, scalar, avx2, avx512");
+}
+
+SimdKernel ActiveRolloutKernel() { return ActiveKernelSlot().load(std::memory_order_relaxed); }
+
+void SetActiveRolloutKernel(SimdKernel kernel) {
+  if (!SimdKernelSupported(kernel))
+    throw std::invalid_argument("SetActiveRolloutKernel: this CPU does not run " + std::string(SimdKernelName(kernel)));
+  ActiveKernelSlot().store(ResolveSimdKernel(kernel), std::memory_order_relaxed);
+}
+
+void RolloutActions(const UavState& start, const FlightParams& flight, int substeps, double dt_s,
+                    std::span<UavState> out, std::span<Vec3> velocities, SimdKernel kernel, Trig trig) {
+  const std::size_t entries = static_cast<std::size_t>(kActionCount) * static_cast<std::size_t>(std::max(substeps, 0));
+  if (substeps < 1 || out.size() < entries || velocities.size() < entries)
+    throw std::invalid_argument(
+        "RolloutActions: out and velocities must hold 15 entries per substep, and substeps be at least 1");
+  if (!SimdKernelSupported(kernel))
+    throw std::invalid_argument("RolloutActions: this CPU does not run " + std::string(SimdKernelName(kernel)));
+  kernel = ResolveSimdKernel(kernel);
+#ifdef WINGMAN_X86
+  if (kernel == SimdKernel::kAvx2 || kernel == SimdKernel::kAvx512) {
+    const rollout_lanes::Envelope envelope{flight.gravity_mps2, flight.speed_min_mps, flight.speed_max_mps,
+                                           flight.pitch_limit_rad};
+    const rollout_lanes::Kernel lanes =
+        kernel == SimdKernel::kAvx512 ? rollout_lanes::RolloutAvx512 : rollout_lanes::RolloutAvx2;
+    lanes(start, ActionHeldLanes(), envelope, substeps, dt_s, trig == Trig::kLibm, out.data(), velocities.data());
+    return;
+  }
+#endif
+  RolloutScalar(start, flight, substeps, dt_s, out.data(), velocities.data());
+}
+
+double PursuitShapingPayoff(const EndLanes& own, int i, const EndLanes& opp, int j, const ShapingWeights& w) {
+  const double lx = opp.x[j] - own.x[i], ly = opp.y[j] - own.y[i], lz = opp.z[j] - own.z[i];
+  const double d = std::sqrt(lx * lx + ly * ly + lz * lz);
+  double antenna_train = std::numbers::pi / 2.0, aspect = std::numbers::pi / 2.0, closing = 0.0;
+  if (d > 0.0) {
+    antenna_train = std::acos(std::clamp((own.dir_x[i] * lx + own.dir_y[i] * ly + own.dir_z[i] * lz) / d, -1.0, 1.0));
+    aspect = std::acos(std::clamp((opp.dir_x[j] * lx + opp.dir_y[j] * ly + opp.dir_z[j] * lz) / d, -1.0, 1.0));
+    closing = (own.vel_x[i] * lx + own.vel_y[i] * ly + own.vel_z[i] * lz) / d;
+  }
+  const double r_angle = 1.0 - (antenna_train + aspect) / (2.0 * std::numbers::pi);
+  const double r_distance = std::exp(-std::abs(d - w.d_opt_m) / w.d0_m);
+  const double r_velocity = closing / w.speed_max_mps;
+  return w.w_angle * r_angle + w.w_distance * r_distance + w.w_velocity * r_velocity;
+}
+
+void PursuitShapingRow(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights,
+                       std::span<double> out, SimdKernel kernel, Trig trig) {
+  if (i < 0 || i >= kActionCount || out.size() < static_cast<std::size_t>(kLanes))
+    throw std::invalid_argument("PursuitShapingRow: i must be an action and out hold 16 values");
+  if (!SimdKernelSupported(kernel))
+    throw std::invalid_argument("PursuitShapingRow: this CPU does not run " + std::string(SimdKernelName(kernel)));
+  kernel = ResolveSimdKernel(kernel);
+#ifdef WINGMAN_X86
+  if (kernel == SimdKernel::kAvx2 || kernel == SimdKernel::kAvx512) {
+    const rollout_lanes::ShapingKernel row =
+        kernel == SimdKernel::kAvx512 ? rollout_lanes::ShapingRowAvx512 : rollout_lanes::ShapingRowAvx2;
+    row(own, i, opp, weights, trig == Trig::kLibm, out.data());
+    return;
+  }
+#endif
+  for (int j = 0; j < kLanes; ++j) out[j] = PursuitShapingPayoff(own, i, opp, j, weights);
+}
+
+}  // namespace wingman::sim

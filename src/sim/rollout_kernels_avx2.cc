@@ -1,0 +1,48 @@
+// The rollout lanes for AVX2 (4 doubles), with libmvec's AVX2 sin and cos.
+// Compiled with -mavx2 -mfma -ffp-contract=off (CMakeLists.txt); run only where the CPU has them.
+#include <immintrin.h>
+
+#include "sim/rollout_lanes.h"
+#include "sim/shaping_lanes.h"
+
+extern "C" __m256d _ZGVdN4v_sin(__m256d);
+extern "C" __m256d _ZGVdN4v_cos(__m256d);
+extern "C" __m256d _ZGVdN4v_acos(__m256d);
+extern "C" __m256d _ZGVdN4v_exp(__m256d);
+
+namespace wingman::sim::rollout_lanes {
+namespace {
+
+struct Avx2 {
+  typedef double V __attribute__((vector_size(32)));  // __m256d without may_alias (a template argument)
+  static constexpr int kWidth = 4;
+  static V Set1(double a) { return _mm256_set1_pd(a); }
+  static V Load(const double* p) { return _mm256_load_pd(p); }
+  static void Store(double* p, V a) { _mm256_store_pd(p, a); }
+  static void StoreUnaligned(double* p, V a) { _mm256_storeu_pd(p, a); }
+  static V Min(V a, V b) { return _mm256_min_pd(a, b); }
+  static V Max(V a, V b) { return _mm256_max_pd(a, b); }
+  static V Sin(V a) { return _ZGVdN4v_sin(a); }
+  static V Cos(V a) { return _ZGVdN4v_cos(a); }
+  static V Acos(V a) { return _ZGVdN4v_acos(a); }
+  static V Exp(V a) { return _ZGVdN4v_exp(a); }
+  static V Sqrt(V a) { return _mm256_sqrt_pd(a); }
+  static V Abs(V a) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a); }
+  static V IfPositive(V a, V then, V otherwise) {
+    return _mm256_blendv_pd(otherwise, then, _mm256_cmp_pd(a, _mm256_setzero_pd(), _CMP_GT_OQ));
+  }
+};
+
+}  // namespace
+
+void RolloutAvx2(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
+                 bool libm_trig, UavState* out, Vec3* velocities) {
+  Lanes<Avx2>::Rollout(start, held, envelope, substeps, dt_s, libm_trig, out, velocities);
+}
+
+void ShapingRowAvx2(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights, bool libm_trig,
+                    double* out) {
+  ShapingLanes<Avx2>::Row(own, i, opp, weights, libm_trig, out);
+}
+
+}  // namespace wingman::sim::rollout_lanes
