@@ -1,6 +1,7 @@
 #include "sim/matrix_game.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -34,9 +35,9 @@ void ActionRollouts::Compute(const UavState& start, const Model& model, SimdKern
   substeps_ = SubstepsPerDecision(model.flight);
   const double dt = model.flight.decision_period_s / substeps_;
   states_.resize(static_cast<std::size_t>(kActionCount) * substeps_);
-  velocities_.resize(states_.size());
+  lanes_.resize(static_cast<std::size_t>(substeps_));
   start_ = start;
-  RolloutActions(start, model.flight, substeps_, dt, states_, velocities_, kernel);
+  RolloutActions(start, model.flight, substeps_, dt, states_, lanes_, kernel);
   const AirspaceParams& air = model.airspace;
   for (int a = 0; a < kActionCount; ++a) {
     bool leaves = false;
@@ -47,7 +48,7 @@ void ActionRollouts::Compute(const UavState& start, const Model& model, SimdKern
     const UavState& s = End(a);
     leaves = leaves || !Recoverable(s, model);
     leaves_[a] = leaves ? 1 : 0;
-    const Vec3& velocity = EndVelocity(a);
+    const Vec3 velocity = EndVelocity(a);
     const double inv_v = 1.0 / s.v_mps;
     ends_.x[a] = s.x_m;
     ends_.y[a] = s.y_m;
@@ -74,7 +75,15 @@ MatrixGame::MatrixGame(const Model& model)
       prune_distance_m_(std::max(model.interception.range_m, model.airspace.collision_distance_m) +
                         2.0 * model.flight.speed_max_mps *
                             (model.flight.decision_period_s + model.matrix_game.collision_horizon_s) +
-                        1.0) {}
+                        1.0),
+      rules_{!model.matrix_game.plain,
+             true,
+             model.interception.at_decisions_only,
+             model.airspace.collision_distance_m * model.airspace.collision_distance_m,
+             model.matrix_game.collision_horizon_s,
+             intercepts_.range_sq_m2,
+             intercepts_.cos_antenna_train_max,
+             intercepts_.cos_aspect_max} {}
 
 bool MatrixGame::MayMeet(const ActionRollouts& own, const ActionRollouts& opp) const {
   const Vec3 p = LineOfSight(own.start(), opp.start());
@@ -102,7 +111,7 @@ PeriodEvent MatrixGame::FirstEvent(const ActionRollouts& own, int i, const Actio
     const bool decision_instant = k + 1 == own.substeps();
     if (interceptions && (decision_instant || !model_->interception.at_decisions_only)) {
       const UavState &own_state = own.At(i, k), &opp_state = opp.At(j, k);
-      const Vec3 &own_velocity = own.VelocityAt(i, k), &opp_velocity = opp.VelocityAt(j, k);
+      const Vec3 own_velocity = own.VelocityAt(i, k), opp_velocity = opp.VelocityAt(j, k);
       if (intercepts_(own_state, own_velocity, opp_state, opp_velocity)) return PeriodEvent::kIntercepts;
       if (intercepts_(opp_state, opp_velocity, own_state, own_velocity)) return PeriodEvent::kIntercepted;
     }
@@ -111,13 +120,33 @@ PeriodEvent MatrixGame::FirstEvent(const ActionRollouts& own, int i, const Actio
   }
   const double h = p.collision_horizon_s;
   if (collisions && h > 0.0) {
-    const Vec3& ov = own.EndVelocity(i);
-    const Vec3& pv = opp.EndVelocity(j);
+    const Vec3 ov = own.EndVelocity(i);
+    const Vec3 pv = opp.EndVelocity(j);
     const Vec3 own_later = {own_before.x + h * ov.x, own_before.y + h * ov.y, own_before.z + h * ov.z};
     const Vec3 opp_later = {opp_before.x + h * pv.x, opp_before.y + h * pv.y, opp_before.z + h * pv.z};
     if (ClosestApproachSq(own_before, own_later, opp_before, opp_later) < collision_sq) return PeriodEvent::kCollision;
   }
   return PeriodEvent::kNone;
+}
+
+void MatrixGame::FirstEvents(const ActionRollouts& own, int i, const ActionRollouts& opp, std::span<PeriodEvent> events,
+                             bool interceptions) const {
+  if (own.LeavesAirspace(i) || !MayMeet(own, opp)) {
+    std::fill_n(events.begin(), kActionCount, own.LeavesAirspace(i) ? PeriodEvent::kOwnExit : PeriodEvent::kNone);
+    return;
+  }
+  const SimdKernel kernel = ActiveRolloutKernel();
+  if (kernel == SimdKernel::kScalar) {
+    for (int j = 0; j < kActionCount; ++j) events[j] = FirstEvent(own, i, opp, j, interceptions);
+    return;
+  }
+  static constexpr PeriodEvent kByLane[] = {PeriodEvent::kNone, PeriodEvent::kCollision, PeriodEvent::kIntercepts,
+                                            PeriodEvent::kIntercepted};
+  std::array<LaneEvent, kLanes> row;
+  EventRules rules = rules_;
+  rules.interceptions = interceptions;
+  FirstEventRow(own.start(), own.lanes(), i, opp.start(), opp.lanes(), rules, row, kernel);
+  for (int j = 0; j < kActionCount; ++j) events[j] = kByLane[row[j]];
 }
 
 double MatrixGame::Payoff(const ActionRollouts& own, int i, const ActionRollouts& opp, int j) const {
@@ -158,6 +187,7 @@ Scores MatrixGame::Score(const ActionRollouts& own, std::span<const ActionRollou
   const SimdKernel kernel = ActiveRolloutKernel();
   Scores scores{};
   double row[kLanes];
+  PeriodEvent events[kLanes];
   for (const ActionRollouts* opp : opponents) {
     const bool may_meet = MayMeet(own, *opp);
     for (int i = 0; i < kActionCount; ++i) {
@@ -166,9 +196,10 @@ Scores MatrixGame::Score(const ActionRollouts& own, std::span<const ActionRollou
         continue;
       }
       PursuitShapingRow(own.ends(), i, opp->ends(), weights_, row, kernel);
+      if (may_meet) FirstEvents(own, i, *opp, events);
       double row_min = std::numeric_limits<double>::infinity();
       for (int j = 0; j < kActionCount; ++j) {
-        const PeriodEvent event = may_meet ? FirstEvent(own, i, *opp, j) : PeriodEvent::kNone;
+        const PeriodEvent event = may_meet ? events[j] : PeriodEvent::kNone;
         row_min = std::min(row_min, event == PeriodEvent::kNone ? row[j] : EventPayoff(event));
       }
       scores[i] += row_min;

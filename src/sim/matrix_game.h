@@ -35,8 +35,13 @@ class ActionRollouts {
   const UavState& At(int action, int substep) const { return states_[action * substeps_ + substep]; }
   const UavState& End(int action) const { return At(action, substeps_ - 1); }
   /// Velocity(At(action, substep)), computed with the rollouts.
-  const Vec3& VelocityAt(int action, int substep) const { return velocities_[action * substeps_ + substep]; }
-  const Vec3& EndVelocity(int action) const { return VelocityAt(action, substeps_ - 1); }
+  Vec3 VelocityAt(int action, int substep) const {
+    const SubstepLanes& s = lanes_[substep];
+    return {s.vel_x[action], s.vel_y[action], s.vel_z[action]};
+  }
+  Vec3 EndVelocity(int action) const { return VelocityAt(action, substeps_ - 1); }
+  /// Every action's position, velocity and speed by substep, as SIMD lanes.
+  std::span<const SubstepLanes> lanes() const { return lanes_; }
   int substeps() const { return substeps_; }
   /// Start-of-period state (for pruning interception checks).
   const UavState& start() const { return start_; }
@@ -50,7 +55,7 @@ class ActionRollouts {
  private:
   EndLanes ends_;
   std::vector<UavState> states_;
-  std::vector<Vec3> velocities_;
+  std::vector<SubstepLanes> lanes_;
   std::array<std::uint8_t, kActionCount> leaves_{};
   UavState start_;
   int substeps_ = 0;
@@ -83,6 +88,11 @@ class MatrixGame {
   /// precedence). With `interceptions` false (a teammate), only exits and collisions.
   PeriodEvent FirstEvent(const ActionRollouts& own, int i, const ActionRollouts& opp, int j,
                          bool interceptions = true) const;
+  /// FirstEvent of own action i against every opponent action (events[j], j < 15) at
+  /// once: a SIMD row (sim/rollout_kernels.h's FirstEventRow, to FirstEvent's bits)
+  /// with the process's rollout kernel, FirstEvent pair by pair with the scalar one.
+  void FirstEvents(const ActionRollouts& own, int i, const ActionRollouts& opp, std::span<PeriodEvent> events,
+                   bool interceptions = true) const;
   PayoffMatrix Matrix(const ActionRollouts& own, const ActionRollouts& opp) const;
   /// Score_i = sum over opponents of min_j G_ij.
   Scores Score(const ActionRollouts& own, std::span<const ActionRollouts* const> opponents) const;
@@ -98,6 +108,7 @@ class MatrixGame {
   ShapingWeights weights_;
   InterceptionTest intercepts_;
   double prune_distance_m_;
+  EventRules rules_;  // FirstEventRow's, with interceptions
 };
 
 /// argmax over i, lowest index on ties.

@@ -37,19 +37,40 @@ const HeldLanes& ActionHeldLanes() {
 }
 
 void RolloutScalar(const UavState& start, const FlightParams& flight, int substeps, double dt_s, UavState* out,
-                   Vec3* velocities) {
+                   SubstepLanes* lanes) {
   const HeldLanes& h = ActionHeldLanes();
   for (int a = 0; a < kActionCount; ++a) {
     const HeldControls held{h.nx[a], h.nz_cos_phi[a], h.nz_sin_phi[a]};
     UavState s = start;
     StateRate rate{};
+    const auto set_velocity = [&](int k, const Vec3& v) {
+      lanes[k].vel_x[a] = v.x;
+      lanes[k].vel_y[a] = v.y;
+      lanes[k].vel_z[a] = v.z;
+    };
     for (int k = 0; k < substeps; ++k) {
       Rk4Step(s, held, dt_s, flight, &rate);
-      if (k > 0) velocities[a * substeps + k - 1] = {rate.dx_mps, rate.dy_mps, rate.dz_mps};
+      if (k > 0) set_velocity(k - 1, {rate.dx_mps, rate.dy_mps, rate.dz_mps});
       out[a * substeps + k] = s;
+      lanes[k].x[a] = s.x_m;
+      lanes[k].y[a] = s.y_m;
+      lanes[k].z[a] = s.z_m;
+      lanes[k].v[a] = s.v_mps;
     }
-    velocities[a * substeps + substeps - 1] = Velocity(s);
+    set_velocity(substeps - 1, Velocity(s));
   }
+  for (int k = 0; k < substeps; ++k)  // the spare lane, as the SIMD kernels fly it: action 0
+    for (double* lane :
+         {lanes[k].x, lanes[k].y, lanes[k].z, lanes[k].vel_x, lanes[k].vel_y, lanes[k].vel_z, lanes[k].v})
+      lane[kLanes - 1] = lane[0];
+}
+
+void RequireSimd(SimdKernel kernel, const char* what) {
+  if (!SimdKernelSupported(kernel))
+    throw std::invalid_argument(std::string(what) + ": this CPU does not run " + std::string(SimdKernelName(kernel)));
+  const SimdKernel k = ResolveSimdKernel(kernel);
+  if (k != SimdKernel::kAvx2 && k != SimdKernel::kAvx512)
+    throw std::invalid_argument(std::string(what) + ": a SIMD kernel only (the scalar reference is pair by pair)");
 }
 
 SimdKernel KernelFromEnvironment() {
@@ -128,11 +149,11 @@ void SetActiveRolloutKernel(SimdKernel kernel) {
 }
 
 void RolloutActions(const UavState& start, const FlightParams& flight, int substeps, double dt_s,
-                    std::span<UavState> out, std::span<Vec3> velocities, SimdKernel kernel, Trig trig) {
-  const std::size_t entries = static_cast<std::size_t>(kActionCount) * static_cast<std::size_t>(std::max(substeps, 0));
-  if (substeps < 1 || out.size() < entries || velocities.size() < entries)
+                    std::span<UavState> out, std::span<SubstepLanes> lanes, SimdKernel kernel, Trig trig) {
+  const std::size_t steps = static_cast<std::size_t>(std::max(substeps, 0));
+  if (substeps < 1 || out.size() < static_cast<std::size_t>(kActionCount) * steps || lanes.size() < steps)
     throw std::invalid_argument(
-        "RolloutActions: out and velocities must hold 15 entries per substep, and substeps be at least 1");
+        "RolloutActions: out must hold 15 states and lanes one entry per substep, and substeps be at least 1");
   if (!SimdKernelSupported(kernel))
     throw std::invalid_argument("RolloutActions: this CPU does not run " + std::string(SimdKernelName(kernel)));
   kernel = ResolveSimdKernel(kernel);
@@ -140,13 +161,41 @@ void RolloutActions(const UavState& start, const FlightParams& flight, int subst
   if (kernel == SimdKernel::kAvx2 || kernel == SimdKernel::kAvx512) {
     const rollout_lanes::Envelope envelope{flight.gravity_mps2, flight.speed_min_mps, flight.speed_max_mps,
                                            flight.pitch_limit_rad};
-    const rollout_lanes::Kernel lanes =
+    const rollout_lanes::Kernel rollout =
         kernel == SimdKernel::kAvx512 ? rollout_lanes::RolloutAvx512 : rollout_lanes::RolloutAvx2;
-    lanes(start, ActionHeldLanes(), envelope, substeps, dt_s, trig == Trig::kLibm, out.data(), velocities.data());
+    rollout(start, ActionHeldLanes(), envelope, substeps, dt_s, trig == Trig::kLibm, out.data(), lanes.data());
     return;
   }
 #endif
-  RolloutScalar(start, flight, substeps, dt_s, out.data(), velocities.data());
+  RolloutScalar(start, flight, substeps, dt_s, out.data(), lanes.data());
+}
+
+void FirstEventRow(const UavState& own_start, std::span<const SubstepLanes> own, int i, const UavState& opp_start,
+                   std::span<const SubstepLanes> opp, const EventRules& rules, std::span<LaneEvent> events,
+                   SimdKernel kernel) {
+  RequireSimd(kernel, "FirstEventRow");
+  if (own.empty() || own.size() != opp.size() || i < 0 || i >= kActionCount || events.size() < kLanes)
+    throw std::invalid_argument("FirstEventRow: two rollouts of the same substeps, an action and 16 events expected");
+#ifdef WINGMAN_X86
+  const rollout_lanes::EventRowKernel row = ResolveSimdKernel(kernel) == SimdKernel::kAvx512
+                                                ? rollout_lanes::FirstEventRowAvx512
+                                                : rollout_lanes::FirstEventRowAvx2;
+  row(own_start, own.data(), i, opp_start, opp.data(), static_cast<int>(own.size()), rules,
+      reinterpret_cast<unsigned char*>(events.data()));
+#endif
+}
+
+unsigned InterceptsRow(const SubstepLanes& u, const UavState& t, const Vec3& t_velocity, double range_sq_m2,
+                       double cos_antenna_train_max, double cos_aspect_max, SimdKernel kernel) {
+  RequireSimd(kernel, "InterceptsRow");
+#ifdef WINGMAN_X86
+  const rollout_lanes::InterceptsRowKernel row = ResolveSimdKernel(kernel) == SimdKernel::kAvx512
+                                                     ? rollout_lanes::InterceptsRowAvx512
+                                                     : rollout_lanes::InterceptsRowAvx2;
+  return row(u, t, t_velocity.x, t_velocity.y, t_velocity.z, range_sq_m2, cos_antenna_train_max, cos_aspect_max);
+#else
+  return 0;
+#endif
 }
 
 double PursuitShapingPayoff(const EndLanes& own, int i, const EndLanes& opp, int j, const ShapingWeights& w) {

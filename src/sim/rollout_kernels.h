@@ -51,12 +51,26 @@ void SetActiveRolloutKernel(SimdKernel kernel);
 
 /// Flies each of the 15 actions from `start` for `substeps` RK4 steps of `dt_s`
 /// (the flight envelope applied after each, as Rk4Step does): `out[a * substeps + k]`
-/// is action a's state after substep k, and `velocities[a * substeps + k]` its
-/// velocity (sim/geometry.h's Velocity; the next step's sines and cosines give it).
-/// Both hold 15 * substeps entries.
+/// is action a's state after substep k (15 * substeps entries), and `lanes[k]` every
+/// action's position, velocity (sim/geometry.h's Velocity; the next step's sines and
+/// cosines give it) and speed after substep k (substeps entries).
 void RolloutActions(const UavState& start, const FlightParams& flight, int substeps, double dt_s,
-                    std::span<UavState> out, std::span<Vec3> velocities, SimdKernel kernel,
+                    std::span<UavState> out, std::span<SubstepLanes> lanes, SimdKernel kernel,
                     Trig trig = Trig::kVector);
+
+/// A SIMD kernel's first events of own action i (its rollout `own`, from `own_start`)
+/// against every opponent action (`opp`, from `opp_start`): `events[j]` for j < 15, in
+/// MatrixGame::FirstEvent's order of operations and precedence, so to its bits (the
+/// airspace exit and the pruning distance are the caller's). `events` holds kLanes.
+/// kScalar is refused: its reference is MatrixGame::FirstEvent, pair by pair.
+void FirstEventRow(const UavState& own_start, std::span<const SubstepLanes> own, int i, const UavState& opp_start,
+                   std::span<const SubstepLanes> opp, const EventRules& rules, std::span<LaneEvent> events,
+                   SimdKernel kernel);
+/// A SIMD kernel's InterceptionTest (range, cos limits) of every action's state in
+/// `u` against the one state `t` (velocity `t_velocity`): bit j set where action j
+/// intercepts t. kScalar is refused, as for FirstEventRow.
+unsigned InterceptsRow(const SubstepLanes& u, const UavState& t, const Vec3& t_velocity, double range_sq_m2,
+                       double cos_antenna_train_max, double cos_aspect_max, SimdKernel kernel);
 
 /// The matrix game's pursuit shaping (MatrixGame::Payoff where nothing happens in the
 /// period) of own action i against every opponent action: out[j] for j < 15, `out`

@@ -2,6 +2,7 @@
 // Compiled with -mavx2 -mfma -ffp-contract=off (CMakeLists.txt); run only where the CPU has them.
 #include <immintrin.h>
 
+#include "sim/event_lanes.h"
 #include "sim/rollout_lanes.h"
 #include "sim/shaping_lanes.h"
 
@@ -28,6 +29,18 @@ struct Avx2 {
   static V Exp(V a) { return _ZGVdN4v_exp(a); }
   static V Sqrt(V a) { return _mm256_sqrt_pd(a); }
   static V Abs(V a) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a); }
+  static unsigned LessMask(V a, V b) {
+    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LT_OQ)));
+  }
+  static unsigned LessEqualMask(V a, V b) {
+    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_LE_OQ)));
+  }
+  static unsigned GreaterMask(V a, V b) {
+    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_GT_OQ)));
+  }
+  static unsigned GreaterEqualMask(V a, V b) {
+    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_GE_OQ)));
+  }
   static V IfPositive(V a, V then, V otherwise) {
     return _mm256_blendv_pd(otherwise, then, _mm256_cmp_pd(a, _mm256_setzero_pd(), _CMP_GT_OQ));
   }
@@ -36,13 +49,23 @@ struct Avx2 {
 }  // namespace
 
 void RolloutAvx2(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                 bool libm_trig, UavState* out, Vec3* velocities) {
-  Lanes<Avx2>::Rollout(start, held, envelope, substeps, dt_s, libm_trig, out, velocities);
+                 bool libm_trig, UavState* out, SubstepLanes* lanes) {
+  Lanes<Avx2>::Rollout(start, held, envelope, substeps, dt_s, libm_trig, out, lanes);
 }
 
 void ShapingRowAvx2(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights, bool libm_trig,
                     double* out) {
   ShapingLanes<Avx2>::Row(own, i, opp, weights, libm_trig, out);
+}
+
+void FirstEventRowAvx2(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
+                       const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events) {
+  EventLanes<Avx2>::Row(own_start, own, i, opp_start, opp, substeps, rules, events);
+}
+
+unsigned InterceptsRowAvx2(const SubstepLanes& u, const UavState& t, double t_vx, double t_vy, double t_vz,
+                           double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max) {
+  return EventLanes<Avx2>::InterceptsRow(u, t, t_vx, t_vy, t_vz, range_sq_m2, cos_antenna_train_max, cos_aspect_max);
 }
 
 }  // namespace wingman::sim::rollout_lanes

@@ -2,6 +2,7 @@
 // Compiled with -mavx512f -ffp-contract=off (CMakeLists.txt); run only where the CPU has it.
 #include <immintrin.h>
 
+#include "sim/event_lanes.h"
 #include "sim/rollout_lanes.h"
 #include "sim/shaping_lanes.h"
 
@@ -29,7 +30,13 @@ struct Avx512 {
   static V Acos(V a) { return _ZGVeN8v_acos(a); }
   static V Exp(V a) { return _ZGVeN8v_exp(a); }
   static V Sqrt(V a) { return _mm512_maskz_sqrt_pd(0xFF, a); }  // _mm512_sqrt_pd: the same warning
-  static V Abs(V a) { return _mm512_castsi512_pd(_mm512_and_si512(_mm512_castpd_si512(a), _mm512_set1_epi64(0x7fffffffffffffff))); }
+  static V Abs(V a) {
+    return _mm512_castsi512_pd(_mm512_and_si512(_mm512_castpd_si512(a), _mm512_set1_epi64(0x7fffffffffffffff)));
+  }
+  static unsigned LessMask(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
+  static unsigned LessEqualMask(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
+  static unsigned GreaterMask(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
+  static unsigned GreaterEqualMask(V a, V b) { return _mm512_cmp_pd_mask(a, b, _CMP_GE_OQ); }
   static V IfPositive(V a, V then, V otherwise) {
     return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(a, _mm512_setzero_pd(), _CMP_GT_OQ), otherwise, then);
   }
@@ -38,13 +45,23 @@ struct Avx512 {
 }  // namespace
 
 void RolloutAvx512(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                   bool libm_trig, UavState* out, Vec3* velocities) {
-  Lanes<Avx512>::Rollout(start, held, envelope, substeps, dt_s, libm_trig, out, velocities);
+                   bool libm_trig, UavState* out, SubstepLanes* lanes) {
+  Lanes<Avx512>::Rollout(start, held, envelope, substeps, dt_s, libm_trig, out, lanes);
 }
 
 void ShapingRowAvx512(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights, bool libm_trig,
-                    double* out) {
+                      double* out) {
   ShapingLanes<Avx512>::Row(own, i, opp, weights, libm_trig, out);
+}
+
+void FirstEventRowAvx512(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
+                         const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events) {
+  EventLanes<Avx512>::Row(own_start, own, i, opp_start, opp, substeps, rules, events);
+}
+
+unsigned InterceptsRowAvx512(const SubstepLanes& u, const UavState& t, double t_vx, double t_vy, double t_vz,
+                             double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max) {
+  return EventLanes<Avx512>::InterceptsRow(u, t, t_vx, t_vy, t_vz, range_sq_m2, cos_antenna_train_max, cos_aspect_max);
 }
 
 }  // namespace wingman::sim::rollout_lanes

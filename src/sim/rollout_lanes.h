@@ -7,7 +7,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "sim/geometry.h"  // Vec3 (nothing inline of it is used here)
 #include "sim/lanes.h"
 #include "sim/types.h"
 
@@ -30,12 +29,12 @@ struct Envelope {
 };
 
 using Kernel = void (*)(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps,
-                        double dt_s, bool libm_trig, UavState* out, Vec3* velocities);
+                        double dt_s, bool libm_trig, UavState* out, SubstepLanes* lanes);
 
 void RolloutAvx2(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                 bool libm_trig, UavState* out, Vec3* velocities);
+                 bool libm_trig, UavState* out, SubstepLanes* lanes);
 void RolloutAvx512(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                   bool libm_trig, UavState* out, Vec3* velocities);
+                   bool libm_trig, UavState* out, SubstepLanes* lanes);
 
 using ShapingKernel = void (*)(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights,
                                bool libm_trig, double* out);
@@ -43,6 +42,20 @@ void ShapingRowAvx2(const EndLanes& own, int i, const EndLanes& opp, const Shapi
                     double* out);
 void ShapingRowAvx512(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights, bool libm_trig,
                       double* out);
+
+using EventRowKernel = void (*)(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
+                                const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events);
+void FirstEventRowAvx2(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
+                       const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events);
+void FirstEventRowAvx512(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
+                         const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events);
+using InterceptsRowKernel = unsigned (*)(const SubstepLanes& u, const UavState& t, double t_vx, double t_vy,
+                                         double t_vz, double range_sq_m2, double cos_antenna_train_max,
+                                         double cos_aspect_max);
+unsigned InterceptsRowAvx2(const SubstepLanes& u, const UavState& t, double t_vx, double t_vy, double t_vz,
+                           double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max);
+unsigned InterceptsRowAvx512(const SubstepLanes& u, const UavState& t, double t_vx, double t_vy, double t_vz,
+                             double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max);
 
 // The lanes' state and its rate, component by component (Rk4Step's UavState and StateRate).
 template <typename V>
@@ -82,8 +95,12 @@ class Lanes {
     SinCos(s.gamma, libm_trig, sin_gamma, cos_gamma);
     SinCos(s.psi, libm_trig, sin_psi, cos_psi);
     const V horizontal = s.v * cos_gamma;
-    return {horizontal * sin_psi,   horizontal * cos_psi,           s.v * sin_gamma,
-            g * (nx - sin_gamma), g / s.v * (nz_cos_phi - cos_gamma), g * nz_sin_phi / horizontal};
+    return {horizontal * sin_psi,
+            horizontal * cos_psi,
+            s.v * sin_gamma,
+            g * (nx - sin_gamma),
+            g / s.v * (nz_cos_phi - cos_gamma),
+            g * nz_sin_phi / horizontal};
   }
 
   static LaneState<V> Advance(const LaneState<V>& s, const LaneState<V>& r, V dt) {
@@ -97,7 +114,7 @@ class Lanes {
   // sines and cosines of one block overlap those of the next (each is a chain of
   // dependent calls, bound by its latency).
   static void Rollout(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                      bool libm_trig, UavState* out, Vec3* velocities) {
+                      bool libm_trig, UavState* out, SubstepLanes* lanes) {
     constexpr int kBlocks = kLanes / kWidth;
     const V g = L::Set1(envelope.gravity_mps2);
     const V dt = L::Set1(dt_s), half_dt = L::Set1(0.5 * dt_s), w = L::Set1(dt_s / 6.0), two = L::Set1(2.0);
@@ -115,7 +132,7 @@ class Lanes {
     for (int k = 0; k < substeps; ++k) {
       for (int b = 0; b < kBlocks; ++b) {
         k1[b] = Derivative(s[b], nx[b], nzc[b], nzs[b], g, libm_trig);
-        if (k > 0) EmitVelocity(k1[b], b * kWidth, k - 1, substeps, velocities);
+        if (k > 0) EmitVelocity(k1[b], b * kWidth, lanes[k - 1]);
       }
       for (int b = 0; b < kBlocks; ++b)
         k2[b] = Derivative(Advance(s[b], k1[b], half_dt), nx[b], nzc[b], nzs[b], g, libm_trig);
@@ -133,33 +150,31 @@ class Lanes {
         t.psi = t.psi + w * (k1[b].psi + two * (k2[b].psi + k3[b].psi) + k4[b].psi);
         t.v = Clamp(t.v, v_min, v_max);
         t.gamma = Clamp(t.gamma, pitch_min, pitch_max);
-        Emit(t, b * kWidth, k, substeps, out);
+        Emit(t, b * kWidth, k, substeps, out, lanes[k]);
       }
     }
     for (int b = 0; b < kBlocks; ++b)  // the last state's velocity, which no next step gives
-      EmitVelocity(Derivative(s[b], nx[b], nzc[b], nzs[b], g, libm_trig), b * kWidth, substeps - 1, substeps,
-                   velocities);
+      EmitVelocity(Derivative(s[b], nx[b], nzc[b], nzs[b], g, libm_trig), b * kWidth, lanes[substeps - 1]);
   }
 
-  // Writes the velocities of the lanes' states after substep k: the position rates of
+  // Writes the velocities of the lanes' states after a substep: the position rates of
   // the step that starts from them (Derivative's horizontal speed times the heading's
   // sine and cosine, and speed times the pitch's sine, as Velocity computes them).
-  static void EmitVelocity(const LaneState<V>& rate, int first, int k, int substeps, Vec3* velocities) {
-    alignas(64) double x[kWidth], y[kWidth], z[kWidth];
-    L::Store(x, rate.x);
-    L::Store(y, rate.y);
-    L::Store(z, rate.z);
-    for (int i = 0; i < kWidth && first + i < kLanes - 1; ++i) velocities[(first + i) * substeps + k] = {x[i], y[i], z[i]};
+  static void EmitVelocity(const LaneState<V>& rate, int first, SubstepLanes& lanes) {
+    L::Store(lanes.vel_x + first, rate.x);
+    L::Store(lanes.vel_y + first, rate.y);
+    L::Store(lanes.vel_z + first, rate.z);
   }
 
-  // Writes the lanes' states after substep k to `out` (actions first .. first + kWidth - 1,
-  // the spare lane dropped), wrapping the headings to (-pi, pi] as Rk4Step does.
-  static void Emit(LaneState<V>& t, int first, int k, int substeps, UavState* out) {
-    alignas(64) double x[kWidth], y[kWidth], z[kWidth], v[kWidth], gamma[kWidth], psi[kWidth];
-    L::Store(x, t.x);
-    L::Store(y, t.y);
-    L::Store(z, t.z);
-    L::Store(v, t.v);
+  // Writes the lanes' states after substep k to `lanes` and to `out` (actions first ..
+  // first + kWidth - 1, the spare lane dropped), wrapping the headings to (-pi, pi] as
+  // Rk4Step does.
+  static void Emit(LaneState<V>& t, int first, int k, int substeps, UavState* out, SubstepLanes& lanes) {
+    alignas(64) double gamma[kWidth], psi[kWidth];
+    L::Store(lanes.x + first, t.x);
+    L::Store(lanes.y + first, t.y);
+    L::Store(lanes.z + first, t.z);
+    L::Store(lanes.v + first, t.v);
     L::Store(gamma, t.gamma);
     L::Store(psi, t.psi);
     bool wrapped = false;
@@ -169,7 +184,9 @@ class Lanes {
         wrapped = true;
       }
       const int action = first + i;
-      if (action < kLanes - 1) out[action * substeps + k] = {x[i], y[i], z[i], v[i], gamma[i], psi[i]};
+      if (action < kLanes - 1)
+        out[action * substeps + k] = {lanes.x[action], lanes.y[action], lanes.z[action],
+                                      lanes.v[action], gamma[i],        psi[i]};
     }
     if (wrapped) t.psi = L::Load(psi);
   }

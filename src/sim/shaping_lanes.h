@@ -32,7 +32,8 @@ struct ShapingLanes {
     const V ax = L::Set1(own.x[i]), ay = L::Set1(own.y[i]), az = L::Set1(own.z[i]);
     const V odx = L::Set1(own.dir_x[i]), ody = L::Set1(own.dir_y[i]), odz = L::Set1(own.dir_z[i]);
     const V ovx = L::Set1(own.vel_x[i]), ovy = L::Set1(own.vel_y[i]), ovz = L::Set1(own.vel_z[i]);
-    const V zero = L::Set1(0.0), one = L::Set1(1.0), minus_one = L::Set1(-1.0), half_pi = L::Set1(std::numbers::pi / 2.0);
+    const V zero = L::Set1(0.0), one = L::Set1(1.0), minus_one = L::Set1(-1.0),
+            half_pi = L::Set1(std::numbers::pi / 2.0);
     const V two_pi = L::Set1(2.0 * std::numbers::pi), d_opt = L::Set1(w.d_opt_m), d0 = L::Set1(w.d0_m);
     const V v_max = L::Set1(w.speed_max_mps);
     const V w_angle = L::Set1(w.w_angle), w_distance = L::Set1(w.w_distance), w_velocity = L::Set1(w.w_velocity);

@@ -1,6 +1,7 @@
 #include "sim/shield.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <utility>
@@ -98,6 +99,27 @@ bool SafetyShield::LastPeriodThreat(const ActionRollouts& own, int i, const Acti
          (*margin_)(opp.End(j), opp.EndVelocity(j), own.End(i), own.EndVelocity(i));
 }
 
+unsigned SafetyShield::LastPeriodThreats(const ActionRollouts& own, int i, const ActionRollouts& opp,
+                                         bool with_margin) const {
+  PeriodEvent events[kLanes];
+  game_->FirstEvents(own, i, opp, events);
+  unsigned threats = 0, quiet = 0;
+  for (int j = 0; j < kActionCount; ++j) {
+    threats |= Removes(events[j]) ? 1u << j : 0u;
+    quiet |= events[j] == PeriodEvent::kNone ? 1u << j : 0u;
+  }
+  if (!with_margin || margin_ == nullptr || quiet == 0) return threats;
+  const SimdKernel kernel = ActiveRolloutKernel();
+  if (kernel != SimdKernel::kScalar)
+    return threats | (InterceptsRow(opp.lanes().back(), own.End(i), own.EndVelocity(i), margin_->range_sq_m2,
+                                    margin_->cos_antenna_train_max, margin_->cos_aspect_max, kernel) &
+                      quiet);
+  for (int j = 0; j < kActionCount; ++j)
+    if (((quiet >> j) & 1u) != 0 && (*margin_)(opp.End(j), opp.EndVelocity(j), own.End(i), own.EndVelocity(i)))
+      threats |= 1u << j;
+  return threats;
+}
+
 bool SafetyShield::Doomed(int id, int i, int k, int j, bool with_margin) {
   const bool fresh = own_ready_[i] == 0;
   const ActionRollouts& own = Next(own_next_, own_ready_, i, rollouts_[id].End(i));
@@ -111,13 +133,26 @@ bool SafetyShield::Doomed(int id, int i, int k, int j, bool with_margin) {
     return true;
   }
   const ActionRollouts& opp = Next(opp_next_, opp_ready_, k * kActionCount + j, rollouts_[k].End(j));
-  for (int i2 = 0; i2 < kActionCount; ++i2) {
-    if (open[i2] == 0) continue;
-    bool threatened = false;
-    for (int j2 = 0; j2 < kActionCount && !threatened; ++j2)
-      threatened = LastPeriodThreat(own, i2, opp, j2, with_margin);
-    if (!threatened) return false;  // i2 escapes whatever opp does
+  for (int i2 = 0; i2 < kActionCount; ++i2)
+    if (open[i2] != 0 && !Threatened(own, i2, opp, with_margin)) return false;  // i2 escapes whatever opp does
+  return true;
+}
+
+bool SafetyShield::Threatened(const ActionRollouts& own, int i, const ActionRollouts& opp, bool with_margin) {
+  // the opponent action that threatened last is tried first: one pair settles most
+  // doomed actions, where a row costs fifteen (the answer does not depend on the order)
+  if (threat_hint_ >= 0 && LastPeriodThreat(own, i, opp, threat_hint_, with_margin)) return true;
+  if (ActiveRolloutKernel() == SimdKernel::kScalar) {
+    for (int j = 0; j < kActionCount; ++j) {
+      if (j == threat_hint_ || !LastPeriodThreat(own, i, opp, j, with_margin)) continue;
+      threat_hint_ = j;
+      return true;
+    }
+    return false;
   }
+  const unsigned threats = LastPeriodThreats(own, i, opp, with_margin);
+  if (threats == 0) return false;
+  threat_hint_ = std::countr_zero(threats);
   return true;
 }
 
@@ -130,18 +165,16 @@ ThreatCounts SafetyShield::Threats(const Engagement& e, int id, std::span<const 
   for (int k = 0; k < e.uav_count(); ++k) {
     if (!e.uav(k).alive || e.uav(k).team == e.uav(id).team) continue;
     pairs += kActionCount;
+    PeriodEvent events[kLanes];
     for (int i = 0; i < kActionCount; ++i) {
       if (own.LeavesAirspace(i)) continue;
-      for (int j = 0; j < kActionCount; ++j) {
-        bool threat = false;
-        if (model_.shield.depth < 2) {
-          threat = LastPeriodThreat(own, i, rollouts_[k], j);
-        } else {
-          const PeriodEvent event = game_->FirstEvent(own, i, rollouts_[k], j);
-          threat = Removes(event) || (event == PeriodEvent::kNone && Doomed(id, i, k, j));
-        }
-        threats[i] += threat ? 1 : 0;
+      if (model_.shield.depth < 2) {
+        threats[i] += std::popcount(LastPeriodThreats(own, i, rollouts_[k]));
+        continue;
       }
+      game_->FirstEvents(own, i, rollouts_[k], events);
+      for (int j = 0; j < kActionCount; ++j)
+        threats[i] += Removes(events[j]) || (events[j] == PeriodEvent::kNone && Doomed(id, i, k, j)) ? 1 : 0;
     }
   }
   for (int i = 0; i < kActionCount; ++i) {
@@ -168,15 +201,13 @@ bool SafetyShield::Safe(const Engagement& e, int id, int i, std::span<const int>
   events_.resize(static_cast<std::size_t>(e.uav_count()) * kActionCount);
   for (int k = 0; k < e.uav_count(); ++k) {
     if (!opponent(k)) continue;
-    for (int j = 0; j < kActionCount; ++j) {
-      if (model_.shield.depth < 2) {
-        if (LastPeriodThreat(own, i, rollouts_[k], j)) return false;
-        continue;
-      }
-      const PeriodEvent event = game_->FirstEvent(own, i, rollouts_[k], j);
-      if (Removes(event)) return false;
-      events_[k * kActionCount + j] = event;
+    if (model_.shield.depth < 2) {
+      if (LastPeriodThreats(own, i, rollouts_[k]) != 0) return false;
+      continue;
     }
+    const std::span<PeriodEvent> events(events_.data() + static_cast<std::ptrdiff_t>(k) * kActionCount, kActionCount);
+    game_->FirstEvents(own, i, rollouts_[k], events);
+    if (std::any_of(events.begin(), events.end(), Removes)) return false;
   }
   if (model_.shield.depth < 2) return true;
   for (int k = 0; k < e.uav_count(); ++k) {

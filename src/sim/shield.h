@@ -76,6 +76,11 @@ class SafetyShield {
   // whether the look-ahead's last period, own action i against opp action j, threatens
   bool LastPeriodThreat(const ActionRollouts& own, int i, const ActionRollouts& opp, int j,
                         bool with_margin = true) const;
+  // LastPeriodThreat of own action i against every opponent action: bit j for action j
+  unsigned LastPeriodThreats(const ActionRollouts& own, int i, const ActionRollouts& opp,
+                             bool with_margin = true) const;
+  // whether any opponent action threatens own action i in the look-ahead's last period
+  bool Threatened(const ActionRollouts& own, int i, const ActionRollouts& opp, bool with_margin);
   const ActionRollouts& Next(std::vector<ActionRollouts>& cache, std::vector<std::uint8_t>& ready, int slot,
                              const UavState& from);
 
@@ -90,6 +95,7 @@ class SafetyShield {
   std::vector<std::uint8_t> own_ready_, opp_ready_;
   // by own action: which next-period actions stay inside the airspace and its margin
   std::array<std::array<std::uint8_t, kActionCount>, kActionCount> own_next_open_{};
+  int threat_hint_ = -1;                          // Threatened's: the opponent action that threatened last
   std::vector<PeriodEvent> events_;               // Safe's, by opponent id * 15 + opponent action
   std::vector<const ActionRollouts*> opponents_;  // Decide's, for the matrix game's scores
   ShieldTally tally_;

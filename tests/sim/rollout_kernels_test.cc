@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -51,9 +52,18 @@ Flown Rollout(const UavState& start, SimdKernel kernel, Trig trig, const FlightP
   const int substeps = SubstepsPerDecision(f);
   Flown flown;
   flown.states.resize(static_cast<std::size_t>(kActionCount) * substeps);
-  flown.velocities.resize(flown.states.size());
-  RolloutActions(start, f, substeps, f.decision_period_s / substeps, flown.states, flown.velocities, kernel, trig);
-  for (const UavState& s : flown.states) flown.velocities_of_states.push_back(Velocity(s));
+  std::vector<SubstepLanes> lanes(substeps);
+  RolloutActions(start, f, substeps, f.decision_period_s / substeps, flown.states, lanes, kernel, trig);
+  for (int a = 0; a < kActionCount; ++a) {
+    for (int k = 0; k < substeps; ++k) {
+      const UavState& s = flown.states[a * substeps + k];
+      const SubstepLanes& l = lanes[k];
+      // the lanes hold the states' own positions and speeds
+      EXPECT_TRUE(l.x[a] == s.x_m && l.y[a] == s.y_m && l.z[a] == s.z_m && l.v[a] == s.v_mps) << a << " " << k;
+      flown.velocities.push_back({l.vel_x[a], l.vel_y[a], l.vel_z[a]});
+      flown.velocities_of_states.push_back(Velocity(s));
+    }
+  }
   return flown;
 }
 
@@ -173,6 +183,91 @@ TEST(RolloutKernels, EveryShapingRowWithScalarMathIsTheReferenceToTheBit) {
   }
 }
 
+// Close pairs of every kind: tail chases in range either way round, head-on
+// collisions, passes, and far pairs, in the plain and the full game, with interceptions
+// judged at every substep or at the decision instants only.
+TEST(RolloutKernels, EveryEventRowIsFirstEventToTheBit) {
+  if (SimdKernelsHere().empty()) GTEST_SKIP() << "no SIMD kernel on this CPU";
+  Rng rng(3201);
+  int counted[5] = {};
+  for (int trial = 0; trial < 400; ++trial) {
+    Model model;
+    model.matrix_game.plain = trial % 5 == 4;
+    model.interception.at_decisions_only = trial % 3 == 2;
+    const MatrixGame game(model);
+    UavState own = RandomStart(rng), opp = own;
+    const double gap = rng.Uniform(50, 1500), bearing = rng.Uniform(-kPi, kPi);
+    opp.x_m += gap * std::sin(bearing);
+    opp.y_m += gap * std::cos(bearing);
+    opp.z_m += rng.Uniform(-200, 200);
+    opp.psi_rad = trial % 2 == 0 ? own.psi_rad : WrapPi(own.psi_rad + kPi + rng.Uniform(-0.5, 0.5));
+    opp.v_mps = rng.Uniform(120, 290);
+    ActionRollouts a, b;
+    a.Compute(own, model, SimdKernel::kScalar);
+    b.Compute(opp, model, SimdKernel::kScalar);
+    for (bool interceptions : {true, false}) {
+      for (int i = 0; i < kActionCount; ++i) {
+        for (SimdKernel kernel : SimdKernelsHere()) {
+          EventRules rules{!model.matrix_game.plain,
+                           interceptions,
+                           model.interception.at_decisions_only,
+                           model.airspace.collision_distance_m * model.airspace.collision_distance_m,
+                           model.matrix_game.collision_horizon_s,
+                           InterceptionTest(model.interception).range_sq_m2,
+                           InterceptionTest(model.interception).cos_antenna_train_max,
+                           InterceptionTest(model.interception).cos_aspect_max};
+          LaneEvent row[kLanes];
+          FirstEventRow(a.start(), a.lanes(), i, b.start(), b.lanes(), rules, row, kernel);
+          for (int j = 0; j < kActionCount; ++j) {
+            PeriodEvent want = game.FirstEvent(a, i, b, j, interceptions);
+            if (want == PeriodEvent::kOwnExit) continue;  // the row leaves the airspace to its caller
+            static constexpr PeriodEvent kByLane[] = {PeriodEvent::kNone, PeriodEvent::kCollision,
+                                                      PeriodEvent::kIntercepts, PeriodEvent::kIntercepted};
+            ASSERT_EQ(kByLane[row[j]], want)
+                << SimdKernelName(kernel) << " trial " << trial << " i " << i << " j " << j;
+            ++counted[static_cast<int>(want)];
+          }
+        }
+      }
+    }
+  }
+  // every event was met
+  for (PeriodEvent e :
+       {PeriodEvent::kNone, PeriodEvent::kCollision, PeriodEvent::kIntercepts, PeriodEvent::kIntercepted})
+    EXPECT_GT(counted[static_cast<int>(e)], 100) << static_cast<int>(e);
+}
+
+TEST(RolloutKernels, EveryInterceptsRowIsTheInterceptionTestToTheBit) {
+  if (SimdKernelsHere().empty()) GTEST_SKIP() << "no SIMD kernel on this CPU";
+  Rng rng(505);
+  const Model model;
+  InterceptionParams wide = model.interception;
+  wide.range_m = 3000.0;
+  wide.antenna_train_max_rad = 0.6;
+  const InterceptionTest test(wide);
+  int hits = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const UavState target = RandomStart(rng);
+    UavState chaser = target;
+    chaser.x_m -= rng.Uniform(-2500, 2500);
+    chaser.y_m -= rng.Uniform(-500, 3000) * std::cos(target.psi_rad);
+    ActionRollouts u, t;
+    u.Compute(chaser, model, SimdKernel::kScalar);
+    t.Compute(target, model, SimdKernel::kScalar);
+    const int at = static_cast<int>(rng.UniformInt(kActionCount));
+    unsigned want = 0;
+    for (int j = 0; j < kActionCount; ++j)
+      want |= test(u.End(j), u.EndVelocity(j), t.End(at), t.EndVelocity(at)) ? 1u << j : 0u;
+    for (SimdKernel kernel : SimdKernelsHere())
+      ASSERT_EQ(InterceptsRow(u.lanes().back(), t.End(at), t.EndVelocity(at), test.range_sq_m2,
+                              test.cos_antenna_train_max, test.cos_aspect_max, kernel),
+                want)
+          << SimdKernelName(kernel) << " trial " << trial;
+    hits += std::popcount(want);
+  }
+  EXPECT_GT(hits, 100);
+}
+
 // What the rollouts decide: the matrix game's choice and the shield's, on random close
 // 2v2 states, are the same with every kernel as with the scalar reference.
 TEST(RolloutKernels, TheMatrixGameAndTheShieldDecideAsWithTheScalarReference) {
@@ -184,8 +279,8 @@ TEST(RolloutKernels, TheMatrixGameAndTheShieldDecideAsWithTheScalarReference) {
     Model m;
     m.shield.depth = 1 + trial % 2;
     const auto near = [&](double x, double y, double z) {
-      UavState s = testing::Level(x + rng.Uniform(-1500, 1500), y + rng.Uniform(-1500, 1500), z,
-                                  rng.Uniform(-kPi, kPi), rng.Uniform(120, 290));
+      UavState s = testing::Level(x + rng.Uniform(-1500, 1500), y + rng.Uniform(-1500, 1500), z, rng.Uniform(-kPi, kPi),
+                                  rng.Uniform(120, 290));
       s.gamma_rad = rng.Uniform(-0.6, 0.6);
       return s;
     };
@@ -233,9 +328,11 @@ TEST(RolloutKernels, KernelNamesParseAndABadOneSaysWhatWasExpected) {
 
 TEST(RolloutKernels, AShortBufferIsRefused) {
   std::vector<UavState> out(10), enough(150);
-  std::vector<Vec3> velocities(150), too_few(10);
-  EXPECT_THROW(RolloutActions({}, {}, 10, 0.1, out, velocities, SimdKernel::kScalar), std::invalid_argument);
+  std::vector<SubstepLanes> lanes(10), too_few(9);
+  EXPECT_THROW(RolloutActions({}, {}, 10, 0.1, out, lanes, SimdKernel::kScalar), std::invalid_argument);
   EXPECT_THROW(RolloutActions({}, {}, 10, 0.1, enough, too_few, SimdKernel::kScalar), std::invalid_argument);
+  LaneEvent events[kLanes];
+  EXPECT_THROW(FirstEventRow({}, lanes, 0, {}, lanes, {}, events, SimdKernel::kScalar), std::invalid_argument);
 }
 
 }  // namespace
