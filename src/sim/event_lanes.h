@@ -41,6 +41,7 @@ struct EventLanes {
     const Point p = Minus(t, u);
     const V d_sq = Dot(p, p);
     const unsigned outside = L::GreaterEqualMask(d_sq, L::Set1(range_sq_m2)) | L::LessEqualMask(d_sq, L::Set1(0.0));
+    if ((~outside & kAll) == 0) return 0;  // no lane in range: the cones need not be looked at
     const V d = L::Sqrt(d_sq);
     const unsigned off_nose = L::LessEqualMask(Dot(uv, p), L::Set1(cos_antenna_train_max) * u_speed * d);
     const unsigned behind = L::GreaterMask(Dot(tv, p), L::Set1(cos_aspect_max) * t_speed * d);
@@ -56,12 +57,38 @@ struct EventLanes {
   }
 
   static void Set(unsigned mask, LaneEvent event, unsigned char* events) {
+    if (mask == 0) return;  // the usual case
     for (int i = 0; i < kWidth; ++i)
       if ((mask >> i) & 1u) events[i] = event;
   }
 
-  static void Row(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
-                  const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events) {
+  // One side of a pair at one substep: the actions as lanes (kLanesSide), or the one
+  // action `index` broadcast to every lane.
+  template <bool kLanesSide>
+  struct Side {
+    const SubstepLanes* path;  // by substep
+    int index;                 // the action, when not kLanesSide
+    Point Position(int k, int first) const {
+      const SubstepLanes& s = path[k];
+      if constexpr (kLanesSide) return LoadPosition(s, first);
+      return Broadcast(s.x[index], s.y[index], s.z[index]);
+    }
+    Point Velocity(int k, int first) const {
+      const SubstepLanes& s = path[k];
+      if constexpr (kLanesSide) return LoadVelocity(s, first);
+      return Broadcast(s.vel_x[index], s.vel_y[index], s.vel_z[index]);
+    }
+    V Speed(int k, int first) const {
+      if constexpr (kLanesSide) return L::Load(path[k].v + first);
+      return L::Set1(path[k].v[index]);
+    }
+  };
+
+  // MatrixGame::FirstEvent of every pair (own lane or own action, opp lane or opp action)
+  // at once: exactly one side has its actions as lanes.
+  template <class OwnSide, class OppSide>
+  static void Pairs(const UavState& own_start, const OwnSide& own, const UavState& opp_start, const OppSide& opp,
+                    int substeps, const EventRules& rules, unsigned char* events) {
     const V collision_sq = L::Set1(rules.collision_sq_m2);
     for (int first = 0; first < kLanes; first += kWidth) {
       unsigned char* row = events + first;
@@ -70,9 +97,7 @@ struct EventLanes {
       Point own_before = Broadcast(own_start.x_m, own_start.y_m, own_start.z_m);
       Point opp_before = Broadcast(opp_start.x_m, opp_start.y_m, opp_start.z_m);
       for (int k = 0; k < substeps && open != 0; ++k) {
-        const SubstepLanes& o = own[k];
-        const Point own_now = Broadcast(o.x[i], o.y[i], o.z[i]);
-        const Point opp_now = LoadPosition(opp[k], first);
+        const Point own_now = own.Position(k, first), opp_now = opp.Position(k, first);
         if (rules.collisions) {
           const unsigned hit =
               L::LessMask(ClosestApproachSq(own_before, own_now, opp_before, opp_now), collision_sq) & open;
@@ -81,9 +106,8 @@ struct EventLanes {
         }
         const bool decision_instant = k + 1 == substeps;
         if (rules.interceptions && open != 0 && (decision_instant || !rules.at_decisions_only)) {
-          const Point own_velocity = Broadcast(o.vel_x[i], o.vel_y[i], o.vel_z[i]);
-          const Point opp_velocity = LoadVelocity(opp[k], first);
-          const V own_speed = L::Set1(o.v[i]), opp_speed = L::Load(opp[k].v + first);
+          const Point own_velocity = own.Velocity(k, first), opp_velocity = opp.Velocity(k, first);
+          const V own_speed = own.Speed(k, first), opp_speed = opp.Speed(k, first);
           const unsigned scores = Intercepts(own_now, own_velocity, own_speed, opp_now, opp_velocity, opp_speed,
                                              rules.range_sq_m2, rules.cos_antenna_train_max, rules.cos_aspect_max) &
                                   open;
@@ -100,11 +124,9 @@ struct EventLanes {
       }
       const double h = rules.collision_horizon_s;
       if (rules.collisions && h > 0.0 && open != 0) {  // the straight-line horizon from the period's end
-        const SubstepLanes& o = own[substeps - 1];
         const V hv = L::Set1(h);
-        const Point pv = LoadVelocity(opp[substeps - 1], first);
-        // own_before is the period's last own position, o's (the loop ran to its end)
-        const Point own_later = Broadcast(o.x[i] + h * o.vel_x[i], o.y[i] + h * o.vel_y[i], o.z[i] + h * o.vel_z[i]);
+        const Point ov = own.Velocity(substeps - 1, first), pv = opp.Velocity(substeps - 1, first);
+        const Point own_later = {own_before.x + hv * ov.x, own_before.y + hv * ov.y, own_before.z + hv * ov.z};
         const Point opp_later = {opp_before.x + hv * pv.x, opp_before.y + hv * pv.y, opp_before.z + hv * pv.z};
         const unsigned hit =
             L::LessMask(ClosestApproachSq(own_before, own_later, opp_before, opp_later), collision_sq) & open;
@@ -113,14 +135,33 @@ struct EventLanes {
     }
   }
 
-  // Whether each lane of `u` (its states at one substep) intercepts t under the given test.
-  static unsigned InterceptsRow(const SubstepLanes& u, const UavState& t, double t_vx, double t_vy, double t_vz,
-                                double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max) {
+  // own action i against every opponent action
+  static void Row(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
+                  const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events) {
+    Pairs(own_start, Side<false>{own, i}, opp_start, Side<true>{opp, -1}, substeps, rules, events);
+  }
+
+  // every own action against opponent action j
+  static void Column(const UavState& own_start, const SubstepLanes* own, const UavState& opp_start,
+                     const SubstepLanes* opp, int j, int substeps, const EventRules& rules, unsigned char* events) {
+    Pairs(own_start, Side<true>{own, -1}, opp_start, Side<false>{opp, j}, substeps, rules, events);
+  }
+
+  // The InterceptionTest of each action of `lanes` against action `index` of `single`
+  // (`lanes_intercept`: the lanes are the interceptors, else the targets); bit j for action j.
+  static unsigned InterceptsLanes(const SubstepLanes& lanes, const SubstepLanes& single, int index,
+                                  bool lanes_intercept, double range_sq_m2, double cos_antenna_train_max,
+                                  double cos_aspect_max) {
+    const Side<true> many{&lanes, -1};
+    const Side<false> one{&single, index};
     unsigned mask = 0;
     for (int first = 0; first < kLanes; first += kWidth) {
-      const unsigned m = Intercepts(LoadPosition(u, first), LoadVelocity(u, first), L::Load(u.v + first),
-                                    Broadcast(t.x_m, t.y_m, t.z_m), Broadcast(t_vx, t_vy, t_vz), L::Set1(t.v_mps),
-                                    range_sq_m2, cos_antenna_train_max, cos_aspect_max);
+      const Point mp = many.Position(0, first), mv = many.Velocity(0, first), op = one.Position(0, first),
+                  ov = one.Velocity(0, first);
+      const V ms = many.Speed(0, first), os = one.Speed(0, first);
+      const unsigned m = lanes_intercept
+                             ? Intercepts(mp, mv, ms, op, ov, os, range_sq_m2, cos_antenna_train_max, cos_aspect_max)
+                             : Intercepts(op, ov, os, mp, mv, ms, range_sq_m2, cos_antenna_train_max, cos_aspect_max);
       mask |= m << first;
     }
     return mask & ((1u << (kLanes - 1)) - 1u);  // the spare lane is no action

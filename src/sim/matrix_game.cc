@@ -12,8 +12,12 @@
 
 namespace wingman::sim {
 
+double LevellingHeight(const UavState& s, double cos_gamma, double load, double gravity_mps2) {
+  return s.v_mps * s.v_mps / (gravity_mps2 * load) * (1.0 - cos_gamma);
+}
+
 double LevellingHeight(const UavState& s, double load, double gravity_mps2) {
-  return s.v_mps * s.v_mps / (gravity_mps2 * load) * (1.0 - std::cos(s.gamma_rad));
+  return LevellingHeight(s, std::cos(s.gamma_rad), load, gravity_mps2);
 }
 
 namespace {
@@ -21,10 +25,10 @@ namespace {
 // Whether a UAV can still pull out before the floor (or push over before the
 // ceiling) from `s` at the matrix game's recovery load: a vertical circle of
 // radius v^2 / (g (n - 1)) takes R (1 - cos gamma) of height to level off.
-bool Recoverable(const UavState& s, const Model& model) {
+bool Recoverable(const UavState& s, double cos_gamma, const Model& model) {
   const double n = model.matrix_game.recovery_load;
   if (n <= 1.0 || model.matrix_game.plain) return true;
-  const double height_to_level = LevellingHeight(s, n - 1.0, model.flight.gravity_mps2);
+  const double height_to_level = LevellingHeight(s, cos_gamma, n - 1.0, model.flight.gravity_mps2);
   if (s.gamma_rad < 0.0) return s.z_m - height_to_level > model.airspace.altitude_min_m;
   return s.z_m + height_to_level < model.airspace.altitude_max_m;
 }
@@ -37,7 +41,7 @@ void ActionRollouts::Compute(const UavState& start, const Model& model, SimdKern
   states_.resize(static_cast<std::size_t>(kActionCount) * substeps_);
   lanes_.resize(static_cast<std::size_t>(substeps_));
   start_ = start;
-  RolloutActions(start, model.flight, substeps_, dt, states_, lanes_, kernel);
+  RolloutActions(start, model.flight, substeps_, dt, states_, lanes_, end_cos_pitch_, kernel);
   const AirspaceParams& air = model.airspace;
   for (int a = 0; a < kActionCount; ++a) {
     bool leaves = false;
@@ -46,7 +50,7 @@ void ActionRollouts::Compute(const UavState& start, const Model& model, SimdKern
       leaves = leaves || z <= air.altitude_min_m || z >= air.altitude_max_m;
     }
     const UavState& s = End(a);
-    leaves = leaves || !Recoverable(s, model);
+    leaves = leaves || !Recoverable(s, end_cos_pitch_[a], model);
     leaves_[a] = leaves ? 1 : 0;
     const Vec3 velocity = EndVelocity(a);
     const double inv_v = 1.0 / s.v_mps;
@@ -129,6 +133,13 @@ PeriodEvent MatrixGame::FirstEvent(const ActionRollouts& own, int i, const Actio
   return PeriodEvent::kNone;
 }
 
+namespace {
+
+constexpr PeriodEvent kPeriodEventByLane[] = {PeriodEvent::kNone, PeriodEvent::kCollision, PeriodEvent::kIntercepts,
+                                              PeriodEvent::kIntercepted};
+
+}  // namespace
+
 void MatrixGame::FirstEvents(const ActionRollouts& own, int i, const ActionRollouts& opp, std::span<PeriodEvent> events,
                              bool interceptions) const {
   if (own.LeavesAirspace(i) || !MayMeet(own, opp)) {
@@ -140,13 +151,26 @@ void MatrixGame::FirstEvents(const ActionRollouts& own, int i, const ActionRollo
     for (int j = 0; j < kActionCount; ++j) events[j] = FirstEvent(own, i, opp, j, interceptions);
     return;
   }
-  static constexpr PeriodEvent kByLane[] = {PeriodEvent::kNone, PeriodEvent::kCollision, PeriodEvent::kIntercepts,
-                                            PeriodEvent::kIntercepted};
   std::array<LaneEvent, kLanes> row;
   EventRules rules = rules_;
   rules.interceptions = interceptions;
   FirstEventRow(own.start(), own.lanes(), i, opp.start(), opp.lanes(), rules, row, kernel);
-  for (int j = 0; j < kActionCount; ++j) events[j] = kByLane[row[j]];
+  for (int j = 0; j < kActionCount; ++j) events[j] = kPeriodEventByLane[row[j]];
+}
+
+void MatrixGame::FirstEventsAgainst(const ActionRollouts& own, const ActionRollouts& opp, int j,
+                                    std::span<PeriodEvent> events, bool interceptions) const {
+  const SimdKernel kernel = ActiveRolloutKernel();
+  if (kernel == SimdKernel::kScalar || !MayMeet(own, opp)) {
+    for (int i = 0; i < kActionCount; ++i) events[i] = FirstEvent(own, i, opp, j, interceptions);
+    return;
+  }
+  std::array<LaneEvent, kLanes> column;
+  EventRules rules = rules_;
+  rules.interceptions = interceptions;
+  FirstEventColumn(own.start(), own.lanes(), opp.start(), opp.lanes(), j, rules, column, kernel);
+  for (int i = 0; i < kActionCount; ++i)
+    events[i] = own.LeavesAirspace(i) ? PeriodEvent::kOwnExit : kPeriodEventByLane[column[i]];
 }
 
 double MatrixGame::Payoff(const ActionRollouts& own, int i, const ActionRollouts& opp, int j) const {

@@ -25,6 +25,8 @@ namespace wingman::sim {
 /// The height a UAV climbs (or sinks) while levelling off from pitch gamma on a
 /// vertical circle of radius v^2 / (g load): R (1 - cos gamma).
 double LevellingHeight(const UavState& state, double load, double gravity_mps2);
+/// The same with cos gamma known.
+double LevellingHeight(const UavState& state, double cos_gamma, double load, double gravity_mps2);
 
 /// One UAV's future under each of the 15 actions: its state after every substep.
 class ActionRollouts {
@@ -40,6 +42,8 @@ class ActionRollouts {
     return {s.vel_x[action], s.vel_y[action], s.vel_z[action]};
   }
   Vec3 EndVelocity(int action) const { return VelocityAt(action, substeps_ - 1); }
+  /// cos of End(action)'s pitch, computed with the rollouts.
+  double EndCosPitch(int action) const { return end_cos_pitch_[action]; }
   /// Every action's position, velocity and speed by substep, as SIMD lanes.
   std::span<const SubstepLanes> lanes() const { return lanes_; }
   int substeps() const { return substeps_; }
@@ -56,6 +60,7 @@ class ActionRollouts {
   EndLanes ends_;
   std::vector<UavState> states_;
   std::vector<SubstepLanes> lanes_;
+  alignas(64) double end_cos_pitch_[kLanes];
   std::array<std::uint8_t, kActionCount> leaves_{};
   UavState start_;
   int substeps_ = 0;
@@ -93,6 +98,10 @@ class MatrixGame {
   /// with the process's rollout kernel, FirstEvent pair by pair with the scalar one.
   void FirstEvents(const ActionRollouts& own, int i, const ActionRollouts& opp, std::span<PeriodEvent> events,
                    bool interceptions = true) const;
+  /// FirstEvent of every own action against opponent action j (events[i], i < 15), as
+  /// FirstEvents runs it (sim/rollout_kernels.h's FirstEventColumn).
+  void FirstEventsAgainst(const ActionRollouts& own, const ActionRollouts& opp, int j, std::span<PeriodEvent> events,
+                          bool interceptions = true) const;
   PayoffMatrix Matrix(const ActionRollouts& own, const ActionRollouts& opp) const;
   /// Score_i = sum over opponents of min_j G_ij.
   Scores Score(const ActionRollouts& own, std::span<const ActionRollouts* const> opponents) const;

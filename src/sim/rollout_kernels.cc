@@ -37,7 +37,7 @@ const HeldLanes& ActionHeldLanes() {
 }
 
 void RolloutScalar(const UavState& start, const FlightParams& flight, int substeps, double dt_s, UavState* out,
-                   SubstepLanes* lanes) {
+                   SubstepLanes* lanes, double* end_cos_pitch) {
   const HeldLanes& h = ActionHeldLanes();
   for (int a = 0; a < kActionCount; ++a) {
     const HeldControls held{h.nx[a], h.nz_cos_phi[a], h.nz_sin_phi[a]};
@@ -58,7 +58,9 @@ void RolloutScalar(const UavState& start, const FlightParams& flight, int subste
       lanes[k].v[a] = s.v_mps;
     }
     set_velocity(substeps - 1, Velocity(s));
+    end_cos_pitch[a] = std::cos(s.gamma_rad);
   }
+  end_cos_pitch[kLanes - 1] = end_cos_pitch[0];
   for (int k = 0; k < substeps; ++k)  // the spare lane, as the SIMD kernels fly it: action 0
     for (double* lane :
          {lanes[k].x, lanes[k].y, lanes[k].z, lanes[k].vel_x, lanes[k].vel_y, lanes[k].vel_z, lanes[k].v})
@@ -149,9 +151,11 @@ void SetActiveRolloutKernel(SimdKernel kernel) {
 }
 
 void RolloutActions(const UavState& start, const FlightParams& flight, int substeps, double dt_s,
-                    std::span<UavState> out, std::span<SubstepLanes> lanes, SimdKernel kernel, Trig trig) {
+                    std::span<UavState> out, std::span<SubstepLanes> lanes, std::span<double> end_cos_pitch,
+                    SimdKernel kernel, Trig trig) {
   const std::size_t steps = static_cast<std::size_t>(std::max(substeps, 0));
-  if (substeps < 1 || out.size() < static_cast<std::size_t>(kActionCount) * steps || lanes.size() < steps)
+  if (substeps < 1 || out.size() < static_cast<std::size_t>(kActionCount) * steps || lanes.size() < steps ||
+      end_cos_pitch.size() < kLanes)
     throw std::invalid_argument(
         "RolloutActions: out must hold 15 states and lanes one entry per substep, and substeps be at least 1");
   if (!SimdKernelSupported(kernel))
@@ -163,11 +167,12 @@ void RolloutActions(const UavState& start, const FlightParams& flight, int subst
                                            flight.pitch_limit_rad};
     const rollout_lanes::Kernel rollout =
         kernel == SimdKernel::kAvx512 ? rollout_lanes::RolloutAvx512 : rollout_lanes::RolloutAvx2;
-    rollout(start, ActionHeldLanes(), envelope, substeps, dt_s, trig == Trig::kLibm, out.data(), lanes.data());
+    rollout(start, ActionHeldLanes(), envelope, substeps, dt_s, trig == Trig::kLibm, out.data(), lanes.data(),
+            end_cos_pitch.data());
     return;
   }
 #endif
-  RolloutScalar(start, flight, substeps, dt_s, out.data(), lanes.data());
+  RolloutScalar(start, flight, substeps, dt_s, out.data(), lanes.data(), end_cos_pitch.data());
 }
 
 void FirstEventRow(const UavState& own_start, std::span<const SubstepLanes> own, int i, const UavState& opp_start,
@@ -185,14 +190,31 @@ void FirstEventRow(const UavState& own_start, std::span<const SubstepLanes> own,
 #endif
 }
 
-unsigned InterceptsRow(const SubstepLanes& u, const UavState& t, const Vec3& t_velocity, double range_sq_m2,
-                       double cos_antenna_train_max, double cos_aspect_max, SimdKernel kernel) {
-  RequireSimd(kernel, "InterceptsRow");
+void FirstEventColumn(const UavState& own_start, std::span<const SubstepLanes> own, const UavState& opp_start,
+                      std::span<const SubstepLanes> opp, int j, const EventRules& rules, std::span<LaneEvent> events,
+                      SimdKernel kernel) {
+  RequireSimd(kernel, "FirstEventColumn");
+  if (own.empty() || own.size() != opp.size() || j < 0 || j >= kActionCount || events.size() < kLanes)
+    throw std::invalid_argument(
+        "FirstEventColumn: two rollouts of the same substeps, an action and 16 events expected");
 #ifdef WINGMAN_X86
-  const rollout_lanes::InterceptsRowKernel row = ResolveSimdKernel(kernel) == SimdKernel::kAvx512
-                                                     ? rollout_lanes::InterceptsRowAvx512
-                                                     : rollout_lanes::InterceptsRowAvx2;
-  return row(u, t, t_velocity.x, t_velocity.y, t_velocity.z, range_sq_m2, cos_antenna_train_max, cos_aspect_max);
+  const rollout_lanes::EventColumnKernel column = ResolveSimdKernel(kernel) == SimdKernel::kAvx512
+                                                      ? rollout_lanes::FirstEventColumnAvx512
+                                                      : rollout_lanes::FirstEventColumnAvx2;
+  column(own_start, own.data(), opp_start, opp.data(), j, static_cast<int>(own.size()), rules,
+         reinterpret_cast<unsigned char*>(events.data()));
+#endif
+}
+
+unsigned InterceptsLanes(const SubstepLanes& lanes, const SubstepLanes& single, int index, bool lanes_intercept,
+                         double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max, SimdKernel kernel) {
+  RequireSimd(kernel, "InterceptsLanes");
+  if (index < 0 || index >= kActionCount) throw std::invalid_argument("InterceptsLanes: index must be an action");
+#ifdef WINGMAN_X86
+  const rollout_lanes::InterceptsLanesKernel test = ResolveSimdKernel(kernel) == SimdKernel::kAvx512
+                                                        ? rollout_lanes::InterceptsLanesAvx512
+                                                        : rollout_lanes::InterceptsLanesAvx2;
+  return test(lanes, single, index, lanes_intercept, range_sq_m2, cos_antenna_train_max, cos_aspect_max);
 #else
   return 0;
 #endif

@@ -53,10 +53,11 @@ void SetActiveRolloutKernel(SimdKernel kernel);
 /// (the flight envelope applied after each, as Rk4Step does): `out[a * substeps + k]`
 /// is action a's state after substep k (15 * substeps entries), and `lanes[k]` every
 /// action's position, velocity (sim/geometry.h's Velocity; the next step's sines and
-/// cosines give it) and speed after substep k (substeps entries).
+/// cosines give it) and speed after substep k (substeps entries); `end_cos_pitch[a]`
+/// is cos of action a's last pitch (kLanes entries).
 void RolloutActions(const UavState& start, const FlightParams& flight, int substeps, double dt_s,
-                    std::span<UavState> out, std::span<SubstepLanes> lanes, SimdKernel kernel,
-                    Trig trig = Trig::kVector);
+                    std::span<UavState> out, std::span<SubstepLanes> lanes, std::span<double> end_cos_pitch,
+                    SimdKernel kernel, Trig trig = Trig::kVector);
 
 /// A SIMD kernel's first events of own action i (its rollout `own`, from `own_start`)
 /// against every opponent action (`opp`, from `opp_start`): `events[j]` for j < 15, in
@@ -66,11 +67,17 @@ void RolloutActions(const UavState& start, const FlightParams& flight, int subst
 void FirstEventRow(const UavState& own_start, std::span<const SubstepLanes> own, int i, const UavState& opp_start,
                    std::span<const SubstepLanes> opp, const EventRules& rules, std::span<LaneEvent> events,
                    SimdKernel kernel);
+/// FirstEventRow's twin with the roles of lanes swapped: every own action against
+/// opponent action j (`events[i]` for i < 15; the airspace exit is the caller's).
+void FirstEventColumn(const UavState& own_start, std::span<const SubstepLanes> own, const UavState& opp_start,
+                      std::span<const SubstepLanes> opp, int j, const EventRules& rules, std::span<LaneEvent> events,
+                      SimdKernel kernel);
 /// A SIMD kernel's InterceptionTest (range, cos limits) of every action's state in
-/// `u` against the one state `t` (velocity `t_velocity`): bit j set where action j
-/// intercepts t. kScalar is refused, as for FirstEventRow.
-unsigned InterceptsRow(const SubstepLanes& u, const UavState& t, const Vec3& t_velocity, double range_sq_m2,
-                       double cos_antenna_train_max, double cos_aspect_max, SimdKernel kernel);
+/// `lanes` against action `index`'s in `single` (`lanes_intercept`: whether the lanes
+/// are the interceptors, else the targets): bit j set where the test holds for action j.
+/// kScalar is refused, as for FirstEventRow.
+unsigned InterceptsLanes(const SubstepLanes& lanes, const SubstepLanes& single, int index, bool lanes_intercept,
+                         double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max, SimdKernel kernel);
 
 /// The matrix game's pursuit shaping (MatrixGame::Payoff where nothing happens in the
 /// period) of own action i against every opponent action: out[j] for j < 15, `out`

@@ -49,8 +49,8 @@ struct Avx2 {
 }  // namespace
 
 void RolloutAvx2(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                 bool libm_trig, UavState* out, SubstepLanes* lanes) {
-  Lanes<Avx2>::Rollout(start, held, envelope, substeps, dt_s, libm_trig, out, lanes);
+                 bool libm_trig, UavState* out, SubstepLanes* lanes, double* end_cos_pitch) {
+  Lanes<Avx2>::Rollout(start, held, envelope, substeps, dt_s, libm_trig, out, lanes, end_cos_pitch);
 }
 
 void ShapingRowAvx2(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights, bool libm_trig,
@@ -63,9 +63,16 @@ void FirstEventRowAvx2(const UavState& own_start, const SubstepLanes* own, int i
   EventLanes<Avx2>::Row(own_start, own, i, opp_start, opp, substeps, rules, events);
 }
 
-unsigned InterceptsRowAvx2(const SubstepLanes& u, const UavState& t, double t_vx, double t_vy, double t_vz,
-                           double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max) {
-  return EventLanes<Avx2>::InterceptsRow(u, t, t_vx, t_vy, t_vz, range_sq_m2, cos_antenna_train_max, cos_aspect_max);
+void FirstEventColumnAvx2(const UavState& own_start, const SubstepLanes* own, const UavState& opp_start,
+                          const SubstepLanes* opp, int j, int substeps, const EventRules& rules,
+                          unsigned char* events) {
+  EventLanes<Avx2>::Column(own_start, own, opp_start, opp, j, substeps, rules, events);
+}
+
+unsigned InterceptsLanesAvx2(const SubstepLanes& lanes, const SubstepLanes& single, int index, bool lanes_intercept,
+                             double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max) {
+  return EventLanes<Avx2>::InterceptsLanes(lanes, single, index, lanes_intercept, range_sq_m2, cos_antenna_train_max,
+                                           cos_aspect_max);
 }
 
 }  // namespace wingman::sim::rollout_lanes

@@ -45,8 +45,8 @@ struct Avx512 {
 }  // namespace
 
 void RolloutAvx512(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                   bool libm_trig, UavState* out, SubstepLanes* lanes) {
-  Lanes<Avx512>::Rollout(start, held, envelope, substeps, dt_s, libm_trig, out, lanes);
+                   bool libm_trig, UavState* out, SubstepLanes* lanes, double* end_cos_pitch) {
+  Lanes<Avx512>::Rollout(start, held, envelope, substeps, dt_s, libm_trig, out, lanes, end_cos_pitch);
 }
 
 void ShapingRowAvx512(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights, bool libm_trig,
@@ -59,9 +59,16 @@ void FirstEventRowAvx512(const UavState& own_start, const SubstepLanes* own, int
   EventLanes<Avx512>::Row(own_start, own, i, opp_start, opp, substeps, rules, events);
 }
 
-unsigned InterceptsRowAvx512(const SubstepLanes& u, const UavState& t, double t_vx, double t_vy, double t_vz,
-                             double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max) {
-  return EventLanes<Avx512>::InterceptsRow(u, t, t_vx, t_vy, t_vz, range_sq_m2, cos_antenna_train_max, cos_aspect_max);
+void FirstEventColumnAvx512(const UavState& own_start, const SubstepLanes* own, const UavState& opp_start,
+                            const SubstepLanes* opp, int j, int substeps, const EventRules& rules,
+                            unsigned char* events) {
+  EventLanes<Avx512>::Column(own_start, own, opp_start, opp, j, substeps, rules, events);
+}
+
+unsigned InterceptsLanesAvx512(const SubstepLanes& lanes, const SubstepLanes& single, int index, bool lanes_intercept,
+                               double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max) {
+  return EventLanes<Avx512>::InterceptsLanes(lanes, single, index, lanes_intercept, range_sq_m2, cos_antenna_train_max,
+                                             cos_aspect_max);
 }
 
 }  // namespace wingman::sim::rollout_lanes

@@ -29,12 +29,12 @@ struct Envelope {
 };
 
 using Kernel = void (*)(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps,
-                        double dt_s, bool libm_trig, UavState* out, SubstepLanes* lanes);
+                        double dt_s, bool libm_trig, UavState* out, SubstepLanes* lanes, double* end_cos_pitch);
 
 void RolloutAvx2(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                 bool libm_trig, UavState* out, SubstepLanes* lanes);
+                 bool libm_trig, UavState* out, SubstepLanes* lanes, double* end_cos_pitch);
 void RolloutAvx512(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                   bool libm_trig, UavState* out, SubstepLanes* lanes);
+                   bool libm_trig, UavState* out, SubstepLanes* lanes, double* end_cos_pitch);
 
 using ShapingKernel = void (*)(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights,
                                bool libm_trig, double* out);
@@ -49,13 +49,21 @@ void FirstEventRowAvx2(const UavState& own_start, const SubstepLanes* own, int i
                        const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events);
 void FirstEventRowAvx512(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
                          const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events);
-using InterceptsRowKernel = unsigned (*)(const SubstepLanes& u, const UavState& t, double t_vx, double t_vy,
-                                         double t_vz, double range_sq_m2, double cos_antenna_train_max,
-                                         double cos_aspect_max);
-unsigned InterceptsRowAvx2(const SubstepLanes& u, const UavState& t, double t_vx, double t_vy, double t_vz,
-                           double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max);
-unsigned InterceptsRowAvx512(const SubstepLanes& u, const UavState& t, double t_vx, double t_vy, double t_vz,
+using EventColumnKernel = void (*)(const UavState& own_start, const SubstepLanes* own, const UavState& opp_start,
+                                   const SubstepLanes* opp, int j, int substeps, const EventRules& rules,
+                                   unsigned char* events);
+void FirstEventColumnAvx2(const UavState& own_start, const SubstepLanes* own, const UavState& opp_start,
+                          const SubstepLanes* opp, int j, int substeps, const EventRules& rules, unsigned char* events);
+void FirstEventColumnAvx512(const UavState& own_start, const SubstepLanes* own, const UavState& opp_start,
+                            const SubstepLanes* opp, int j, int substeps, const EventRules& rules,
+                            unsigned char* events);
+using InterceptsLanesKernel = unsigned (*)(const SubstepLanes& lanes, const SubstepLanes& single, int index,
+                                           bool lanes_intercept, double range_sq_m2, double cos_antenna_train_max,
+                                           double cos_aspect_max);
+unsigned InterceptsLanesAvx2(const SubstepLanes& lanes, const SubstepLanes& single, int index, bool lanes_intercept,
                              double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max);
+unsigned InterceptsLanesAvx512(const SubstepLanes& lanes, const SubstepLanes& single, int index, bool lanes_intercept,
+                               double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max);
 
 // The lanes' state and its rate, component by component (Rk4Step's UavState and StateRate).
 template <typename V>
@@ -65,7 +73,7 @@ struct LaneState {
 
 /// Rk4Step over L::kWidth lanes, in Rk4Step's order of operations. `L` supplies the
 /// vector type V (with + - * / as GCC's vector extensions define them), Set1, Load,
-/// Store, Min and Max (as minpd and maxpd: the second operand where either is NaN),
+/// Store (aligned), StoreUnaligned, Min and Max (as minpd and maxpd: the second operand where either is NaN),
 /// and Sin and Cos (libmvec).
 template <typename L>
 class Lanes {
@@ -90,9 +98,11 @@ class Lanes {
   }
 
   // sim::Derivative
-  static LaneState<V> Derivative(const LaneState<V>& s, V nx, V nz_cos_phi, V nz_sin_phi, V g, bool libm_trig) {
+  static LaneState<V> Derivative(const LaneState<V>& s, V nx, V nz_cos_phi, V nz_sin_phi, V g, bool libm_trig,
+                                 V* cos_gamma_out = nullptr) {
     V sin_gamma, cos_gamma, sin_psi, cos_psi;
     SinCos(s.gamma, libm_trig, sin_gamma, cos_gamma);
+    if (cos_gamma_out != nullptr) *cos_gamma_out = cos_gamma;
     SinCos(s.psi, libm_trig, sin_psi, cos_psi);
     const V horizontal = s.v * cos_gamma;
     return {horizontal * sin_psi,
@@ -114,7 +124,7 @@ class Lanes {
   // sines and cosines of one block overlap those of the next (each is a chain of
   // dependent calls, bound by its latency).
   static void Rollout(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                      bool libm_trig, UavState* out, SubstepLanes* lanes) {
+                      bool libm_trig, UavState* out, SubstepLanes* lanes, double* end_cos_pitch) {
     constexpr int kBlocks = kLanes / kWidth;
     const V g = L::Set1(envelope.gravity_mps2);
     const V dt = L::Set1(dt_s), half_dt = L::Set1(0.5 * dt_s), w = L::Set1(dt_s / 6.0), two = L::Set1(2.0);
@@ -153,8 +163,11 @@ class Lanes {
         Emit(t, b * kWidth, k, substeps, out, lanes[k]);
       }
     }
-    for (int b = 0; b < kBlocks; ++b)  // the last state's velocity, which no next step gives
-      EmitVelocity(Derivative(s[b], nx[b], nzc[b], nzs[b], g, libm_trig), b * kWidth, lanes[substeps - 1]);
+    for (int b = 0; b < kBlocks; ++b) {  // the last state's velocity and pitch cosine, which no next step gives
+      V cos_gamma;
+      EmitVelocity(Derivative(s[b], nx[b], nzc[b], nzs[b], g, libm_trig, &cos_gamma), b * kWidth, lanes[substeps - 1]);
+      L::StoreUnaligned(end_cos_pitch + b * kWidth, cos_gamma);
+    }
   }
 
   // Writes the velocities of the lanes' states after a substep: the position rates of

@@ -45,7 +45,9 @@ bool FartherThan(const UavState& a, const UavState& b, double distance_m) {
 
 }  // namespace
 
-bool SafetyShield::LevelsInside(const UavState& s) const {
+bool SafetyShield::LevelsInside(const ActionRollouts& rollouts, int action) const {
+  const UavState& s = rollouts.End(action);
+  const double cos_gamma = rollouts.EndCosPitch(action);
   const double margin = model_.shield.airspace_margin_m;
   if (margin <= 0.0) return true;
   static const std::pair<double, double> loads = LoadRange();
@@ -53,9 +55,9 @@ bool SafetyShield::LevelsInside(const UavState& s) const {
   // g (n - cos gamma) / v, gravity helping a push-over and hindering a pull-up; with
   // the load at its weakest over the manoeuvre (cos gamma -> 1 for the pull-up,
   // cos gamma for the push-over) the circle's radius is v^2 / (g n_eff)
-  const double n_eff = s.gamma_rad >= 0.0 ? std::cos(s.gamma_rad) - loads.first : loads.second - 1.0;
+  const double n_eff = s.gamma_rad >= 0.0 ? cos_gamma - loads.first : loads.second - 1.0;
   if (n_eff <= 0.0) return false;
-  const double height_to_level = LevellingHeight(s, n_eff, model_.flight.gravity_mps2);
+  const double height_to_level = LevellingHeight(s, cos_gamma, n_eff, model_.flight.gravity_mps2);
   if (s.gamma_rad >= 0.0) return s.z_m + height_to_level < model_.airspace.altitude_max_m - margin;
   return s.z_m - height_to_level > model_.airspace.altitude_min_m + margin;
 }
@@ -80,6 +82,13 @@ void SafetyShield::Prepare(const Engagement& e) {
   opp_next_.resize(static_cast<std::size_t>(e.uav_count()) * kActionCount);
   opp_ready_.assign(opp_next_.size(), 0);
   own_next_.resize(kActionCount);
+  own_next_id_ = -1;
+}
+
+void SafetyShield::ForgetOwnNextUnlessFor(int id) {
+  if (own_next_id_ == id) return;
+  own_ready_.assign(kActionCount, 0);
+  own_next_id_ = id;
 }
 
 const ActionRollouts& SafetyShield::Next(std::vector<ActionRollouts>& cache, std::vector<std::uint8_t>& ready, int slot,
@@ -111,8 +120,8 @@ unsigned SafetyShield::LastPeriodThreats(const ActionRollouts& own, int i, const
   if (!with_margin || margin_ == nullptr || quiet == 0) return threats;
   const SimdKernel kernel = ActiveRolloutKernel();
   if (kernel != SimdKernel::kScalar)
-    return threats | (InterceptsRow(opp.lanes().back(), own.End(i), own.EndVelocity(i), margin_->range_sq_m2,
-                                    margin_->cos_antenna_train_max, margin_->cos_aspect_max, kernel) &
+    return threats | (InterceptsLanes(opp.lanes().back(), own.lanes().back(), i, true, margin_->range_sq_m2,
+                                      margin_->cos_antenna_train_max, margin_->cos_aspect_max, kernel) &
                       quiet);
   for (int j = 0; j < kActionCount; ++j)
     if (((quiet >> j) & 1u) != 0 && (*margin_)(opp.End(j), opp.EndVelocity(j), own.End(i), own.EndVelocity(i)))
@@ -125,7 +134,7 @@ bool SafetyShield::Doomed(int id, int i, int k, int j, bool with_margin) {
   const ActionRollouts& own = Next(own_next_, own_ready_, i, rollouts_[id].End(i));
   std::array<std::uint8_t, kActionCount>& open = own_next_open_[i];
   if (fresh)  // the next period's actions that neither leave the airspace nor end past its margin
-    for (int i2 = 0; i2 < kActionCount; ++i2) open[i2] = !own.LeavesAirspace(i2) && LevelsInside(own.End(i2)) ? 1 : 0;
+    for (int i2 = 0; i2 < kActionCount; ++i2) open[i2] = !own.LeavesAirspace(i2) && LevelsInside(own, i2) ? 1 : 0;
   if (FartherThan(rollouts_[id].End(i), rollouts_[k].End(j), QuietDistance(model_))) {
     // the opponent cannot threaten it next period: doomed only if every own action leaves the airspace
     for (int i2 = 0; i2 < kActionCount; ++i2)
@@ -133,32 +142,56 @@ bool SafetyShield::Doomed(int id, int i, int k, int j, bool with_margin) {
     return true;
   }
   const ActionRollouts& opp = Next(opp_next_, opp_ready_, k * kActionCount + j, rollouts_[k].End(j));
-  for (int i2 = 0; i2 < kActionCount; ++i2)
-    if (open[i2] != 0 && !Threatened(own, i2, opp, with_margin)) return false;  // i2 escapes whatever opp does
+  const SimdKernel kernel = ActiveRolloutKernel();
+  if (kernel == SimdKernel::kScalar) {
+    for (int i2 = 0; i2 < kActionCount; ++i2)
+      if (open[i2] != 0 && !Threatened(own, i2, opp, with_margin)) return false;  // i2 escapes whatever opp does
+    return true;
+  }
+  // the own actions that the opponent action which threatened last threatens, as one
+  // column (in a doomed state it settles most of them at once); then each action left,
+  // against every opponent action as one row: the first with no threat escapes
+  unsigned left = 0;
+  for (int i2 = 0; i2 < kActionCount; ++i2) left |= open[i2] != 0 ? 1u << i2 : 0u;
+  if (threat_hint_ >= 0 && left != 0) left &= ~ThreatsToOwnActions(own, opp, threat_hint_, with_margin, kernel);
+  for (; left != 0; left &= left - 1) {
+    const unsigned threats = LastPeriodThreats(own, std::countr_zero(left), opp, with_margin);
+    if (threats == 0) return false;  // it escapes whatever opp does
+    threat_hint_ = std::countr_zero(threats);
+  }
   return true;
+}
+
+unsigned SafetyShield::ThreatsToOwnActions(const ActionRollouts& own, const ActionRollouts& opp, int j,
+                                           bool with_margin, SimdKernel kernel) const {
+  PeriodEvent events[kLanes];
+  game_->FirstEventsAgainst(own, opp, j, events);
+  unsigned threats = 0, quiet = 0;
+  for (int i = 0; i < kActionCount; ++i) {
+    threats |= Removes(events[i]) ? 1u << i : 0u;
+    quiet |= events[i] == PeriodEvent::kNone ? 1u << i : 0u;
+  }
+  if (!with_margin || margin_ == nullptr || quiet == 0) return threats;
+  return threats | (InterceptsLanes(own.lanes().back(), opp.lanes().back(), j, false, margin_->range_sq_m2,
+                                    margin_->cos_antenna_train_max, margin_->cos_aspect_max, kernel) &
+                    quiet);
 }
 
 bool SafetyShield::Threatened(const ActionRollouts& own, int i, const ActionRollouts& opp, bool with_margin) {
   // the opponent action that threatened last is tried first: one pair settles most
-  // doomed actions, where a row costs fifteen (the answer does not depend on the order)
+  // doomed actions (the answer does not depend on the order)
   if (threat_hint_ >= 0 && LastPeriodThreat(own, i, opp, threat_hint_, with_margin)) return true;
-  if (ActiveRolloutKernel() == SimdKernel::kScalar) {
-    for (int j = 0; j < kActionCount; ++j) {
-      if (j == threat_hint_ || !LastPeriodThreat(own, i, opp, j, with_margin)) continue;
-      threat_hint_ = j;
-      return true;
-    }
-    return false;
+  for (int j = 0; j < kActionCount; ++j) {
+    if (j == threat_hint_ || !LastPeriodThreat(own, i, opp, j, with_margin)) continue;
+    threat_hint_ = j;
+    return true;
   }
-  const unsigned threats = LastPeriodThreats(own, i, opp, with_margin);
-  if (threats == 0) return false;
-  threat_hint_ = std::countr_zero(threats);
-  return true;
+  return false;
 }
 
 ThreatCounts SafetyShield::Threats(const Engagement& e, int id, std::span<const int> chosen) {
   assert(game_ != nullptr && id < static_cast<int>(rollouts_.size()));
-  own_ready_.assign(kActionCount, 0);
+  ForgetOwnNextUnlessFor(id);
   const ActionRollouts& own = rollouts_[id];
   ThreatCounts threats{};
   int pairs = 0;
@@ -178,7 +211,7 @@ ThreatCounts SafetyShield::Threats(const Engagement& e, int id, std::span<const 
     }
   }
   for (int i = 0; i < kActionCount; ++i) {
-    if (own.LeavesAirspace(i) || !LevelsInside(own.End(i)) || HitsTeammate(e, id, i, chosen)) threats[i] = pairs + 1;
+    if (own.LeavesAirspace(i) || !LevelsInside(own, i) || HitsTeammate(e, id, i, chosen)) threats[i] = pairs + 1;
   }
   return threats;
 }
@@ -195,7 +228,7 @@ bool SafetyShield::HitsTeammate(const Engagement& e, int id, int i, std::span<co
 
 bool SafetyShield::Safe(const Engagement& e, int id, int i, std::span<const int> chosen) {
   const ActionRollouts& own = rollouts_[id];
-  if (own.LeavesAirspace(i) || !LevelsInside(own.End(i)) || HitsTeammate(e, id, i, chosen)) return false;
+  if (own.LeavesAirspace(i) || !LevelsInside(own, i) || HitsTeammate(e, id, i, chosen)) return false;
   const auto opponent = [&](int k) { return e.uav(k).alive && e.uav(k).team != e.uav(id).team; };
   // the period's own removals first: each is one comparison, where a depth-2 proof is a search
   events_.resize(static_cast<std::size_t>(e.uav_count()) * kActionCount);
@@ -227,7 +260,7 @@ int SafetyShield::FirstSafeByPreference(const Engagement& e, int id, std::span<c
     order[i] = i;
   }
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return preference[a] > preference[b]; });
-  own_ready_.assign(kActionCount, 0);
+  ForgetOwnNextUnlessFor(id);
   for (int i : order)
     if (Safe(e, id, i, chosen)) return i;
   return -1;
@@ -235,11 +268,11 @@ int SafetyShield::FirstSafeByPreference(const Engagement& e, int id, std::span<c
 
 ThreatKind SafetyShield::Kind(const Engagement& e, int id, int action, std::span<const int> chosen) {
   assert(game_ != nullptr && id < static_cast<int>(rollouts_.size()));
-  own_ready_.assign(kActionCount, 0);
+  ForgetOwnNextUnlessFor(id);
   const ActionRollouts& own = rollouts_[id];
   if (own.LeavesAirspace(action)) return ThreatKind::kCrash;
   if (HitsTeammate(e, id, action, chosen)) return ThreatKind::kCrash;
-  ThreatKind worst = LevelsInside(own.End(action)) ? ThreatKind::kNone : ThreatKind::kMargin;
+  ThreatKind worst = LevelsInside(own, action) ? ThreatKind::kNone : ThreatKind::kMargin;
   for (int k = 0; k < e.uav_count(); ++k) {
     if (!e.uav(k).alive || e.uav(k).team == e.uav(id).team) continue;
     for (int j = 0; j < kActionCount; ++j) {

@@ -71,8 +71,9 @@ class SafetyShield {
                             std::span<const int> chosen);
   // whether own action i collides with a teammate's chosen action (ShieldParams::teammates)
   bool HitsTeammate(const Engagement& engagement, int id, int i, std::span<const int> chosen) const;
-  // whether from `s` the UAV can level off inside the airspace's margin (ShieldParams::airspace_margin_m)
-  bool LevelsInside(const UavState& s) const;
+  // whether from rollouts.End(action) the UAV can level off inside the airspace's margin
+  // (ShieldParams::airspace_margin_m)
+  bool LevelsInside(const ActionRollouts& rollouts, int action) const;
   // whether the look-ahead's last period, own action i against opp action j, threatens
   bool LastPeriodThreat(const ActionRollouts& own, int i, const ActionRollouts& opp, int j,
                         bool with_margin = true) const;
@@ -80,7 +81,12 @@ class SafetyShield {
   unsigned LastPeriodThreats(const ActionRollouts& own, int i, const ActionRollouts& opp,
                              bool with_margin = true) const;
   // whether any opponent action threatens own action i in the look-ahead's last period
+  // (the scalar reference's proof, pair by pair)
   bool Threatened(const ActionRollouts& own, int i, const ActionRollouts& opp, bool with_margin);
+  // the own actions that opponent action j threatens in the look-ahead's last period,
+  // bit i for action i (a SIMD kernel's column)
+  unsigned ThreatsToOwnActions(const ActionRollouts& own, const ActionRollouts& opp, int j, bool with_margin,
+                               SimdKernel kernel) const;
   const ActionRollouts& Next(std::vector<ActionRollouts>& cache, std::vector<std::uint8_t>& ready, int slot,
                              const UavState& from);
 
@@ -93,6 +99,9 @@ class SafetyShield {
   // each opponent's (by id * 15 + action), computed when first needed
   std::vector<ActionRollouts> own_next_, opp_next_;
   std::vector<std::uint8_t> own_ready_, opp_ready_;
+  int own_next_id_ = -1;  // whose own_next_ holds (Prepare forgets it)
+  // own_next_ stays while the same UAV decides in the same state (a search, then the full count)
+  void ForgetOwnNextUnlessFor(int id);
   // by own action: which next-period actions stay inside the airspace and its margin
   std::array<std::array<std::uint8_t, kActionCount>, kActionCount> own_next_open_{};
   int threat_hint_ = -1;                          // Threatened's: the opponent action that threatened last

@@ -53,7 +53,8 @@ Flown Rollout(const UavState& start, SimdKernel kernel, Trig trig, const FlightP
   Flown flown;
   flown.states.resize(static_cast<std::size_t>(kActionCount) * substeps);
   std::vector<SubstepLanes> lanes(substeps);
-  RolloutActions(start, f, substeps, f.decision_period_s / substeps, flown.states, lanes, kernel, trig);
+  double cos_pitch[kLanes];
+  RolloutActions(start, f, substeps, f.decision_period_s / substeps, flown.states, lanes, cos_pitch, kernel, trig);
   for (int a = 0; a < kActionCount; ++a) {
     for (int k = 0; k < substeps; ++k) {
       const UavState& s = flown.states[a * substeps + k];
@@ -63,6 +64,11 @@ Flown Rollout(const UavState& start, SimdKernel kernel, Trig trig, const FlightP
       flown.velocities.push_back({l.vel_x[a], l.vel_y[a], l.vel_z[a]});
       flown.velocities_of_states.push_back(Velocity(s));
     }
+    const double end_pitch = flown.states[a * substeps + substeps - 1].gamma_rad;
+    if (trig == Trig::kLibm || kernel == SimdKernel::kScalar)
+      EXPECT_EQ(cos_pitch[a], std::cos(end_pitch)) << a;
+    else
+      EXPECT_NEAR(cos_pitch[a], std::cos(end_pitch), 1e-15) << a;
   }
   return flown;
 }
@@ -186,7 +192,7 @@ TEST(RolloutKernels, EveryShapingRowWithScalarMathIsTheReferenceToTheBit) {
 // Close pairs of every kind: tail chases in range either way round, head-on
 // collisions, passes, and far pairs, in the plain and the full game, with interceptions
 // judged at every substep or at the decision instants only.
-TEST(RolloutKernels, EveryEventRowIsFirstEventToTheBit) {
+TEST(RolloutKernels, EveryEventRowAndColumnIsFirstEventToTheBit) {
   if (SimdKernelsHere().empty()) GTEST_SKIP() << "no SIMD kernel on this CPU";
   Rng rng(3201);
   int counted[5] = {};
@@ -237,7 +243,7 @@ TEST(RolloutKernels, EveryEventRowIsFirstEventToTheBit) {
     EXPECT_GT(counted[static_cast<int>(e)], 100) << static_cast<int>(e);
 }
 
-TEST(RolloutKernels, EveryInterceptsRowIsTheInterceptionTestToTheBit) {
+TEST(RolloutKernels, EveryInterceptsLanesIsTheInterceptionTestToTheBit) {
   if (SimdKernelsHere().empty()) GTEST_SKIP() << "no SIMD kernel on this CPU";
   Rng rng(505);
   const Model model;
@@ -258,11 +264,19 @@ TEST(RolloutKernels, EveryInterceptsRowIsTheInterceptionTestToTheBit) {
     unsigned want = 0;
     for (int j = 0; j < kActionCount; ++j)
       want |= test(u.End(j), u.EndVelocity(j), t.End(at), t.EndVelocity(at)) ? 1u << j : 0u;
-    for (SimdKernel kernel : SimdKernelsHere())
-      ASSERT_EQ(InterceptsRow(u.lanes().back(), t.End(at), t.EndVelocity(at), test.range_sq_m2,
-                              test.cos_antenna_train_max, test.cos_aspect_max, kernel),
+    unsigned want_targets = 0;  // the other way round: action `at` of t intercepting each of u's
+    for (int j = 0; j < kActionCount; ++j)
+      want_targets |= test(t.End(at), t.EndVelocity(at), u.End(j), u.EndVelocity(j)) ? 1u << j : 0u;
+    for (SimdKernel kernel : SimdKernelsHere()) {
+      ASSERT_EQ(InterceptsLanes(u.lanes().back(), t.lanes().back(), at, true, test.range_sq_m2,
+                                test.cos_antenna_train_max, test.cos_aspect_max, kernel),
                 want)
           << SimdKernelName(kernel) << " trial " << trial;
+      ASSERT_EQ(InterceptsLanes(u.lanes().back(), t.lanes().back(), at, false, test.range_sq_m2,
+                                test.cos_antenna_train_max, test.cos_aspect_max, kernel),
+                want_targets)
+          << SimdKernelName(kernel) << " trial " << trial;
+    }
     hits += std::popcount(want);
   }
   EXPECT_GT(hits, 100);
@@ -329,8 +343,9 @@ TEST(RolloutKernels, KernelNamesParseAndABadOneSaysWhatWasExpected) {
 TEST(RolloutKernels, AShortBufferIsRefused) {
   std::vector<UavState> out(10), enough(150);
   std::vector<SubstepLanes> lanes(10), too_few(9);
-  EXPECT_THROW(RolloutActions({}, {}, 10, 0.1, out, lanes, SimdKernel::kScalar), std::invalid_argument);
-  EXPECT_THROW(RolloutActions({}, {}, 10, 0.1, enough, too_few, SimdKernel::kScalar), std::invalid_argument);
+  double cos_pitch[kLanes];
+  EXPECT_THROW(RolloutActions({}, {}, 10, 0.1, out, lanes, cos_pitch, SimdKernel::kScalar), std::invalid_argument);
+  EXPECT_THROW(RolloutActions({}, {}, 10, 0.1, enough, too_few, cos_pitch, SimdKernel::kScalar), std::invalid_argument);
   LaneEvent events[kLanes];
   EXPECT_THROW(FirstEventRow({}, lanes, 0, {}, lanes, {}, events, SimdKernel::kScalar), std::invalid_argument);
 }
