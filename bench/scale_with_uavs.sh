@@ -4,7 +4,7 @@
 # scenario, EPISODES episodes at one time limit on one worker thread. Prints per
 # scenario the wall time, the decisions made (every live UAV decides once per
 # decision period, both sides), the microseconds per decision, and the wall time
-# per flown second of engagement, less the fixed cost of a run (start-up, loading the
+# per flown second of engagement (in ms), less the fixed cost of a run (start-up, loading the
 # models: an eval of one 1 s episode, timed first); the shield's cost is the ratio of
 # its rows to the pure ones. The machine is noisy: compare rows of one run.
 #
@@ -19,7 +19,7 @@ wingman=${WINGMAN:-build/wingman}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 period=$("$wingman" config | sed -n 's/^decision_period_s = \([0-9.]*\).*/\1/p')
-echo "| scenario | red | episodes | wall s | decisions | µs per decision | wall s per flown s |"
+echo "| scenario | red | episodes | wall s | decisions | µs per decision | ms per flown s |"
 echo "|---|---|---|---|---|---|---|"
 timed() {  # seconds one eval takes
   local start end
@@ -62,7 +62,7 @@ for duration, times in removals.values():
     # every UAV decides each period until it is removed
     decisions += alive * steps - sum(max(0, steps - int(round(t / period))) for t in times)
 print(f"| {scenario} | {red} | {episodes} | {wall:.1f} | {decisions} | {1e6 * wall / max(decisions, 1):.0f} | "
-      f"{wall / max(flown, 1e-9):.3f} |")
+      f"{1e3 * wall / max(flown, 1e-9):.3f} |")
 PY
   done
 done
