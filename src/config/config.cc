@@ -417,15 +417,6 @@ std::vector<Field> BuildFields() {
                       "shield, and where it would have refused the proposal the transition names the refusal and its "
                       "choice for the large-margin loss (DAgger)",
                       WINGMAN_BOOL(schedule.teacher.shadow)));
-  f.push_back(
-      Choice("teacher.teammate_labels",
-             "experimental, with learner.loss = imitation: the teammates a label keeps clear of: chosen (those "
-             "that already chose, with their choice, as the shield flies), none, or any_action (every teammate, "
-             "whatever it does)",
-             WINGMAN_ENUM(TeammateLabels, schedule.teacher.teammate_labels),
-             {{TeammateLabels::kChosen, "chosen"},
-              {TeammateLabels::kNone, "none"},
-              {TeammateLabels::kAnyAction, "any_action"}}));
   f.push_back(Number("teacher.anneal_fraction",
                      "training behind the shield: > 0, each red flies an episode behind it with probability max(0, 1 - "
                      "t / (this x the stage's steps)), alone otherwise; 0, always behind it",

@@ -89,11 +89,6 @@ struct LearnerConfig {
 /// worst case over the opponents' next actions.
 enum class LessonThreats { kAll, kCrashes };
 
-/// Which teammates an imitation label (learner.loss = imitation) keeps clear of: those that
-/// already chose this period, with their choice (as the shield flies), none, or every
-/// teammate whatever it does (any of its 15 actions: what the inputs can show).
-enum class TeammateLabels { kChosen, kNone, kAnyAction };
-
 /// The shield as a teacher in training behind it (schedule.shield; beyond the
 /// paper, docs/experiments/shield-teacher.md): what a refused proposal teaches, and how the shield
 /// leaves so that the network ends the turn flying alone.
@@ -119,9 +114,6 @@ struct TeacherConfig {
   // of every decision (the shield's choice for the network's own ranking, not for
   // an exploring proposal)
   bool label_every_decision = false;
-  // imitation's labels: the teammates they keep clear of (the flown action keeps the
-  // shield's own rule, the teammates that already chose)
-  TeammateLabels teammate_labels = TeammateLabels::kChosen;
 };
 
 /// `train --recipe team` (beyond the paper, docs/recipe.md): what the recipe adds to

@@ -35,17 +35,7 @@ ShieldTeacher::Decision ShieldTeacher::Decide(sim::SafetyShield& shield, const s
     // shield's choice for it is the label; otherwise decide again on the ranking alone
     const bool greedy =
         q.size() == sim::kActionCount && static_cast<int>(std::max_element(q.begin(), q.end()) - q.begin()) == proposed;
-    if (config_.teammate_labels == config::TeammateLabels::kChosen) {
-      d.label = greedy || q.size() != sim::kActionCount ? d.flown : shield.Decide(engagement, id, q, chosen);
-    } else {
-      // the label keeps clear of no teammate, or of every one whatever it does
-      label_chosen_.assign(chosen.size(), -1);
-      if (config_.teammate_labels == config::TeammateLabels::kAnyAction)
-        for (std::size_t m = 0; m < label_chosen_.size(); ++m)
-          if (static_cast<int>(m) != id) label_chosen_[m] = sim::SafetyShield::kAnyAction;
-      const std::span<const float> ranking = q.size() == sim::kActionCount ? q : std::span<const float>{};
-      d.label = ranking.empty() ? d.flown : shield.Decide(engagement, id, ranking, label_chosen_);
-    }
+    d.label = greedy || q.size() != sim::kActionCount ? d.flown : shield.Decide(engagement, id, q, chosen);
   }
   return d;
 }

@@ -77,7 +77,6 @@ class ShieldTeacher {
   double r_intercepted_, r_punish_;
   double probability_ = 1.0;
   std::vector<std::uint8_t> shielded_;
-  std::vector<int> label_chosen_;  // Decide's, for teacher.teammate_labels other than chosen
   ShieldCounts counts_;
 };
 

@@ -211,10 +211,6 @@ void CheckLevers(const config::Settings& settings, const StageSpec& stage) {
         "learner.loss = imitation with teacher.anneal_fraction > 0: expected teacher.shadow = true (a learner flying "
         "alone unwatched would have no labels)");
   }
-  if (!imitates && teacher.teammate_labels != config::TeammateLabels::kChosen) {
-    throw std::invalid_argument(
-        "teacher.teammate_labels: expected learner.loss = imitation (it sets what imitation's labels keep clear of)");
-  }
   if (imitates && (teacher.lesson || settings.learner.margin_loss_weight > 0.0)) {
     throw std::invalid_argument(
         "learner.loss = imitation: expected teacher.lesson = false and learner.margin_loss_weight = 0 (they shape "

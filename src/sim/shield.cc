@@ -220,17 +220,7 @@ bool SafetyShield::HitsTeammate(const Engagement& e, int id, int i, std::span<co
   if (!model_.shield.teammates) return false;
   for (std::size_t mate = 0; mate < chosen.size(); ++mate) {
     const int m = static_cast<int>(mate);
-    if (m == id || (chosen[mate] < 0 && chosen[mate] != kAnyAction) || !e.uav(m).alive ||
-        e.uav(m).team != e.uav(id).team)
-      continue;
-    if (chosen[mate] == kAnyAction) {
-      PeriodEvent events[kLanes];
-      game_->FirstEvents(rollouts_[id], i, rollouts_[m], events, false);
-      if (std::any_of(events, events + kActionCount,
-                      [](PeriodEvent event) { return event == PeriodEvent::kCollision; }))
-        return true;
-      continue;
-    }
+    if (m == id || chosen[mate] < 0 || !e.uav(m).alive || e.uav(m).team != e.uav(id).team) continue;
     if (game_->FirstEvent(rollouts_[id], i, rollouts_[m], chosen[mate], false) == PeriodEvent::kCollision) return true;
   }
   return false;

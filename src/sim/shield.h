@@ -33,14 +33,10 @@ enum class ThreatKind { kNone, kMargin, kCrash, kIntercepted };
 
 class SafetyShield {
  public:
-  /// In `chosen`: a teammate to keep clear of whatever it does (any of its 15 actions).
-  static constexpr int kAnyAction = -2;
-
   /// Computes the rollouts of every live UAV for the decision at hand (once per team decision).
   void Prepare(const Engagement& engagement);
   /// The threat counts of UAV `id`'s actions; Prepare must have seen this state.
-  /// `chosen` holds, by UAV id, the actions teammates already chose (-1: none yet;
-  /// kAnyAction: every action it may choose).
+  /// `chosen` holds, by UAV id, the actions teammates already chose (-1: none yet).
   ThreatCounts Threats(const Engagement& engagement, int id, std::span<const int> chosen = {});
   /// The action to fly: among the actions with the fewest threats (none, when any
   /// is safe), the one `preference` ranks highest (the lowest index on ties).

@@ -160,15 +160,6 @@ TEST(ShieldTeacher, EveryDecisionIsLabelledWithTheShieldsChoiceForTheRanking) {
   const ShieldTeacher::Decision w = teacher.Watch(shield, e, 0, straight, q, {});
   EXPECT_EQ(w.flown, straight);
   EXPECT_EQ(w.label, expected);
-  // labels that keep clear of no teammate, or of every one: in a duel as the default
-  for (config::TeammateLabels rule : {config::TeammateLabels::kNone, config::TeammateLabels::kAnyAction}) {
-    config::TeacherConfig other = labelled;
-    other.teammate_labels = rule;
-    ShieldTeacher t(m, Role::kPursuit, other);
-    t.StartEpisode(1, 2);
-    EXPECT_EQ(t.Decide(shield, e, 0, straight, q, {}).label, expected);
-    EXPECT_EQ(t.Decide(far_shield, apart, 0, climb, q, {}).label, straight);
-  }
   // without the setting no label is made
   ShieldTeacher plain(m, Role::kPursuit, {});
   plain.StartEpisode(1, 2);

@@ -350,10 +350,6 @@ TEST(Trainer, AnImitationTurnLearnsTheShieldsChoicesAndItsWrongCombinationsAreRe
   config::Settings with_lesson = shielded;
   with_lesson.schedule.teacher.lesson = true;
   refused(with_lesson, "expected teacher.lesson = false and learner.margin_loss_weight = 0");
-  config::Settings td_labels = TeacherTurnSettings();
-  td_labels.schedule.shield = true;
-  td_labels.schedule.teacher.teammate_labels = config::TeammateLabels::kAnyAction;
-  refused(td_labels, "teacher.teammate_labels: expected learner.loss = imitation");
 
   config::Settings watched = unwatched;
   watched.schedule.teacher.shadow = true;

@@ -157,25 +157,6 @@ TEST(SafetyShield, GivesWayToATeammateThatAlreadyChose) {
   EXPECT_EQ(blind.Threats(off, 0, chosen)[kStraightHold], 0);
 }
 
-// kAnyAction: a teammate kept clear of whatever it does, before it chose
-TEST(SafetyShield, KeepsClearOfATeammateWhateverItDoes) {
-  const Model m;
-  // two reds head-on 300 m apart, the blue far away
-  const Engagement e = Make(m, {2, 1}, {Level(0, 0, 7000, 0.0), Level(0, 300, 7000, kPi), Level(0, 30000, 7000, kPi)});
-  SafetyShield shield;
-  shield.Prepare(e);
-  const std::vector<int> any = {-1, SafetyShield::kAnyAction, SafetyShield::kAnyAction};  // the blue is no teammate
-  const ThreatCounts worst = shield.Threats(e, 0, any);
-  // straight on meets some action of the teammate's, so does each action its choice straight on meets
-  EXPECT_EQ(worst[kStraightHold], kActionCount + 1);
-  const ThreatCounts given = shield.Threats(e, 0, std::vector<int>{-1, kStraightHold, -1});
-  for (int i = 0; i < kActionCount; ++i) EXPECT_GE(worst[i], given[i]) << "the worst case holds the given choice's";
-  // and the search decides among the least threatened, as the counts rank them
-  std::vector<float> preference(kActionCount, 0.0f);
-  preference[kStraightHold] = 1.0f;
-  EXPECT_EQ(worst[shield.Decide(e, 0, preference, any)], *std::min_element(worst.begin(), worst.end()));
-}
-
 TEST(SafetyShield, TiesGoToThePreferenceThenTheLowestIndex) {
   ThreatCounts t{};
   t.fill(3);
