@@ -102,18 +102,18 @@ double MatrixGame::Shaping(const UavState& own_end, const UavState& opp_end) con
 
 PeriodEvent MatrixGame::FirstEvent(const ActionRollouts& own, int i, const ActionRollouts& opp, int j,
                                    bool interceptions) const {
-  const MatrixGameParams& p = model_->matrix_game;
+  // the rules the SIMD rows read too (rules_, fixed at construction)
   if (own.LeavesAirspace(i)) return PeriodEvent::kOwnExit;
   if (!MayMeet(own, opp)) return PeriodEvent::kNone;
-  const bool collisions = !p.plain;
-  const double collision_sq = model_->airspace.collision_distance_m * model_->airspace.collision_distance_m;
+  const bool collisions = rules_.collisions;
+  const double collision_sq = rules_.collision_sq_m2;
   Vec3 own_before = Position(own.start()), opp_before = Position(opp.start());
   for (int k = 0; k < own.substeps(); ++k) {
     const Vec3 own_now = Position(own.At(i, k)), opp_now = Position(opp.At(j, k));
     if (collisions && ClosestApproachSq(own_before, own_now, opp_before, opp_now) < collision_sq)
       return PeriodEvent::kCollision;
     const bool decision_instant = k + 1 == own.substeps();
-    if (interceptions && (decision_instant || !model_->interception.at_decisions_only)) {
+    if (interceptions && (decision_instant || !rules_.at_decisions_only)) {
       const UavState &own_state = own.At(i, k), &opp_state = opp.At(j, k);
       const Vec3 own_velocity = own.VelocityAt(i, k), opp_velocity = opp.VelocityAt(j, k);
       if (intercepts_(own_state, own_velocity, opp_state, opp_velocity)) return PeriodEvent::kIntercepts;
@@ -122,7 +122,7 @@ PeriodEvent MatrixGame::FirstEvent(const ActionRollouts& own, int i, const Actio
     own_before = own_now;
     opp_before = opp_now;
   }
-  const double h = p.collision_horizon_s;
+  const double h = rules_.collision_horizon_s;
   if (collisions && h > 0.0) {
     const Vec3 ov = own.EndVelocity(i);
     const Vec3 pv = opp.EndVelocity(j);

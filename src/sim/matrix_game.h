@@ -36,13 +36,14 @@ class ActionRollouts {
   void Compute(const UavState& start, const Model& model, SimdKernel kernel = ActiveRolloutKernel());
   const UavState& At(int action, int substep) const { return states_[action * substeps_ + substep]; }
   const UavState& End(int action) const { return At(action, substeps_ - 1); }
-  /// Velocity(At(action, substep)), computed with the rollouts.
+  /// The velocity at At(action, substep), computed with the rollouts (Velocity's to
+  /// the bit with the scalar kernel, within libmvec's rounding with a SIMD one).
   Vec3 VelocityAt(int action, int substep) const {
     const SubstepLanes& s = lanes_[substep];
     return {s.vel_x[action], s.vel_y[action], s.vel_z[action]};
   }
   Vec3 EndVelocity(int action) const { return VelocityAt(action, substeps_ - 1); }
-  /// cos of End(action)'s pitch, computed with the rollouts.
+  /// cos of End(action)'s pitch, computed with the rollouts (as VelocityAt).
   double EndCosPitch(int action) const { return end_cos_pitch_[action]; }
   /// Every action's position, velocity and speed by substep, as SIMD lanes.
   std::span<const SubstepLanes> lanes() const { return lanes_; }
@@ -57,10 +58,10 @@ class ActionRollouts {
   const EndLanes& ends() const { return ends_; }
 
  private:
-  EndLanes ends_;
+  EndLanes ends_{};
   std::vector<UavState> states_;
   std::vector<SubstepLanes> lanes_;
-  alignas(64) double end_cos_pitch_[kLanes];
+  alignas(64) double end_cos_pitch_[kLanes]{};
   std::array<std::uint8_t, kActionCount> leaves_{};
   UavState start_;
   int substeps_ = 0;
@@ -103,7 +104,9 @@ class MatrixGame {
   void FirstEventsAgainst(const ActionRollouts& own, const ActionRollouts& opp, int j, std::span<PeriodEvent> events,
                           bool interceptions = true) const;
   PayoffMatrix Matrix(const ActionRollouts& own, const ActionRollouts& opp) const;
-  /// Score_i = sum over opponents of min_j G_ij.
+  /// Score_i = sum over opponents of min_j G_ij (the shaping a row at a time with the
+  /// process's rollout kernel: Payoff's to the bit with the scalar one, within
+  /// libmvec's rounding with a SIMD one).
   Scores Score(const ActionRollouts& own, std::span<const ActionRollouts* const> opponents) const;
   /// The payoff of two given end states with no interception in between
   /// (the shaping alone); what Payoff uses at the end of the period.

@@ -12,10 +12,6 @@
 #include "sim/dynamics.h"
 #include "sim/rollout_lanes.h"
 
-#if defined(__x86_64__)
-#define WINGMAN_X86 1
-#endif
-
 namespace wingman::sim {
 namespace {
 
@@ -97,7 +93,7 @@ bool SimdKernelSupported(SimdKernel kernel) {
     case SimdKernel::kBest:
     case SimdKernel::kScalar:
       return true;
-#ifdef WINGMAN_X86
+#ifdef WINGMAN_SIMD_KERNELS
     case SimdKernel::kAvx2:
       return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
     case SimdKernel::kAvx512:
@@ -161,7 +157,7 @@ void RolloutActions(const UavState& start, const FlightParams& flight, int subst
   if (!SimdKernelSupported(kernel))
     throw std::invalid_argument("RolloutActions: this CPU does not run " + std::string(SimdKernelName(kernel)));
   kernel = ResolveSimdKernel(kernel);
-#ifdef WINGMAN_X86
+#ifdef WINGMAN_SIMD_KERNELS
   if (kernel == SimdKernel::kAvx2 || kernel == SimdKernel::kAvx512) {
     const rollout_lanes::Envelope envelope{flight.gravity_mps2, flight.speed_min_mps, flight.speed_max_mps,
                                            flight.pitch_limit_rad};
@@ -181,7 +177,7 @@ void FirstEventRow(const UavState& own_start, std::span<const SubstepLanes> own,
   RequireSimd(kernel, "FirstEventRow");
   if (own.empty() || own.size() != opp.size() || i < 0 || i >= kActionCount || events.size() < kLanes)
     throw std::invalid_argument("FirstEventRow: two rollouts of the same substeps, an action and 16 events expected");
-#ifdef WINGMAN_X86
+#ifdef WINGMAN_SIMD_KERNELS
   const rollout_lanes::EventRowKernel row = ResolveSimdKernel(kernel) == SimdKernel::kAvx512
                                                 ? rollout_lanes::FirstEventRowAvx512
                                                 : rollout_lanes::FirstEventRowAvx2;
@@ -197,7 +193,7 @@ void FirstEventColumn(const UavState& own_start, std::span<const SubstepLanes> o
   if (own.empty() || own.size() != opp.size() || j < 0 || j >= kActionCount || events.size() < kLanes)
     throw std::invalid_argument(
         "FirstEventColumn: two rollouts of the same substeps, an action and 16 events expected");
-#ifdef WINGMAN_X86
+#ifdef WINGMAN_SIMD_KERNELS
   const rollout_lanes::EventColumnKernel column = ResolveSimdKernel(kernel) == SimdKernel::kAvx512
                                                       ? rollout_lanes::FirstEventColumnAvx512
                                                       : rollout_lanes::FirstEventColumnAvx2;
@@ -210,7 +206,7 @@ unsigned InterceptsLanes(const SubstepLanes& lanes, const SubstepLanes& single, 
                          double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max, SimdKernel kernel) {
   RequireSimd(kernel, "InterceptsLanes");
   if (index < 0 || index >= kActionCount) throw std::invalid_argument("InterceptsLanes: index must be an action");
-#ifdef WINGMAN_X86
+#ifdef WINGMAN_SIMD_KERNELS
   const rollout_lanes::InterceptsLanesKernel test = ResolveSimdKernel(kernel) == SimdKernel::kAvx512
                                                         ? rollout_lanes::InterceptsLanesAvx512
                                                         : rollout_lanes::InterceptsLanesAvx2;
@@ -242,7 +238,7 @@ void PursuitShapingRow(const EndLanes& own, int i, const EndLanes& opp, const Sh
   if (!SimdKernelSupported(kernel))
     throw std::invalid_argument("PursuitShapingRow: this CPU does not run " + std::string(SimdKernelName(kernel)));
   kernel = ResolveSimdKernel(kernel);
-#ifdef WINGMAN_X86
+#ifdef WINGMAN_SIMD_KERNELS
   if (kernel == SimdKernel::kAvx2 || kernel == SimdKernel::kAvx512) {
     const rollout_lanes::ShapingKernel row =
         kernel == SimdKernel::kAvx512 ? rollout_lanes::ShapingRowAvx512 : rollout_lanes::ShapingRowAvx2;

@@ -6,7 +6,7 @@
 //
 // The lanes do the scalar reference's arithmetic in its order (no FMA contraction), so
 // with glibc's scalar sin and cos (Trig::kLibm) they agree with it to the bit; libmvec's
-// sin and cos are within 4 ulp of it, and the rollouts within the tolerance
+// sin and cos are within 4 ulp of the exact values, and the rollouts within the tolerance
 // tests/sim/rollout_kernels_test.cc states (docs/speed.md, issue 32 item 1).
 #pragma once
 
@@ -23,7 +23,7 @@ namespace wingman::sim {
 enum class SimdKernel {
   kBest,    // the fastest this CPU runs
   kScalar,  // the scalar reference (Rk4Step, action by action)
-  kAvx2,    // AVX2 + FMA, 4 lanes
+  kAvx2,    // AVX2, 4 lanes (libmvec's AVX2 functions need FMA too)
   kAvx512,  // AVX-512F, 8 lanes
 };
 

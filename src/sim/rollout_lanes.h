@@ -1,7 +1,9 @@
 // Internal to the rollout kernels (sim/rollout_kernels.h): the lanes' RK4, written once
 // over a vector type and instantiated by one translation unit per instruction set, each
-// compiled for that set alone. It includes only plain structs, so nothing inline that
-// other translation units share is ever emitted here with the wider instructions.
+// compiled for that set alone. Its instantiations have internal linkage (the traits live
+// in anonymous namespaces), and it uses nothing inline from the headers it includes
+// (plain structs, <cmath>'s C functions), so nothing that other translation units share
+// is ever emitted here with the wider instructions: keep it so.
 #pragma once
 
 #include <cmath>

@@ -2,7 +2,8 @@
 // few fixed runs, written down once. Any change of behaviour — dynamics,
 // interception, the matrix game, allocation, RNG streams, the writers — changes
 // a hash and fails here; a deliberate change updates the hash in the same
-// commit and says why. The eval hashes are checked at 1, 2 and 8 worker threads.
+// commit and says why. The eval hashes are checked at 1, 2 and 8 worker threads,
+// the trajectories under every rollout kernel the CPU runs.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "cli/cli_support.h"
+#include "sim/rollout_kernels.h"
 
 namespace wingman::testing {
 namespace {
@@ -30,13 +32,20 @@ struct Golden {
   const char* trajectory_sha256;
 };
 
+// Each golden run holds under every rollout kernel this CPU runs (sim/rollout_kernels.h):
+// the scalar reference's, AVX2's and AVX-512's predictions make the same decisions.
 void ExpectGoldenTrajectory(const Golden& g) {
-  const fs::path out = TempDir("golden");
-  const Result r = RunWingman(std::string("simulate ") + g.args + " --out " + out.string());
-  ASSERT_EQ(r.code, 0) << g.args << ": " << r.output;
-  EXPECT_EQ(Sha256(out / "trajectory.csv"), g.trajectory_sha256)
-      << g.args << ": the engagement changed; if on purpose, update the hash with the reason";
-  fs::remove_all(out);
+  for (sim::SimdKernel kernel : {sim::SimdKernel::kScalar, sim::SimdKernel::kAvx2, sim::SimdKernel::kAvx512}) {
+    if (!sim::SimdKernelSupported(kernel)) continue;
+    const std::string name(sim::SimdKernelName(kernel));
+    const fs::path out = TempDir("golden");
+    const Result r =
+        RunWingman(std::string("simulate ") + g.args + " --out " + out.string(), "WINGMAN_SIMD=" + name + " ");
+    ASSERT_EQ(r.code, 0) << g.args << ": " << r.output;
+    EXPECT_EQ(Sha256(out / "trajectory.csv"), g.trajectory_sha256)
+        << g.args << " (" << name << " kernel): the engagement changed; if on purpose, update the hash with the reason";
+    fs::remove_all(out);
+  }
 }
 
 TEST(Golden, MatrixVersusMatrix2v2) {

@@ -222,16 +222,24 @@ TEST(RolloutKernels, EveryEventRowAndColumnIsFirstEventToTheBit) {
                            InterceptionTest(model.interception).range_sq_m2,
                            InterceptionTest(model.interception).cos_antenna_train_max,
                            InterceptionTest(model.interception).cos_aspect_max};
-          LaneEvent row[kLanes];
+          LaneEvent row[kLanes], column[kLanes];
           FirstEventRow(a.start(), a.lanes(), i, b.start(), b.lanes(), rules, row, kernel);
+          // the column: every own action as a lane against opponent action i
+          FirstEventColumn(a.start(), a.lanes(), b.start(), b.lanes(), i, rules, column, kernel);
+          static constexpr PeriodEvent kByLane[] = {PeriodEvent::kNone, PeriodEvent::kCollision,
+                                                    PeriodEvent::kIntercepts, PeriodEvent::kIntercepted};
           for (int j = 0; j < kActionCount; ++j) {
-            PeriodEvent want = game.FirstEvent(a, i, b, j, interceptions);
-            if (want == PeriodEvent::kOwnExit) continue;  // the row leaves the airspace to its caller
-            static constexpr PeriodEvent kByLane[] = {PeriodEvent::kNone, PeriodEvent::kCollision,
-                                                      PeriodEvent::kIntercepts, PeriodEvent::kIntercepted};
-            ASSERT_EQ(kByLane[row[j]], want)
-                << SimdKernelName(kernel) << " trial " << trial << " i " << i << " j " << j;
-            ++counted[static_cast<int>(want)];
+            const PeriodEvent want = game.FirstEvent(a, i, b, j, interceptions);
+            if (want != PeriodEvent::kOwnExit) {  // the row leaves the airspace to its caller
+              ASSERT_EQ(kByLane[row[j]], want)
+                  << SimdKernelName(kernel) << " row, trial " << trial << " i " << i << " j " << j;
+              ++counted[static_cast<int>(want)];
+            }
+            const PeriodEvent want_column = game.FirstEvent(a, j, b, i, interceptions);
+            if (want_column != PeriodEvent::kOwnExit) {
+              ASSERT_EQ(kByLane[column[j]], want_column)
+                  << SimdKernelName(kernel) << " column, trial " << trial << " own " << j << " opp " << i;
+            }
           }
         }
       }
@@ -348,6 +356,11 @@ TEST(RolloutKernels, AShortBufferIsRefused) {
   EXPECT_THROW(RolloutActions({}, {}, 10, 0.1, enough, too_few, cos_pitch, SimdKernel::kScalar), std::invalid_argument);
   LaneEvent events[kLanes];
   EXPECT_THROW(FirstEventRow({}, lanes, 0, {}, lanes, {}, events, SimdKernel::kScalar), std::invalid_argument);
+  for (SimdKernel kernel : SimdKernelsHere()) {
+    EXPECT_THROW(FirstEventRow({}, lanes, 0, {}, lanes, {}, std::span<LaneEvent>(events, 15), kernel),
+                 std::invalid_argument);
+    EXPECT_THROW(FirstEventColumn({}, lanes, {}, too_few, 0, {}, events, kernel), std::invalid_argument);
+  }
 }
 
 }  // namespace
