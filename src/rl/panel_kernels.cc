@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/rollout_kernels.h"
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #define WINGMAN_X86 1
@@ -156,10 +158,11 @@ bool KernelSupported(MlpKernel kernel) {
     case MlpKernel::kPortable:
       return true;
 #ifdef WINGMAN_X86
+    // the CPU's instruction sets, asked where the simulator's kernels ask them
     case MlpKernel::kAvx2:
-      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+      return sim::SimdKernelSupported(sim::SimdKernel::kAvx2);
     case MlpKernel::kAvx512:
-      return __builtin_cpu_supports("avx512f");
+      return sim::SimdKernelSupported(sim::SimdKernel::kAvx512);
 #endif
     default:
       return false;

@@ -63,6 +63,14 @@ void RolloutScalar(const UavState& start, const FlightParams& flight, int subste
       lane[kLanes - 1] = lane[0];
 }
 
+#ifdef WINGMAN_SIMD_KERNELS
+// The kernels of a supported SIMD kernel (kBest resolved).
+const rollout_lanes::KernelTable& Table(SimdKernel kernel) {
+  return ResolveSimdKernel(kernel) == SimdKernel::kAvx512 ? rollout_lanes::Avx512Kernels()
+                                                          : rollout_lanes::Avx2Kernels();
+}
+#endif
+
 void RequireSimd(SimdKernel kernel, const char* what) {
   if (!SimdKernelSupported(kernel))
     throw std::invalid_argument(std::string(what) + ": this CPU does not run " + std::string(SimdKernelName(kernel)));
@@ -161,10 +169,8 @@ void RolloutActions(const UavState& start, const FlightParams& flight, int subst
   if (kernel == SimdKernel::kAvx2 || kernel == SimdKernel::kAvx512) {
     const rollout_lanes::Envelope envelope{flight.gravity_mps2, flight.speed_min_mps, flight.speed_max_mps,
                                            flight.pitch_limit_rad};
-    const rollout_lanes::Kernel rollout =
-        kernel == SimdKernel::kAvx512 ? rollout_lanes::RolloutAvx512 : rollout_lanes::RolloutAvx2;
-    rollout(start, ActionHeldLanes(), envelope, substeps, dt_s, trig == Trig::kLibm, out.data(), lanes.data(),
-            end_cos_pitch.data());
+    Table(kernel).rollout(start, ActionHeldLanes(), envelope, substeps, dt_s, trig == Trig::kLibm, out.data(),
+                          lanes.data(), end_cos_pitch.data());
     return;
   }
 #endif
@@ -178,11 +184,8 @@ void FirstEventRow(const UavState& own_start, std::span<const SubstepLanes> own,
   if (own.empty() || own.size() != opp.size() || i < 0 || i >= kActionCount || events.size() < kLanes)
     throw std::invalid_argument("FirstEventRow: two rollouts of the same substeps, an action and 16 events expected");
 #ifdef WINGMAN_SIMD_KERNELS
-  const rollout_lanes::EventRowKernel row = ResolveSimdKernel(kernel) == SimdKernel::kAvx512
-                                                ? rollout_lanes::FirstEventRowAvx512
-                                                : rollout_lanes::FirstEventRowAvx2;
-  row(own_start, own.data(), i, opp_start, opp.data(), static_cast<int>(own.size()), rules,
-      reinterpret_cast<unsigned char*>(events.data()));
+  Table(kernel).event_row(own_start, own.data(), i, opp_start, opp.data(), static_cast<int>(own.size()), rules,
+                          reinterpret_cast<unsigned char*>(events.data()));
 #endif
 }
 
@@ -194,11 +197,8 @@ void FirstEventColumn(const UavState& own_start, std::span<const SubstepLanes> o
     throw std::invalid_argument(
         "FirstEventColumn: two rollouts of the same substeps, an action and 16 events expected");
 #ifdef WINGMAN_SIMD_KERNELS
-  const rollout_lanes::EventColumnKernel column = ResolveSimdKernel(kernel) == SimdKernel::kAvx512
-                                                      ? rollout_lanes::FirstEventColumnAvx512
-                                                      : rollout_lanes::FirstEventColumnAvx2;
-  column(own_start, own.data(), opp_start, opp.data(), j, static_cast<int>(own.size()), rules,
-         reinterpret_cast<unsigned char*>(events.data()));
+  Table(kernel).event_column(own_start, own.data(), opp_start, opp.data(), j, static_cast<int>(own.size()), rules,
+                             reinterpret_cast<unsigned char*>(events.data()));
 #endif
 }
 
@@ -207,10 +207,8 @@ unsigned InterceptsLanes(const SubstepLanes& lanes, const SubstepLanes& single, 
   RequireSimd(kernel, "InterceptsLanes");
   if (index < 0 || index >= kActionCount) throw std::invalid_argument("InterceptsLanes: index must be an action");
 #ifdef WINGMAN_SIMD_KERNELS
-  const rollout_lanes::InterceptsLanesKernel test = ResolveSimdKernel(kernel) == SimdKernel::kAvx512
-                                                        ? rollout_lanes::InterceptsLanesAvx512
-                                                        : rollout_lanes::InterceptsLanesAvx2;
-  return test(lanes, single, index, lanes_intercept, range_sq_m2, cos_antenna_train_max, cos_aspect_max);
+  return Table(kernel).intercepts(lanes, single, index, lanes_intercept, range_sq_m2, cos_antenna_train_max,
+                                  cos_aspect_max);
 #else
   return 0;
 #endif
@@ -240,9 +238,7 @@ void PursuitShapingRow(const EndLanes& own, int i, const EndLanes& opp, const Sh
   kernel = ResolveSimdKernel(kernel);
 #ifdef WINGMAN_SIMD_KERNELS
   if (kernel == SimdKernel::kAvx2 || kernel == SimdKernel::kAvx512) {
-    const rollout_lanes::ShapingKernel row =
-        kernel == SimdKernel::kAvx512 ? rollout_lanes::ShapingRowAvx512 : rollout_lanes::ShapingRowAvx2;
-    row(own, i, opp, weights, trig == Trig::kLibm, out.data());
+    Table(kernel).shaping_row(own, i, opp, weights, trig == Trig::kLibm, out.data());
     return;
   }
 #endif

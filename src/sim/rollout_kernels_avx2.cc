@@ -1,10 +1,8 @@
-// The rollout lanes for AVX2 (4 doubles), with libmvec's AVX2 sin and cos.
+// The SIMD kernels for AVX2 (4 doubles), with libmvec's AVX2 sin, cos, acos and exp.
 // Compiled with -mavx2 -mfma -ffp-contract=off (CMakeLists.txt); run only where the CPU has them.
 #include <immintrin.h>
 
-#include "sim/event_lanes.h"
-#include "sim/rollout_lanes.h"
-#include "sim/shaping_lanes.h"
+#include "sim/kernel_table.h"
 
 extern "C" __m256d _ZGVdN4v_sin(__m256d);
 extern "C" __m256d _ZGVdN4v_cos(__m256d);
@@ -48,31 +46,9 @@ struct Avx2 {
 
 }  // namespace
 
-void RolloutAvx2(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                 bool libm_trig, UavState* out, SubstepLanes* lanes, double* end_cos_pitch) {
-  Lanes<Avx2>::Rollout(start, held, envelope, substeps, dt_s, libm_trig, out, lanes, end_cos_pitch);
-}
-
-void ShapingRowAvx2(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights, bool libm_trig,
-                    double* out) {
-  ShapingLanes<Avx2>::Row(own, i, opp, weights, libm_trig, out);
-}
-
-void FirstEventRowAvx2(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
-                       const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events) {
-  EventLanes<Avx2>::Row(own_start, own, i, opp_start, opp, substeps, rules, events);
-}
-
-void FirstEventColumnAvx2(const UavState& own_start, const SubstepLanes* own, const UavState& opp_start,
-                          const SubstepLanes* opp, int j, int substeps, const EventRules& rules,
-                          unsigned char* events) {
-  EventLanes<Avx2>::Column(own_start, own, opp_start, opp, j, substeps, rules, events);
-}
-
-unsigned InterceptsLanesAvx2(const SubstepLanes& lanes, const SubstepLanes& single, int index, bool lanes_intercept,
-                             double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max) {
-  return EventLanes<Avx2>::InterceptsLanes(lanes, single, index, lanes_intercept, range_sq_m2, cos_antenna_train_max,
-                                           cos_aspect_max);
+const KernelTable& Avx2Kernels() {
+  static constexpr KernelTable kTable = MakeKernelTable<Avx2>();
+  return kTable;
 }
 
 }  // namespace wingman::sim::rollout_lanes

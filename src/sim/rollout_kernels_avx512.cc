@@ -1,10 +1,8 @@
-// The rollout lanes for AVX-512F (8 doubles), with libmvec's AVX-512 sin and cos.
+// The SIMD kernels for AVX-512F (8 doubles), with libmvec's AVX-512 sin, cos, acos and exp.
 // Compiled with -mavx512f -ffp-contract=off (CMakeLists.txt); run only where the CPU has it.
 #include <immintrin.h>
 
-#include "sim/event_lanes.h"
-#include "sim/rollout_lanes.h"
-#include "sim/shaping_lanes.h"
+#include "sim/kernel_table.h"
 
 extern "C" __m512d _ZGVeN8v_sin(__m512d);
 extern "C" __m512d _ZGVeN8v_cos(__m512d);
@@ -44,31 +42,9 @@ struct Avx512 {
 
 }  // namespace
 
-void RolloutAvx512(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                   bool libm_trig, UavState* out, SubstepLanes* lanes, double* end_cos_pitch) {
-  Lanes<Avx512>::Rollout(start, held, envelope, substeps, dt_s, libm_trig, out, lanes, end_cos_pitch);
-}
-
-void ShapingRowAvx512(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights, bool libm_trig,
-                      double* out) {
-  ShapingLanes<Avx512>::Row(own, i, opp, weights, libm_trig, out);
-}
-
-void FirstEventRowAvx512(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
-                         const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events) {
-  EventLanes<Avx512>::Row(own_start, own, i, opp_start, opp, substeps, rules, events);
-}
-
-void FirstEventColumnAvx512(const UavState& own_start, const SubstepLanes* own, const UavState& opp_start,
-                            const SubstepLanes* opp, int j, int substeps, const EventRules& rules,
-                            unsigned char* events) {
-  EventLanes<Avx512>::Column(own_start, own, opp_start, opp, j, substeps, rules, events);
-}
-
-unsigned InterceptsLanesAvx512(const SubstepLanes& lanes, const SubstepLanes& single, int index, bool lanes_intercept,
-                               double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max) {
-  return EventLanes<Avx512>::InterceptsLanes(lanes, single, index, lanes_intercept, range_sq_m2, cos_antenna_train_max,
-                                             cos_aspect_max);
+const KernelTable& Avx512Kernels() {
+  static constexpr KernelTable kTable = MakeKernelTable<Avx512>();
+  return kTable;
 }
 
 }  // namespace wingman::sim::rollout_lanes

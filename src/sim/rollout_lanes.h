@@ -32,40 +32,27 @@ struct Envelope {
 
 using Kernel = void (*)(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps,
                         double dt_s, bool libm_trig, UavState* out, SubstepLanes* lanes, double* end_cos_pitch);
-
-void RolloutAvx2(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                 bool libm_trig, UavState* out, SubstepLanes* lanes, double* end_cos_pitch);
-void RolloutAvx512(const UavState& start, const HeldLanes& held, const Envelope& envelope, int substeps, double dt_s,
-                   bool libm_trig, UavState* out, SubstepLanes* lanes, double* end_cos_pitch);
-
 using ShapingKernel = void (*)(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights,
                                bool libm_trig, double* out);
-void ShapingRowAvx2(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights, bool libm_trig,
-                    double* out);
-void ShapingRowAvx512(const EndLanes& own, int i, const EndLanes& opp, const ShapingWeights& weights, bool libm_trig,
-                      double* out);
-
 using EventRowKernel = void (*)(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
                                 const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events);
-void FirstEventRowAvx2(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
-                       const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events);
-void FirstEventRowAvx512(const UavState& own_start, const SubstepLanes* own, int i, const UavState& opp_start,
-                         const SubstepLanes* opp, int substeps, const EventRules& rules, unsigned char* events);
 using EventColumnKernel = void (*)(const UavState& own_start, const SubstepLanes* own, const UavState& opp_start,
                                    const SubstepLanes* opp, int j, int substeps, const EventRules& rules,
                                    unsigned char* events);
-void FirstEventColumnAvx2(const UavState& own_start, const SubstepLanes* own, const UavState& opp_start,
-                          const SubstepLanes* opp, int j, int substeps, const EventRules& rules, unsigned char* events);
-void FirstEventColumnAvx512(const UavState& own_start, const SubstepLanes* own, const UavState& opp_start,
-                            const SubstepLanes* opp, int j, int substeps, const EventRules& rules,
-                            unsigned char* events);
 using InterceptsLanesKernel = unsigned (*)(const SubstepLanes& lanes, const SubstepLanes& single, int index,
                                            bool lanes_intercept, double range_sq_m2, double cos_antenna_train_max,
                                            double cos_aspect_max);
-unsigned InterceptsLanesAvx2(const SubstepLanes& lanes, const SubstepLanes& single, int index, bool lanes_intercept,
-                             double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max);
-unsigned InterceptsLanesAvx512(const SubstepLanes& lanes, const SubstepLanes& single, int index, bool lanes_intercept,
-                               double range_sq_m2, double cos_antenna_train_max, double cos_aspect_max);
+
+/// One instruction set's kernels (sim/kernel_table.h fills it from the lanes' templates).
+struct KernelTable {
+  Kernel rollout;
+  ShapingKernel shaping_row;
+  EventRowKernel event_row;
+  EventColumnKernel event_column;
+  InterceptsLanesKernel intercepts;
+};
+const KernelTable& Avx2Kernels();    // rollout_kernels_avx2.cc
+const KernelTable& Avx512Kernels();  // rollout_kernels_avx512.cc
 
 // The lanes' state and its rate, component by component (Rk4Step's UavState and StateRate).
 template <typename V>

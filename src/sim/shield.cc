@@ -108,25 +108,40 @@ bool SafetyShield::LastPeriodThreat(const ActionRollouts& own, int i, const Acti
          (*margin_)(opp.End(j), opp.EndVelocity(j), own.End(i), own.EndVelocity(i));
 }
 
+namespace {
+
+// The bits of the events that remove the UAV, and of those where nothing happens.
+struct EventBits {
+  unsigned removes = 0, quiet = 0;
+};
+
+EventBits Bits(std::span<const PeriodEvent> events) {
+  EventBits bits;
+  for (int n = 0; n < kActionCount; ++n) {
+    bits.removes |= Removes(events[n]) ? 1u << n : 0u;
+    bits.quiet |= events[n] == PeriodEvent::kNone ? 1u << n : 0u;
+  }
+  return bits;
+}
+
+}  // namespace
+
 unsigned SafetyShield::LastPeriodThreats(const ActionRollouts& own, int i, const ActionRollouts& opp,
                                          bool with_margin) const {
+  const SimdKernel kernel = ActiveRolloutKernel();
+  if (kernel == SimdKernel::kScalar) {
+    unsigned threats = 0;
+    for (int j = 0; j < kActionCount; ++j) threats |= LastPeriodThreat(own, i, opp, j, with_margin) ? 1u << j : 0u;
+    return threats;
+  }
   PeriodEvent events[kLanes];
   game_->FirstEvents(own, i, opp, events);
-  unsigned threats = 0, quiet = 0;
-  for (int j = 0; j < kActionCount; ++j) {
-    threats |= Removes(events[j]) ? 1u << j : 0u;
-    quiet |= events[j] == PeriodEvent::kNone ? 1u << j : 0u;
-  }
-  if (!with_margin || margin_ == nullptr || quiet == 0) return threats;
-  const SimdKernel kernel = ActiveRolloutKernel();
-  if (kernel != SimdKernel::kScalar)
-    return threats | (InterceptsLanes(opp.lanes().back(), own.lanes().back(), i, true, margin_->range_sq_m2,
-                                      margin_->cos_antenna_train_max, margin_->cos_aspect_max, kernel) &
-                      quiet);
-  for (int j = 0; j < kActionCount; ++j)
-    if (((quiet >> j) & 1u) != 0 && (*margin_)(opp.End(j), opp.EndVelocity(j), own.End(i), own.EndVelocity(i)))
-      threats |= 1u << j;
-  return threats;
+  const EventBits bits = Bits(events);
+  if (!with_margin || margin_ == nullptr || bits.quiet == 0) return bits.removes;
+  // the margin zone where nothing else happened: each opponent action's end against own action i's
+  return bits.removes | (InterceptsLanes(opp.lanes().back(), own.lanes().back(), i, true, margin_->range_sq_m2,
+                                         margin_->cos_antenna_train_max, margin_->cos_aspect_max, kernel) &
+                         bits.quiet);
 }
 
 bool SafetyShield::Doomed(int id, int i, int k, int j, bool with_margin) {
@@ -166,15 +181,12 @@ unsigned SafetyShield::ThreatsToOwnActions(const ActionRollouts& own, const Acti
                                            bool with_margin, SimdKernel kernel) const {
   PeriodEvent events[kLanes];
   game_->FirstEventsAgainst(own, opp, j, events);
-  unsigned threats = 0, quiet = 0;
-  for (int i = 0; i < kActionCount; ++i) {
-    threats |= Removes(events[i]) ? 1u << i : 0u;
-    quiet |= events[i] == PeriodEvent::kNone ? 1u << i : 0u;
-  }
-  if (!with_margin || margin_ == nullptr || quiet == 0) return threats;
-  return threats | (InterceptsLanes(own.lanes().back(), opp.lanes().back(), j, false, margin_->range_sq_m2,
-                                    margin_->cos_antenna_train_max, margin_->cos_aspect_max, kernel) &
-                    quiet);
+  const EventBits bits = Bits(events);
+  if (!with_margin || margin_ == nullptr || bits.quiet == 0) return bits.removes;
+  // the margin zone where nothing else happened: opponent action j's end against each own action's
+  return bits.removes | (InterceptsLanes(own.lanes().back(), opp.lanes().back(), j, false, margin_->range_sq_m2,
+                                         margin_->cos_antenna_train_max, margin_->cos_aspect_max, kernel) &
+                         bits.quiet);
 }
 
 bool SafetyShield::Threatened(const ActionRollouts& own, int i, const ActionRollouts& opp, bool with_margin) {
