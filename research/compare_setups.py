@@ -13,11 +13,13 @@ first set-up loses more). With five models a side the smallest p is 1/252.
 """
 import argparse
 import itertools
-import json
 import os
 import sys
 
 from red_losses import read_cells
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+import winrates  # noqa: E402  (scripts/winrates.py, the shared reader)
 
 
 def cell_name(scenario, limit):
@@ -28,13 +30,12 @@ def read_model(out_dir):
     """What the eval flew (seed, blue, episodes per cell) and by cell name: (win, standoff,
     lose, episodes with every red alive)."""
     try:
-        with open(os.path.join(out_dir, "winrates.json")) as f:
-            winrates = json.load(f)
-        rows = winrates["rows"]
-        flown = (winrates["seed"], winrates["blue"], tuple(r["episodes"] for r in rows))
+        doc = winrates.load(out_dir)
+        rows = list(doc["rows"].values())
+        flown = (doc["seed"], doc["blue"], tuple(r["episodes"] for r in rows))
         # the seeds that lost a red, per cell, as red_losses.py reads them
         red_lost = {cell_name(*key): set(cell["first_red"]) for key, cell in read_cells(out_dir).items()}
-    except (OSError, KeyError, TypeError, ValueError) as e:
+    except (winrates.Error, OSError, KeyError, TypeError, ValueError) as e:
         sys.exit(f"compare_setups.py: {out_dir}: not a readable wingman eval directory ({e})")
     cells = {}
     for r in rows:

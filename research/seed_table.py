@@ -6,9 +6,11 @@ then the pure losses' mean and spread (min-max) over the seeds, and the 1v1 purs
 
     research/seed_table.py OUT NAME [NAME ...]
 """
-import json
 import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts"))
+import winrates  # noqa: E402  (scripts/winrates.py, the shared reader)
 
 
 def fail(message):
@@ -17,11 +19,9 @@ def fail(message):
 
 def load(path):
     try:
-        with open(os.path.join(path, "winrates.json")) as f:
-            doc = json.load(f)
-        return {(r["scenario"], round(r["time_limit_s"])): r for r in doc["rows"]}
-    except (OSError, ValueError, KeyError, TypeError) as e:
-        fail(f"{path}/winrates.json: expected an eval's winrates.json ({e})")
+        return winrates.load(path)["rows"]
+    except winrates.Error as e:
+        fail(str(e))
 
 
 def wsl(r):

@@ -4,9 +4,9 @@ column per (scenario, time limit) cell, from each folder's winrates.json:
 
     scripts/ablation_table.py EVAL_DIR [EVAL_DIR ...]
 """
-import json
-import os
 import sys
+
+import winrates
 
 
 def main(folders):
@@ -14,15 +14,11 @@ def main(folders):
         sys.exit("ablation_table: expected one or more eval folders (each with a winrates.json)")
     tables = []
     for folder in folders:
-        path = os.path.join(folder, "winrates.json")
         try:
-            with open(path) as f:
-                doc = json.load(f)
-            rows = doc["rows"]
-            red = doc["red"]
-        except (OSError, ValueError, KeyError) as e:
-            sys.exit(f"ablation_table: {path}: not an eval's winrates.json ({e})")
-        tables.append((red, {(r["scenario"], r["time_limit_s"]): r for r in rows}))
+            doc = winrates.load(folder)
+        except winrates.Error as e:
+            sys.exit(f"ablation_table: {e}")
+        tables.append((doc["red"], doc["rows"]))
     cells = sorted({c for _, t in tables for c in t}, key=lambda c: (c[0], c[1]))
     print("| red | " + " | ".join(f"{s} {t:g} s" for s, t in cells) + " |")
     print("|---" * (len(cells) + 1) + "|")

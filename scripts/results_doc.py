@@ -6,7 +6,6 @@ folders that scripts/results.sh fills (each with its winrates.json). Run by resu
         --results docs/results.md --readme README.md --plot docs/winrate-vs-time.png
 """
 import argparse
-import json
 import os
 import platform
 import re
@@ -14,13 +13,8 @@ import subprocess
 import sys
 import tempfile
 
-# The paper's Tables II-IV: red's win / standoff / lose in %, 100 episodes, red against the
-# matrix game (the same figures eval's tables print in their "paper" column).
-PAPER = {
-    ("2v1", 60): (26, 74, 0), ("2v1", 180): (54, 46, 0), ("2v1", 300): (89, 11, 0),
-    ("2v2", 60): (11, 89, 0), ("2v2", 180): (27, 73, 0), ("2v2", 300): (65, 35, 0),
-    ("3v2", 60): (18, 82, 0), ("3v2", 180): (35, 65, 0), ("3v2", 300): (76, 24, 0),
-}
+import winrates
+
 README_BEGIN = "<!-- results:begin (scripts/results.sh writes this block) -->"
 README_END = "<!-- results:end -->"
 
@@ -30,14 +24,19 @@ def fail(message):
 
 
 def load(folder):
-    path = os.path.join(folder, "winrates.json")
     try:
-        with open(path) as f:
-            doc = json.load(f)
-        rows = {(r["scenario"], round(r["time_limit_s"])): r for r in doc["rows"]}
-        return {"red": doc["red"], "seed": doc["seed"], "rows": rows}
-    except (OSError, ValueError, KeyError, TypeError) as e:
-        fail(f"{path}: expected an eval's winrates.json ({e})")
+        return winrates.load(folder)
+    except winrates.Error as e:
+        fail(str(e))
+
+
+def paper_cell(evals, key):
+    """The paper's figures for a cell, from the first eval that carries them."""
+    for e in evals:
+        row = e["rows"].get(key)
+        if row is not None and winrates.paper(row) is not None:
+            return winrates.paper(row)
+    return None
 
 
 def wsl(row):
@@ -69,7 +68,7 @@ def table(columns, evals, with_paper=True, with_overrides=None):
     for key in cells(*evals):
         entries = [key[0], f"{key[1]} s"]
         if with_paper:
-            paper = PAPER.get(key)
+            paper = paper_cell(evals, key)
             entries.append(" / ".join(map(str, paper)) if paper else "–")
         for e in evals:
             row = e["rows"].get(key)
@@ -160,7 +159,8 @@ def plot(path, shipped, pure, data_dir):
         for s in scenarios:
             f.write(f"# {s}: time_s paper shipped_shielded pure\n")
             for t in sorted(k[1] for k in shipped["rows"] if k[0] == s):
-                f.write(f"{t} {PAPER[(s, t)][0]} {shipped['rows'][(s, t)]['win']} {pure['rows'][(s, t)]['win']}\n")
+                paper = paper_cell([shipped], (s, t))
+                f.write(f"{t} {paper[0] if paper else 'NaN'} {shipped['rows'][(s, t)]['win']} {pure['rows'][(s, t)]['win']}\n")
             f.write("\n\n")
     panels = []
     for i, s in enumerate(scenarios):

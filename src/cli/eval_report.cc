@@ -2,6 +2,7 @@
 #include "cli/eval.h"
 
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -24,6 +25,31 @@ nlohmann::ordered_json CausesJson(const CauseCounts& counts) {
 double OverrideRate(const EvalRow& r) {
   if (r.shield_decisions <= 0) return 0.0;
   return std::round(1e4 * static_cast<double>(r.shield_overrides) / static_cast<double>(r.shield_decisions)) / 1e4;
+}
+
+// The paper's Tables II-IV (win / standoff / lose %, 100 episodes, red team vs the matrix game).
+struct PaperFigures {
+  int win, standoff, lose;
+};
+
+std::optional<PaperFigures> PaperCell(const std::string& scenario, double time_limit_s) {
+  struct Cell {
+    const char* scenario;
+    double t;
+    PaperFigures figures;
+  };
+  static const Cell kCells[] = {{"2v1", 60, {26, 74, 0}}, {"2v1", 180, {54, 46, 0}}, {"2v1", 300, {89, 11, 0}},
+                                {"2v2", 60, {11, 89, 0}}, {"2v2", 180, {27, 73, 0}}, {"2v2", 300, {65, 35, 0}},
+                                {"3v2", 60, {18, 82, 0}}, {"3v2", 180, {35, 65, 0}}, {"3v2", 300, {76, 24, 0}}};
+  for (const Cell& c : kCells)
+    if (scenario == c.scenario && std::abs(time_limit_s - c.t) < 1e-9) return c.figures;
+  return std::nullopt;
+}
+
+// The paper's figures for an eval's cell: only against the opponent it flew (the matrix game).
+std::optional<PaperFigures> PaperCellFor(const EvalOptions& o, const EvalRow& r) {
+  if (o.blue != "matrix") return std::nullopt;
+  return PaperCell(r.scenario, r.time_limit_s);
 }
 
 }  // namespace
@@ -54,29 +80,12 @@ std::string WinratesJson(const EvalOptions& o, const std::vector<EvalRow>& rows)
       row["shield_overrides"] = r.shield_overrides;
       row["shield_override_rate"] = OverrideRate(r);
     }
+    if (const std::optional<PaperFigures> paper = PaperCellFor(o, r))
+      row["paper"] = {{"win", paper->win}, {"standoff", paper->standoff}, {"lose", paper->lose}};
     doc["rows"].push_back(row);
   }
   return doc.dump(2) + "\n";
 }
-
-namespace {
-
-// The paper's Tables II-IV (win/standoff/lose %, 100 episodes, red team vs the matrix game).
-const char* PaperCell(const std::string& scenario, double time_limit_s) {
-  struct Cell {
-    const char* scenario;
-    double t;
-    const char* wsl;
-  };
-  static const Cell kCells[] = {{"2v1", 60, "26/74/0"}, {"2v1", 180, "54/46/0"}, {"2v1", 300, "89/11/0"},
-                                {"2v2", 60, "11/89/0"}, {"2v2", 180, "27/73/0"}, {"2v2", 300, "65/35/0"},
-                                {"3v2", 60, "18/82/0"}, {"3v2", 180, "35/65/0"}, {"3v2", 300, "76/24/0"}};
-  for (const Cell& c : kCells)
-    if (scenario == c.scenario && std::abs(time_limit_s - c.t) < 1e-9) return c.wsl;
-  return nullptr;
-}
-
-}  // namespace
 
 namespace {
 
@@ -110,9 +119,10 @@ io::Table WinratesTable(const EvalOptions& o, const std::vector<EvalRow>& rows) 
   if (shielded) t.header.push_back("shield overrides");
   for (const EvalRow& r : rows) {
     auto mean = [](int n, double time) { return n > 0 ? fmt::format("{:.1f} s", time) : std::string("–"); };
-    const char* paper = o.blue == "matrix" ? PaperCell(r.scenario, r.time_limit_s) : nullptr;
+    const std::optional<PaperFigures> paper = PaperCellFor(o, r);
     t.rows.push_back({r.scenario, fmt::format("{:g} s", r.time_limit_s), std::to_string(r.episodes),
-                      std::to_string(r.win), std::to_string(r.standoff), std::to_string(r.lose), paper ? paper : "–",
+                      std::to_string(r.win), std::to_string(r.standoff), std::to_string(r.lose),
+                      paper ? fmt::format("{}/{}/{}", paper->win, paper->standoff, paper->lose) : "–",
                       mean(r.win, r.mean_win_time_s), mean(r.lose, r.mean_lose_time_s),
                       fmt::format("{:.0f}%", 100.0 * r.red_survival), fmt::format("{:.0f} m", r.mean_distance_m)});
     if (shielded) t.rows.back().push_back(fmt::format("{:.2f}%", 100.0 * OverrideRate(r)));

@@ -84,8 +84,15 @@ TEST(Eval, MarkdownPutsThePaperTablesBesideOurs) {
   const std::string md = WinratesMarkdown(o, {a, b});
   EXPECT_NE(md.find("| 2v1 | 60 s | 100 | 30 | 70 | 0 | 26/74/0 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 2v1 | 300 s | 100 | 90 | 10 | 0 | 89/11/0 |"), std::string::npos) << md;
+  // winrates.json carries the same figures, for the scripts that tabulate it
+  const auto doc = nlohmann::json::parse(WinratesJson(o, {a, b}));
+  EXPECT_EQ(doc["rows"][0]["paper"], nlohmann::json({{"win", 26}, {"standoff", 74}, {"lose", 0}}));
+  EXPECT_EQ(doc["rows"][1]["paper"]["win"], 89);
+  EvalRow off_table{"2v1", 120.0, 100, 50, 50, 0};  // no such cell in the paper
+  EXPECT_FALSE(nlohmann::json::parse(WinratesJson(o, {off_table}))["rows"][0].contains("paper"));
   o.blue = "straight";  // the paper's tables are against the matrix game only
   EXPECT_EQ(WinratesMarkdown(o, {a}).find("26/74/0"), std::string::npos);
+  EXPECT_FALSE(nlohmann::json::parse(WinratesJson(o, {a}))["rows"][0].contains("paper"));
 }
 
 TEST(Eval, EpisodeRecordsAgreeWithTheTable) {

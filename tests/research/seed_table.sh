@@ -11,7 +11,7 @@ fail() { echo "seed_table.sh: $*"; exit 1; }
 cell() {
   mkdir -p "$work/$1"
   local rate=${6:+, \"shield_override_rate\": $6}
-  echo "{\"red\": \"r\", \"rows\": [{\"scenario\": \"$2\", \"time_limit_s\": 300.0, \"win\": $3, \"standoff\": $4, \"lose\": $5$rate}]}" \
+  echo "{\"red\": \"r\", \"blue\": \"matrix\", \"seed\": 1, \"rows\": [{\"scenario\": \"$2\", \"time_limit_s\": 300.0, \"win\": $3, \"standoff\": $4, \"lose\": $5$rate}]}" \
     > "$work/$1/winrates.json"
 }
 cell s1-pure 2v2 80 2 18

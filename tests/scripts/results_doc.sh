@@ -14,11 +14,17 @@ eval_folder() {
   python3 - "$folder" "$red" "$scenarios" "$win" "$standoff" "$lose" "$rate" <<'PY'
 import json, sys
 folder, red, scenarios, win, standoff, lose, rate = sys.argv[1:]
+# eval writes the paper's Tables II-IV into the rows it has (against the matrix game)
+paper = {("2v1", 60): (26, 74, 0), ("2v1", 180): (54, 46, 0), ("2v1", 300): (89, 11, 0),
+         ("2v2", 60): (11, 89, 0), ("2v2", 180): (27, 73, 0), ("2v2", 300): (65, 35, 0),
+         ("3v2", 60): (18, 82, 0), ("3v2", 180): (35, 65, 0), ("3v2", 300): (76, 24, 0)}
 rows = []
 for s in scenarios.split(","):
     for t in (60, 180, 300):
         row = {"scenario": s, "time_limit_s": float(t), "episodes": 100, "win": int(win) + t // 60,
                "standoff": int(standoff), "lose": int(lose)}
+        if (s, t) in paper:
+            row["paper"] = dict(zip(("win", "standoff", "lose"), paper[(s, t)]))
         if rate:
             row["shield_override_rate"] = float(rate)
         rows.append(row)
