@@ -14,10 +14,12 @@
 #include "cli/output_folder.h"
 #include "cli/simulate.h"
 #include "io/atomic_file.h"
+#include "io/run_folder.h"
 #include "rl/model_file.h"
 #include "rl/provenance.h"
 #include "rl/shield_teacher.h"
 #include "rl/stage_files.h"
+#include "sim/observation.h"
 
 namespace wingman::cli {
 
@@ -75,7 +77,11 @@ Recipe TeamRecipe(const config::Settings& settings) {
       teacher, last[0], -1,
       {"schedule.shield=true", "schedule.multi_roles=none", fmt::format("schedule.multi_steps={}", rc.teacher_steps),
        fmt::format("teacher.anneal_fraction={}", rc.teacher_anneal_fraction),
-       fmt::format("schedule.snapshot_every_steps={}", rc.candidate_every_steps)});
+       fmt::format("schedule.snapshot_every_steps={}", rc.candidate_every_steps),
+       fmt::format("learner.observation={}", sim::ObservationPresetName(rc.teacher_observation)),
+       fmt::format("reward.pursuit.teammate_clearance_m={}", rc.teacher_teammate_clearance_m),
+       fmt::format("reward.pursuit.teammate_penalty={}", rc.teacher_teammate_penalty),
+       fmt::format("reward.pursuit.teammate_horizon_s={}", rc.teacher_teammate_horizon_s)});
 
   // the 1v1 pursuer's imitation turn, the duel's shield as the expert: a branch
   // from the duel's last pursuer that the team's steps do not start from (flown
@@ -89,6 +95,7 @@ Recipe TeamRecipe(const config::Settings& settings) {
     imitation.name = "pursuit-imitation";
     pursuer = add(imitation, duel_pursuer, -1,
                   {"schedule.shield=true", "learner.loss=imitation", "teacher.shadow=true",
+                   fmt::format("schedule.matrix_steps={}", rc.imitation_steps),
                    fmt::format("teacher.anneal_fraction={}", rc.imitation_anneal_fraction)});
   }
   recipe.products.insert(recipe.products.begin() + 1, {"pursuit", pursuer});
@@ -114,12 +121,20 @@ ordered_json ReadJson(const fs::path& file) {
   }
 }
 
-// The digest of settings written as TOML, as this build reads them (keys added
+// What a step was trained under, as a digest: its settings without the [recipe]
+// section, which reaches a step only through the overrides the recipe gives it (so
+// changing the teacher turn's keys changes the teacher turn alone).
+std::string StepDigest(config::Settings settings) {
+  settings.schedule.recipe = config::RecipeConfig{};
+  return rl::Digest(config::ToToml(settings));
+}
+
+// The step digest of settings written as TOML, as this build reads them (keys added
 // since, at their defaults; comments ignored): what a resumed recipe compares.
 std::string SettingsDigestOf(const std::string& toml) {
   config::Settings settings;
   config::ApplyToml(settings, toml, "recipe.json's settings");
-  return rl::Digest(config::ToToml(settings));
+  return StepDigest(settings);
 }
 
 // DIR/recipe.json: the recipe, and each finished step's model digest and settings,
@@ -168,20 +183,23 @@ class RecipeState {
                       "start over with --force",
                       model.string(), digest, recorded));
     }
-    std::string trained_under;
-    try {
-      trained_under = SettingsDigestOf(step.at("settings_toml").get<std::string>());
-    } catch (const config::ConfigError& e) {
-      throw UsageError(
-          fmt::format("{}: its settings do not read here ({}); start over with --force", dir.string(), e.what()));
-    }
-    const std::string now = rl::Digest(config::ToToml(settings));
-    if (trained_under != now) {
+    if (!TrainedUnder(dir, folder, settings)) {
       throw UsageError(
           fmt::format("{}: trained under other settings (digest {}, now {}): resume with the same --config, "
-                      "--set and --seed, or start over with --force",
-                      dir.string(), trained_under, now));
+                      "--set and --seed, retrain what they change with --retrain-changed, or start over with --force",
+                      dir.string(), RecordedDigest(dir, folder), StepDigest(settings)));
     }
+  }
+
+  /// Whether the finished step was trained under `settings` (as this build reads them).
+  bool TrainedUnder(const fs::path& dir, const std::string& folder, const config::Settings& settings) const {
+    return RecordedDigest(dir, folder) == StepDigest(settings);
+  }
+
+  /// Forgets a finished step (it trains again).
+  void Forget(const std::string& folder) {
+    state_.at("steps").erase(folder);
+    Write();
   }
 
   void Finish(const std::string& folder, const std::string& model_digest, const config::Settings& settings) {
@@ -196,6 +214,15 @@ class RecipeState {
 
   void Write() const {
     if (root_) io::WriteFileAtomically(file_, state_.dump(2) + "\n");
+  }
+
+  std::string RecordedDigest(const fs::path& dir, const std::string& folder) const {
+    try {
+      return SettingsDigestOf(state_.at("steps").at(folder).at("settings_toml").get<std::string>());
+    } catch (const config::ConfigError& e) {
+      throw UsageError(
+          fmt::format("{}: its settings do not read here ({}); start over with --force", dir.string(), e.what()));
+    }
   }
 };
 
@@ -311,14 +338,36 @@ int RunRecipe(const TrainOptions& o) {
   std::optional<io::RunFolder> folder;
   if (root) folder = ClaimOutputFolder(o.out, {"train", o.command_line, /*trains=*/true, o.resume, o.force});
   RecipeState state(o.out, o.recipe, o.resume, root);
-  // the finished steps are checked before anything trains
+  // the finished steps are checked before anything trains; with --retrain-changed, a
+  // step trained under other settings, or after a step that trains again, trains again
+  std::vector<bool> retrain(recipe.steps.size(), false);
   std::size_t finished = 0;
   for (std::size_t i = 0; i < recipe.steps.size(); ++i) {
-    if (!state.Finished(recipe.steps[i].folder)) continue;
-    state.CheckFinished(o.out / recipe.steps[i].folder, recipe.steps[i].folder, step_settings[i]);
+    const RecipeStep& step = recipe.steps[i];
+    if (!state.Finished(step.folder)) continue;
+    const fs::path dir = o.out / step.folder;
+    const auto retrained = [&](int from) { return from >= 0 && retrain[static_cast<std::size_t>(from)]; };
+    if (o.retrain_changed && (retrained(step.init_from) || retrained(step.partner_from) ||
+                              !state.TrainedUnder(dir, step.folder, step_settings[i]))) {
+      retrain[i] = true;
+      continue;
+    }
+    state.CheckFinished(dir, step.folder, step_settings[i]);
     ++finished;
   }
   if (finished > 0) spdlog::info("recipe: {} of {} steps finished earlier, skipped", finished, recipe.steps.size());
+  for (std::size_t i = 0; i < recipe.steps.size(); ++i) {
+    if (!retrain[i]) continue;
+    const fs::path dir = o.out / recipe.steps[i].folder;
+    state.Forget(recipe.steps[i].folder);  // every rank's state; the root's writes recipe.json
+    if (root) {
+      const fs::path aside = fs::exists(dir) ? io::MoveFolderAside(dir) : fs::path();
+      spdlog::info("{}: trained under other settings or from a step that trains again: trains again{}",
+                   recipe.steps[i].folder,
+                   aside.empty() ? "" : fmt::format(" (its files moved to {})", aside.string()));
+    }
+  }
+  if (o.comm != nullptr) o.comm->Barrier();
   InstallInterruptHandlers();
 
   for (std::size_t i = 0; i < recipe.steps.size(); ++i) {

@@ -84,6 +84,8 @@ int InitModel(const InitModelOptions& o) {
 }
 
 int Train(const TrainOptions& o) {
+  if (o.retrain_changed && o.recipe.empty())
+    throw UsageError("--retrain-changed: retrains a recipe's steps; expected --recipe (and --resume)");
   if (!o.recipe.empty()) return RunRecipe(o);
   const config::Settings settings = ResolveSettings(o.config, o.overrides);
   std::vector<rl::StageSpec> stages;
@@ -211,6 +213,11 @@ Command DeclareTrainCommand(CLI::App& app, const CommandContext& context) {
   CLI::Option* resume = train->add_flag("--resume", o->resume,
                                         "Continue a killed run from its checkpoint (completed stages are skipped)");
   train->add_flag("--force", o->force, kForceHelp)->excludes(resume);
+  train
+      ->add_flag("--retrain-changed", o->retrain_changed,
+                 "With --recipe and --resume: the finished steps trained under other settings, and the steps that "
+                 "start from them, train again (their folders move aside to FOLDER.old-<time>)")
+      ->needs(resume);
   dist::Communicator* world = context.world;
   return {train, true, [o, seed, world] {
             if (!seed->empty()) o->overrides.push_back("learner.seed=" + *seed);

@@ -25,7 +25,8 @@ struct TrainOptions {
   std::filesystem::path pursuit = "models/pursuit.pt";
   std::filesystem::path bait;  // empty: kDefaultBaitModel beside the roles; flown by no red without them
   bool resume = false;
-  bool force = false;                     // --force: move an earlier run's files aside (io::RunFolder)
+  bool retrain_changed = false;  // --retrain-changed (a recipe, with --resume): retrain what other settings change
+  bool force = false;            // --force: move an earlier run's files aside (io::RunFolder)
   std::vector<std::string> command_line;  // the arguments after the program, for the run manifest
   dist::Communicator* comm = nullptr;     // the ranks of an MPI job (null: one process)
 };

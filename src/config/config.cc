@@ -169,6 +169,17 @@ std::vector<Field> BuildFields() {
                      WINGMAN_REF(model.pursuit.r_intercepted), -1000, 1000));
   f.push_back(Number("reward.pursuit.r_punish", "r_punish for collision or leaving the airspace",
                      WINGMAN_REF(model.pursuit.r_punish), -1000, 1000));
+  f.push_back(Number("reward.pursuit.teammate_clearance_m",
+                     "while flying, a pursuer loses teammate_penalty x (1 - d / this), d below this the nearest a "
+                     "live teammate comes (see teammate_horizon_s); 0: off (the paper), m",
+                     WINGMAN_REF(model.pursuit.teammate_clearance_m), 0.0, 1e5));
+  f.push_back(Number("reward.pursuit.teammate_penalty",
+                     "the crowding cost's weight at d = 0 (see teammate_clearance_m)",
+                     WINGMAN_REF(model.pursuit.teammate_penalty), 0.0, 100));
+  f.push_back(Number("reward.pursuit.teammate_horizon_s",
+                     "the crowding cost's d: the nearest a teammate comes within this long, both flying straight "
+                     "(0: the distance now), s",
+                     WINGMAN_REF(model.pursuit.teammate_horizon_s), 0.0, 60));
   // [reward.bait]
   f.push_back(Number("reward.bait.w_angle", "w1, weight of r_p", WINGMAN_REF(model.bait.w_angle), -100, 100));
   f.push_back(Number("reward.bait.w_distance", "w2, weight of r_d", WINGMAN_REF(model.bait.w_distance), -100, 100));
@@ -271,11 +282,12 @@ std::vector<Field> BuildFields() {
                    {[](const Settings& s) { return FormatHidden(s.learner.hidden); },
                     [](Settings& s, const std::string& v) { s.learner.hidden = ParseHidden(v); }}));
   f.push_back(Text("learner.observation",
-                   "what the trained network observes: paper (13 numbers) or extended (33: also the most threatening "
-                   "other opponent and the nearest teammate)",
+                   "what the trained network observes: paper (13 numbers), extended (33: also the most threatening "
+                   "other opponent and the nearest teammate) or proximity (37: extended, and those two's distance at "
+                   "close range and closing speed)",
                    {[](const Settings& s) { return std::string(sim::ObservationPresetName(s.learner.observation)); },
                     [](Settings& s, const std::string& v) { s.learner.observation = sim::ParseObservationPreset(v); }},
-                   {"paper", "extended"}));
+                   {"paper", "extended", "proximity"}));
   f.push_back(Number("learner.gamma", "discount factor", WINGMAN_REF(learner.gamma), 0.0, 1.0));
   f.push_back(Number("learner.learning_rate", "Adam learning rate", WINGMAN_REF(learner.learning_rate), 1e-8, 1.0));
   f.push_back(Integer("learner.batch_size", "minibatch size", WINGMAN_INT(learner.batch_size), 1, 1 << 20));
@@ -439,6 +451,24 @@ std::vector<Field> BuildFields() {
       "recipe.teacher_anneal_fraction",
       "train --recipe: the teacher turn's teacher.anneal_fraction (the shield leaves over this fraction of the turn)",
       WINGMAN_REF(schedule.recipe.teacher_anneal_fraction), 0.0, 1.0));
+  f.push_back(Text(
+      "recipe.teacher_observation",
+      "train --recipe: the teacher turn's learner.observation (its start, trained on the paper's 13 numbers, is "
+      "widened)",
+      {[](const Settings& s) { return std::string(sim::ObservationPresetName(s.schedule.recipe.teacher_observation)); },
+       [](Settings& s, const std::string& v) {
+         s.schedule.recipe.teacher_observation = sim::ParseObservationPreset(v);
+       }},
+      {"paper", "extended", "proximity"}));
+  f.push_back(Number("recipe.teacher_teammate_clearance_m",
+                     "train --recipe: the teacher turn's reward.pursuit.teammate_clearance_m (0: no crowding cost), m",
+                     WINGMAN_REF(schedule.recipe.teacher_teammate_clearance_m), 0.0, 1e5));
+  f.push_back(Number("recipe.teacher_teammate_penalty",
+                     "train --recipe: the teacher turn's reward.pursuit.teammate_penalty",
+                     WINGMAN_REF(schedule.recipe.teacher_teammate_penalty), 0.0, 100));
+  f.push_back(Number("recipe.teacher_teammate_horizon_s",
+                     "train --recipe: the teacher turn's reward.pursuit.teammate_horizon_s, s",
+                     WINGMAN_REF(schedule.recipe.teacher_teammate_horizon_s), 0.0, 60));
   f.push_back(Integer("recipe.candidate_every_steps",
                       "train --recipe: a candidate team every this many env steps of the teacher turn once the shield "
                       "has left (and its last model)",

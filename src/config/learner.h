@@ -132,6 +132,13 @@ struct RecipeConfig {
   // annealed away over this fraction of its steps
   std::int64_t teacher_steps = 300000;
   double teacher_anneal_fraction = 0.5;
+  // the teacher turn's inputs (its start, trained on the paper's, is widened) and
+  // its crowding cost (reward.pursuit.teammate_*): the two that keep the pure team's
+  // reds from colliding (docs/experiments/shield-teacher.md, the tenth turn)
+  sim::ObservationPreset teacher_observation = sim::ObservationPreset::kProximity;
+  double teacher_teammate_clearance_m = 300.0;
+  double teacher_teammate_penalty = 3.0;
+  double teacher_teammate_horizon_s = 3.0;
   // the teacher turn's snapshots weighed in the choice, every this many env steps
   // once the shield has left (and its last model)
   std::int64_t candidate_every_steps = 50000;

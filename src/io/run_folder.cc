@@ -372,4 +372,15 @@ void RunFolder::WriteManifest(const std::string& ended, const std::string& outco
   WriteFileAtomically(dir_ / kManifestFileName, j.dump(2) + "\n");
 }
 
+fs::path MoveFolderAside(const fs::path& dir) {
+  const fs::path aside = MakeAsideFolder(dir);  // empty: a directory may be renamed onto it
+  std::error_code ec;
+  fs::rename(dir, aside, ec);
+  if (ec) {
+    fs::remove(aside);
+    throw std::runtime_error(fmt::format("cannot move {} aside to {}: {}", dir.string(), aside.string(), ec.message()));
+  }
+  return aside;
+}
+
 }  // namespace wingman::io

@@ -32,6 +32,10 @@ class FolderRefusedError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Renames `dir` whole to a new sibling DIR.old-<UTC time>[-N] and returns it: one
+/// rename, so every file is in one place or the other. Throws std::runtime_error.
+std::filesystem::path MoveFolderAside(const std::filesystem::path& dir);
+
 /// What a run asks of its output folder.
 struct RunRequest {
   std::string command;                 // "train", "eval", "simulate", "compare"

@@ -1,9 +1,13 @@
 #include "rl/duel_env.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "rl/network_policy.h"
 #include "sim/actions.h"
+#include "sim/geometry.h"
 #include "sim/matrix_game.h"
 #include "sim/reward.h"
 #include "sim/scripted.h"
@@ -40,13 +44,36 @@ Opponent ParseOpponent(const std::string& name) {
   throw std::invalid_argument("unknown opponent '" + name + "': expected straight, circle, random, mixed or matrix");
 }
 
+namespace {
+
+// The smallest distance to another live UAV of the same team over the next `horizon_s` with
+// both flying straight on (now, at 0 s); infinity without one.
+double NearestTeammateMiss(const sim::Engagement& e, int uav, double horizon_s) {
+  const sim::Uav& self = e.uav(uav);
+  const sim::Vec3 p = sim::Position(self.state), v = sim::Velocity(self.state);
+  const sim::Vec3 p_end{p.x + v.x * horizon_s, p.y + v.y * horizon_s, p.z + v.z * horizon_s};
+  double nearest_sq = std::numeric_limits<double>::infinity();
+  for (int id = 0; id < e.uav_count(); ++id) {
+    const sim::Uav& other = e.uav(id);
+    if (id == uav || !other.alive || other.team != self.team) continue;
+    const sim::Vec3 q = sim::Position(other.state), w = sim::Velocity(other.state);
+    const sim::Vec3 q_end{q.x + w.x * horizon_s, q.y + w.y * horizon_s, q.z + w.z * horizon_s};
+    nearest_sq = std::min(nearest_sq, sim::ClosestApproachSq(p, p_end, q, q_end));
+  }
+  return std::sqrt(nearest_sq);
+}
+
+}  // namespace
+
 float StepReward(Role role, const sim::Engagement& e, int uav, int target) {
   const sim::Fate fate = sim::FateOf(uav, e.LastStepEvents());
   const sim::UavState& u = e.uav(uav).state;
   const sim::UavState& t = e.uav(target).state;
   const sim::Model& m = e.model();
-  const double r = role == Role::kPursuit ? sim::PursuitReward(u, t, fate, m.pursuit, m.flight.speed_max_mps)
-                                          : sim::BaitReward(u, t, fate, m.bait, m.interception.range_m);
+  if (role == Role::kBait) return static_cast<float>(sim::BaitReward(u, t, fate, m.bait, m.interception.range_m));
+  double r = sim::PursuitReward(u, t, fate, m.pursuit, m.flight.speed_max_mps);
+  if (fate == sim::Fate::kFlying && m.pursuit.teammate_clearance_m > 0.0)
+    r -= sim::TeammateCrowdingCost(NearestTeammateMiss(e, uav, m.pursuit.teammate_horizon_s), m.pursuit);
   return static_cast<float>(r);
 }
 

@@ -128,7 +128,8 @@ void Learner::InitFromModel(const fs::path& model_file) {
   QNetwork loaded = LoadModel(model_file, &info);
   CheckArchitecture(loaded, config_.hidden, model_file);
   if (loaded->inputs() != online_->inputs()) {
-    if (loaded->inputs() != sim::kObservationSize || config_.observation != sim::ObservationPreset::kExtended) {
+    // each preset begins with the one before it: a narrower model is widened with zero weights
+    if (loaded->inputs() > online_->inputs() || !sim::PresetOfSize(loaded->inputs()).has_value()) {
       throw ModelError(fmt::format("{}: the model observes {} numbers but learner.observation = {} observes {}",
                                    model_file.string(), loaded->inputs(),
                                    sim::ObservationPresetName(config_.observation), online_->inputs()));

@@ -43,9 +43,11 @@ void CheckModelInfo(const ModelInfo& info, std::int64_t inputs, std::int64_t act
     throw ModelError(fmt::format("{}: declares the role '{}' (expected pursuit or bait)", origin.string(), info.role));
   if (inputs == kAnyObservationPreset) {
     if (!sim::PresetOfSize(info.inputs).has_value() || info.actions != actions) {
-      throw ModelError(fmt::format(
-          "{}: the model maps {} observations to {} actions; expected {} (paper) or {} (extended) to {}",
-          origin.string(), info.inputs, info.actions, sim::kObservationSize, sim::kExtendedObservationSize, actions));
+      throw ModelError(
+          fmt::format("{}: the model maps {} observations to {} actions; expected {} (paper), {} (extended) or {} "
+                      "(proximity) to {}",
+                      origin.string(), info.inputs, info.actions, sim::kObservationSize, sim::kExtendedObservationSize,
+                      sim::kProximityObservationSize, actions));
     }
   } else if (info.inputs != inputs || info.actions != actions) {
     throw ModelError(fmt::format("{}: the model maps {} observations to {} actions; expected {} to {}", origin.string(),

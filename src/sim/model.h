@@ -68,6 +68,13 @@ struct PursuitRewardParams {
   double r_intercept = 30.0;     // r_final when this UAV intercepts its target
   double r_intercepted = -30.0;  // r_final when this UAV is intercepted
   double r_punish = -30.0;       // collision or leaving the airspace
+  // beyond the paper: while flying, the UAV loses teammate_penalty x (1 - d / teammate_clearance_m)
+  // where d < teammate_clearance_m is the nearest a live teammate comes within the next
+  // teammate_horizon_s, both flying straight (0 s: the distance now), so that a team learns to
+  // keep apart before it collides (docs/experiments/shield-teacher.md, the tenth turn); 0 m: the paper
+  double teammate_clearance_m = 0.0;
+  double teammate_penalty = 1.0;
+  double teammate_horizon_s = 0.0;
 };
 
 /// Bait reward (paper eq. 14-16).

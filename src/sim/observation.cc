@@ -61,24 +61,55 @@ Observation Observe(const UavState& u, const UavState& t, const Model& model) {
   return obs;
 }
 
+namespace {
+constexpr ObservationPreset kPresets[] = {ObservationPreset::kPaper, ObservationPreset::kExtended,
+                                          ObservationPreset::kProximity};
+}  // namespace
+
 int ObservationSize(ObservationPreset preset) {
-  return preset == ObservationPreset::kPaper ? kObservationSize : kExtendedObservationSize;
+  switch (preset) {
+    case ObservationPreset::kPaper:
+      return kObservationSize;
+    case ObservationPreset::kExtended:
+      return kExtendedObservationSize;
+    case ObservationPreset::kProximity:
+      return kProximityObservationSize;
+  }
+  return kObservationSize;
 }
 
 const char* ObservationPresetName(ObservationPreset preset) {
-  return preset == ObservationPreset::kPaper ? "paper" : "extended";
+  switch (preset) {
+    case ObservationPreset::kPaper:
+      return "paper";
+    case ObservationPreset::kExtended:
+      return "extended";
+    case ObservationPreset::kProximity:
+      return "proximity";
+  }
+  return "paper";
 }
 
 ObservationPreset ParseObservationPreset(const std::string& name) {
-  if (name == "paper") return ObservationPreset::kPaper;
-  if (name == "extended") return ObservationPreset::kExtended;
-  throw std::invalid_argument("unknown observation preset '" + name + "' (expected paper or extended)");
+  for (ObservationPreset p : kPresets)
+    if (name == ObservationPresetName(p)) return p;
+  throw std::invalid_argument("unknown observation preset '" + name + "' (expected paper, extended or proximity)");
 }
 
 std::optional<ObservationPreset> PresetOfSize(std::int64_t inputs) {
-  for (ObservationPreset p : {ObservationPreset::kPaper, ObservationPreset::kExtended})
+  for (ObservationPreset p : kPresets)
     if (inputs == ObservationSize(p)) return p;
   return std::nullopt;
+}
+
+std::array<float, kProximitySize> ObserveProximity(const UavState& u, const UavState& other, const Model& model) {
+  const Vec3 los = LineOfSight(u, other);
+  const double d = std::sqrt(Dot(los, los));
+  const Vec3 vu = Velocity(u), vo = Velocity(other);
+  const Vec3 relative{vo.x - vu.x, vo.y - vu.y, vo.z - vu.z};
+  const double range_rate = d > 0.0 ? Dot(relative, los) / d : 0.0;
+  return {static_cast<float>(2.0 * std::min(d / kProximityRange_m, 1.0) - 1.0),
+          static_cast<float>(std::clamp(-range_rate / (2.0 * model.flight.speed_max_mps), -1.0, 1.0))};
 }
 
 double ThreatScore(const RelativeGeometry& g) { return g.distance_m * (2.0 - std::cos(g.antenna_train_rad)); }
@@ -118,8 +149,17 @@ void ObserveInto(const Engagement& e, int id, int target, ObservationPreset pres
   const Observation paper = Observe(e.uav(id).state, e.uav(target).state, e.model());
   std::copy(paper.begin(), paper.end(), out.begin());
   if (preset == ObservationPreset::kPaper) return;
-  ObserveBlock(e, id, MostThreateningOther(e, id, target), out.data() + kObservationSize);
-  ObserveBlock(e, id, NearestTeammate(e, id), out.data() + kObservationSize + kObservationBlockSize);
+  const int watched[2] = {MostThreateningOther(e, id, target), NearestTeammate(e, id)};
+  for (int k = 0; k < 2; ++k)
+    ObserveBlock(e, id, watched[k], out.data() + kObservationSize + k * kObservationBlockSize);
+  if (preset == ObservationPreset::kExtended) return;
+  for (int k = 0; k < 2; ++k) {
+    float* near = out.data() + kExtendedObservationSize + k * kProximitySize;
+    std::fill_n(near, kProximitySize, 0.0f);
+    if (watched[k] < 0) continue;
+    const std::array<float, kProximitySize> p = ObserveProximity(e.uav(id).state, e.uav(watched[k]).state, e.model());
+    std::copy(p.begin(), p.end(), near);
+  }
 }
 
 }  // namespace wingman::sim

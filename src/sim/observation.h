@@ -35,12 +35,24 @@ std::array<float, 4> ObserveOwnState(const UavState& uav, const Model& model);
 /// then a block of 10 for the most threatening live opponent other than the
 /// target, then one for the nearest live teammate; a block is (1, the other's
 /// z, v, gamma, psi, then alpha_U, alpha_T, d, gamma_P, psi_P of this UAV looking
-/// at it, scaled as above), all zeros when there is no such UAV. A model file's
-/// input width says which preset it was trained on.
-enum class ObservationPreset { kPaper, kExtended };
+/// at it, scaled as above), all zeros when there is no such UAV. kProximity: the
+/// extended 33, then for the same two UAVs (threat, then teammate) their distance
+/// at close range and the rate at which it closes (ObserveProximity), because at
+/// the 10 km scale a teammate 50 m away (-0.995) looks almost as one 1 km away
+/// (-0.9). Each preset begins with the one before it. A model file's input width
+/// says which preset it was trained on.
+enum class ObservationPreset { kPaper, kExtended, kProximity };
 inline constexpr int kObservationBlockSize = 10;
 inline constexpr int kExtendedObservationSize = kObservationSize + 2 * kObservationBlockSize;
-inline constexpr int kMaxObservationSize = kExtendedObservationSize;
+inline constexpr int kProximitySize = 2;  // per watched UAV
+inline constexpr int kProximityObservationSize = kExtendedObservationSize + 2 * kProximitySize;
+inline constexpr int kMaxObservationSize = kProximityObservationSize;
+/// The distance below which the proximity numbers resolve, m.
+inline constexpr double kProximityRange_m = 2000.0;
+
+/// The proximity numbers of `u` watching `other`: 2 min(d / kProximityRange_m, 1) - 1 in
+/// [-1, 1], and the closing speed -dd/dt / (2 speed_max) clipped to [-1, 1].
+std::array<float, kProximitySize> ObserveProximity(const UavState& u, const UavState& other, const Model& model);
 
 int ObservationSize(ObservationPreset preset);
 const char* ObservationPresetName(ObservationPreset preset);

@@ -1,5 +1,6 @@
 #include "sim/reward.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -33,6 +34,11 @@ double PursuitReward(const UavState& u, const UavState& t, Fate fate, const Purs
       break;
   }
   return PursuitShaping(u, t, p, v_max_mps);
+}
+
+double TeammateCrowdingCost(double nearest_teammate_m, const PursuitRewardParams& p) {
+  if (p.teammate_clearance_m <= 0.0 || !(nearest_teammate_m < p.teammate_clearance_m)) return 0.0;
+  return p.teammate_penalty * (1.0 - std::max(0.0, nearest_teammate_m) / p.teammate_clearance_m);
 }
 
 BaitTerms BaitShapingTerms(const UavState& u, const UavState& t, const BaitRewardParams& p,

@@ -28,6 +28,12 @@ double PursuitShaping(const UavState& uav, const UavState& target, const Pursuit
 double PursuitReward(const UavState& uav, const UavState& target, Fate fate, const PursuitRewardParams& params,
                      double v_max_mps);
 
+/// What crowding a teammate costs a pursuer for one decision: params.teammate_penalty x
+/// (1 - d / params.teammate_clearance_m), d the nearest a live teammate comes (now, or within
+/// params.teammate_horizon_s flying straight); 0 beyond the clearance or with it 0 (the paper).
+/// Subtracted from the dense reward only.
+double TeammateCrowdingCost(double nearest_teammate_m, const PursuitRewardParams& params);
+
 /// The two dense bait terms: r_p = 2 exp(-|alpha_T - alpha_opt| / alpha0) - 1 in
 /// [-1, 1] and r_d = exp(-|d - d_opt| / d0) in [0, 1].
 struct BaitTerms {

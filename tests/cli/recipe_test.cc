@@ -112,7 +112,13 @@ TEST(TeamRecipe, TheShieldFliesInTheImitationAndTeacherTurnsOnlyWhateverTheSetti
       EXPECT_EQ(s.schedule.multi_roles, teacher ? config::MultiRoles::kNone : config::MultiRoles::kFixed)
           << step.folder;
     }
+    // the teacher turn alone observes the proximity inputs and pays the crowding cost
+    EXPECT_EQ(s.learner.observation, teacher ? sim::ObservationPreset::kProximity : sim::ObservationPreset::kPaper)
+        << step.folder;
+    EXPECT_DOUBLE_EQ(s.model.pursuit.teammate_clearance_m, teacher ? 300.0 : 0.0) << step.folder;
     if (!teacher) continue;
+    EXPECT_DOUBLE_EQ(s.model.pursuit.teammate_penalty, 3.0);
+    EXPECT_DOUBLE_EQ(s.model.pursuit.teammate_horizon_s, 3.0);
     EXPECT_DOUBLE_EQ(s.schedule.teacher.anneal_fraction, 0.25);
     EXPECT_EQ(s.schedule.multi_steps, 5000);
     EXPECT_EQ(s.schedule.snapshot_every_steps, 700);
@@ -217,6 +223,51 @@ TEST(TeamRecipeRun, BadInputIsOneLineAndLosesNothing) {
   const Result mixed = RunWingman("train --recipe team --stage multi --out " + (out.string() + "-mixed"));
   EXPECT_NE(mixed.code, 0);
   EXPECT_FALSE(fs::exists(out.string() + "-mixed"));
+}
+
+TEST(TeamRecipeRun, RetrainChangedTrainsAgainOnlyTheStepsOtherSettingsChange) {
+  const fs::path out = TempDir("recipe_retrain");
+  ASSERT_EQ(RunWingman(TinyRecipe(out)).code, 0);
+  const std::string first = Slurp(out / "01-pursuit-straight" / "model.pt"),
+                    imitation = Slurp(out / "16-pursuit-imitation" / "model.pt"),
+                    teacher = Slurp(out / "15-teacher" / "model.pt");
+  // the teacher turn's crowding cost changes that step alone: it trains again, its files moved aside
+  const std::string changed = TinyRecipe(out) + " --set recipe.teacher_teammate_penalty=5 --resume";
+  const Result refused = RunWingman(changed);
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("15-teacher: trained under other settings"), std::string::npos) << refused.output;
+  const Result retrained = RunWingman(changed + " --retrain-changed");
+  ASSERT_EQ(retrained.code, 0) << retrained.output;
+  EXPECT_NE(retrained.output.find("15 of 16 steps finished earlier, skipped"), std::string::npos) << retrained.output;
+  EXPECT_EQ(Slurp(out / "01-pursuit-straight" / "model.pt"), first);
+  EXPECT_EQ(Slurp(out / "16-pursuit-imitation" / "model.pt"), imitation);
+  EXPECT_NE(Slurp(out / "15-teacher" / "model.pt"), teacher);
+  int aside = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(out)) {
+    if (e.path().filename().string().rfind("15-teacher.old-", 0) != 0) continue;
+    ++aside;
+    EXPECT_EQ(Slurp(e.path() / "model.pt"), teacher);  // nothing lost
+  }
+  EXPECT_EQ(aside, 1);
+  // now trained under these settings: a plain resume accepts them
+  EXPECT_EQ(RunWingman(changed).code, 0);
+  // the imitation turn's budget changes step 16 alone
+  const std::string new_teacher = Slurp(out / "15-teacher" / "model.pt");
+  const Result shorter = RunWingman(changed + " --set recipe.imitation_steps=1200 --retrain-changed");
+  ASSERT_EQ(shorter.code, 0) << shorter.output;
+  EXPECT_NE(shorter.output.find("16-pursuit-imitation: trained under other settings"), std::string::npos)
+      << shorter.output;
+  EXPECT_EQ(Slurp(out / "15-teacher" / "model.pt"), new_teacher);
+  EXPECT_NE(Slurp(out / "16-pursuit-imitation" / "model.pt"), imitation);
+  // the flag retrains a recipe on resume only
+  const Result alone = RunWingman(TinyRecipe(out) + " --retrain-changed");
+  EXPECT_EQ(alone.code, 2) << alone.output;
+  const Result no_recipe =
+      RunWingman("train --stage pursuit-straight --resume --retrain-changed --out " + (out.string() + "-stage"));
+  EXPECT_EQ(no_recipe.code, 2) << no_recipe.output;
+  EXPECT_EQ(CountLines(no_recipe.output), 1) << no_recipe.output;
+  EXPECT_NE(no_recipe.output.find("--retrain-changed: retrains a recipe's steps"), std::string::npos)
+      << no_recipe.output;
 }
 
 TEST(TeamRecipeRun, AnInterruptedRecipeResumesWhereItStopped) {

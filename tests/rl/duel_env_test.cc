@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -24,6 +25,45 @@ TEST(DuelEnv, RewardIsThePursuitShapingWhileFlying) {
   EXPECT_NEAR(r.reward, sim::PursuitShaping(e.uav(0).state, e.uav(1).state, m.pursuit, 300.0), 1e-6);
   EXPECT_EQ(next, sim::Observe(e.uav(0).state, e.uav(1).state, m));
   EXPECT_EQ(env.observation(), next);
+}
+
+TEST(StepReward, APursuerNearALiveTeammatePaysTheCrowdingCostWhileFlying) {
+  sim::Model m;
+  m.pursuit.teammate_clearance_m = 500.0;
+  // reds 0 and 1 side by side 200 m apart, red 2 far behind, blue far ahead
+  const std::vector<sim::UavState> starts = {
+      {0, 0, 7000, 200, 0, 0}, {200, 0, 7000, 200, 0, 0}, {5000, -8000, 7000, 200, 0, 0}, {0, 9000, 7000, 200, 0, 0}};
+  sim::Engagement e(m, sim::Scenario{3, 1}, 300.0, starts);
+  const std::vector<sim::Controls> level(4, sim::ActionControls(0));
+  e.Step(level);
+  ASSERT_EQ(sim::FateOf(0, e.LastStepEvents()), sim::Fate::kFlying);
+  const auto shaping = [&](int uav) {
+    return sim::PursuitReward(e.uav(uav).state, e.uav(3).state, sim::Fate::kFlying, m.pursuit, m.flight.speed_max_mps);
+  };
+  const double gap = std::hypot(e.uav(1).state.x_m - e.uav(0).state.x_m, e.uav(1).state.y_m - e.uav(0).state.y_m,
+                                e.uav(1).state.z_m - e.uav(0).state.z_m);
+  EXPECT_NEAR(StepReward(Role::kPursuit, e, 0, 3), shaping(0) - (1.0 - gap / 500.0), 1e-5);
+  EXPECT_NEAR(StepReward(Role::kPursuit, e, 2, 3), shaping(2), 1e-5);  // beyond the clearance
+  // the bait's reward is the paper's whatever the clearance
+  EXPECT_NEAR(StepReward(Role::kBait, e, 0, 3),
+              sim::BaitReward(e.uav(0).state, e.uav(3).state, sim::Fate::kFlying, m.bait, m.interception.range_m),
+              1e-5);
+}
+
+TEST(StepReward, WithAHorizonTheCrowdingCostReadsTheClosestApproachFlyingStraight) {
+  sim::Model m;
+  m.pursuit.teammate_clearance_m = 500.0;
+  m.pursuit.teammate_penalty = 2.0;
+  // reds 0 and 1 head on, 2 km apart, both at 200 m/s; the blue far to the east
+  const std::vector<sim::UavState> starts = {
+      {0, 0, 7000, 200, 0, 0}, {0, 2000, 7000, 200, 0, M_PI}, {20000, 1000, 7000, 200, 0, 0}};
+  sim::Engagement e(m, sim::Scenario{2, 1}, 300.0, starts);
+  e.Step(std::vector<sim::Controls>(3, sim::ActionControls(0)));
+  const double shaping =
+      sim::PursuitReward(e.uav(0).state, e.uav(2).state, sim::Fate::kFlying, m.pursuit, m.flight.speed_max_mps);
+  EXPECT_NEAR(StepReward(Role::kPursuit, e, 0, 2), shaping, 1e-5);  // 1.6 km apart now
+  m.pursuit.teammate_horizon_s = 5.0;                               // they meet within 5 s
+  EXPECT_NEAR(StepReward(Role::kPursuit, e, 0, 2), shaping - 2.0, 1e-4);
 }
 
 TEST(DuelEnv, AnExtendedLearnerSeesThePapersNumbersAndEmptyBlocks) {

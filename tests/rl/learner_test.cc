@@ -463,6 +463,18 @@ TEST(Learner, APaperModelStartsAnExtendedLearnerFlyingAsBefore) {
   ModelInfo info;
   EXPECT_EQ(LoadModel(dir / "extended.pt", &info)->inputs(), 33);
   EXPECT_EQ(info.inputs, 33);
+
+  // an extended model starts a proximity learner the same way: its 33, then 4 added
+  config::LearnerConfig near_config = Small("meaddqn_per");
+  near_config.observation = sim::ObservationPreset::kProximity;
+  Learner proximity(near_config);
+  EXPECT_EQ(proximity.online()->inputs(), sim::kProximityObservationSize);
+  proximity.InitFromModel(dir / "extended.pt");
+  const torch::Tensor wider = torch::cat({wide, torch::rand({6, 4}) * 2 - 1}, 1);
+  EXPECT_TRUE(torch::allclose(extended.online()->forward(wide), proximity.online()->forward(wider), 1e-6, 1e-6));
+  // and a proximity model cannot start an extended learner
+  SaveModel(proximity.online(), "pursuit", dir / "proximity.pt");
+  EXPECT_THROW(extended.InitFromModel(dir / "proximity.pt"), ModelError);
   fs::remove_all(dir);
 }
 

@@ -88,7 +88,44 @@ TEST(Observation, PresetsByNameAndWidth) {
   EXPECT_THROW(ParseObservationPreset("full"), std::invalid_argument);
   EXPECT_EQ(PresetOfSize(33), ObservationPreset::kExtended);
   EXPECT_EQ(PresetOfSize(13), ObservationPreset::kPaper);
+  EXPECT_EQ(ObservationSize(ObservationPreset::kProximity), 37);
+  EXPECT_EQ(PresetOfSize(37), ObservationPreset::kProximity);
+  EXPECT_STREQ(ObservationPresetName(ParseObservationPreset("proximity")), "proximity");
   EXPECT_FALSE(PresetOfSize(14).has_value());
+}
+
+TEST(Observation, ProximityIsTheExtendedRowThenCloseRangeDistanceAndClosingSpeed) {
+  const Model model;
+  const Engagement e = TwoOnTwo(model);
+  const std::vector<float> extended = Observed(e, 0, 2, ObservationPreset::kExtended);
+  const std::vector<float> o = Observed(e, 0, 2, ObservationPreset::kProximity);
+  ASSERT_EQ(o.size(), 37u);
+  EXPECT_TRUE(std::equal(extended.begin(), extended.end(), o.begin()));
+  const std::array<float, 2> threat = ObserveProximity(e.uav(0).state, e.uav(3).state, model);
+  const std::array<float, 2> mate = ObserveProximity(e.uav(0).state, e.uav(1).state, model);
+  EXPECT_EQ(o[33], threat[0]);
+  EXPECT_EQ(o[34], threat[1]);
+  EXPECT_EQ(o[35], mate[0]);
+  EXPECT_EQ(o[36], mate[1]);
+}
+
+TEST(Observation, ProximityResolvesCloseRangeAndTheClosingSpeed) {
+  const Model model;  // speed_max 300 m/s
+  // 500 m apart, head on at 200 m/s each: closing at 400 m/s
+  const UavState u = Level(0, 0, 7000, 0.0), head_on = Level(0, 500, 7000, kPi);
+  std::array<float, 2> p = ObserveProximity(u, head_on, model);
+  EXPECT_NEAR(p[0], 2.0 * 500.0 / 2000.0 - 1.0, 1e-6);
+  EXPECT_NEAR(p[1], 400.0 / 600.0, 1e-6);
+  // flying apart side by side at the same speed: no closing; beyond the range: 1
+  p = ObserveProximity(u, Level(3000, 0, 7000, 0.0), model);
+  EXPECT_EQ(p[0], 1.0f);
+  EXPECT_NEAR(p[1], 0.0, 1e-6);
+  // ahead and flying away faster: opening, a negative closing speed
+  UavState away = Level(0, 100, 7000, 0.0);
+  away.v_mps = 260.0;
+  p = ObserveProximity(u, away, model);
+  EXPECT_NEAR(p[0], 2.0 * 100.0 / 2000.0 - 1.0, 1e-6);
+  EXPECT_NEAR(p[1], -60.0 / 600.0, 1e-6);
 }
 
 TEST(Observation, ThePaperPresetIsObserveUnchanged) {
@@ -123,6 +160,8 @@ TEST(Observation, ExtendedBlocksAreZeroWithoutSuchAUav) {
   const Observation paper = Observe(duel.uav(0).state, duel.uav(1).state, model);
   EXPECT_TRUE(std::equal(paper.begin(), paper.end(), o.begin()));
   EXPECT_TRUE(std::all_of(o.begin() + 13, o.end(), [](float x) { return x == 0.0f; }));
+  const std::vector<float> near = Observed(duel, 0, 1, ObservationPreset::kProximity);
+  EXPECT_TRUE(std::all_of(near.begin() + 13, near.end(), [](float x) { return x == 0.0f; }));
 }
 
 TEST(Observation, TheThreatIsTheOpponentWhoseNoseIsOnThisUav) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "test_support.h"
 
@@ -57,6 +58,18 @@ TEST(PursuitReward, TerminalValuesReplaceTheShaping) {
   // intercepting outweighs trailing at the best dense reward forever (gamma 0.95)
   EXPECT_GT(kPursuit.r_intercept, PursuitShaping(u, t, kPursuit, kVmax) / (1.0 - 0.95));
   EXPECT_EQ(PursuitReward(u, t, Fate::kFlying, kPursuit, kVmax), PursuitShaping(u, t, kPursuit, kVmax));
+}
+
+TEST(TeammateCrowdingCost, FallsLinearlyToZeroAtTheClearanceAndIsOffByDefault) {
+  PursuitRewardParams p;
+  EXPECT_EQ(TeammateCrowdingCost(0.0, p), 0.0);  // the paper: no clearance
+  p.teammate_clearance_m = 500.0;
+  p.teammate_penalty = 2.0;
+  EXPECT_NEAR(TeammateCrowdingCost(0.0, p), 2.0, 1e-12);
+  EXPECT_NEAR(TeammateCrowdingCost(125.0, p), 1.5, 1e-12);
+  EXPECT_EQ(TeammateCrowdingCost(500.0, p), 0.0);
+  EXPECT_EQ(TeammateCrowdingCost(3000.0, p), 0.0);
+  EXPECT_EQ(TeammateCrowdingCost(std::numeric_limits<double>::infinity(), p), 0.0);  // no teammate
 }
 
 TEST(BaitReward, AheadOfAChasingTargetAtTheOptimalDistance) {
