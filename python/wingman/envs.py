@@ -56,9 +56,11 @@ def _settings_args(config, set):
     return os.fspath(config), overrides
 
 
-def _check_observation(observation):
-    if observation != "paper":
-        raise ValueError(f"observation {observation!r}: expected 'paper' (the preset the models use)")
+def _check_observation(observation, presets=("paper", "extended", "proximity")):
+    if observation not in presets:
+        raise ValueError(f"observation {observation!r}: expected " + " or ".join(repr(p) for p in presets) +
+                         " (a model's input width says which it was trained on)")
+    return observation
 
 
 def _check_seed(seed):
@@ -132,8 +134,8 @@ class ParallelEnv(_Engagement, _ParallelBase):
     "team", ... An agent leaves `agents` once removed and takes no action after.
 
     Options: `roles=False` makes every red a pursuer of its nearest blue (as
-    the shipped `team` flies); `observation="paper"` is the paper's 13 numbers (the only
-    preset the shipped models use); `time_limit_s`; `config` and `set` as the
+    the shipped `team` flies); `observation` is "paper" (the paper's 13 numbers),
+    "extended" (33) or "proximity" (37), the preset of the model that flies the agents; `time_limit_s`; `config` and `set` as the
     command's --config and --set; `record=True` keeps the episode for write_replay.
     """
 
@@ -147,12 +149,12 @@ class ParallelEnv(_Engagement, _ParallelBase):
         config, overrides = _settings_args(config, set)
         self._blue = blue
         self._env = _wingman.Env(str(scenario), str(blue), float(time_limit_s), None, bool(roles), bool(record),
-                                 config, overrides)
+                                 config, overrides, observation)
         names = self._env.uav_names()
         self._names = names
         self.possible_agents = names[: self._env.red_count]
         self._index = {a: i for i, a in enumerate(self.possible_agents)}
-        self._observation_spaces = {a: spaces.observation_space() for a in self.possible_agents}
+        self._observation_spaces = {a: spaces.observation_space(preset=observation) for a in self.possible_agents}
         self._action_spaces = {a: spaces.action_space() for a in self.possible_agents}
         n = len(names)
         self.state_space = spaces.Box(-np.inf, np.inf, shape=(n * 8,), dtype=np.float32)
@@ -263,9 +265,9 @@ class DuelEnv(_Engagement, _GymnasiumBase):
         _check_observation(observation)
         config, overrides = _settings_args(config, set)
         self._env = _wingman.Env("1v1", str(opponent), float(time_limit_s), str(role), True, bool(record), config,
-                                 overrides)
+                                 overrides, observation)
         self.role = role
-        self.observation_space = spaces.observation_space()
+        self.observation_space = spaces.observation_space(preset=observation)
         self.action_space = spaces.action_space()
         self._seeds = _Seeds()
         self._started = False
@@ -309,7 +311,7 @@ class VectorEnv:
 
     def __init__(self, num_envs, role="pursuit", opponent="matrix", time_limit_s=300.0, observation="paper",
                  config=None, set=None):
-        _check_observation(observation)
+        _check_observation(observation, presets=("paper",))  # a duel's wider blocks are empty
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
             raise TypeError(f"num_envs {num_envs!r}: expected an integer")
         config, overrides = _settings_args(config, set)

@@ -144,8 +144,24 @@ OBSERVATION_HIGH[10] = 3.0
 ACTION_COUNT = 15
 
 
-def observation_space(seed=None):
-    return Box(OBSERVATION_LOW, OBSERVATION_HIGH, dtype=np.float32, seed=seed)
+# A watched UAV's block of the wider presets (docs/MODEL.md §20): present (0 or 1), then the
+# paper's last nine numbers for it; the proximity preset adds two numbers in [-1, 1] per block.
+_BLOCK_LOW = np.concatenate([[0.0], OBSERVATION_LOW[4:]]).astype(np.float32)
+_BLOCK_HIGH = np.concatenate([[1.0], OBSERVATION_HIGH[4:]]).astype(np.float32)
+OBSERVATION_BOUNDS = {
+    "paper": (OBSERVATION_LOW, OBSERVATION_HIGH),
+    "extended": (np.concatenate([OBSERVATION_LOW, _BLOCK_LOW, _BLOCK_LOW]),
+                 np.concatenate([OBSERVATION_HIGH, _BLOCK_HIGH, _BLOCK_HIGH])),
+}
+OBSERVATION_BOUNDS["proximity"] = (
+    np.concatenate([OBSERVATION_BOUNDS["extended"][0], np.full(4, -1.0, dtype=np.float32)]),
+    np.concatenate([OBSERVATION_BOUNDS["extended"][1], np.ones(4, dtype=np.float32)]),
+)
+
+
+def observation_space(seed=None, preset="paper"):
+    low, high = OBSERVATION_BOUNDS[preset]
+    return Box(low, high, dtype=np.float32, seed=seed)
 
 
 def action_space(seed=None):

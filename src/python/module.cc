@@ -60,6 +60,14 @@ sim::Scenario ParseScenarioOption(const std::string& name) {
   }
 }
 
+sim::ObservationPreset ParsePresetOption(const std::string& name) {
+  try {
+    return sim::ParseObservationPreset(name);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("observation: ") + e.what());
+  }
+}
+
 /// The settings an environment runs with: defaults, then `config`, then `overrides`,
 /// exactly as the wingman command resolves them. Shared by an environment's parts.
 std::shared_ptr<const config::Settings> Settings(const std::filesystem::path& config,
@@ -84,7 +92,8 @@ class BusyGuard {
 class Env {
  public:
   Env(const std::string& scenario, const std::string& blue, double time_limit_s, std::optional<std::string> role,
-      bool roles, bool record, const std::filesystem::path& config, const std::vector<std::string>& overrides)
+      bool roles, bool record, const std::filesystem::path& config, const std::vector<std::string>& overrides,
+      const std::string& observation)
       : blue_spec_(blue), settings_(Settings(config, overrides)) {
     rl::AgentEnvConfig c;
     c.scenario = ParseScenarioOption(scenario);
@@ -92,6 +101,7 @@ class Env {
     if (role) c.fixed_role = ParseRoleOption(*role);
     c.roles = roles;
     c.record = record;
+    c.preset = ParsePresetOption(observation);
     env_ = std::make_unique<rl::AgentEnv>(settings_->model, c, cli::MakePolicy(blue, role ? "opponent" : "blue"));
     actions_.assign(env_->possible_agents().size(), -1);
   }
@@ -108,20 +118,25 @@ class Env {
   }
   std::vector<int> Agents() const { return env_->agents(); }
 
-  /// (n_red, 13) float32: each red UAV's observation (zeros for one that does not act).
+  /// (n_red, width) float32: each red UAV's observation (zeros for one that does not act);
+  /// width 13, 33 or 37 by the preset.
   py::array_t<float> Observations() const {
-    py::array_t<float> out({RedCount(), sim::kObservationSize});
+    const auto width = static_cast<py::ssize_t>(env_->observation_size());
+    py::array_t<float> out({static_cast<py::ssize_t>(RedCount()), width});
     auto o = out.mutable_unchecked<2>();
-    for (int r = 0; r < RedCount(); ++r)
-      for (int j = 0; j < sim::kObservationSize; ++j) o(r, j) = env_->observation(r)[j];
+    for (int r = 0; r < RedCount(); ++r) {
+      const std::span<const float> obs = env_->observation(r);
+      for (py::ssize_t j = 0; j < width; ++j) o(r, j) = obs[static_cast<std::size_t>(j)];
+    }
     return out;
   }
   py::array_t<float> Observation(int id) const {
-    const sim::Observation& obs = env_->observation(id);
-    py::array_t<float> out(sim::kObservationSize);
+    const std::span<const float> obs = env_->observation(id);
+    py::array_t<float> out(static_cast<py::ssize_t>(obs.size()));
     std::copy(obs.begin(), obs.end(), out.mutable_data());
     return out;
   }
+  int ObservationSize() const { return static_cast<int>(env_->observation_size()); }
   py::object Role(int id) const {
     const char* r = RoleText(env_->role(id));
     return r ? py::object(py::str(r)) : py::object(py::none());
@@ -310,7 +325,7 @@ class VectorDuel {
     ++episodes_[i];
   }
   void CopyObservation(int i, float* out) const {
-    const sim::Observation& x = envs_[i]->observation(0);
+    const std::span<const float> x = envs_[i]->observation(0);  // the paper's 13
     std::copy(x.begin(), x.end(), out);
   }
 
@@ -428,15 +443,16 @@ PYBIND11_MODULE(_wingman, m) {
 
   py::class_<Env>(m, "Env")
       .def(py::init<const std::string&, const std::string&, double, std::optional<std::string>, bool, bool,
-                    const std::filesystem::path&, const std::vector<std::string>&>(),
+                    const std::filesystem::path&, const std::vector<std::string>&, const std::string&>(),
            py::arg("scenario"), py::arg("blue"), py::arg("time_limit_s"), py::arg("role"), py::arg("roles"),
-           py::arg("record"), py::arg("config"), py::arg("overrides"))
+           py::arg("record"), py::arg("config"), py::arg("overrides"), py::arg("observation") = "paper")
       .def("reset", &Env::Reset)
       .def_property_readonly("red_count", &Env::RedCount)
       .def("uav_names", &Env::UavNames)
       .def("agents", &Env::Agents)
       .def("observations", &Env::Observations)
       .def("observation", &Env::Observation)
+      .def_property_readonly("observation_size", &Env::ObservationSize)
       .def("role", &Env::Role)
       .def("target", &Env::Target)
       .def("step", &Env::Step)

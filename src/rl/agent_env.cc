@@ -64,15 +64,15 @@ void AgentEnv::Decide() {
   } else {
     assignment_ = allocator_.Update(e, sim::Team::kRed);
   }
-  team::ObserveAssignedTargets(e, sim::Team::kRed, assignment_, observed_);
+  team::ObserveAssignedTargets(e, sim::Team::kRed, assignment_, observed_, {config_.preset, config_.preset});
+  const std::size_t width = observation_size();
   views_.assign(possible_agents_.size(), View{});
   agents_.clear();
   for (int role = 0; role < 2; ++role) {
     for (std::size_t k = 0; k < observed_.ids[role].size(); ++k) {
       const int id = observed_.ids[role][k];
       View& v = views_[Index(id)];
-      std::copy_n(observed_.obs[role].begin() + static_cast<std::ptrdiff_t>(k * sim::kObservationSize),
-                  sim::kObservationSize, v.obs.begin());
+      std::copy_n(observed_.obs[role].begin() + static_cast<std::ptrdiff_t>(k * width), width, v.obs.begin());
       v.role = static_cast<sim::Role>(role);
       v.target = assignment_.target[id];
     }
@@ -140,7 +140,8 @@ const AgentEnv::StepResult& AgentEnv::Step(std::span<const int> actions) {
     if (std::find(agents_.begin(), agents_.end(), r) != agents_.end()) continue;
     View& v = views_[Index(r)];
     v = flown[Index(r)];
-    v.obs = sim::Observe(e.uav(r).state, e.uav(v.target).state, *model_);
+    v.obs.fill(0.0f);
+    sim::ObserveInto(e, r, v.target, config_.preset, v.obs);
     // a UAV that just left the airspace is beyond the altitude scaling's [-1, 1]
     for (int j : {0, 4}) v.obs[j] = std::clamp(v.obs[j], -1.0f, 1.0f);
   }

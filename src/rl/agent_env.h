@@ -4,6 +4,7 @@
 // (src/python) is a thin layer over this class. No LibTorch here.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -31,6 +32,8 @@ struct AgentEnvConfig {
   std::optional<sim::Role> fixed_role;
   bool roles = true;
   bool record = false;  // keep a sim::Recording for the replay writers
+  // what each agent observes: the paper's 13 numbers, or a wider preset (the model's)
+  sim::ObservationPreset preset = sim::ObservationPreset::kPaper;
 };
 
 class AgentEnv {
@@ -54,7 +57,11 @@ class AgentEnv {
   /// (against the target it flew at, as they ended, altitudes clipped to the
   /// observation's bounds) with that role and target; zeros
   /// and none from the next step on.
-  const sim::Observation& observation(int id) const { return views_.at(Index(id)).obs; }
+  std::span<const float> observation(int id) const {
+    return std::span<const float>(views_.at(Index(id)).obs).first(observation_size());
+  }
+  /// How many numbers an observation holds: sim::ObservationSize(config.preset).
+  std::size_t observation_size() const { return static_cast<std::size_t>(sim::ObservationSize(config_.preset)); }
   std::optional<sim::Role> role(int id) const { return views_.at(Index(id)).role; }
   int target(int id) const { return views_.at(Index(id)).target; }
 
@@ -81,7 +88,7 @@ class AgentEnv {
 
  private:
   struct View {
-    sim::Observation obs{};
+    std::array<float, sim::kMaxObservationSize> obs{};
     std::optional<sim::Role> role;
     int target = -1;
   };

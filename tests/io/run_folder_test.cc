@@ -303,5 +303,24 @@ TEST(RunFolder, ATrainingFromBeforeManifestsResumesButIsNotReplaced) {
   fs::remove_all(dir);
 }
 
+TEST(MoveFolderAside, RenamesTheWholeFolderToANewSiblingEachTime) {
+  const fs::path dir = FreshDir("aside");
+  Write(dir / "model.pt", "first");
+  Write(dir / "snapshots" / "model-1.pt", "snapshot");
+  const fs::path first = MoveFolderAside(dir);
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_EQ(Read(first / "model.pt"), "first");
+  EXPECT_EQ(Read(first / "snapshots" / "model-1.pt"), "snapshot");
+  Write(dir / "model.pt", "second");  // within the same second: another sibling, nothing replaced
+  const fs::path second = MoveFolderAside(dir);
+  EXPECT_NE(second, first);
+  EXPECT_EQ(Read(second / "model.pt"), "second");
+  EXPECT_EQ(Read(first / "model.pt"), "first");
+  EXPECT_EQ(Asides(dir).size(), 2u);
+  EXPECT_THROW(MoveFolderAside(dir), std::runtime_error);  // nothing there to move
+  EXPECT_EQ(Asides(dir).size(), 2u);                       // and no empty sibling left behind
+  for (const fs::path& p : Asides(dir)) fs::remove_all(p);
+}
+
 }  // namespace
 }  // namespace wingman::io

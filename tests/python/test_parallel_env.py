@@ -1,6 +1,7 @@
 """wingman.ParallelEnv: the PettingZoo Parallel API's contracts, and the episode
 equal to `wingman simulate`'s."""
 
+import subprocess
 import threading
 import time
 
@@ -142,6 +143,35 @@ def test_the_python_episode_equals_wingman_simulate(scenario, seed, simulate, ro
     assert (tmp_path / "replay.acmi").exists() and (tmp_path / "summary.json").exists()
 
 
+@pytest.mark.parametrize("preset,width", [("extended", 33), ("proximity", 37)])
+def test_a_wider_model_flies_from_python_as_the_command_flies_it(preset, width, simulate, wingman_binary, root,
+                                                                  tmp_path):
+    """A model trained on a wider preset (seeded random weights here), flown from Python on that
+    preset's observations, gives simulate's trajectory of `team:FILE`, value by value."""
+    model = tmp_path / f"{preset}.pt"
+    subprocess.run([wingman_binary, "model", "init", "--config", str(root / "configs" / "quick.toml"), "--set",
+                    f"learner.observation={preset}", "--out", str(model)], check=True, cwd=root,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    policy = wingman.load_policy(model)
+    env = wingman.ParallelEnv(scenario="3v2", blue="matrix", time_limit_s=60, roles=False, observation=preset,
+                              record=True)
+    obs, infos = env.reset(seed=9003)
+    steps = 0
+    while env.agents:
+        for a in env.agents:
+            assert obs[a].shape == (width,) and env.observation_space(a).contains(obs[a]), (a, obs[a])
+        agents = list(env.agents)  # in id order, as the team flies them
+        actions = dict(zip(agents, map(int, policy(np.stack([obs[a] for a in agents])))))
+        obs, rewards, terms, truncs, infos = env.step(actions)
+        steps += 1
+    env.write_replay(tmp_path / "ours", red_name="team")
+    ours = read_trajectory(tmp_path / "ours" / "trajectory.csv")
+    theirs = read_trajectory(simulate("3v2", f"team:{model}", "matrix", 9003, 60) / "trajectory.csv")
+    assert steps > 5 and len(ours) == len(theirs)
+    for a, b in zip(ours, theirs):
+        assert a == b
+
+
 def test_bad_input_raises_with_a_clear_message(root, tmp_path):
     env = wingman.ParallelEnv(scenario="2v2", blue="matrix", time_limit_s=30)
     env.reset(seed=1)
@@ -175,8 +205,10 @@ def test_bad_input_raises_with_a_clear_message(root, tmp_path):
         wingman.ParallelEnv(time_limit_s=-1)
     with pytest.raises(ValueError, match="time limit"):
         wingman.ParallelEnv(time_limit_s=float("nan"))
-    with pytest.raises(ValueError, match="observation 'extended'"):
-        wingman.ParallelEnv(observation="extended")
+    with pytest.raises(ValueError, match="observation 'full'"):
+        wingman.ParallelEnv(observation="full")
+    with pytest.raises(ValueError, match="observation 'proximity'"):
+        wingman.VectorEnv(2, observation="proximity")
     with pytest.raises(ValueError, match="foo"):
         wingman.ParallelEnv(set=["foo.bar=1"])
     with pytest.raises(ValueError, match="options"):

@@ -77,7 +77,8 @@ TEST(AgentEnv, RolesAndTargetsAreTheAllocatorsAndObservationsMatch) {
     EXPECT_EQ(env.target(r), a.target[r]);
     const sim::Observation expected =
         sim::Observe(env.engagement().uav(r).state, env.engagement().uav(a.target[r]).state, m);
-    EXPECT_EQ(env.observation(r), expected);
+    ASSERT_EQ(env.observation(r).size(), expected.size());
+    EXPECT_TRUE(std::equal(expected.begin(), expected.end(), env.observation(r).begin()));
     baits += a.role[r] == sim::Role::kBait;
   }
   EXPECT_EQ(baits, 1);
