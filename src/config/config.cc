@@ -180,6 +180,16 @@ std::vector<Field> BuildFields() {
                      "the crowding cost's d: the nearest a teammate comes within this long, both flying straight "
                      "(0: the distance now), s",
                      WINGMAN_REF(model.pursuit.teammate_horizon_s), 0.0, 60));
+  f.push_back(
+      Number("reward.pursuit.exposure_range_m",
+             "while flying, a pursuer loses exposure_penalty x (1 - d / this) x (1 - alpha / exposure_angle_deg) "
+             "for the live opponent that worst points at it (d its distance, alpha its antenna train angle on "
+             "the pursuer); 0: off (the paper), m",
+             WINGMAN_REF(model.pursuit.exposure_range_m), 0.0, 1e5));
+  f.push_back(Number("reward.pursuit.exposure_angle_deg", "the exposure cost's widest antenna train angle, degrees",
+                     WINGMAN_REF(model.pursuit.exposure_angle_rad), 0.1, 180.0, kDegToRad));
+  f.push_back(Number("reward.pursuit.exposure_penalty", "the exposure cost's weight at d = 0 and alpha = 0",
+                     WINGMAN_REF(model.pursuit.exposure_penalty), 0.0, 100));
   // [reward.bait]
   f.push_back(Number("reward.bait.w_angle", "w1, weight of r_p", WINGMAN_REF(model.bait.w_angle), -100, 100));
   f.push_back(Number("reward.bait.w_distance", "w2, weight of r_d", WINGMAN_REF(model.bait.w_distance), -100, 100));
