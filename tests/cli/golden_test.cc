@@ -90,7 +90,8 @@ TEST(Golden, SmallEvalAtOneTwoAndEightJobs) {
         "--blue matrix --jobs " +
         std::to_string(jobs) + " --out " + out.string());
     ASSERT_EQ(r.code, 0) << r.output;
-    EXPECT_EQ(Sha256(out / "winrates.json"), "e6c9ea66d0302cea231e0120558d416d6b39ca11e1158665b44b1fc364aed2ed")
+    // (with the paper's figures in the 2v2 60 s row: without them the bytes pinned before, e6c9ea66)
+    EXPECT_EQ(Sha256(out / "winrates.json"), "5e6583fac4e87a01d976774eb2add545bbd4a337c68d7298763471fa9c5d052b")
         << jobs << " jobs";
     // (with the shield columns, empty for a red without one: without them the bytes pinned before, dd11d77f)
     EXPECT_EQ(Sha256(out / "episodes.csv"), "8ff3f14d0ebd6286bd2c992c161d075f0604261315cac1b7d59ac26456fd94a2")

@@ -67,14 +67,14 @@ TEST(WeightsFile, EveryDamageIsOneClearError) {
   EXPECT_NE(Decode(deep).find("9 hidden layers"), std::string::npos) << Decode(deep);
   // 16 outputs where the action table has 15
   EXPECT_NE(ErrorOf([&] { DecodeWeights(good, 13, 14, "m.pt"); }).find("expected 13 to 14"), std::string::npos);
-  // any preset: 13 or 33 inputs load, 14 is named against both
+  // any preset: 13, 33 or 37 inputs load, 14 is named against all three
   EXPECT_EQ(DecodeWeights(good, kAnyObservationPreset, 15, "m.pt").info.inputs, 13);
   Weights fourteen = Small();
   fourteen.info.inputs = 14;
   fourteen.tensors[0].resize(4 * 14);
   EXPECT_NE(ErrorOf([&] {
               DecodeWeights(EncodeWeights(fourteen), kAnyObservationPreset, 15, "m.pt");
-            }).find("maps 14 observations to 15 actions; expected 13 (paper) or 33 (extended) to 15"),
+            }).find("maps 14 observations to 15 actions; expected 13 (paper), 33 (extended) or 37 (proximity) to 15"),
             std::string::npos);
   Weights nan = Small();
   nan.tensors[1][2] = std::numeric_limits<float>::quiet_NaN();
