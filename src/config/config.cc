@@ -180,16 +180,6 @@ std::vector<Field> BuildFields() {
                      "the crowding cost's d: the nearest a teammate comes within this long, both flying straight "
                      "(0: the distance now), s",
                      WINGMAN_REF(model.pursuit.teammate_horizon_s), 0.0, 60));
-  f.push_back(
-      Number("reward.pursuit.exposure_range_m",
-             "while flying, a pursuer loses exposure_penalty x (1 - d / this) x (1 - alpha / exposure_angle_deg) "
-             "for the live opponent that worst points at it (d its distance, alpha its antenna train angle on "
-             "the pursuer); 0: off (the paper), m",
-             WINGMAN_REF(model.pursuit.exposure_range_m), 0.0, 1e5));
-  f.push_back(Number("reward.pursuit.exposure_angle_deg", "the exposure cost's widest antenna train angle, degrees",
-                     WINGMAN_REF(model.pursuit.exposure_angle_rad), 0.1, 180.0, kDegToRad));
-  f.push_back(Number("reward.pursuit.exposure_penalty", "the exposure cost's weight at d = 0 and alpha = 0",
-                     WINGMAN_REF(model.pursuit.exposure_penalty), 0.0, 100));
   // [reward.bait]
   f.push_back(Number("reward.bait.w_angle", "w1, weight of r_p", WINGMAN_REF(model.bait.w_angle), -100, 100));
   f.push_back(Number("reward.bait.w_distance", "w2, weight of r_d", WINGMAN_REF(model.bait.w_distance), -100, 100));
@@ -297,7 +287,7 @@ std::vector<Field> BuildFields() {
                    "close range and closing speed)",
                    {[](const Settings& s) { return std::string(sim::ObservationPresetName(s.learner.observation)); },
                     [](Settings& s, const std::string& v) { s.learner.observation = sim::ParseObservationPreset(v); }},
-                   {"paper", "extended", "proximity"}));
+                   sim::ObservationPresetNames()));
   f.push_back(Number("learner.gamma", "discount factor", WINGMAN_REF(learner.gamma), 0.0, 1.0));
   f.push_back(Number("learner.learning_rate", "Adam learning rate", WINGMAN_REF(learner.learning_rate), 1e-8, 1.0));
   f.push_back(Integer("learner.batch_size", "minibatch size", WINGMAN_INT(learner.batch_size), 1, 1 << 20));
@@ -469,7 +459,7 @@ std::vector<Field> BuildFields() {
        [](Settings& s, const std::string& v) {
          s.schedule.recipe.teacher_observation = sim::ParseObservationPreset(v);
        }},
-      {"paper", "extended", "proximity"}));
+      sim::ObservationPresetNames()));
   f.push_back(Number("recipe.teacher_teammate_clearance_m",
                      "train --recipe: the teacher turn's reward.pursuit.teammate_clearance_m (0: no crowding cost), m",
                      WINGMAN_REF(schedule.recipe.teacher_teammate_clearance_m), 0.0, 1e5));

@@ -63,18 +63,6 @@ double NearestTeammateMiss(const sim::Engagement& e, int uav, double horizon_s) 
   return std::sqrt(nearest_sq);
 }
 
-// The largest ExposureCost over the live opponents of `uav`.
-double WorstExposureCost(const sim::Engagement& e, int uav, const sim::PursuitRewardParams& p) {
-  const sim::Uav& self = e.uav(uav);
-  double worst = 0.0;
-  for (int id = 0; id < e.uav_count(); ++id) {
-    const sim::Uav& other = e.uav(id);
-    if (!other.alive || other.team == self.team) continue;
-    worst = std::max(worst, sim::ExposureCost(sim::Relate(other.state, self.state), p));
-  }
-  return worst;
-}
-
 }  // namespace
 
 float StepReward(Role role, const sim::Engagement& e, int uav, int target) {
@@ -86,7 +74,6 @@ float StepReward(Role role, const sim::Engagement& e, int uav, int target) {
   double r = sim::PursuitReward(u, t, fate, m.pursuit, m.flight.speed_max_mps);
   if (fate == sim::Fate::kFlying && m.pursuit.teammate_clearance_m > 0.0)
     r -= sim::TeammateCrowdingCost(NearestTeammateMiss(e, uav, m.pursuit.teammate_horizon_s), m.pursuit);
-  if (fate == sim::Fate::kFlying && m.pursuit.exposure_range_m > 0.0) r -= WorstExposureCost(e, uav, m.pursuit);
   return static_cast<float>(r);
 }
 

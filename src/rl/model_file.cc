@@ -43,11 +43,9 @@ void CheckModelInfo(const ModelInfo& info, std::int64_t inputs, std::int64_t act
     throw ModelError(fmt::format("{}: declares the role '{}' (expected pursuit or bait)", origin.string(), info.role));
   if (inputs == kAnyObservationPreset) {
     if (!sim::PresetOfSize(info.inputs).has_value() || info.actions != actions) {
-      throw ModelError(
-          fmt::format("{}: the model maps {} observations to {} actions; expected {} (paper), {} (extended) or {} "
-                      "(proximity) to {}",
-                      origin.string(), info.inputs, info.actions, sim::kObservationSize, sim::kExtendedObservationSize,
-                      sim::kProximityObservationSize, actions));
+      throw ModelError(fmt::format("{}: the model maps {} observations to {} actions; expected {} to {}",
+                                   origin.string(), info.inputs, info.actions, sim::ObservationPresetList(true),
+                                   actions));
     }
   } else if (info.inputs != inputs || info.actions != actions) {
     throw ModelError(fmt::format("{}: the model maps {} observations to {} actions; expected {} to {}", origin.string(),

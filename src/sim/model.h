@@ -75,12 +75,6 @@ struct PursuitRewardParams {
   double teammate_clearance_m = 0.0;
   double teammate_penalty = 1.0;
   double teammate_horizon_s = 0.0;
-  // beyond the paper (exposure): while flying, the UAV loses exposure_penalty x (1 - d / exposure_range_m) x
-  // (1 - alpha / threat_angle) for the live opponent that worst points at it, d its distance and
-  // alpha its antenna train angle on this UAV (within the range and the angle); 0 m: the paper
-  double exposure_range_m = 0.0;
-  double exposure_angle_rad = 45.0 * kDegToRad;
-  double exposure_penalty = 1.0;
 };
 
 /// Bait reward (paper eq. 14-16).

@@ -90,10 +90,28 @@ const char* ObservationPresetName(ObservationPreset preset) {
   return "paper";
 }
 
+std::vector<std::string> ObservationPresetNames() {
+  std::vector<std::string> names;
+  for (ObservationPreset p : kPresets) names.emplace_back(ObservationPresetName(p));
+  return names;
+}
+
+std::string ObservationPresetList(bool with_sizes) {
+  std::string list;
+  const std::size_t n = std::size(kPresets);
+  for (std::size_t k = 0; k < n; ++k) {
+    list += k == 0 ? "" : k + 1 == n ? " or " : ", ";
+    const std::string name = ObservationPresetName(kPresets[k]);
+    list += with_sizes ? std::to_string(ObservationSize(kPresets[k])) + " (" + name + ")" : name;
+  }
+  return list;
+}
+
 ObservationPreset ParseObservationPreset(const std::string& name) {
   for (ObservationPreset p : kPresets)
     if (name == ObservationPresetName(p)) return p;
-  throw std::invalid_argument("unknown observation preset '" + name + "' (expected paper, extended or proximity)");
+  throw std::invalid_argument("unknown observation preset '" + name + "' (expected " + ObservationPresetList(false) +
+                              ")");
 }
 
 std::optional<ObservationPreset> PresetOfSize(std::int64_t inputs) {

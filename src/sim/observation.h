@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "sim/engagement.h"
 #include "sim/model.h"
@@ -56,7 +57,13 @@ std::array<float, kProximitySize> ObserveProximity(const UavState& u, const UavS
 
 int ObservationSize(ObservationPreset preset);
 const char* ObservationPresetName(ObservationPreset preset);
-/// "paper" or "extended"; throws std::invalid_argument.
+/// Every preset's name, narrowest first (each begins with the one before it): the choices a
+/// setting offers.
+std::vector<std::string> ObservationPresetNames();
+/// "paper, extended or proximity", or with `with_sizes` "13 (paper), 33 (extended) or 37
+/// (proximity)": the presets as an error message lists them.
+std::string ObservationPresetList(bool with_sizes);
+/// A preset's name; throws std::invalid_argument listing them.
 ObservationPreset ParseObservationPreset(const std::string& name);
 /// The preset `inputs` numbers wide, if any.
 std::optional<ObservationPreset> PresetOfSize(std::int64_t inputs);

@@ -41,14 +41,6 @@ double TeammateCrowdingCost(double nearest_teammate_m, const PursuitRewardParams
   return p.teammate_penalty * (1.0 - std::max(0.0, nearest_teammate_m) / p.teammate_clearance_m);
 }
 
-double ExposureCost(const RelativeGeometry& g, const PursuitRewardParams& p) {
-  if (p.exposure_range_m <= 0.0 || !(g.distance_m < p.exposure_range_m) ||
-      !(g.antenna_train_rad < p.exposure_angle_rad))
-    return 0.0;
-  return p.exposure_penalty * (1.0 - g.distance_m / p.exposure_range_m) *
-         (1.0 - g.antenna_train_rad / p.exposure_angle_rad);
-}
-
 BaitTerms BaitShapingTerms(const UavState& u, const UavState& t, const BaitRewardParams& p,
                            double interception_range_m) {
   const RelativeGeometry g = Relate(u, t);

@@ -3,7 +3,6 @@
 #pragma once
 
 #include "sim/events.h"
-#include "sim/geometry.h"
 #include "sim/model.h"
 #include "sim/types.h"
 
@@ -34,12 +33,6 @@ double PursuitReward(const UavState& uav, const UavState& target, Fate fate, con
 /// params.teammate_horizon_s flying straight); 0 beyond the clearance or with it 0 (the paper).
 /// Subtracted from the dense reward only.
 double TeammateCrowdingCost(double nearest_teammate_m, const PursuitRewardParams& params);
-
-/// What an opponent pointing at a pursuer costs it for one decision: params.exposure_penalty x
-/// (1 - d / params.exposure_range_m) x (1 - alpha / params.exposure_angle_rad), from `opponent_on_uav`
-/// (Relate(opponent, uav): d, and alpha its antenna train angle); 0 outside the range or the
-/// angle, or with the range 0 (the paper). Subtracted from the dense reward only.
-double ExposureCost(const RelativeGeometry& opponent_on_uav, const PursuitRewardParams& params);
 
 /// The two dense bait terms: r_p = 2 exp(-|alpha_T - alpha_opt| / alpha0) - 1 in
 /// [-1, 1] and r_d = exp(-|d - d_opt| / d0) in [0, 1].

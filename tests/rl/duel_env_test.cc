@@ -66,21 +66,6 @@ TEST(StepReward, WithAHorizonTheCrowdingCostReadsTheClosestApproachFlyingStraigh
   EXPECT_NEAR(StepReward(Role::kPursuit, e, 0, 2), shaping - 2.0, 1e-4);
 }
 
-TEST(StepReward, APursuerPaysForTheOpponentThatWorstPointsAtIt) {
-  sim::Model m;
-  m.pursuit.exposure_range_m = 2000.0;
-  // red 0 heading north; blue 1 (its target) 3 km ahead flying away; blue 2 1.5 km behind it, nose on
-  const std::vector<sim::UavState> starts = {
-      {0, 0, 7000, 200, 0, 0}, {0, 3000, 7000, 200, 0, 0}, {0, -1500, 7000, 200, 0, 0}};
-  sim::Engagement e(m, sim::Scenario{1, 2}, 300.0, starts);
-  e.Step(std::vector<sim::Controls>(3, sim::ActionControls(1)));
-  const double shaping =
-      sim::PursuitReward(e.uav(0).state, e.uav(1).state, sim::Fate::kFlying, m.pursuit, m.flight.speed_max_mps);
-  const double cost = sim::ExposureCost(sim::Relate(e.uav(2).state, e.uav(0).state), m.pursuit);
-  EXPECT_GT(cost, 0.2);
-  EXPECT_NEAR(StepReward(Role::kPursuit, e, 0, 1), shaping - cost, 1e-5);
-}
-
 TEST(DuelEnv, AnExtendedLearnerSeesThePapersNumbersAndEmptyBlocks) {
   const sim::Model m;
   DuelOptions extended;

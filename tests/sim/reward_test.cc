@@ -72,22 +72,6 @@ TEST(TeammateCrowdingCost, FallsLinearlyToZeroAtTheClearanceAndIsOffByDefault) {
   EXPECT_EQ(TeammateCrowdingCost(std::numeric_limits<double>::infinity(), p), 0.0);  // no teammate
 }
 
-TEST(ExposureCost, GrowsAsAnOpponentPointsCloserAndIsOffByDefault) {
-  PursuitRewardParams p;
-  const UavState uav = Level(0, 0, 7000, 0.0);
-  const UavState nose_on = Level(0, -500, 7000, 0.0);     // 500 m behind, pointing at it
-  EXPECT_EQ(ExposureCost(Relate(nose_on, uav), p), 0.0);  // the paper: no threat range
-  p.exposure_range_m = 2000.0;
-  p.exposure_angle_rad = 45.0 * kPi / 180.0;
-  p.exposure_penalty = 2.0;
-  EXPECT_NEAR(ExposureCost(Relate(nose_on, uav), p), 2.0 * 0.75, 1e-9);
-  // 30 degrees off its nose: two thirds of the angle gone
-  const UavState off = Level(-500.0 * std::sin(kPi / 6), -500.0 * std::cos(kPi / 6), 7000, 0.0);
-  EXPECT_NEAR(ExposureCost(Relate(off, uav), p), 2.0 * 0.75 * (1.0 - 30.0 / 45.0), 1e-9);
-  EXPECT_EQ(ExposureCost(Relate(Level(0, -2500, 7000, 0.0), uav), p), 0.0);  // beyond the range
-  EXPECT_EQ(ExposureCost(Relate(Level(0, -500, 7000, kPi), uav), p), 0.0);   // pointing away
-}
-
 TEST(BaitReward, AheadOfAChasingTargetAtTheOptimalDistance) {
   // the target 1500 m behind, flying at the bait: alpha_T = pi = alpha_opt, d = d_opt
   const UavState u = Level(0, 0, 7000, 0.0);
